@@ -1,0 +1,117 @@
+//! What a hybrid (piecewise-smooth) system must provide to be integrated.
+//!
+//! A hybrid system is a family of vector fields indexed by a discrete *mode*,
+//!
+//! ```text
+//!     x' = f_m(t, x),        m = current mode (held by the system itself),
+//! ```
+//!
+//! together with event functions `g_i(t, x)` whose zero crossings (in a stated
+//! [`Direction`]) end a smooth arc. At an event the system may change its mode and apply
+//! a reset `x+ = R(x-)` (identity for penalty contacts, a velocity reversal for a
+//! bouncing ball). The integrator never looks inside the mode: it asks the system for
+//! `f`, `g` and `dg/dt` in whatever mode the system is in, and hands the fired events
+//! back through [`HybridSystem::on_events`].
+//!
+//! The tangent (variational) dynamics `Phi' = (df/dx) Phi` need the extra information
+//! of [`TangentSystem`]: Jacobian-vector products, event gradients and the Jacobian of
+//! the reset, from which the saltation matrix
+//!
+//! ```text
+//!     S = R_x + (f+ - R_x f-) grad(g)^T / (dg/dt)-
+//! ```
+//!
+//! is assembled at every event.
+
+/// Which zero crossings of an event function count as events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// Only crossings from negative to positive.
+    Rising,
+    /// Only crossings from positive to negative.
+    Falling,
+    /// Crossings either way.
+    Either,
+}
+
+impl Direction {
+    /// Whether a change of sign from `before` to `after` counts in this direction.
+    ///
+    /// Exact zeros count as the side they are moving to: a crossing is reported when the
+    /// function leaves one strict side and arrives at or past the other.
+    pub fn accepts(self, before: f64, after: f64) -> bool {
+        match self {
+            Direction::Rising => before < 0.0 && after >= 0.0,
+            Direction::Falling => before > 0.0 && after <= 0.0,
+            Direction::Either => (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0),
+        }
+    }
+}
+
+/// What the integration should do after the system has handled an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventAction {
+    /// Continue integrating in the (possibly new) mode from the (possibly reset) state.
+    Continue,
+    /// Stop the integration at this event (a terminal event).
+    Stop,
+}
+
+/// A piecewise-smooth system: vector field and event functions in the current mode.
+///
+/// The mode lives inside the implementing type and changes only in
+/// [`on_events`](HybridSystem::on_events). Every other method takes `&self` and must not
+/// allocate: they are called in the integrator's inner loop.
+pub trait HybridSystem {
+    /// Dimension of the state vector.
+    fn dim(&self) -> usize;
+
+    /// Number of event functions. Constant for the life of the system; an event function
+    /// that is dormant in the current mode returns a constant nonzero value.
+    fn n_events(&self) -> usize {
+        0
+    }
+
+    /// The vector field of the current mode: `dx = f(t, x)`.
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]);
+
+    /// The event functions of the current mode: `g[i] = g_i(t, x)`, `g.len() == n_events()`.
+    fn events(&self, _t: f64, _x: &[f64], _g: &mut [f64]) {}
+
+    /// The rate of each event function along the flow:
+    /// `dg[i] = grad g_i(t, x) . dx + dg_i/dt`, with `dx = f(t, x)` supplied by the caller.
+    ///
+    /// Used to find the crossings a sign test misses (two roots or a tangency inside one
+    /// step) and as the denominator of the saltation matrix.
+    fn event_rates(&self, _t: f64, _x: &[f64], _dx: &[f64], _dg: &mut [f64]) {}
+
+    /// Which crossings of event function `i` count.
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Either
+    }
+
+    /// Handle the events `fired` (indices in increasing order, all located at time `t`).
+    ///
+    /// `x` holds the located state on the far side of the crossing; the system may change
+    /// its mode and reset `x` in place. Called once per switching time, with every event
+    /// that fired within the event tolerance of `t`.
+    fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction;
+}
+
+/// Extra information for integrating the variational equations across events.
+pub trait TangentSystem: HybridSystem {
+    /// Jacobian-vector product of the current mode's vector field: `out = (df/dx)(t, x) v`.
+    fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]);
+
+    /// Gradient of event function `i` with respect to the state: `grad = dg_i/dx (t, x)`.
+    fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]);
+
+    /// Jacobian of the reset applied by the last [`HybridSystem::on_events`], evaluated at
+    /// the pre-event state `x_minus`, written row-major into `jac` (`dim * dim`).
+    ///
+    /// Returns `false` when the reset is the identity (the default), in which case `jac`
+    /// is left untouched.
+    fn reset_jacobian(&self, _t: f64, _x_minus: &[f64], _fired: &[usize], _jac: &mut [f64]) -> bool {
+        false
+    }
+}
