@@ -1,0 +1,198 @@
+//! Contact laws: where the disk touches the bearing, and how hard.
+//!
+//! A contact law describes one or more contact points by their kinematics at a state:
+//!
+//! ```text
+//!     gap h (contact while h < 0), penetration delta = -h,
+//!     unit normal n (from the disk centre towards the obstacle), tangent t = (-n_y, n_x),
+//!     lever arm l of a tangential force about B,
+//!     slip velocity vt of the disk material at the contact,
+//!     penetration rate delta' .
+//! ```
+//!
+//! The model turns them into forces: normal force `fN = K delta`, force on the disk
+//! `-fN n + lambda t`, torque about `B` `lambda l`, with `lambda = -mu fN sgn(vt)` while
+//! slipping and the value that keeps `vt = 0` while sticking. Everything is written over
+//! [`Real`] so the same code gives the exact Jacobian through dual numbers.
+//!
+//! New bearings are one new type implementing [`ContactLaw`]; laws combine as tuples,
+//! and `()` is "no bearing".
+
+mod pins;
+mod ring;
+
+pub use pins::Pins;
+pub use ring::Ring;
+
+use crate::real::Real;
+
+/// The kinematics of one contact point at one state.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics<R> {
+    /// Gap `h`; the contact is closed while `h < 0`.
+    pub gap: R,
+    /// Unit normal from the disk centre towards the obstacle.
+    pub normal: [R; 2],
+    /// Unit tangent `(-n_y, n_x)`.
+    pub tangent: [R; 2],
+    /// Lever arm about `B` of a tangential force along `tangent`.
+    pub lever: R,
+    /// Slip velocity of the disk material at the contact, along `tangent`.
+    pub slip: R,
+    /// Penetration rate `delta' = -h'`.
+    pub penetration_rate: R,
+}
+
+/// Material constants of one contact point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surface {
+    /// Normal stiffness `K` (unit `k1`).
+    pub stiffness: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+}
+
+/// A set of contact points between the disk and the bearing.
+pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
+    /// Number of contact points.
+    fn n_contacts(&self) -> usize;
+
+    /// The identifier of contact `j` in event logs: pins `0..np-1`, the ring `-1`.
+    fn id(&self, j: usize) -> i64;
+
+    /// Stiffness and friction of contact `j`.
+    fn surface(&self, j: usize) -> Surface;
+
+    /// Kinematics of contact `j` at state `x`.
+    fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R>;
+
+    /// An event function with the sign and zero set of the gap of contact `j`, smooth
+    /// wherever the state can be (the exact gap by default).
+    fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
+        self.kinematics(j, x).gap
+    }
+
+    /// The point of contact `j` in the fixed frame (unit `eps`), for impact maps.
+    fn contact_point(&self, j: usize, x: &[f64]) -> [f64; 2];
+
+    /// Number of state variables of the law's own (a ball-bearing race, say); they
+    /// follow the rotor's six. Zero for rigid obstacles.
+    fn extra_dim(&self) -> usize {
+        0
+    }
+
+    /// Rates of the law's own states (stored from `offset` in `x` and `dx`) without
+    /// contact forces.
+    fn extra_rhs<R: Real>(&self, _offset: usize, _x: &[R], _dx: &mut [R]) {}
+
+    /// Add to the rates of the law's own states the reaction of contact `j`, whose force
+    /// on the disk is `-normal_force n + tangential t`.
+    fn add_reaction<R: Real>(
+        &self,
+        _offset: usize,
+        _j: usize,
+        _kin: &Kinematics<R>,
+        _normal_force: R,
+        _tangential: R,
+        _dx: &mut [R],
+    ) {
+    }
+}
+
+/// No bearing at all: the free rotor.
+impl ContactLaw for () {
+    fn n_contacts(&self) -> usize {
+        0
+    }
+    fn id(&self, j: usize) -> i64 {
+        j as i64
+    }
+    fn surface(&self, _j: usize) -> Surface {
+        Surface {
+            stiffness: 0.0,
+            friction: 0.0,
+        }
+    }
+    fn kinematics<R: Real>(&self, _j: usize, _x: &[R]) -> Kinematics<R> {
+        unreachable!("the empty bearing has no contact points")
+    }
+    fn contact_point(&self, _j: usize, _x: &[f64]) -> [f64; 2] {
+        [f64::NAN; 2]
+    }
+}
+
+/// Two laws side by side: contacts of `A` first, then those of `B`.
+impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
+    fn n_contacts(&self) -> usize {
+        self.0.n_contacts() + self.1.n_contacts()
+    }
+    fn id(&self, j: usize) -> i64 {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.id(j)
+        } else {
+            self.1.id(j - na)
+        }
+    }
+    fn surface(&self, j: usize) -> Surface {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.surface(j)
+        } else {
+            self.1.surface(j - na)
+        }
+    }
+    #[inline]
+    fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R> {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.kinematics(j, x)
+        } else {
+            self.1.kinematics(j - na, x)
+        }
+    }
+    #[inline]
+    fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.event_gap(j, x)
+        } else {
+            self.1.event_gap(j - na, x)
+        }
+    }
+    fn contact_point(&self, j: usize, x: &[f64]) -> [f64; 2] {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.contact_point(j, x)
+        } else {
+            self.1.contact_point(j - na, x)
+        }
+    }
+    fn extra_dim(&self) -> usize {
+        self.0.extra_dim() + self.1.extra_dim()
+    }
+    fn extra_rhs<R: Real>(&self, offset: usize, x: &[R], dx: &mut [R]) {
+        self.0.extra_rhs(offset, x, dx);
+        self.1.extra_rhs(offset + self.0.extra_dim(), x, dx);
+    }
+    fn add_reaction<R: Real>(
+        &self,
+        offset: usize,
+        j: usize,
+        kin: &Kinematics<R>,
+        f: R,
+        t: R,
+        dx: &mut [R],
+    ) {
+        let na = self.0.n_contacts();
+        if j < na {
+            self.0.add_reaction(offset, j, kin, f, t, dx)
+        } else {
+            self.1
+                .add_reaction(offset + self.0.extra_dim(), j - na, kin, f, t, dx)
+        }
+    }
+}
+
+/// The bearing of the paper: pins inside a ring (either may be empty).
+pub type PinnedBearing = (Pins, Ring);

@@ -1,0 +1,78 @@
+//! Pins: point obstacles at the tips of radial pins.
+//!
+//! Pin `i` sits at angle `a_i`, its tip at `P_i = (rho + g) e_i`, `e_i = (cos a_i, sin a_i)`,
+//! `g = R0 - lp`. With `d_i = P_i - B`:
+//!
+//! ```text
+//!     h_i = |d_i| - rho,   n_i = d_i/|d_i|,   t_i = (-n_iy, n_ix),
+//!     vt_i = B'.t_i + phi' |d_i|,   lever = |d_i|,   delta_i' = n_i . B'
+//! ```
+
+use super::{ContactLaw, Kinematics, Surface};
+use crate::params::Params;
+use crate::real::Real;
+use crate::state::{DPHI, DU, DV, U, V};
+
+/// A set of pins of equal stiffness and friction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pins {
+    /// Pin tips `P_i` in the fixed frame (unit `eps`).
+    pub tips: Vec<[f64; 2]>,
+    /// Disk radius `rho`.
+    pub rho: f64,
+    /// Stiffness and friction of every pin.
+    pub surface: Surface,
+}
+
+impl Pins {
+    /// The pins of a parameter set.
+    pub fn from_params(p: &Params) -> Self {
+        let rho = p.disk_radius();
+        let radius = rho + p.pin_gap();
+        let tips = p
+            .pin_angle_list()
+            .iter()
+            .map(|a| [radius * a.cos(), radius * a.sin()])
+            .collect();
+        Pins {
+            tips,
+            rho,
+            surface: Surface {
+                stiffness: p.kp,
+                friction: p.mu,
+            },
+        }
+    }
+}
+
+impl ContactLaw for Pins {
+    fn n_contacts(&self) -> usize {
+        self.tips.len()
+    }
+    fn id(&self, j: usize) -> i64 {
+        j as i64
+    }
+    fn surface(&self, _j: usize) -> Surface {
+        self.surface
+    }
+    #[inline]
+    fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R> {
+        let [px, py] = self.tips[j];
+        let dx = -x[U] + px;
+        let dy = -x[V] + py;
+        let dist = (dx * dx + dy * dy).sqrt();
+        let n = [dx / dist, dy / dist];
+        let t = [-n[1], n[0]];
+        Kinematics {
+            gap: dist - self.rho,
+            normal: n,
+            tangent: t,
+            lever: dist,
+            slip: x[DU] * t[0] + x[DV] * t[1] + x[DPHI] * dist,
+            penetration_rate: n[0] * x[DU] + n[1] * x[DV],
+        }
+    }
+    fn contact_point(&self, j: usize, _x: &[f64]) -> [f64; 2] {
+        self.tips[j]
+    }
+}

@@ -1,0 +1,458 @@
+//! The piecewise-smooth vector field of the rotor in a given contact mode.
+//!
+//! With `f = (fx, fy)` the sum of contact forces on the disk and `tc` the sum of their
+//! torques about `B` (MODEL.md §2):
+//!
+//! ```text
+//!     phi'' = T(phi') + k tc + k [ cos(phi) (v + 2 zeta v' - fy) - sin(phi) (u + 2 zeta u' - fx) ]
+//!     u''   =  phi'' sin(phi) + phi'^2 cos(phi) - 2 zeta u' - u + fx
+//!     v''   = -phi'' cos(phi) + phi'^2 sin(phi) - 2 zeta v' - v + fy
+//! ```
+//!
+//! Contact `j` closed with normal force `fN = K delta` and tangential force `lambda`
+//! contributes `-fN n + lambda t` to `f` and `lambda l` to `tc`, where
+//!
+//! ```text
+//!     slip (Coulomb)    lambda = -mu fN sgn(vt)           (sgn fixed by the mode)
+//!     slip (tanh)       lambda = -mu fN tanh(vt / v0)
+//!     stick (Filippov)  lambda solves  d(vt)/dtau = 0  for every sticking contact.
+//! ```
+//!
+//! The stick forces follow from `vt_i' = grad(vt_i) . f(x; lambda)`, affine in `lambda`:
+//! the directional derivatives are taken with dual numbers, so the same code serves any
+//! contact law and gives an exact Jacobian.
+//!
+//! Energy (unit `k1 eps^2`) and its balance:
+//!
+//! ```text
+//!     E = 1/2 |G'|^2 + phi'^2/(2k) + 1/2 |B|^2 + sum_closed 1/2 K delta^2,
+//!     G' = (u' - phi' sin phi, v' + phi' cos phi),
+//!     dE/dtau = T(phi') phi'/k - 2 zeta |B'|^2 + sum_closed lambda vt .
+//! ```
+
+use crate::contact::{ContactLaw, Kinematics, PinnedBearing, Pins, Ring};
+use crate::drive::{Drive, DriveLaw};
+use crate::params::{FrictionLaw, Params};
+use crate::real::{Dual, Real};
+use crate::state::{DPHI, DU, DV, MAX_DIM, PHI, ROTOR_DIM, U, V};
+
+/// Most contacts that can stick at the same time.
+pub const MAX_STICK: usize = 8;
+
+/// Direction of slip at a contact: the sign of the slip velocity `vt`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SlipDir {
+    /// `vt > 0`.
+    Positive,
+    /// `vt < 0`.
+    Negative,
+}
+
+impl SlipDir {
+    /// `+1` or `-1`.
+    #[inline]
+    pub fn sign(self) -> f64 {
+        match self {
+            SlipDir::Positive => 1.0,
+            SlipDir::Negative => -1.0,
+        }
+    }
+    /// The direction of a velocity's sign (`Positive` for zero).
+    pub fn of(v: f64) -> Self {
+        if v < 0.0 {
+            SlipDir::Negative
+        } else {
+            SlipDir::Positive
+        }
+    }
+    /// The other direction.
+    pub fn reversed(self) -> Self {
+        match self {
+            SlipDir::Positive => SlipDir::Negative,
+            SlipDir::Negative => SlipDir::Positive,
+        }
+    }
+}
+
+/// The discrete state of one contact point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ContactMode {
+    /// Not touching: no force.
+    Open,
+    /// Touching and slipping in the given direction.
+    Slip(SlipDir),
+    /// Touching with zero slip velocity (Filippov sliding on `vt = 0`).
+    Stick,
+}
+
+impl ContactMode {
+    /// Whether the contact is closed (touching).
+    pub fn is_closed(self) -> bool {
+        !matches!(self, ContactMode::Open)
+    }
+}
+
+/// Sum of contact forces on the disk and their torque about `B`.
+#[derive(Clone, Copy, Debug)]
+pub struct Wrench<R> {
+    /// `fx` (unit `k1 eps`).
+    pub fx: R,
+    /// `fy`.
+    pub fy: R,
+    /// Torque about `B` (unit `k1 eps^2`).
+    pub tc: R,
+}
+
+impl<R: Real> Wrench<R> {
+    fn zero() -> Self {
+        Self {
+            fx: R::zero(),
+            fy: R::zero(),
+            tc: R::zero(),
+        }
+    }
+    #[inline]
+    fn add(&mut self, kin: &Kinematics<R>, normal_force: R, tangential: R) {
+        self.fx += -(kin.normal[0] * normal_force) + kin.tangent[0] * tangential;
+        self.fy += -(kin.normal[1] * normal_force) + kin.tangent[1] * tangential;
+        self.tc += kin.lever * tangential;
+    }
+}
+
+/// The power balance at a state: `dE/dtau = drive + damping + friction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PowerBalance {
+    /// Motor power `T(phi') phi' / k` (drag included).
+    pub drive: f64,
+    /// Shaft damping `-2 zeta |B'|^2` (non-positive).
+    pub damping: f64,
+    /// Friction `sum lambda vt` over closed contacts (non-positive while slipping).
+    pub friction: f64,
+}
+
+impl PowerBalance {
+    /// `drive + damping + friction`.
+    pub fn total(&self) -> f64 {
+        self.drive + self.damping + self.friction
+    }
+}
+
+/// Energy at a state (unit `k1 eps^2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Energy<R> {
+    /// Kinetic energy of translation and rotation.
+    pub kinetic: R,
+    /// Elastic energy of the shaft.
+    pub shaft: R,
+    /// Elastic energy of the closed contacts.
+    pub contact: R,
+}
+
+impl<R: Real> Energy<R> {
+    /// The sum.
+    pub fn total(&self) -> R {
+        self.kinetic + self.shaft + self.contact
+    }
+}
+
+/// The rotor: shaft, drive and bearing.
+#[derive(Clone, Debug)]
+pub struct Rotor<C: ContactLaw = PinnedBearing, D: DriveLaw = Drive> {
+    /// `k = kappa^2`.
+    pub k: f64,
+    /// Shaft damping ratio `zeta`.
+    pub zeta: f64,
+    /// Drive law.
+    pub drive: D,
+    /// Contact laws.
+    pub contacts: C,
+    /// Friction law (exact Coulomb or tanh-regularised).
+    pub friction: FrictionLaw,
+}
+
+impl Rotor {
+    /// The rotor of a parameter set: pins and ring as the parameters say.
+    pub fn from_params(p: &Params) -> Self {
+        Rotor {
+            k: p.k(),
+            zeta: p.zeta,
+            drive: Drive::from_params(p),
+            contacts: (Pins::from_params(p), Ring::from_params(p)),
+            friction: p.friction,
+        }
+    }
+}
+
+/// Contacts sticking at one state, kept on the stack.
+struct StickSet<R> {
+    n: usize,
+    index: [usize; MAX_STICK],
+    kin: [Option<Kinematics<R>>; MAX_STICK],
+    normal_force: [R; MAX_STICK],
+}
+
+impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
+    /// State dimension: the rotor's six plus the contact laws' own.
+    pub fn dim(&self) -> usize {
+        ROTOR_DIM + self.contacts.extra_dim()
+    }
+
+    /// Number of contact points.
+    pub fn n_contacts(&self) -> usize {
+        self.contacts.n_contacts()
+    }
+
+    /// The rotor accelerations and rates for a given contact wrench (rotor part of `dx`).
+    #[inline]
+    fn accelerate<R: Real>(&self, x: &[R], w: &Wrench<R>, dx: &mut [R]) {
+        let (s, c) = x[PHI].sin_cos();
+        let z2 = 2.0 * self.zeta;
+        let dphi = x[DPHI];
+        let phidd = self.drive.torque(dphi)
+            + w.tc * self.k
+            + (c * (x[V] + x[DV] * z2 - w.fy) - s * (x[U] + x[DU] * z2 - w.fx)) * self.k;
+        let w2 = dphi * dphi;
+        dx[U] = x[DU];
+        dx[DU] = phidd * s + w2 * c - x[DU] * z2 - x[U] + w.fx;
+        dx[V] = x[DV];
+        dx[DV] = -(phidd * c) + w2 * s - x[DV] * z2 - x[V] + w.fy;
+        dx[PHI] = dphi;
+        dx[DPHI] = phidd;
+    }
+
+    /// The change of the rates caused by a unit tangential force at a contact (the
+    /// linear part of [`Rotor::accelerate`] in the wrench).
+    #[inline]
+    fn unit_response<R: Real>(&self, x: &[R], kin: &Kinematics<R>, dx: &mut [R]) {
+        let (s, c) = x[PHI].sin_cos();
+        let (tx, ty) = (kin.tangent[0], kin.tangent[1]);
+        let phidd = (kin.lever + s * tx - c * ty) * self.k;
+        for d in dx.iter_mut() {
+            *d = R::zero();
+        }
+        dx[DU] = phidd * s + tx;
+        dx[DV] = -(phidd * c) + ty;
+        dx[DPHI] = phidd;
+    }
+
+    /// Directional derivative of contact `j`'s slip velocity: `grad(vt_j) . w`.
+    #[inline]
+    fn slip_rate<R: Real>(&self, j: usize, x: &[R], w: &[R]) -> R {
+        let n = self.dim();
+        let mut xd = [Dual::new(R::zero(), R::zero()); MAX_DIM];
+        for i in 0..n {
+            xd[i] = Dual::new(x[i], w[i]);
+        }
+        self.contacts.kinematics(j, &xd[..n]).slip.du
+    }
+
+    /// Visit every closed contact with its kinematics, normal force and tangential force
+    /// `lambda` (solving the stick conditions when some contacts stick). Returns the total
+    /// wrench.
+    fn visit_contacts<R: Real>(
+        &self,
+        x: &[R],
+        modes: &[ContactMode],
+        mut visit: impl FnMut(usize, &Kinematics<R>, R, R),
+    ) -> Wrench<R> {
+        let mut w = Wrench::zero();
+        let mut stick = StickSet {
+            n: 0,
+            index: [0; MAX_STICK],
+            kin: [None; MAX_STICK],
+            normal_force: [R::zero(); MAX_STICK],
+        };
+        for (j, &mode) in modes.iter().enumerate() {
+            if mode == ContactMode::Open {
+                continue;
+            }
+            let kin = self.contacts.kinematics(j, x);
+            let surf = self.contacts.surface(j);
+            let normal_force = -(kin.gap * surf.stiffness);
+            let tangential = match mode {
+                ContactMode::Slip(dir) => match self.friction {
+                    FrictionLaw::Coulomb => normal_force * (-surf.friction * dir.sign()),
+                    FrictionLaw::Tanh { v0 } => {
+                        -(normal_force * (kin.slip / v0).tanh() * surf.friction)
+                    }
+                },
+                ContactMode::Stick => {
+                    assert!(
+                        stick.n < MAX_STICK,
+                        "more than {MAX_STICK} contacts stick at once"
+                    );
+                    stick.index[stick.n] = j;
+                    stick.kin[stick.n] = Some(kin);
+                    stick.normal_force[stick.n] = normal_force;
+                    stick.n += 1;
+                    // The normal force is known; the tangential one is solved for below.
+                    w.add(&kin, normal_force, R::zero());
+                    continue;
+                }
+                ContactMode::Open => unreachable!(),
+            };
+            w.add(&kin, normal_force, tangential);
+            visit(j, &kin, normal_force, tangential);
+        }
+        if stick.n > 0 {
+            let lambda = self.solve_stick(x, &w, &stick);
+            for s in 0..stick.n {
+                let kin = stick.kin[s].as_ref().expect("filled above");
+                w.add(kin, R::zero(), lambda[s]);
+                visit(stick.index[s], kin, stick.normal_force[s], lambda[s]);
+            }
+        }
+        w
+    }
+
+    /// Tangential forces of the sticking contacts: `grad(vt_i) . f(x; w0 + sum lambda_s t_s) = 0`.
+    fn solve_stick<R: Real>(&self, x: &[R], w0: &Wrench<R>, stick: &StickSet<R>) -> [R; MAX_STICK] {
+        let n = self.dim();
+        let m = stick.n;
+        let mut f0 = [R::zero(); MAX_DIM];
+        self.rates(x, w0, &mut f0[..n]);
+        let mut a = [[R::zero(); MAX_STICK]; MAX_STICK];
+        let mut b = [R::zero(); MAX_STICK];
+        let mut resp = [R::zero(); MAX_DIM];
+        for s in 0..m {
+            let kin = stick.kin[s].as_ref().expect("filled");
+            self.unit_response(x, kin, &mut resp[..n]);
+            for i in 0..m {
+                a[i][s] = self.slip_rate(stick.index[i], x, &resp[..n]);
+            }
+        }
+        for i in 0..m {
+            b[i] = -self.slip_rate(stick.index[i], x, &f0[..n]);
+        }
+        // Gaussian elimination with partial pivoting on the m x m system.
+        for col in 0..m {
+            let piv = (col..m)
+                .max_by(|&p, &q| a[p][col].value().abs().total_cmp(&a[q][col].value().abs()))
+                .unwrap_or(col);
+            a.swap(col, piv);
+            b.swap(col, piv);
+            for r in col + 1..m {
+                let factor = a[r][col] / a[col][col];
+                for cc in col..m {
+                    let t = a[col][cc];
+                    a[r][cc] -= factor * t;
+                }
+                let t = b[col];
+                b[r] -= factor * t;
+            }
+        }
+        let mut lambda = [R::zero(); MAX_STICK];
+        for r in (0..m).rev() {
+            let mut acc = b[r];
+            for cc in r + 1..m {
+                acc -= a[r][cc] * lambda[cc];
+            }
+            lambda[r] = acc / a[r][r];
+        }
+        lambda
+    }
+
+    /// Full rates for a given contact wrench, contact-law states without reactions.
+    fn rates<R: Real>(&self, x: &[R], w: &Wrench<R>, dx: &mut [R]) {
+        self.accelerate(x, w, dx);
+        if self.contacts.extra_dim() > 0 {
+            self.contacts.extra_rhs(ROTOR_DIM, x, dx);
+        }
+    }
+
+    /// The vector field `dx = f(x)` with the contacts in `modes`.
+    pub fn field<R: Real>(&self, x: &[R], modes: &[ContactMode], dx: &mut [R]) {
+        debug_assert_eq!(modes.len(), self.n_contacts());
+        let w = self.visit_contacts(x, modes, |_, _, _, _| {});
+        self.rates(x, &w, dx);
+        if self.contacts.extra_dim() > 0 {
+            self.visit_contacts(x, modes, |j, kin, f, t| {
+                self.contacts.add_reaction(ROTOR_DIM, j, kin, f, t, dx)
+            });
+        }
+    }
+
+    /// The slip acceleration `d(vt_j)/dtau` of contact `j` with the contacts in `modes`.
+    pub fn slip_acceleration(&self, x: &[f64], modes: &[ContactMode], j: usize) -> f64 {
+        let n = self.dim();
+        let mut f = [0.0; MAX_DIM];
+        self.field(x, modes, &mut f[..n]);
+        self.slip_rate(j, x, &f[..n])
+    }
+
+    /// Normal force `K delta` and tangential force `lambda` of every closed contact, in
+    /// index order, with its kinematics.
+    pub fn contact_forces(
+        &self,
+        x: &[f64],
+        modes: &[ContactMode],
+        mut visit: impl FnMut(usize, &Kinematics<f64>, f64, f64),
+    ) {
+        self.visit_contacts(x, modes, |j, k, f, t| visit(j, k, f, t));
+    }
+
+    /// The energy at a state with the contacts in `modes`.
+    pub fn energy<R: Real>(&self, x: &[R], modes: &[ContactMode]) -> Energy<R> {
+        let (s, c) = x[PHI].sin_cos();
+        let gx = x[DU] - x[DPHI] * s;
+        let gy = x[DV] + x[DPHI] * c;
+        let kinetic = (gx * gx + gy * gy) * 0.5 + x[DPHI] * x[DPHI] / (2.0 * self.k);
+        let shaft = (x[U] * x[U] + x[V] * x[V]) * 0.5;
+        let mut contact = R::zero();
+        for (j, mode) in modes.iter().enumerate() {
+            if mode.is_closed() {
+                let delta = -self.contacts.kinematics(j, x).gap;
+                contact += delta * delta * (0.5 * self.contacts.surface(j).stiffness);
+            }
+        }
+        Energy {
+            kinetic,
+            shaft,
+            contact,
+        }
+    }
+
+    /// The terms of the power balance `dE/dtau = drive + damping + friction`.
+    pub fn power(&self, x: &[f64], modes: &[ContactMode]) -> PowerBalance {
+        let mut friction = 0.0;
+        self.contact_forces(x, modes, |_, kin, _, lambda| friction += lambda * kin.slip);
+        PowerBalance {
+            drive: self.drive.torque(x[DPHI]) * x[DPHI] / self.k,
+            damping: -2.0 * self.zeta * (x[DU] * x[DU] + x[DV] * x[DV]),
+            friction,
+        }
+    }
+
+    /// Event functions, three per contact `j`, handed to `sink(index, value)`:
+    ///
+    /// - `3j`: the gap (onset while open, release while closed);
+    /// - `3j+1`: `sgn * vt` while slipping (slip reversal or stick), `mu fN - |lambda|`
+    ///   while sticking (unstick), `1` otherwise;
+    /// - `3j+2`: the penetration rate `delta'` while closed (its fall through zero is the
+    ///   force peak), `1` while open.
+    ///
+    /// An index may be handed over twice; the last value counts.
+    pub fn event_functions<R: Real>(
+        &self,
+        x: &[R],
+        modes: &[ContactMode],
+        mut sink: impl FnMut(usize, R),
+    ) {
+        for j in 0..modes.len() {
+            sink(3 * j, self.contacts.event_gap(j, x));
+            sink(3 * j + 1, R::cst(1.0));
+            sink(3 * j + 2, R::cst(1.0));
+        }
+        self.visit_contacts(x, modes, |j, kin, normal_force, lambda| {
+            sink(3 * j + 2, kin.penetration_rate);
+            let slip = match (modes[j], self.friction) {
+                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => kin.slip * dir.sign(),
+                (ContactMode::Stick, _) => {
+                    normal_force * self.contacts.surface(j).friction - lambda.abs()
+                }
+                _ => R::cst(1.0),
+            };
+            sink(3 * j + 1, slip);
+        });
+    }
+}

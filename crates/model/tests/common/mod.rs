@@ -1,0 +1,147 @@
+//! Shared helpers of the model tests: a seeded generator and states in each contact mode.
+
+#![allow(dead_code)]
+
+use model::state::{DPHI, DU, DV, PHI, U, V};
+use model::{ContactMode, Params, Rotor, SlipDir};
+
+/// SplitMix64: a tiny seeded generator, so tests need no external crate.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [a, b).
+    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The contact configurations every test runs through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Case {
+    Free,
+    OnePinSlip,
+    OnePinStick,
+    TwoPins,
+    TwoPinsOneSticking,
+    Ring,
+    RingStick,
+}
+
+pub const CASES: [Case; 7] = [
+    Case::Free,
+    Case::OnePinSlip,
+    Case::OnePinStick,
+    Case::TwoPins,
+    Case::TwoPinsOneSticking,
+    Case::Ring,
+    Case::RingStick,
+];
+
+/// A random state of the baseline rotor in a configuration, with its modes.
+/// Contacts: pins 0..3 at angles 0, pi/2, pi, 3pi/2, then the ring (index 4).
+pub fn random_state(
+    rotor: &Rotor,
+    p: &Params,
+    case: Case,
+    rng: &mut Rng,
+) -> ([f64; 6], Vec<ContactMode>) {
+    let mut modes = vec![ContactMode::Open; 5];
+    let g = p.pin_gap();
+    // Position: depends on the case; velocities and angle random.
+    let (r, angle) = match case {
+        Case::Free => (
+            rng.uniform(0.0, 0.8 * g),
+            rng.uniform(0.0, std::f64::consts::TAU),
+        ),
+        Case::OnePinSlip | Case::OnePinStick => {
+            (g + rng.uniform(0.005, 0.1), rng.uniform(-0.05, 0.05))
+        }
+        // Past both tips of pins 0 and 1 near the diagonal, short of the ring.
+        Case::TwoPins | Case::TwoPinsOneSticking => (
+            rng.uniform(4.32, 4.42),
+            std::f64::consts::FRAC_PI_4 + rng.uniform(-0.003, 0.003),
+        ),
+        Case::Ring | Case::RingStick => (
+            p.r0 + rng.uniform(0.001, 0.02),
+            std::f64::consts::FRAC_PI_4 + rng.uniform(-0.05, 0.05),
+        ),
+    };
+    let mut x = [0.0; 6];
+    x[U] = r * angle.cos();
+    x[V] = r * angle.sin();
+    x[DU] = rng.uniform(-2.0, 2.0);
+    x[DV] = rng.uniform(-2.0, 2.0);
+    x[PHI] = rng.uniform(-10.0, 10.0);
+    x[DPHI] = rng.uniform(-1.0, 3.0);
+    let slip = |j: usize| {
+        let k = <model::PinnedBearing as model::ContactLaw>::kinematics(&rotor.contacts, j, &x[..]);
+        assert!(
+            k.gap < 0.0,
+            "case {case:?}: contact {j} is not closed (gap {})",
+            k.gap
+        );
+        ContactMode::Slip(SlipDir::of(k.slip))
+    };
+    match case {
+        Case::Free => {}
+        Case::OnePinSlip => modes[0] = slip(0),
+        Case::OnePinStick => {
+            slip(0);
+            modes[0] = ContactMode::Stick;
+        }
+        Case::TwoPins => {
+            modes[0] = slip(0);
+            modes[1] = slip(1);
+        }
+        Case::TwoPinsOneSticking => {
+            modes[0] = slip(0);
+            slip(1);
+            modes[1] = ContactMode::Stick;
+        }
+        Case::Ring => modes[4] = slip(4),
+        Case::RingStick => {
+            slip(4);
+            modes[4] = ContactMode::Stick;
+        }
+    }
+    (x, modes)
+}
+
+/// Central difference of `f` along coordinate `k` at `x`, Richardson-extrapolated from
+/// steps `h` and `h/2` (truncation error O(h^4)), with `h = 1e-4 max(1, |x_k|)`: the
+/// penalty force `kp (|d| - rho)` loses about 13 digits to cancellation, so the steps
+/// must stay large for the rounding error to stay below 1e-8.
+pub fn central_difference<const N: usize, const M: usize>(
+    x: &[f64; N],
+    k: usize,
+    mut f: impl FnMut(&[f64; N]) -> [f64; M],
+) -> [f64; M] {
+    let h = 1e-4 * x[k].abs().max(1.0);
+    let mut diff = |h: f64| {
+        let (mut xp, mut xm) = (*x, *x);
+        xp[k] += h;
+        xm[k] -= h;
+        let (fp, fm) = (f(&xp), f(&xm));
+        let mut d = [0.0; M];
+        for i in 0..M {
+            d[i] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+        d
+    };
+    let (d1, d2) = (diff(h), diff(h / 2.0));
+    let mut d = [0.0; M];
+    for i in 0..M {
+        d[i] = (4.0 * d2[i] - d1[i]) / 3.0;
+    }
+    d
+}
