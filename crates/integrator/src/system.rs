@@ -111,7 +111,13 @@ pub trait TangentSystem: HybridSystem {
     ///
     /// Returns `false` when the reset is the identity (the default), in which case `jac`
     /// is left untouched.
-    fn reset_jacobian(&self, _t: f64, _x_minus: &[f64], _fired: &[usize], _jac: &mut [f64]) -> bool {
+    fn reset_jacobian(
+        &self,
+        _t: f64,
+        _x_minus: &[f64],
+        _fired: &[usize],
+        _jac: &mut [f64],
+    ) -> bool {
         false
     }
 }

@@ -1,0 +1,279 @@
+//! Detection of the crossings inside one accepted step, hidden ones included.
+//!
+//! The step `[t_0, t_N]` is cut into `N` sub-intervals. At every node `t_k` the event
+//! functions and their rates along the flow are sampled on the dense output,
+//!
+//! ```text
+//!     g_k = g(t_k, x(t_k)),     r_k = dg/dt = grad g . x'(t_k) + dg/dt|_x   (event_rates),
+//! ```
+//!
+//! and on each sub-interval `[a, b]`:
+//!
+//! * if `r_a r_b < 0`, `g` has an extremum `m` inside: it is located by bracketing on `r`,
+//!   and the two halves `[a, m]`, `[m, b]` are tested in turn with
+//!   `Direction::accepts(g_a, g_m)`, `Direction::accepts(g_m, g_b)`. Two crossings or a
+//!   tangency whose excursion beyond zero exceeds the interpolation error are so found
+//!   even when `g_a` and `g_b` have the same sign;
+//! * otherwise `[a, b]` itself is tested with `Direction::accepts(g_a, g_b)`.
+//!
+//! The first bracket found for each event is shrunk by [`locate`](super::locate) and the
+//! earliest root wins; every event whose root lies within the event tolerance of it fires
+//! with it. One extremum per sub-interval is resolved: more sub-intervals resolve more.
+
+use super::locate::{Bracket, locate};
+use crate::system::{Direction, HybridSystem};
+use crate::tableau::DenseOutput;
+
+/// Buffers of the event scan, allocated once for `n_events` functions.
+#[derive(Clone, Debug)]
+pub(crate) struct EventScanner {
+    n_ev: usize,
+    n_sub: usize,
+    t_nodes: Vec<f64>,
+    g_nodes: Vec<f64>,
+    r_nodes: Vec<f64>,
+    probe: Probe,
+    root_t: Vec<f64>,
+    /// Events fired by the last successful scan, in increasing order.
+    pub(crate) fired: Vec<usize>,
+    /// Event functions at the end of the step (valid after a scan).
+    pub(crate) g_end: Vec<f64>,
+}
+
+/// Scratch space to evaluate `g` and `dg/dt` on the dense output.
+#[derive(Clone, Debug)]
+struct Probe {
+    x: Vec<f64>,
+    dx: Vec<f64>,
+    g: Vec<f64>,
+    r: Vec<f64>,
+    /// Number of `events` / `event_rates` evaluations.
+    evals: u64,
+}
+
+impl Probe {
+    fn g_at<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        t: f64,
+        i: usize,
+    ) -> f64 {
+        dense.eval_unchecked(t, &mut self.x);
+        sys.events(t, &self.x, &mut self.g);
+        self.evals += 1;
+        self.g[i]
+    }
+
+    fn rate_at<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        t: f64,
+        i: usize,
+    ) -> f64 {
+        dense.eval_unchecked(t, &mut self.x);
+        dense.eval_derivative_unchecked(t, &mut self.dx);
+        self.r.fill(0.0);
+        sys.event_rates(t, &self.x, &self.dx, &mut self.r);
+        self.evals += 1;
+        self.r[i]
+    }
+}
+
+/// The predicate "on the far side" of a crossing that starts from value `g_a`.
+fn far_side(dir: Direction, g_a: f64) -> impl Fn(f64) -> bool {
+    move |g: f64| match dir {
+        Direction::Rising => g >= 0.0,
+        Direction::Falling => g <= 0.0,
+        Direction::Either => {
+            if g_a < 0.0 {
+                g >= 0.0
+            } else {
+                g <= 0.0
+            }
+        }
+    }
+}
+
+impl EventScanner {
+    pub(crate) fn new(dim: usize, n_ev: usize, n_sub: usize) -> Self {
+        let nodes = n_sub + 1;
+        EventScanner {
+            n_ev,
+            n_sub,
+            t_nodes: vec![0.0; nodes],
+            g_nodes: vec![0.0; nodes * n_ev],
+            r_nodes: vec![0.0; nodes * n_ev],
+            probe: Probe {
+                x: vec![0.0; dim],
+                dx: vec![0.0; dim],
+                g: vec![0.0; n_ev],
+                r: vec![0.0; n_ev],
+                evals: 0,
+            },
+            root_t: vec![f64::INFINITY; n_ev],
+            fired: Vec::with_capacity(n_ev),
+            g_end: vec![0.0; n_ev],
+        }
+    }
+
+    /// Number of event-function evaluations so far.
+    pub(crate) fn evals(&self) -> u64 {
+        self.probe.evals
+    }
+
+    /// Scans the step covered by `dense` (which must start at the state where `g_start`
+    /// was evaluated and end at `x_end` with derivative `f_end`). Returns the event time
+    /// (the far end of the located bracket) and fills `fired`, or `None`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn scan<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        g_start: &[f64],
+        x_end: &[f64],
+        f_end: &[f64],
+        hidden: bool,
+        tol_rel: f64,
+    ) -> Option<f64> {
+        let n_ev = self.n_ev;
+        let n_sub = if hidden { self.n_sub } else { 1 };
+        let (t0, t1) = (dense.t_start(), dense.t_end());
+        let tol = tol_rel * t0.abs().max(t1.abs()).max(1.0);
+
+        // Sample the nodes.
+        self.g_nodes[..n_ev].copy_from_slice(g_start);
+        if hidden {
+            self.probe.rate_at(sys, dense, t0, 0);
+            self.r_nodes[..n_ev].copy_from_slice(&self.probe.r);
+        }
+        self.t_nodes[0] = t0;
+        for node in 1..=n_sub {
+            let range = node * n_ev..(node + 1) * n_ev;
+            if node == n_sub {
+                self.t_nodes[node] = t1;
+                sys.events(t1, x_end, &mut self.g_nodes[range.clone()]);
+                self.probe.evals += 1;
+                if hidden {
+                    let r = &mut self.r_nodes[range];
+                    r.fill(0.0);
+                    sys.event_rates(t1, x_end, f_end, r);
+                }
+            } else {
+                let t = t0 + (t1 - t0) * (node as f64 / n_sub as f64);
+                self.t_nodes[node] = t;
+                self.probe.rate_at(sys, dense, t, 0);
+                sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
+                self.r_nodes[range].copy_from_slice(&self.probe.r);
+            }
+        }
+        self.g_end
+            .copy_from_slice(&self.g_nodes[n_sub * n_ev..(n_sub + 1) * n_ev]);
+
+        // The earliest root of each event.
+        let mut t_min = f64::INFINITY;
+        for i in 0..n_ev {
+            self.root_t[i] = f64::INFINITY;
+            let dir = sys.direction(i);
+            for seg in 0..n_sub {
+                let (a, b) = (self.t_nodes[seg], self.t_nodes[seg + 1]);
+                let (ga, gb) = (
+                    self.g_nodes[seg * n_ev + i],
+                    self.g_nodes[(seg + 1) * n_ev + i],
+                );
+                let mut found = None;
+                let (ra, rb) = (
+                    self.r_nodes[seg * n_ev + i],
+                    self.r_nodes[(seg + 1) * n_ev + i],
+                );
+                if hidden && ra * rb < 0.0 {
+                    let (tm, gm) = self.extremum(sys, dense, i, a, b, ra, rb, tol);
+                    if dir.accepts(ga, gm) {
+                        found = Some(Bracket {
+                            lo: a,
+                            g_lo: ga,
+                            hi: tm,
+                            g_hi: gm,
+                        });
+                    } else if dir.accepts(gm, gb) {
+                        found = Some(Bracket {
+                            lo: tm,
+                            g_lo: gm,
+                            hi: b,
+                            g_hi: gb,
+                        });
+                    }
+                } else if dir.accepts(ga, gb) {
+                    found = Some(Bracket {
+                        lo: a,
+                        g_lo: ga,
+                        hi: b,
+                        g_hi: gb,
+                    });
+                }
+                if let Some(br) = found {
+                    let probe = &mut self.probe;
+                    let root = locate(
+                        |t| probe.g_at(sys, dense, t, i),
+                        far_side(dir, br.g_lo),
+                        br,
+                        tol,
+                    );
+                    self.root_t[i] = root.hi;
+                    t_min = t_min.min(root.hi);
+                    break;
+                }
+            }
+        }
+        if t_min == f64::INFINITY {
+            return None;
+        }
+        self.fired.clear();
+        let mut t_event = t_min;
+        for i in 0..n_ev {
+            if self.root_t[i] <= t_min + tol {
+                self.fired.push(i);
+                t_event = t_event.max(self.root_t[i]);
+            }
+        }
+        Some(t_event)
+    }
+
+    /// Locates the extremum of `g_i` in `[a, b]` where the rate changes sign from `ra`
+    /// to `rb`; returns its time and the extreme value of `g_i` there.
+    #[allow(clippy::too_many_arguments)]
+    fn extremum<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        i: usize,
+        a: f64,
+        b: f64,
+        ra: f64,
+        rb: f64,
+        tol: f64,
+    ) -> (f64, f64) {
+        let probe = &mut self.probe;
+        let far = move |r: f64| if ra > 0.0 { r <= 0.0 } else { r >= 0.0 };
+        let br = locate(
+            |t| probe.rate_at(sys, dense, t, i),
+            far,
+            Bracket {
+                lo: a,
+                g_lo: ra,
+                hi: b,
+                g_hi: rb,
+            },
+            tol,
+        );
+        let g_lo = probe.g_at(sys, dense, br.lo, i);
+        let g_hi = probe.g_at(sys, dense, br.hi, i);
+        let maximum = ra > 0.0;
+        if (g_hi >= g_lo) == maximum {
+            (br.hi, g_hi)
+        } else {
+            (br.lo, g_lo)
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! Event functions with two roots inside one step, and tangencies.
+//!
+//! ```text
+//!     ParabolaLevel:  x' = 1,             g = a^2 - (x - c)^2,   roots x = c -+ a,
+//!     SineLevel:      s' = c,  c' = -s,   g = s - level,         roots asin(level) + 2 pi k,
+//!                                                                pi - asin(level) + 2 pi k.
+//! ```
+//!
+//! With `x' = 1` the solution is exact for every stepper and steps grow as long as
+//! `h_max` allows, so both roots of the parabola lie far inside one step: the sign test
+//! at the step ends sees `g < 0` twice and misses them. `SineLevel` with
+//! `level = 1 - d` touches the level for a time `~ 2 sqrt(2 d)` around each maximum.
+
+use crate::system::{EventAction, HybridSystem};
+
+/// `x' = 1` and the event `half_width^2 - (x - center)^2 = 0` (either direction).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParabolaLevel {
+    /// Centre `c` of the interval where `g > 0`.
+    pub center: f64,
+    /// Half-width `a` of that interval.
+    pub half_width: f64,
+    /// Events handled so far.
+    pub crossings: usize,
+}
+
+impl ParabolaLevel {
+    /// The parabola with roots `center -+ half_width`.
+    pub fn new(center: f64, half_width: f64) -> Self {
+        ParabolaLevel {
+            center,
+            half_width,
+            crossings: 0,
+        }
+    }
+}
+
+impl HybridSystem for ParabolaLevel {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = 1.0;
+    }
+    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        let d = x[0] - self.center;
+        g[0] = self.half_width * self.half_width - d * d;
+    }
+    fn event_rates(&self, _t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        dg[0] = -2.0 * (x[0] - self.center) * dx[0];
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
+        self.crossings += 1;
+        EventAction::Continue
+    }
+}
+
+/// `(s, c)' = (c, -s)` (so `s = sin t` from `[0, 1]`) and the event `s = level`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SineLevel {
+    /// The level.
+    pub level: f64,
+    /// Events handled so far.
+    pub crossings: usize,
+}
+
+impl SineLevel {
+    /// A sine and the level `level`.
+    pub fn new(level: f64) -> Self {
+        SineLevel {
+            level,
+            crossings: 0,
+        }
+    }
+
+    /// The first `n` crossing times `t > 0` of `sin t = level` (`|level| < 1`).
+    pub fn crossing_times(&self, n: usize) -> Vec<f64> {
+        use std::f64::consts::PI;
+        let a = self.level.asin();
+        let mut out = Vec::with_capacity(n + 2);
+        let mut k = 0.0;
+        while out.len() < n {
+            for t in [a + 2.0 * PI * k, PI - a + 2.0 * PI * k] {
+                if t > 0.0 {
+                    out.push(t);
+                }
+            }
+            k += 1.0;
+        }
+        out.truncate(n);
+        out
+    }
+}
+
+impl HybridSystem for SineLevel {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = -x[0];
+    }
+    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        g[0] = x[0] - self.level;
+    }
+    fn event_rates(&self, _t: f64, _x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        dg[0] = dx[0];
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
+        self.crossings += 1;
+        EventAction::Continue
+    }
+}
