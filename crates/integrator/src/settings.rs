@@ -110,10 +110,15 @@ pub struct Settings {
     /// the plain sign test at the two step ends: only for demonstrating what it misses.
     pub hidden_crossings: bool,
     /// Zeno guard, window: an event that lies within `zeno_window * max(1, |t|)` of the
-    /// previous event extends the current burst (default `1e-9`).
+    /// previous event extends the current burst (default `1e-8`). An accumulation whose
+    /// inter-event times shrink geometrically by a factor `q` passes through the window
+    /// in about `ln(zeno_window / event_time_tol) / ln(1/q)` events before the arcs drop
+    /// below the event tolerance and can no longer be resolved; keep `zeno_max_events`
+    /// below that count (or the model should switch to a resting/sticking mode, as the
+    /// bouncing ball does).
     pub zeno_window: f64,
     /// Zeno guard, count: a burst of this many events is reported as
-    /// [`Error::Zeno`] instead of integrating on (default `100`).
+    /// [`Error::Zeno`] instead of integrating on (default `20`).
     pub zeno_max_events: usize,
     /// Compute the dense output of every step even when the system has no events (default
     /// `true`). With `false` and no events, DOP853 saves its three extra stages per step,
@@ -139,8 +144,8 @@ impl Default for Settings {
             event_time_tol: 1e-12,
             event_subintervals: 4,
             hidden_crossings: true,
-            zeno_window: 1e-9,
-            zeno_max_events: 100,
+            zeno_window: 1e-8,
+            zeno_max_events: 20,
             dense_output: true,
         }
     }

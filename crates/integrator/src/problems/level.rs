@@ -2,6 +2,7 @@
 //!
 //! ```text
 //!     ParabolaLevel:  x' = 1,             g = a^2 - (x - c)^2,   roots x = c -+ a,
+//!     CubicLevel:     x' = 1,             g = (x - r1)(x - r2)(x - r3),
 //!     SineLevel:      s' = c,  c' = -s,   g = s - level,         roots asin(level) + 2 pi k,
 //!                                                                pi - asin(level) + 2 pi k.
 //! ```
@@ -111,6 +112,52 @@ impl HybridSystem for SineLevel {
     }
     fn event_rates(&self, _t: f64, _x: &[f64], dx: &[f64], dg: &mut [f64]) {
         dg[0] = dx[0];
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
+        self.crossings += 1;
+        EventAction::Continue
+    }
+}
+
+/// `x' = 1` and the event `(x - r1)(x - r2)(x - r3) = 0` (either direction): three roots
+/// in one step, of which a sign test at the step ends sees one change and a root finder
+/// on the whole step may converge to any.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CubicLevel {
+    /// The three roots.
+    pub roots: [f64; 3],
+    /// Events handled so far.
+    pub crossings: usize,
+}
+
+impl CubicLevel {
+    /// The cubic with the given roots.
+    pub fn new(roots: [f64; 3]) -> Self {
+        CubicLevel {
+            roots,
+            crossings: 0,
+        }
+    }
+}
+
+impl HybridSystem for CubicLevel {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = 1.0;
+    }
+    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        let [a, b, c] = self.roots;
+        g[0] = (x[0] - a) * (x[0] - b) * (x[0] - c);
+    }
+    fn event_rates(&self, _t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        let [a, b, c] = self.roots;
+        let (p, q, r) = (x[0] - a, x[0] - b, x[0] - c);
+        dg[0] = (q * r + p * r + p * q) * dx[0];
     }
     fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
         self.crossings += 1;

@@ -1,0 +1,96 @@
+//! Harmonic oscillator crossing a level: located crossing times against the closed form.
+//!
+//! Two separate oracles:
+//! * location: every event time brackets the root of the *computed* trajectory to the
+//!   event tolerance `1e-12 max(1, |t|)` (near side at `t - tol`, far side at `t`);
+//! * accuracy: the event times agree with the analytic crossing times to within the
+//!   global integration error, which for `rtol = atol = 1e-10` is the limiting factor
+//!   (about `1e-11` after 1000 crossings in `t ~ 3`, growing linearly with time).
+
+use integrator::problems::HarmonicLevel;
+use integrator::{DenseOutput, Integrator, Method, Observer, Settings};
+
+/// Records event times and checks the bracket on each step's dense output.
+#[derive(Default)]
+struct Check {
+    times: Vec<f64>,
+    level: f64,
+    last_dense_ok: bool,
+    bracket_failures: usize,
+}
+
+impl<S> Observer<S> for Check {
+    fn on_step(&mut self, dense: &DenseOutput, _s: &S) {
+        // Remember whether the root lies within tol before the end of this (possibly cut) step.
+        let t = dense.t_end();
+        let tol = 1e-12 * t.abs().max(1.0);
+        let mut near = [0.0; 2];
+        let mut far = [0.0; 2];
+        dense
+            .eval((t - tol).max(dense.t_start()), &mut near)
+            .unwrap();
+        dense.eval(t, &mut far).unwrap();
+        let (gn, gf) = (near[0] - self.level, far[0] - self.level);
+        self.last_dense_ok = gn * gf <= 0.0 || gf == 0.0;
+    }
+    fn on_event(&mut self, t: f64, _xb: &[f64], _xa: &[f64], _fired: &[usize], _s: &S) {
+        self.times.push(t);
+        if !self.last_dense_ok {
+            self.bracket_failures += 1;
+        }
+    }
+}
+
+/// Integrates through `n` crossings; returns the worst deviation from the exact times.
+fn run(method: Method, omega: f64, n: usize, tol: f64) -> f64 {
+    let sys = HarmonicLevel::new(omega, 0.3);
+    let x0 = [1.0, 0.5];
+    let exact = sys.crossing_times(x0, n);
+    let mut it =
+        Integrator::new(sys, method, Settings::with_tolerances(tol, tol), 0.0, &x0).unwrap();
+    let mut obs = Check {
+        level: 0.3,
+        ..Default::default()
+    };
+    let t_end = exact[n - 1] + 0.25 * std::f64::consts::PI / omega;
+    it.integrate(t_end, &mut obs).unwrap();
+    assert_eq!(obs.times.len(), n, "{method:?}: crossing count");
+    assert_eq!(it.system().crossings, n);
+    assert_eq!(
+        obs.bracket_failures, 0,
+        "{method:?}: root not bracketed within the event tolerance"
+    );
+    let worst = obs
+        .times
+        .iter()
+        .zip(&exact)
+        .map(|(t, e)| (t - e).abs())
+        .fold(0.0, f64::max);
+    eprintln!("{method:?} omega={omega} tol={tol:e}: worst |t - t_exact| = {worst:e}");
+    worst
+}
+
+#[test]
+fn thousand_crossings_located_to_event_tolerance() {
+    for method in Method::ALL {
+        // Fast oscillator: 1000 crossings in t ~ 3.1.
+        let worst = run(method, 1000.0, 1000, 1e-10);
+        assert!(worst < 1e-10, "{method:?}: {worst:e}");
+    }
+}
+
+#[test]
+fn thousand_crossings_over_long_time() {
+    for method in Method::ALL {
+        // omega = 1: t ~ 3000, the phase error of the trajectory accumulates.
+        let worst = run(method, 1.0, 1000, 1e-10);
+        assert!(worst < 1e-7, "{method:?}: {worst:e}");
+    }
+}
+
+#[test]
+fn crossing_times_within_1e12_at_tight_tolerance() {
+    // With the trajectory error pushed below 1e-12, the analytic times are met to 1e-12.
+    let worst = run(Method::Dop853, 1000.0, 1000, 1e-14);
+    assert!(worst <= 1e-12, "{worst:e}");
+}
