@@ -1,1 +1,5 @@
-//! Shared plumbing of the study binaries.
+//! Shared plumbing of the study binaries: command-line conventions, running the rotor
+//! through the integrator, and writing results through the `store` crate.
+
+pub mod cli;
+pub mod run;

@@ -1,0 +1,74 @@
+//! Command-line conventions shared by every study binary.
+//!
+//! Every study takes `--params FILE` (default: `data/params/calibrated.toml` if it exists,
+//! else `data/params/baseline.toml`, else the built-in baseline), any number of
+//! `--set key=value` overrides (keys of MODEL.md §4), and `--out FILE`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use model::Params;
+
+/// Arguments every study shares.
+#[derive(Args, Debug, Clone)]
+pub struct CommonArgs {
+    /// Parameters file (TOML). Default: data/params/calibrated.toml if present, else
+    /// data/params/baseline.toml, else the built-in baseline.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+
+    /// Override one parameter, e.g. `--set kappa=0.03` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+
+    /// Number of worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// Where the parameters came from.
+#[derive(Clone, Debug)]
+pub struct LoadedParams {
+    /// The validated parameters, overrides applied.
+    pub params: Params,
+    /// The file they were read from, or `"built-in baseline"`.
+    pub source: String,
+}
+
+/// The default parameters file, if one exists under the current directory.
+pub fn default_params_file() -> Option<PathBuf> {
+    ["data/params/calibrated.toml", "data/params/baseline.toml"].iter().map(PathBuf::from).find(|p| p.is_file())
+}
+
+impl CommonArgs {
+    /// Load the parameters file and apply the overrides; every bad value is named.
+    pub fn load_params(&self) -> Result<LoadedParams> {
+        let (mut params, source) = match self.params.as_ref().cloned().or_else(default_params_file) {
+            Some(path) => (Params::from_toml_file(&path)?, path.display().to_string()),
+            None => (Params::baseline(), "built-in baseline".to_string()),
+        };
+        params.apply_overrides(&self.set)?;
+        Ok(LoadedParams { params, source })
+    }
+
+    /// Configure the global thread pool (call once, before any parallel work).
+    pub fn init_threads(&self) -> Result<()> {
+        if let Some(n) = self.threads {
+            anyhow::ensure!(n >= 1, "--threads must be at least 1, got {n}");
+            rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("configuring the thread pool")?;
+        }
+        Ok(())
+    }
+}
+
+/// The output path: `--out` if given, else `data/out/<name>.h5`; its directory is created.
+pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
+    let path = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("data/out").join(format!("{name}.h5")));
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))?;
+    }
+    Ok(path)
+}
