@@ -1,0 +1,92 @@
+//! HDF5 engines behind the crate's API. Studies never name an engine type;
+//! they may pick one with [`Engine`] but the default is right for them.
+
+use std::path::Path;
+
+use crate::error::Result;
+use crate::tree::GroupNode;
+use crate::value::{AttrValue, DatasetInfo};
+
+pub(crate) mod pure;
+
+#[cfg(feature = "libhdf5")]
+pub(crate) mod libhdf5;
+
+/// Which HDF5 implementation writes or reads a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Engine {
+    /// The pure-Rust `hdf5-pure` crate: no C library needed. Always available.
+    Pure,
+    /// The reference C library through the `hdf5-metno` bindings
+    /// (only with the `libhdf5` feature).
+    #[cfg(feature = "libhdf5")]
+    LibHdf5,
+}
+
+impl Default for Engine {
+    /// [`Engine::LibHdf5`] when the `libhdf5` feature is on, else [`Engine::Pure`].
+    fn default() -> Self {
+        #[cfg(feature = "libhdf5")]
+        {
+            Engine::LibHdf5
+        }
+        #[cfg(not(feature = "libhdf5"))]
+        {
+            Engine::Pure
+        }
+    }
+}
+
+impl Engine {
+    /// Every engine compiled into this build.
+    pub fn all() -> &'static [Engine] {
+        &[
+            Engine::Pure,
+            #[cfg(feature = "libhdf5")]
+            Engine::LibHdf5,
+        ]
+    }
+
+    /// Name recorded in the `hdf5_engine` root attribute of files it writes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Pure => "hdf5-pure 0.47",
+            #[cfg(feature = "libhdf5")]
+            Engine::LibHdf5 => "libhdf5 via hdf5-metno 0.15",
+        }
+    }
+
+    /// Write `tree` as a complete HDF5 file at `path` (overwriting it).
+    pub(crate) fn write(self, tree: &GroupNode, path: &Path) -> Result<()> {
+        match self {
+            Engine::Pure => pure::write(tree, path),
+            #[cfg(feature = "libhdf5")]
+            Engine::LibHdf5 => libhdf5::write(tree, path),
+        }
+    }
+
+    /// Open `path` for reading.
+    pub(crate) fn open(self, path: &Path) -> Result<Box<dyn ReadBackend>> {
+        match self {
+            Engine::Pure => Ok(Box::new(pure::Reader::open(path)?)),
+            #[cfg(feature = "libhdf5")]
+            Engine::LibHdf5 => Ok(Box::new(libhdf5::Reader::open(path)?)),
+        }
+    }
+}
+
+/// What a reading engine provides. Paths are canonical (`/a/b`, `/` for the root).
+pub(crate) trait ReadBackend {
+    /// Names of the child groups and child datasets of the group at `path`.
+    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)>;
+    /// Whether `path` is a dataset (`Some(true)`), a group (`Some(false)`) or absent.
+    fn kind(&self, path: &str) -> Option<bool>;
+    /// All attributes of the group or dataset at `path`, sorted by name.
+    fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>>;
+    /// Type and shape of the dataset at `path`.
+    fn info(&self, path: &str) -> Result<DatasetInfo>;
+    /// Values of the dataset at `path` as f64, row-major.
+    fn read_f64(&self, path: &str) -> Result<Vec<f64>>;
+    /// Values of the dataset at `path` as i64, row-major.
+    fn read_i64(&self, path: &str) -> Result<Vec<i64>>;
+}

@@ -1,0 +1,106 @@
+//! Interop proof with the reference tools: `h5dump` (libhdf5) and h5py through
+//! `.ci/check_hdf5.py`. Each check runs only when its tool is installed and
+//! otherwise prints that it skipped (CI installs both).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use store::Engine;
+
+fn script() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.ci/check_hdf5.py")
+}
+
+fn have(cmd: &str, args: &[&str]) -> bool {
+    Command::new(cmd)
+        .args(args)
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+fn write_for(engine: Engine, dir: &Path) -> PathBuf {
+    common::write_sample(&dir.join(format!("sample-{engine:?}.h5")), engine)
+}
+
+#[test]
+fn h5dump_reads_every_engine_file() {
+    if !have("h5dump", &["--version"]) {
+        println!("SKIPPED: h5dump not found (install hdf5-tools)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for &engine in Engine::all() {
+        let path = write_for(engine, dir.path());
+        let out = Command::new("h5dump").arg(&path).output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success() && stderr.trim().is_empty(),
+            "h5dump failed on {engine:?} file:\n{stderr}\n{stdout}"
+        );
+        for needle in [
+            "DATASET \"time\"",
+            "DATASET \"cube\"",
+            "( 2, 3, 4 )",
+            "ATTRIBUTE \"git_commit\"",
+            "ATTRIBUTE \"kappa.unit\"",
+            "0.035",
+            "\"0=free,1=pin,2=ring\"",
+            "unicode ok: ", // h5dump prints non-ASCII bytes as octal escapes
+        ] {
+            assert!(
+                stdout.contains(needle),
+                "{engine:?}: `{needle}` missing:\n{stdout}"
+            );
+        }
+        println!("h5dump OK on {engine:?} file");
+    }
+}
+
+#[test]
+fn h5py_reads_every_dataset_and_attribute() {
+    if !have("python3", &["-c", "import h5py"]) {
+        println!("SKIPPED: python3 with h5py not found (pip install h5py)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for &engine in Engine::all() {
+        let path = write_for(engine, dir.path());
+        let mut cmd = Command::new("python3");
+        cmd.arg(script()).arg(&path);
+        for d in common::SAMPLE_DATASETS {
+            cmd.args(["--expect-dataset", d]);
+        }
+        cmd.args([
+            "--expect-attr",
+            "/@git_commit",
+            "--expect-attr",
+            "/parameters/model@kappa.unit",
+        ]);
+        let out = cmd.output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "check_hdf5.py failed on {engine:?} file:\n{stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // strings must come back as str, not bytes
+        assert!(stdout.contains("@git_commit = str"), "{stdout}");
+        assert!(
+            stdout.contains("/grid/cube (dataset) int64 shape=(2, 3, 4)"),
+            "{stdout}"
+        );
+        println!("h5py OK on {engine:?} file");
+    }
+    // and the script fails on a missing dataset
+    let path = write_for(Engine::Pure, dir.path());
+    let out = Command::new("python3")
+        .arg(script())
+        .arg(&path)
+        .args(["--expect-dataset", "/not/there"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}
