@@ -1,1 +1,344 @@
-//! placeholder
+//! Engine on the reference C library via `hdf5-metno` (feature `libhdf5`).
+//!
+//! libhdf5 serialises every call behind a global lock: write from one thread.
+
+use std::path::Path;
+
+use h5::types::{FixedAscii, FixedUnicode, TypeDescriptor, VarLenAscii, VarLenUnicode};
+use hdf5 as h5;
+
+use crate::error::{Result, StoreError};
+use crate::tree::{Data, GroupNode};
+use crate::value::{AttrValue, DType, DatasetInfo};
+
+const NAME: &str = "libhdf5";
+
+fn engine_err(path: impl Into<String>, e: impl std::fmt::Display) -> StoreError {
+    StoreError::Engine {
+        engine: NAME,
+        path: path.into(),
+        message: e.to_string(),
+    }
+}
+
+fn vlen(s: &str, at: &str) -> Result<VarLenUnicode> {
+    s.parse::<VarLenUnicode>().map_err(|e| engine_err(at, e))
+}
+
+fn write_attr(loc: &h5::Location, at: &str, name: &str, value: &AttrValue) -> Result<()> {
+    let ctx = format!("{at}@{name}");
+    let err = |e: h5::Error| engine_err(ctx.as_str(), e);
+    match value {
+        AttrValue::Str(s) => {
+            let v = vlen(s, &ctx)?;
+            loc.new_attr::<VarLenUnicode>()
+                .create(name)
+                .and_then(|a| a.write_scalar(&v))
+                .map_err(err)
+        }
+        AttrValue::F64(v) => loc
+            .new_attr::<f64>()
+            .create(name)
+            .and_then(|a| a.write_scalar(v))
+            .map_err(err),
+        AttrValue::I64(v) => loc
+            .new_attr::<i64>()
+            .create(name)
+            .and_then(|a| a.write_scalar(v))
+            .map_err(err),
+        AttrValue::F64Array(v) => loc
+            .new_attr::<f64>()
+            .shape([v.len()])
+            .create(name)
+            .and_then(|a| a.write_raw(v.as_slice()))
+            .map_err(err),
+        AttrValue::I64Array(v) => loc
+            .new_attr::<i64>()
+            .shape([v.len()])
+            .create(name)
+            .and_then(|a| a.write_raw(v.as_slice()))
+            .map_err(err),
+        AttrValue::StrArray(v) => {
+            let vals = v
+                .iter()
+                .map(|s| vlen(s, &ctx))
+                .collect::<Result<Vec<_>>>()?;
+            loc.new_attr::<VarLenUnicode>()
+                .shape([vals.len()])
+                .create(name)
+                .and_then(|a| a.write_raw(vals.as_slice()))
+                .map_err(err)
+        }
+    }
+}
+
+fn fill(g: &h5::Group, at: &str, node: &GroupNode) -> Result<()> {
+    for (name, value) in &node.attrs {
+        write_attr(g, at, name, value)?;
+    }
+    let prefix = if at == "/" { "" } else { at };
+    for (name, ds) in &node.datasets {
+        let path = format!("{prefix}/{name}");
+        let err = |e: h5::Error| engine_err(path.as_str(), e);
+        let shape = ds.shape.clone();
+        let d = match &ds.data {
+            Data::F64(v) => {
+                let d = g
+                    .new_dataset::<f64>()
+                    .shape(shape)
+                    .create(name.as_str())
+                    .map_err(err)?;
+                if !v.is_empty() {
+                    d.write_raw(v.as_slice()).map_err(err)?;
+                }
+                d
+            }
+            Data::I64(v) => {
+                let d = g
+                    .new_dataset::<i64>()
+                    .shape(shape)
+                    .create(name.as_str())
+                    .map_err(err)?;
+                if !v.is_empty() {
+                    d.write_raw(v.as_slice()).map_err(err)?;
+                }
+                d
+            }
+        };
+        for (aname, value) in &ds.attrs {
+            write_attr(&d, &path, aname, value)?;
+        }
+    }
+    for (name, child) in &node.groups {
+        let path = format!("{prefix}/{name}");
+        let cg = g
+            .create_group(name)
+            .map_err(|e| engine_err(path.as_str(), e))?;
+        fill(&cg, &path, child)?;
+    }
+    Ok(())
+}
+
+pub(crate) fn write(tree: &GroupNode, path: &Path) -> Result<()> {
+    let shown = path.display().to_string();
+    let f = h5::File::create(path).map_err(|e| engine_err(shown.as_str(), e))?;
+    fill(&f, "/", tree)?;
+    f.close().map_err(|e| engine_err(shown.as_str(), e))
+}
+
+/// A file opened with libhdf5.
+pub(crate) struct Reader {
+    file: h5::File,
+}
+
+impl Reader {
+    pub(crate) fn open(path: &Path) -> Result<Self> {
+        let file = h5::File::open(path).map_err(|e| engine_err(path.display().to_string(), e))?;
+        Ok(Reader { file })
+    }
+
+    fn group(&self, path: &str) -> Result<h5::Group> {
+        match crate::engine::ReadBackend::kind(self, path) {
+            Some(false) => self.file.group(path).map_err(|e| engine_err(path, e)),
+            other => Err(missing(path, other, "group")),
+        }
+    }
+
+    fn dataset(&self, path: &str) -> Result<h5::Dataset> {
+        match crate::engine::ReadBackend::kind(self, path) {
+            Some(true) => self.file.dataset(path).map_err(|e| engine_err(path, e)),
+            other => Err(missing(path, other, "dataset")),
+        }
+    }
+}
+
+fn missing(path: &str, kind: Option<bool>, expected: &'static str) -> StoreError {
+    match kind {
+        None => StoreError::NotFound {
+            path: path.to_owned(),
+        },
+        Some(is_ds) => StoreError::WrongKind {
+            path: path.to_owned(),
+            found: if is_ds { "dataset" } else { "group" },
+            expected,
+        },
+    }
+}
+
+fn dtype(t: &TypeDescriptor) -> DType {
+    match t {
+        TypeDescriptor::Float(_) => DType::Float,
+        TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => DType::Integer,
+        TypeDescriptor::FixedAscii(_)
+        | TypeDescriptor::FixedUnicode(_)
+        | TypeDescriptor::VarLenAscii
+        | TypeDescriptor::VarLenUnicode => DType::String,
+        other => DType::Other(other.to_string()),
+    }
+}
+
+fn read_strings(a: &h5::Attribute, t: &TypeDescriptor) -> h5::Result<Vec<String>> {
+    Ok(match t {
+        TypeDescriptor::VarLenUnicode => a
+            .read_raw::<VarLenUnicode>()?
+            .iter()
+            .map(|s| s.as_str().to_owned())
+            .collect(),
+        TypeDescriptor::VarLenAscii => a
+            .read_raw::<VarLenAscii>()?
+            .iter()
+            .map(|s| s.as_str().to_owned())
+            .collect(),
+        TypeDescriptor::FixedAscii(_) => a
+            .read_raw::<FixedAscii<4096>>()?
+            .iter()
+            .map(|s| s.as_str().to_owned())
+            .collect(),
+        _ => a
+            .read_raw::<FixedUnicode<4096>>()?
+            .iter()
+            .map(|s| s.as_str().to_owned())
+            .collect(),
+    })
+}
+
+fn read_attr(a: &h5::Attribute, ctx: &str) -> Result<AttrValue> {
+    let err = |e: h5::Error| engine_err(ctx, e);
+    let t = a.dtype().and_then(|d| d.to_descriptor()).map_err(err)?;
+    let scalar = a.shape().is_empty();
+    Ok(match dtype(&t) {
+        DType::Float => {
+            let v = a.read_raw::<f64>().map_err(err)?;
+            if scalar {
+                AttrValue::F64(v[0])
+            } else {
+                AttrValue::F64Array(v)
+            }
+        }
+        DType::Integer => {
+            let v = a.read_raw::<i64>().map_err(err)?;
+            if scalar {
+                AttrValue::I64(v[0])
+            } else {
+                AttrValue::I64Array(v)
+            }
+        }
+        DType::String => {
+            let mut v = read_strings(a, &t).map_err(err)?;
+            if scalar {
+                AttrValue::Str(v.swap_remove(0))
+            } else {
+                AttrValue::StrArray(v)
+            }
+        }
+        DType::Other(found) => {
+            return Err(StoreError::TypeMismatch {
+                path: ctx.to_owned(),
+                found,
+                requested: "string, f64, i64 or a 1-D array of them",
+            });
+        }
+    })
+}
+
+impl crate::engine::ReadBackend for Reader {
+    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
+        let g = self.group(path)?;
+        let (mut groups, mut datasets) = (Vec::new(), Vec::new());
+        for name in g.member_names().map_err(|e| engine_err(path, e))? {
+            match g.loc_type_by_name(&name) {
+                Ok(h5::LocationType::Group) => groups.push(name),
+                Ok(h5::LocationType::Dataset) => datasets.push(name),
+                _ => {}
+            }
+        }
+        groups.sort();
+        datasets.sort();
+        Ok((groups, datasets))
+    }
+
+    fn kind(&self, path: &str) -> Option<bool> {
+        if path == "/" {
+            return Some(false);
+        }
+        // Walk the path so that a missing parent is not an error inside libhdf5.
+        let mut at = String::new();
+        let parts: Vec<&str> = path.trim_start_matches('/').split('/').collect();
+        for (i, p) in parts.iter().enumerate() {
+            let parent = if at.is_empty() {
+                "/".to_owned()
+            } else {
+                at.clone()
+            };
+            at.push('/');
+            at.push_str(p);
+            let g = self.file.group(&parent).ok()?;
+            if !g.link_exists(p) {
+                return None;
+            }
+            match g.loc_type_by_name(p).ok()? {
+                h5::LocationType::Group => {}
+                h5::LocationType::Dataset => return (i + 1 == parts.len()).then_some(true),
+                _ => return None,
+            }
+        }
+        Some(false)
+    }
+
+    fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>> {
+        let loc: h5::Location = match self.kind(path) {
+            Some(true) => (**self.dataset(path)?).clone(),
+            Some(false) => (*self.group(path)?).clone(),
+            None => return Err(missing(path, None, "group or dataset")),
+        };
+        let mut out = Vec::new();
+        let mut names = loc.attr_names().map_err(|e| engine_err(path, e))?;
+        names.sort();
+        for name in names {
+            let ctx = format!("{path}@{name}");
+            let a = loc.attr(&name).map_err(|e| engine_err(ctx.as_str(), e))?;
+            out.push((name, read_attr(&a, &ctx)?));
+        }
+        Ok(out)
+    }
+
+    fn info(&self, path: &str) -> Result<DatasetInfo> {
+        let d = self.dataset(path)?;
+        let t = d
+            .dtype()
+            .and_then(|t| t.to_descriptor())
+            .map_err(|e| engine_err(path, e))?;
+        Ok(DatasetInfo {
+            dtype: dtype(&t),
+            shape: d.shape(),
+        })
+    }
+
+    fn read_f64(&self, path: &str) -> Result<Vec<f64>> {
+        let info = self.info(path)?;
+        if info.dtype != DType::Float {
+            return Err(StoreError::TypeMismatch {
+                path: path.to_owned(),
+                found: info.dtype.to_string(),
+                requested: "f64",
+            });
+        }
+        self.dataset(path)?
+            .read_raw::<f64>()
+            .map_err(|e| engine_err(path, e))
+    }
+
+    fn read_i64(&self, path: &str) -> Result<Vec<i64>> {
+        let info = self.info(path)?;
+        if info.dtype != DType::Integer {
+            return Err(StoreError::TypeMismatch {
+                path: path.to_owned(),
+                found: info.dtype.to_string(),
+                requested: "i64",
+            });
+        }
+        self.dataset(path)?
+            .read_raw::<i64>()
+            .map_err(|e| engine_err(path, e))
+    }
+}
