@@ -8,7 +8,7 @@
 //!   crate, so `cargo run` needs nothing but the Rust toolchain;
 //! * feature `libhdf5`: the reference C library through `hdf5-metno`
 //!   (needs the system `libhdf5`, e.g. Debian's `libhdf5-dev`); it becomes
-//!   the default engine and the pure engine stays available as
+//!   the default engine (`Engine::LibHdf5`) and the pure engine stays available as
 //!   [`Engine::Pure`].
 //!
 //! Files written by either engine open in the other, in h5py and in h5dump

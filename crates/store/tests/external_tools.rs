@@ -104,3 +104,35 @@ fn h5py_reads_every_dataset_and_attribute() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn appended_row_log_opens_in_tools() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("log.h5");
+    let mut log = store::append::RowLog::create(&path, "rows", 2, 3).unwrap();
+    for i in 0..7 {
+        log.append_rows(&[f64::from(i), -f64::from(i)]).unwrap();
+    }
+    drop(log);
+    if have("h5dump", &["--version"]) {
+        let out = Command::new("h5dump").arg(&path).output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{stdout}");
+        assert!(stdout.contains("( 14 ) / ( H5S_UNLIMITED )"), "{stdout}");
+    } else {
+        println!("SKIPPED h5dump part: h5dump not found");
+    }
+    if have("python3", &["-c", "import h5py"]) {
+        let out = Command::new("python3")
+            .arg(script())
+            .arg(&path)
+            .args(["--expect-dataset", "/rows"])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{stdout}");
+        assert!(stdout.contains("float64 shape=(14,)"), "{stdout}");
+    } else {
+        println!("SKIPPED h5py part: python3 with h5py not found");
+    }
+}

@@ -24,7 +24,7 @@ pub enum Engine {
 }
 
 impl Default for Engine {
-    /// [`Engine::LibHdf5`] when the `libhdf5` feature is on, else [`Engine::Pure`].
+    /// `Engine::LibHdf5` when the `libhdf5` feature is on, else [`Engine::Pure`].
     fn default() -> Self {
         #[cfg(feature = "libhdf5")]
         {
