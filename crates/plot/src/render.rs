@@ -198,6 +198,17 @@ fn resolve(
     }
 }
 
+/// The points of all layers that can be drawn: both coordinates finite (and positive
+/// on a log axis). Only these decide automatic ranges.
+fn usable(panel: &Panel) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let (sx, sy) = (panel.x.scale, panel.y.scale);
+    panel
+        .layers
+        .iter()
+        .flat_map(|l| layer_points(l).iter().copied())
+        .filter(move |&(x, y)| valid_on(sx, x) && valid_on(sy, y))
+}
+
 fn layer_points(l: &Layer) -> &[(f64, f64)] {
     match l {
         Layer::Scatter(s) => &s.points,
@@ -261,22 +272,12 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let xr = resolve(
-        &panel.x,
-        panel
-            .layers
-            .iter()
-            .flat_map(|l| layer_points(l).iter().map(|p| p.0)),
-        || axis_name(&panel.title, "x"),
-    )?;
-    let yr = resolve(
-        &panel.y,
-        panel
-            .layers
-            .iter()
-            .flat_map(|l| layer_points(l).iter().map(|p| p.1)),
-        || axis_name(&panel.title, "y"),
-    )?;
+    let xr = resolve(&panel.x, usable(panel).map(|p| p.0), || {
+        axis_name(&panel.title, "x")
+    })?;
+    let yr = resolve(&panel.y, usable(panel).map(|p| p.1), || {
+        axis_name(&panel.title, "y")
+    })?;
     let (x0, x1) = xr;
     let (y0, y1) = yr;
     match (panel.x.scale, panel.y.scale) {
@@ -403,6 +404,9 @@ fn scatter_color(s: &Scatter) -> Result<Box<dyn Fn(usize) -> Color + '_>> {
     })
 }
 
+/// A clipped segment: both ends, and whether each was moved.
+type Clipped = ((f64, f64), (f64, f64), bool, bool);
+
 /// Liang–Barsky clip of the segment `a`–`b` to the box; returns the clipped ends and
 /// whether each end was moved.
 fn clip(
@@ -410,7 +414,7 @@ fn clip(
     b: (f64, f64),
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> Option<((f64, f64), (f64, f64), bool, bool)> {
+) -> Option<Clipped> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let mut t0 = 0.0f64;
     let mut t1 = 1.0f64;
