@@ -43,7 +43,9 @@ impl std::fmt::Display for Layout {
 /// Dots are first deduplicated on the pixel grid of the panel, so a vector SVG never
 /// has more dot elements than the panel has pixels; still, a dense bifurcation
 /// diagram can cover 10⁵ pixels, which makes a heavy SVG. Raster mode embeds the dots
-/// of a panel as one PNG image while axes, text and lines stay vector.
+/// of a panel as one PNG image (at the figure's pixel resolution) while axes, text and
+/// lines stay vector; the grid lines are then drawn over the dots instead of under them.
+/// 3D panels always use vector dots.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SvgPoints {
     /// Vector dots while a panel has at most this many distinct dot pixels, else raster.
