@@ -38,13 +38,17 @@ pub struct LoadedParams {
 
 /// The default parameters file, if one exists under the current directory.
 pub fn default_params_file() -> Option<PathBuf> {
-    ["data/params/calibrated.toml", "data/params/baseline.toml"].iter().map(PathBuf::from).find(|p| p.is_file())
+    ["data/params/calibrated.toml", "data/params/baseline.toml"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.is_file())
 }
 
 impl CommonArgs {
     /// Load the parameters file and apply the overrides; every bad value is named.
     pub fn load_params(&self) -> Result<LoadedParams> {
-        let (mut params, source) = match self.params.as_ref().cloned().or_else(default_params_file) {
+        let (mut params, source) = match self.params.as_ref().cloned().or_else(default_params_file)
+        {
             Some(path) => (Params::from_toml_file(&path)?, path.display().to_string()),
             None => (Params::baseline(), "built-in baseline".to_string()),
         };
@@ -56,7 +60,10 @@ impl CommonArgs {
     pub fn init_threads(&self) -> Result<()> {
         if let Some(n) = self.threads {
             anyhow::ensure!(n >= 1, "--threads must be at least 1, got {n}");
-            rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("configuring the thread pool")?;
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build_global()
+                .context("configuring the thread pool")?;
         }
         Ok(())
     }
@@ -64,11 +71,14 @@ impl CommonArgs {
 
 /// The output path: `--out` if given, else `data/out/<name>.h5`; its directory is created.
 pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
-    let path = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("data/out").join(format!("{name}.h5")));
+    let path = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("data/out").join(format!("{name}.h5")));
     if let Some(dir) = path.parent()
         && !dir.as_os_str().is_empty()
     {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("creating output directory {}", dir.display()))?;
     }
     Ok(path)
 }

@@ -2,4 +2,5 @@
 //! through the integrator, and writing results through the `store` crate.
 
 pub mod cli;
+pub mod output;
 pub mod run;

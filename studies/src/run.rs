@@ -50,7 +50,11 @@ pub fn rotor_system(p: &Params) -> (RotorSystem, Vec<f64>) {
 }
 
 /// An integrator for the rotor of `p` from its initial state at `tau = 0`.
-pub fn rotor_integrator(p: &Params, method: Method, settings: Settings) -> Result<Integrator<RotorSystem>, integrator::Error> {
+pub fn rotor_integrator(
+    p: &Params,
+    method: Method,
+    settings: Settings,
+) -> Result<Integrator<RotorSystem>, integrator::Error> {
     let (sys, x0) = rotor_system(p);
     Integrator::new(sys, method, settings, 0.0, &x0)
 }
@@ -88,7 +92,14 @@ impl EventLog {
 }
 
 impl Observer<RotorSystem> for EventLog {
-    fn on_event(&mut self, t: f64, _x_before: &[f64], x_after: &[f64], _fired: &[usize], system: &RotorSystem) {
+    fn on_event(
+        &mut self,
+        t: f64,
+        _x_before: &[f64],
+        x_after: &[f64],
+        _fired: &[usize],
+        system: &RotorSystem,
+    ) {
         self.dim = x_after.len();
         for tr in system.last_transitions() {
             self.time.push(t);
@@ -97,5 +108,76 @@ impl Observer<RotorSystem> for EventLog {
             self.state.extend_from_slice(x_after);
             self.normal_force.push(tr.normal_force);
         }
+    }
+}
+
+/// Samples the trajectory at evenly spaced times from the dense output (row-major
+/// `[n, 1 + dim]`: time, then the state).
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    next: f64,
+    dt: f64,
+    t_end: f64,
+    buf: Vec<f64>,
+    /// The samples, row-major `[n, 1 + dim]`.
+    pub rows: Vec<f64>,
+}
+
+impl Sampler {
+    /// Samples every `dt` from `t0` to `t_end` inclusive.
+    pub fn new(t0: f64, t_end: f64, dt: f64, dim: usize) -> Self {
+        Sampler {
+            next: t0,
+            dt,
+            t_end,
+            buf: vec![0.0; dim],
+            rows: Vec::new(),
+        }
+    }
+    /// Number of samples taken.
+    pub fn len(&self) -> usize {
+        self.rows.len() / (1 + self.buf.len())
+    }
+    /// Whether no sample was taken.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+    /// Take the samples that fall in one step's dense output.
+    pub fn on_dense(&mut self, dense: &integrator::DenseOutput) {
+        while self.next <= dense.t_end() && self.next <= self.t_end * (1.0 + 1e-15) {
+            let t = self.next.max(dense.t_start());
+            if dense.eval(t, &mut self.buf).is_ok() {
+                self.rows.push(t);
+                self.rows.extend_from_slice(&self.buf);
+            }
+            self.next += self.dt;
+        }
+    }
+}
+
+/// An event log and, optionally, evenly spaced samples.
+#[derive(Clone, Debug, Default)]
+pub struct Recorder {
+    /// The event log.
+    pub events: EventLog,
+    /// The samples, if asked for.
+    pub samples: Option<Sampler>,
+}
+
+impl Observer<RotorSystem> for Recorder {
+    fn on_step(&mut self, dense: &integrator::DenseOutput, _system: &RotorSystem) {
+        if let Some(s) = self.samples.as_mut() {
+            s.on_dense(dense);
+        }
+    }
+    fn on_event(
+        &mut self,
+        t: f64,
+        x_before: &[f64],
+        x_after: &[f64],
+        fired: &[usize],
+        system: &RotorSystem,
+    ) {
+        self.events.on_event(t, x_before, x_after, fired, system);
     }
 }

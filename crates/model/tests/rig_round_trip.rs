@@ -64,7 +64,8 @@ fn dimensionless_round_trip_is_identity() {
 
 #[test]
 fn baseline_file_is_the_baseline() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/params/baseline.toml");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/params/baseline.toml");
     let p = Params::from_toml_file(&path).unwrap();
     assert_eq!(p, Params::baseline());
 }

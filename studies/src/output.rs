@@ -1,0 +1,108 @@
+//! Opening a study's output file with everything every file carries: provenance, all
+//! model parameters with units, the solver settings, and where the parameters came from.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use integrator::{Method, Settings, Tolerance};
+use store::{FileWriter, Parameter, Provenance, schema};
+
+use crate::cli::LoadedParams;
+
+/// The model parameters as store parameters (resolved values, units, meanings).
+pub fn model_parameters(loaded: &LoadedParams) -> Vec<Parameter> {
+    let p = &loaded.params;
+    let mut out: Vec<Parameter> = p
+        .resolved()
+        .into_iter()
+        .map(|(k, v)| Parameter::new(k.key, v, k.unit, k.meaning))
+        .collect();
+    out.push(Parameter::flag("ring", p.ring, "bearing ring present"));
+    let drive = match p.drive {
+        model::params::DriveKind::QuadraticDrag => "quadratic",
+        model::params::DriveKind::Linear => "linear",
+    };
+    out.push(Parameter::new(
+        "drive",
+        drive,
+        "1",
+        "drive law: quadratic (r Ta - cq phi'|phi'|) or linear",
+    ));
+    out.push(Parameter::new(
+        "pin_angles",
+        p.pin_angle_list(),
+        "rad",
+        "angles of the pins",
+    ));
+    out.push(Parameter::new(
+        "Ta",
+        p.ta(),
+        "m Rg^2 omega^2",
+        "minimum passage torque 1.3 kappa^(4/3) (paper, Eq. 7)",
+    ));
+    out.push(Parameter::new(
+        "params_source",
+        loaded.source.as_str(),
+        "1",
+        "parameters file the run started from",
+    ));
+    out
+}
+
+fn tolerance_value(t: &Tolerance) -> f64 {
+    match t {
+        Tolerance::Scalar(v) => *v,
+        Tolerance::PerComponent(v) => v.iter().copied().fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// The solver settings as store parameters.
+pub fn solver_parameters(method: Method, s: &Settings) -> Vec<Parameter> {
+    vec![
+        Parameter::new(
+            "method",
+            format!("{method:?}"),
+            "1",
+            "embedded Runge-Kutta pair",
+        ),
+        Parameter::new("rtol", tolerance_value(&s.rtol), "1", "relative tolerance"),
+        Parameter::new("atol", tolerance_value(&s.atol), "1", "absolute tolerance"),
+        Parameter::new("h_max", s.h_max, "1/omega", "largest step"),
+        Parameter::new(
+            "event_time_tol",
+            s.event_time_tol,
+            "1",
+            "event location tolerance, relative to max(1, |t|)",
+        ),
+        Parameter::new(
+            "event_subintervals",
+            s.event_subintervals as i64,
+            "1",
+            "sub-intervals scanned for hidden crossings",
+        ),
+        Parameter::new(
+            "fixed_step",
+            s.fixed_step.unwrap_or(0.0),
+            "1/omega",
+            "fixed step size (0: adaptive)",
+        ),
+    ]
+}
+
+/// A new output file at `path` (written atomically on commit) with provenance, model
+/// parameters and solver settings already in it.
+pub fn create(
+    path: &Path,
+    loaded: &LoadedParams,
+    method: Method,
+    settings: &Settings,
+) -> Result<FileWriter> {
+    let mut w = FileWriter::create(path).with_context(|| format!("creating {}", path.display()))?;
+    w.write_provenance(&Provenance::gather())?;
+    w.write_parameters(schema::MODEL_PARAMETERS_GROUP, &model_parameters(loaded))?;
+    w.write_parameters(
+        schema::SOLVER_PARAMETERS_GROUP,
+        &solver_parameters(method, settings),
+    )?;
+    Ok(w)
+}
