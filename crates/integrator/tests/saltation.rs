@@ -1,0 +1,120 @@
+//! State-transition matrix across events against central finite differences of the flow
+//! map: a slip reversal of a friction oscillator (the field jumps, no reset) and an
+//! impact of a bouncing ball (velocity reset).
+
+use integrator::problems::{BouncingBall, FrictionOscillator};
+use integrator::{HybridSystem, Integrator, Method, Settings, TangentSystem, Variational};
+
+/// Flow map `x0 -> x(t_end)` of a freshly built system.
+fn flow<S: HybridSystem>(
+    make: &dyn Fn(&[f64]) -> S,
+    method: Method,
+    x0: &[f64],
+    t_end: f64,
+) -> Vec<f64> {
+    let settings = Settings::with_tolerances(1e-13, 1e-13);
+    let mut it = Integrator::new(make(x0), method, settings, 0.0, x0).unwrap();
+    it.integrate(t_end, &mut ()).unwrap();
+    it.state().to_vec()
+}
+
+/// Central differences of the flow map, `fd[i][j] = dx_i(t_end)/dx0_j`.
+fn finite_differences<S: HybridSystem>(
+    make: &dyn Fn(&[f64]) -> S,
+    method: Method,
+    x0: &[f64],
+    t_end: f64,
+) -> Vec<Vec<f64>> {
+    let n = x0.len();
+    let d = 1e-5;
+    let mut fd = vec![vec![0.0; n]; n];
+    for j in 0..n {
+        let (mut xp, mut xm) = (x0.to_vec(), x0.to_vec());
+        xp[j] += d;
+        xm[j] -= d;
+        let (fp, fm) = (
+            flow(make, method, &xp, t_end),
+            flow(make, method, &xm, t_end),
+        );
+        for i in 0..n {
+            fd[i][j] = (fp[i] - fm[i]) / (2.0 * d);
+        }
+    }
+    fd
+}
+
+/// The STM from the variational integration, `phi[i][j]`, and the inner system afterwards.
+fn stm<S: TangentSystem>(
+    sys: S,
+    method: Method,
+    x0: &[f64],
+    t_end: f64,
+    error_dim: Option<usize>,
+) -> (Vec<Vec<f64>>, S) {
+    let n = x0.len();
+    let var = Variational::new(sys);
+    let z0 = var.initial_state(x0);
+    let settings = Settings {
+        error_dim,
+        ..Settings::with_tolerances(1e-13, 1e-13)
+    };
+    let mut it = Integrator::new(var, method, settings, 0.0, &z0).unwrap();
+    it.integrate(t_end, &mut ()).unwrap();
+    let z = it.state();
+    let phi = (0..n)
+        .map(|i| (0..n).map(|j| it.system().phi(z, i, j)).collect())
+        .collect();
+    (phi, it.into_system().into_inner())
+}
+
+fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn saltation_across_friction_reversal() {
+    let mu = 0.5;
+    let x0 = [2.0, 1.0];
+    let t_end = 2.0; // one reversal, at t = atan(1/2.5) ~ 0.38
+    let make = |x: &[f64]| FrictionOscillator::new(mu, x[1]);
+    for method in Method::ALL {
+        let fd = finite_differences(&make, method, &x0, t_end);
+        for error_dim in [None, Some(2)] {
+            let (phi, sys) = stm(make(&x0), method, &x0, t_end, error_dim);
+            assert_eq!(sys.reversals, 1);
+            let diff = max_diff(&phi, &fd);
+            eprintln!("{method:?} error_dim {error_dim:?}: |Phi - FD| = {diff:e}");
+            assert!(diff < 1e-6, "{method:?}: Phi {phi:?} FD {fd:?}");
+        }
+        // Without the saltation the STM would be the rotation by t_end.
+        let (s, c) = t_end.sin_cos();
+        let smooth = vec![vec![c, s], vec![-s, c]];
+        assert!(
+            max_diff(&fd, &smooth) > 1e-2,
+            "the switch must matter for this test"
+        );
+    }
+}
+
+#[test]
+fn saltation_across_impact_with_reset() {
+    let x0 = [1.0, 0.3];
+    let t_end = 0.8; // first impact at ~0.48, apex after it at ~0.8 + ...
+    let make = |_: &[f64]| BouncingBall::new(9.81, 0.7, 0.0);
+    for method in Method::ALL {
+        let fd = finite_differences(&make, method, &x0, t_end);
+        for error_dim in [None, Some(2)] {
+            let (phi, sys) = stm(make(&x0), method, &x0, t_end, error_dim);
+            assert_eq!(sys.impacts, 1);
+            let diff = max_diff(&phi, &fd);
+            eprintln!("{method:?} error_dim {error_dim:?}: |Phi - FD| = {diff:e}");
+            assert!(diff < 1e-6, "{method:?}: Phi {phi:?} FD {fd:?}");
+        }
+        let smooth = vec![vec![1.0, t_end], vec![0.0, 1.0]];
+        assert!(max_diff(&fd, &smooth) > 1e-2);
+    }
+}
