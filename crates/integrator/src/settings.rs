@@ -94,8 +94,8 @@ pub struct Settings {
     /// (default `0.04`, Hairer's choice for DOPRI5; `0` gives the classical I controller).
     pub pi_beta: f64,
     /// Fixed-step mode: `Some(h)` takes steps of exactly `h` (the last one shortened to
-    /// land on the stop time) without error control; for convergence studies. Default
-    /// `None`.
+    /// land on the stop time) without error control; for convergence studies. After an
+    /// event the grid restarts at the event time. Default `None`.
     pub fixed_step: Option<f64>,
     /// Event time tolerance: roots are located to
     /// `|dt| <= event_time_tol * max(1, |t|)`, and events whose roots lie within this
