@@ -29,6 +29,7 @@
 //! At a true corner (two transversal surfaces crossed at the same instant) the flow
 //! map is not differentiable and no single matrix is exact.
 
+use crate::error::Error;
 use crate::system::{Direction, EventAction, HybridSystem, TangentSystem};
 
 /// A [`TangentSystem`] augmented with its state-transition matrix.
@@ -69,15 +70,21 @@ impl<S: TangentSystem> Variational<S> {
         }
     }
 
-    /// The augmented initial state `[x0; I]`.
-    pub fn initial_state(&self, x0: &[f64]) -> Vec<f64> {
+    /// The augmented initial state `[x0; I]`; `x0` must have the inner dimension.
+    pub fn initial_state(&self, x0: &[f64]) -> Result<Vec<f64>, Error> {
         let n = self.n;
+        if x0.len() != n {
+            return Err(Error::StateLength {
+                expected: n,
+                got: x0.len(),
+            });
+        }
         let mut z = vec![0.0; n + n * n];
-        z[..n].copy_from_slice(&x0[..n.min(x0.len())]);
+        z[..n].copy_from_slice(x0);
         for j in 0..n {
             z[n + j * n + j] = 1.0;
         }
-        z
+        Ok(z)
     }
 
     /// Dimension of the inner state.

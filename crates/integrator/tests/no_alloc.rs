@@ -44,7 +44,7 @@ fn stepping_does_not_allocate() {
         assert_eq!(n, 0, "{method:?}: ball");
         assert!(ev > 10);
         let var = Variational::new(FrictionOscillator::new(0.1, 1.0));
-        let z0 = var.initial_state(&[3.0, 1.0]);
+        let z0 = var.initial_state(&[3.0, 1.0]).unwrap();
         let (n, ev) = count_allocations(var, method, &z0, 20.0);
         assert_eq!(n, 0, "{method:?}: variational friction oscillator");
         assert!(ev > 3);

@@ -53,7 +53,7 @@ fn stm<S: TangentSystem>(
 ) -> (Vec<Vec<f64>>, S) {
     let n = x0.len();
     let var = Variational::new(sys);
-    let z0 = var.initial_state(x0);
+    let z0 = var.initial_state(x0).unwrap();
     let settings = Settings {
         error_dim,
         ..Settings::with_tolerances(1e-13, 1e-13)
@@ -116,5 +116,104 @@ fn saltation_across_impact_with_reset() {
         }
         let smooth = vec![vec![1.0, t_end], vec![0.0, 1.0]];
         assert!(max_diff(&fd, &smooth) > 1e-2);
+    }
+}
+
+/// Two uncoupled friction oscillators, state `[x1, v1, x2, v2]`, event `i` = slip of
+/// oscillator `i`. With equal initial conditions both reverse at the same instant.
+#[derive(Clone)]
+struct Pair([FrictionOscillator; 2]);
+
+impl HybridSystem for Pair {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn n_events(&self) -> usize {
+        2
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        for k in 0..2 {
+            self.0[k].rhs(t, &x[2 * k..2 * k + 2], &mut dx[2 * k..2 * k + 2]);
+        }
+    }
+    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        for k in 0..2 {
+            self.0[k].events(t, &x[2 * k..2 * k + 2], &mut g[k..k + 1]);
+        }
+    }
+    fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        for k in 0..2 {
+            self.0[k].event_rates(
+                t,
+                &x[2 * k..2 * k + 2],
+                &dx[2 * k..2 * k + 2],
+                &mut dg[k..k + 1],
+            );
+        }
+    }
+    fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> integrator::EventAction {
+        for &k in fired {
+            self.0[k].on_events(t, &mut x[2 * k..2 * k + 2], &[0]);
+        }
+        integrator::EventAction::Continue
+    }
+}
+
+impl TangentSystem for Pair {
+    fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
+        for k in 0..2 {
+            self.0[k].jvp(
+                t,
+                &x[2 * k..2 * k + 2],
+                &v[2 * k..2 * k + 2],
+                &mut out[2 * k..2 * k + 2],
+            );
+        }
+    }
+    fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {
+        grad.fill(0.0);
+        self.0[i].event_gradient(0, t, &x[2 * i..2 * i + 2], &mut grad[2 * i..2 * i + 2]);
+    }
+}
+
+#[test]
+fn simultaneous_events_apply_saltations_in_index_order() {
+    let (mu, x0) = (0.5, [2.0, 1.0, 2.0, 1.0]);
+    let t_end = 2.0;
+    let make = |x: &[f64]| {
+        Pair([
+            FrictionOscillator::new(mu, x[1]),
+            FrictionOscillator::new(mu, x[3]),
+        ])
+    };
+    for method in Method::ALL {
+        let fd = finite_differences(&make, method, &x0, t_end);
+        let var = Variational::new(make(&x0));
+        let z0 = var.initial_state(&x0).unwrap();
+        let mut it = Integrator::new(
+            var,
+            method,
+            Settings::with_tolerances(1e-13, 1e-13),
+            0.0,
+            &z0,
+        )
+        .unwrap();
+        let mut fired = Vec::new();
+        while it.t() < t_end {
+            if let integrator::StepOutcome::Events { .. } = it.step(t_end).unwrap() {
+                fired.push(it.fired().to_vec());
+            }
+        }
+        assert_eq!(
+            fired,
+            vec![vec![0, 1]],
+            "{method:?}: both reversals in one call"
+        );
+        let z = it.state();
+        let phi: Vec<Vec<f64>> = (0..4)
+            .map(|i| (0..4).map(|j| it.system().phi(z, i, j)).collect())
+            .collect();
+        let diff = max_diff(&phi, &fd);
+        assert!(diff < 1e-6, "{method:?}: |Phi - FD| = {diff:e}");
     }
 }
