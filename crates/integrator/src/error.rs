@@ -25,6 +25,16 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// The system's `on_events` produced a NaN or infinite state.
+    #[error("non-finite state after on_events at t = {t}: x[{index}] = {value}")]
+    NonFiniteReset {
+        /// The event time.
+        t: f64,
+        /// Index of the offending component.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
     /// The initial time is NaN or infinite.
     #[error("non-finite initial time t0 = {0}")]
     NonFiniteTime(f64),

@@ -101,6 +101,18 @@ pub trait Observer<S: ?Sized> {
 
 impl<S: ?Sized> Observer<S> for () {}
 
+/// Two observers side by side, both called in order.
+impl<S: ?Sized, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
+    fn on_step(&mut self, dense: &DenseOutput, system: &S) {
+        self.0.on_step(dense, system);
+        self.1.on_step(dense, system);
+    }
+    fn on_event(&mut self, t: f64, x_before: &[f64], x_after: &[f64], fired: &[usize], system: &S) {
+        self.0.on_event(t, x_before, x_after, fired, system);
+        self.1.on_event(t, x_before, x_after, fired, system);
+    }
+}
+
 /// An event-driven integrator of a [`HybridSystem`].
 ///
 /// Only forward integration is supported. All buffers are allocated in
@@ -512,7 +524,13 @@ impl<S: HybridSystem> Integrator<S> {
         self.t = t_event;
         self.event_calls += 1;
         self.fired_events += self.scanner.fired.len() as u64;
-        check_state(&self.x, self.x_before.len())?;
+        if let Some(index) = self.x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteReset {
+                t: t_event,
+                index,
+                value: self.x[index],
+            });
+        }
         self.fresh = false;
         self.refresh();
 

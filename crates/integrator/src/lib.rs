@@ -8,6 +8,7 @@
 //! * [`Settings`]: tolerances, step bounds, event location and Zeno guard,
 //! * [`Integrator`]: the driver, [`Integrator::step`] / [`Integrator::integrate`] with an
 //!   [`Observer`],
+//! * [`EventLog`], [`Sampler`]: ready-made observers,
 //! * [`Variational`]: the state-transition matrix with saltation at events,
 //! * [`problems`]: canonical test problems with known answers.
 //!
@@ -43,6 +44,7 @@
 pub mod error;
 mod events;
 pub mod integrator;
+pub mod observers;
 pub mod problems;
 pub mod settings;
 mod step_control;
@@ -53,6 +55,7 @@ pub mod variational;
 
 pub use error::Error;
 pub use integrator::{IntegrateOutcome, Integrator, Observer, Stats, StepOutcome};
+pub use observers::{EventLog, EventRecord, Sampler};
 pub use settings::{Settings, Tolerance};
 pub use system::{Direction, EventAction, HybridSystem, TangentSystem};
 pub use tableau::{DenseOutput, Method};

@@ -398,3 +398,31 @@ fn per_component_tolerances_and_system_mut_restart() {
         it.state()
     );
 }
+
+#[test]
+fn event_log_and_sampler() {
+    use integrator::{EventLog, Sampler};
+    for method in Method::ALL {
+        let sys = HarmonicLevel::new(1.0, 0.5);
+        let exact = sys.crossing_times([1.0, 0.0], 3);
+        let mut it =
+            Integrator::new(sys.clone(), method, Settings::default(), 0.0, &[1.0, 0.0]).unwrap();
+        let mut both = (EventLog::default(), Sampler::uniform(0.0, 10.0, 0.1));
+        it.integrate(10.0, &mut both).unwrap();
+        let (log, sampler) = both;
+        assert_eq!(log.records.len(), 3);
+        for (r, e) in log.records.iter().zip(&exact) {
+            assert!((r.t - e).abs() < 1e-9);
+            assert_eq!(r.fired, vec![0]);
+            assert_eq!(r.x_before, r.x_after);
+        }
+        assert_eq!(sampler.samples.len(), 101);
+        for (t, x) in &sampler.samples {
+            let e = sys.exact(*t, [1.0, 0.0]);
+            assert!(
+                (x[0] - e[0]).abs() < 1e-9 && (x[1] - e[1]).abs() < 1e-9,
+                "{t}"
+            );
+        }
+    }
+}
