@@ -188,3 +188,61 @@ fn three_roots_in_one_step_earliest_first() {
         }
     }
 }
+
+/// SciPy issue 9228: `y' = 3t^2 + 12t - 4`, `y(-8) = -120`, i.e.
+/// `y = (t + 6)(t + 2)(t - 2)`, event `y = 0` on `(-8, 4)`: SciPy's `solve_ivp` reports
+/// only the root at -6 because the steps jump over the other two.
+struct Scipy9228;
+
+impl HybridSystem for Scipy9228 {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, _x: &[f64], dx: &mut [f64]) {
+        dx[0] = 3.0 * t * t + 12.0 * t - 4.0;
+    }
+    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        g[0] = x[0];
+    }
+    fn event_rates(&self, _t: f64, _x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        dg[0] = dx[0];
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> integrator::EventAction {
+        integrator::EventAction::Continue
+    }
+}
+
+#[test]
+fn scipy_9228_triple_root() {
+    for method in Method::ALL {
+        let run_from = |settings: Settings| {
+            let mut it = Integrator::new(Scipy9228, method, settings, -8.0, &[-120.0]).unwrap();
+            let mut log = Log::default();
+            it.integrate(4.0, &mut log).unwrap();
+            log
+        };
+        // The solution is a cubic, integrated exactly: one step may cover the whole
+        // interval, as SciPy's steps nearly did.
+        let one_step = |hidden| Settings {
+            h_init: Some(12.0),
+            hidden_crossings: hidden,
+            ..Settings::default()
+        };
+        let missed = run_from(one_step(false));
+        assert!(
+            missed.events.len() < 3,
+            "{method:?}: the sign test alone found {:?}",
+            missed.events
+        );
+        for settings in [one_step(true), Settings::default()] {
+            let found = run_from(settings);
+            assert_eq!(found.events.len(), 3, "{method:?}: {:?}", found.events);
+            for (t, r) in found.events.iter().zip([-6.0, -2.0, 2.0]) {
+                assert!((t - r).abs() <= 1e-11, "{method:?}: {:?}", found.events);
+            }
+        }
+    }
+}
