@@ -60,8 +60,11 @@ pub fn rotor_integrator(
 }
 
 /// Every contact transition of a run, column by column (the `/events` group of the files).
+///
+/// The rotor-specific companion of [`integrator::observers::EventLog`]: it reads the
+/// transitions (kind, contact, force) the rotor system reports at each switching time.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct EventLog {
+pub struct ContactLog {
     /// Event time `tau`.
     pub time: Vec<f64>,
     /// Event kind code ([`model::EventKind::code`]).
@@ -76,7 +79,7 @@ pub struct EventLog {
     pub dim: usize,
 }
 
-impl EventLog {
+impl ContactLog {
     /// Number of events logged.
     pub fn len(&self) -> usize {
         self.time.len()
@@ -91,7 +94,7 @@ impl EventLog {
     }
 }
 
-impl Observer<RotorSystem> for EventLog {
+impl Observer<RotorSystem> for ContactLog {
     fn on_event(
         &mut self,
         t: f64,
@@ -108,76 +111,5 @@ impl Observer<RotorSystem> for EventLog {
             self.state.extend_from_slice(x_after);
             self.normal_force.push(tr.normal_force);
         }
-    }
-}
-
-/// Samples the trajectory at evenly spaced times from the dense output (row-major
-/// `[n, 1 + dim]`: time, then the state).
-#[derive(Clone, Debug)]
-pub struct Sampler {
-    next: f64,
-    dt: f64,
-    t_end: f64,
-    buf: Vec<f64>,
-    /// The samples, row-major `[n, 1 + dim]`.
-    pub rows: Vec<f64>,
-}
-
-impl Sampler {
-    /// Samples every `dt` from `t0` to `t_end` inclusive.
-    pub fn new(t0: f64, t_end: f64, dt: f64, dim: usize) -> Self {
-        Sampler {
-            next: t0,
-            dt,
-            t_end,
-            buf: vec![0.0; dim],
-            rows: Vec::new(),
-        }
-    }
-    /// Number of samples taken.
-    pub fn len(&self) -> usize {
-        self.rows.len() / (1 + self.buf.len())
-    }
-    /// Whether no sample was taken.
-    pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
-    }
-    /// Take the samples that fall in one step's dense output.
-    pub fn on_dense(&mut self, dense: &integrator::DenseOutput) {
-        while self.next <= dense.t_end() && self.next <= self.t_end * (1.0 + 1e-15) {
-            let t = self.next.max(dense.t_start());
-            if dense.eval(t, &mut self.buf).is_ok() {
-                self.rows.push(t);
-                self.rows.extend_from_slice(&self.buf);
-            }
-            self.next += self.dt;
-        }
-    }
-}
-
-/// An event log and, optionally, evenly spaced samples.
-#[derive(Clone, Debug, Default)]
-pub struct Recorder {
-    /// The event log.
-    pub events: EventLog,
-    /// The samples, if asked for.
-    pub samples: Option<Sampler>,
-}
-
-impl Observer<RotorSystem> for Recorder {
-    fn on_step(&mut self, dense: &integrator::DenseOutput, _system: &RotorSystem) {
-        if let Some(s) = self.samples.as_mut() {
-            s.on_dense(dense);
-        }
-    }
-    fn on_event(
-        &mut self,
-        t: f64,
-        x_before: &[f64],
-        x_after: &[f64],
-        fired: &[usize],
-        system: &RotorSystem,
-    ) {
-        self.events.on_event(t, x_before, x_after, fired, system);
     }
 }

@@ -9,10 +9,11 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Parser;
+use integrator::observers::Sampler;
 use integrator::{IntegrateOutcome, Method};
 use model::EventKind;
 use studies::cli::{CommonArgs, output_path};
-use studies::run::{Recorder, Sampler, SolverArgs, rotor_integrator};
+use studies::run::{ContactLog, SolverArgs, rotor_integrator};
 
 /// One trajectory of the rotor (from rest unless u0, v0, phi0 ... are set), with every
 /// contact onset, release, slip reversal, stick, unstick and force peak.
@@ -68,7 +69,7 @@ fn main() -> Result<()> {
     };
 
     let mut w = studies::output::create(&path, &loaded, method, &settings)?;
-    let ev = &rec.events;
+    let ev = &rec.0;
     let n = ev.len();
     w.write_f64("/events/time", &ev.time, &[n])?;
     w.set_unit("/events/time", "1/omega", "event time tau")?;
@@ -110,8 +111,14 @@ fn main() -> Result<()> {
         "state at the end time",
     )?;
     w.set_attr("/", "t_end", t_final)?;
-    if let Some(s) = &rec.samples {
-        w.write_f64("/samples", &s.rows, &[s.len(), 1 + dim])?;
+    if cli.samples.is_some() {
+        let rows: Vec<f64> = rec
+            .1
+            .samples
+            .iter()
+            .flat_map(|(t, x)| std::iter::once(*t).chain(x.iter().copied()))
+            .collect();
+        w.write_f64("/samples", &rows, &[rec.1.samples.len(), 1 + dim])?;
         w.set_attr(
             "/samples",
             "columns",

@@ -1,0 +1,3 @@
+//! Workspace-level tests: the rotor model through the integrator, against oracles.
+
+mod rotor_integration;
