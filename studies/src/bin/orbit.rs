@@ -53,12 +53,11 @@ fn main() -> Result<()> {
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;
     let dim = it.state().len();
-    let mut rec = Recorder {
-        samples: cli
-            .samples
-            .map(|n| Sampler::new(0.0, cli.t_end, cli.t_end / n as f64, dim)),
-        ..Recorder::default()
+    let times: Vec<f64> = match cli.samples {
+        Some(n) => (0..=n).map(|i| cli.t_end * i as f64 / n as f64).collect(),
+        None => Vec::new(),
     };
+    let mut rec = (ContactLog::default(), Sampler::new(times));
     let start = std::time::Instant::now();
     let outcome = it
         .integrate(cli.t_end, &mut rec)
