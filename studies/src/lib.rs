@@ -2,6 +2,8 @@
 //! through the integrator, and writing results through the `store` crate.
 
 pub mod cli;
+pub mod fig3;
 pub mod output;
 pub mod run;
 pub mod steady;
+pub mod sweep;

@@ -93,13 +93,17 @@ pub struct WindowStats {
 
 impl WindowStats {
     fn agrees(&self, o: &WindowStats, c: &SteadyCriteria) -> bool {
-        let speed = (self.mean_speed - o.mean_speed).abs() <= c.speed_tol * self.mean_speed.abs().max(o.mean_speed.abs()).max(0.1);
+        let speed = (self.mean_speed - o.mean_speed).abs()
+            <= c.speed_tol * self.mean_speed.abs().max(o.mean_speed.abs()).max(0.1);
         let nmax = self.impacts.max(o.impacts);
-        let count = self.impacts.abs_diff(o.impacts) as f64 <= (c.count_abs as f64).max(c.count_tol * nmax as f64);
+        let count = self.impacts.abs_diff(o.impacts) as f64
+            <= (c.count_abs as f64).max(c.count_tol * nmax as f64);
         let force = self.impacts == 0
             || o.impacts == 0
-            || (self.mean_force - o.mean_force).abs() <= c.force_tol * self.mean_force.max(o.mean_force);
-        let radius = (self.max_radius - o.max_radius).abs() <= c.radius_tol * self.max_radius.max(o.max_radius);
+            || (self.mean_force - o.mean_force).abs()
+                <= c.force_tol * self.mean_force.max(o.mean_force);
+        let radius = (self.max_radius - o.max_radius).abs()
+            <= c.radius_tol * self.max_radius.max(o.max_radius);
         speed && count && force && radius
     }
 }
@@ -141,7 +145,11 @@ struct WindowObserver {
 
 impl WindowObserver {
     fn reset_window(&mut self) -> (Vec<Impact>, f64, f64) {
-        let out = (std::mem::take(&mut self.impacts), self.force_sum, self.max_radius);
+        let out = (
+            std::mem::take(&mut self.impacts),
+            self.force_sum,
+            self.max_radius,
+        );
         self.force_sum = 0.0;
         self.max_radius = 0.0;
         out
@@ -159,7 +167,14 @@ impl Observer<RotorSystem> for WindowObserver {
         }
     }
 
-    fn on_event(&mut self, t: f64, _x_before: &[f64], x_after: &[f64], _fired: &[usize], system: &RotorSystem) {
+    fn on_event(
+        &mut self,
+        t: f64,
+        _x_before: &[f64],
+        x_after: &[f64],
+        _fired: &[usize],
+        system: &RotorSystem,
+    ) {
         if self.open_peak.len() < system.modes().len() {
             self.open_peak.resize(system.modes().len(), None);
         }
@@ -195,13 +210,23 @@ impl Observer<RotorSystem> for WindowObserver {
 }
 
 /// Run the rotor of `p` from its initial state until its steady regime and record it.
-pub fn steady_run(p: &Params, method: Method, settings: &Settings, c: &SteadyCriteria) -> Result<SteadyResult> {
-    anyhow::ensure!(c.window > 0.0 && c.max_time >= c.window, "bad steady criteria {c:?}");
+pub fn steady_run(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    c: &SteadyCriteria,
+) -> Result<SteadyResult> {
+    anyhow::ensure!(
+        c.window > 0.0 && c.max_time >= c.window,
+        "bad steady criteria {c:?}"
+    );
     let mut it = rotor_integrator(p, method, settings.clone())?;
     let mut obs = WindowObserver::default();
     let mut history: Vec<WindowStats> = Vec::new();
     let mut overall_radius = 0.0_f64;
-    let mut window = |it: &mut integrator::Integrator<RotorSystem>, obs: &mut WindowObserver| -> Result<(WindowStats, Vec<Impact>)> {
+    let window = |it: &mut integrator::Integrator<RotorSystem>,
+                  obs: &mut WindowObserver|
+     -> Result<(WindowStats, Vec<Impact>)> {
         let t0 = it.t();
         let phi0 = it.state()[PHI];
         it.integrate(t0 + c.window, obs)?;

@@ -48,7 +48,7 @@ fn main() -> Result<()> {
     let loaded = cli.common.load_params()?;
     let path = output_path(cli.out.as_deref(), "orbit")?;
     let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings();
+    let settings = cli.solver.settings()?;
 
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;

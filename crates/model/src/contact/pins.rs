@@ -72,6 +72,13 @@ impl ContactLaw for Pins {
             penetration_rate: n[0] * x[DU] + n[1] * x[DV],
         }
     }
+    #[inline]
+    fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
+        let [px, py] = self.tips[j];
+        let dx = -x[U] + px;
+        let dy = -x[V] + py;
+        (dx * dx + dy * dy).sqrt() - self.rho
+    }
     fn contact_point(&self, j: usize, _x: &[f64]) -> [f64; 2] {
         self.tips[j]
     }

@@ -1,0 +1,144 @@
+//! `fig3`: the bifurcation diagram of the peak impact force against the torque ratio
+//! (the paper's Figure 3), every run from rest to its steady regime.
+//!
+//! ```text
+//! cargo run --release -p studies --bin fig3 -- [--n 2000] [--range 1:30] [--quick] \
+//!     [--params FILE] [--set key=value ...] [--out data/out/fig3.h5]
+//! ```
+//!
+//! Writes `fig3.h5` (datasets documented in `store::schema`) and `fig3.png`/`fig3.svg`
+//! beside it. An interrupted run resumes from its journal (`fig3.h5.journal`).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use integrator::Method;
+use plot::{Figure, LegendPosition, Panel, Scatter};
+use studies::cli::{CommonArgs, output_path};
+use studies::fig3::{self, DotClass, Fig3Config, Zoom};
+use studies::run::SolverArgs;
+
+/// Peak impact force against T/Ta, each run from rest to its steady regime.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Number of torque values.
+    #[arg(long, default_value_t = 2000)]
+    n: usize,
+    /// Torque-ratio range `lo:hi`.
+    #[arg(long, default_value = "1:30")]
+    range: String,
+    /// A coarse grid (80 values) for checks; overrides --n.
+    #[arg(long)]
+    quick: bool,
+    /// The three enlarged regions `lo:hi,lo:hi,lo:hi` of T/Ta.
+    #[arg(long, default_value = fig3::DEFAULT_ZOOM)]
+    zoom: String,
+    /// Output file (default data/out/fig3.h5).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Discard a journal left by an interrupted run instead of resuming it.
+    #[arg(long)]
+    fresh: bool,
+    /// Do not draw the figure.
+    #[arg(long)]
+    no_plot: bool,
+    /// Stop after this many new points (simulates an interruption, for tests).
+    #[arg(long, hide = true)]
+    stop_after: Option<usize>,
+}
+
+fn parse_range(s: &str) -> Result<(f64, f64)> {
+    let (a, b) = s
+        .split_once(':')
+        .with_context(|| format!("--range must be lo:hi, got {s:?}"))?;
+    let lo: f64 = a
+        .trim()
+        .parse()
+        .with_context(|| format!("--range: bad lower bound {a:?}"))?;
+    let hi: f64 = b
+        .trim()
+        .parse()
+        .with_context(|| format!("--range: bad upper bound {b:?}"))?;
+    anyhow::ensure!(
+        lo.is_finite() && hi.is_finite() && lo < hi,
+        "--range must have lo < hi, got {lo}:{hi}"
+    );
+    Ok((lo, hi))
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    cli.common.init_threads()?;
+    let loaded = cli.common.load_params()?;
+    let (lo, hi) = parse_range(&cli.range)?;
+    let n = if cli.quick { 80 } else { cli.n };
+    anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
+    let zoom = Zoom::parse(&cli.zoom)?;
+    let path = output_path(cli.out.as_deref(), "fig3")?;
+    let method: Method = cli.solver.method.into();
+    let settings = cli.solver.settings_or(fig3::DEFAULT_RTOL)?;
+    let config = Fig3Config {
+        lo,
+        hi,
+        n,
+        method,
+        settings,
+        criteria: Default::default(),
+    };
+
+    let start = std::time::Instant::now();
+    let sweep = fig3::run(&loaded, &config, &path, cli.fresh, cli.stop_after)?;
+    let wall = start.elapsed().as_secs_f64();
+    let written = fig3::write(&path, &loaded, &config, &sweep, &zoom)?;
+    studies::sweep::finish(&fig3::sweep_spec(&loaded, &config, &path, false, None))?;
+
+    if !cli.no_plot {
+        let stem = written.with_extension("");
+        draw(&sweep, &zoom, &stem).with_context(|| format!("drawing {}", stem.display()))?;
+    }
+    let s = sweep.summary();
+    println!(
+        "fig3: {n} torque values in [{lo}, {hi}] in {wall:.1} s; steady impacts for T/Ta in {}; any contact for T/Ta in {}; {} runs not settled, {} failed -> {}",
+        s.impact_span
+            .map_or("none".into(), |(a, b)| format!("[{a:.3}, {b:.3}]")),
+        s.touch_span
+            .map_or("none".into(), |(a, b)| format!("[{a:.3}, {b:.3}]")),
+        s.unsettled,
+        s.failed,
+        written.display()
+    );
+    Ok(())
+}
+
+fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path) -> Result<()> {
+    let dots = sweep.force_dots();
+    let fmax = dots.iter().map(|d| d.0.1).fold(1.0_f64, f64::max);
+    let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
+    let classes: Vec<u16> = dots.iter().map(|d| d.1 as u16).collect();
+    let labels = DotClass::LABELS.iter().map(|s| s.to_string()).collect();
+    let mut main = Panel::new()
+        .title("Peak impact force in the steady regime, each run from rest")
+        .x_label("torque ratio T/Ta")
+        .y_label("peak normal force (k1 eps)")
+        .x_range(sweep.lo, sweep.hi)
+        .y_range(0.0, fmax * 1.05)
+        .scatter(Scatter::new(points).categories(classes, labels).size(1.5))
+        .legend(LegendPosition::TopRight);
+    for &(a, b) in &zoom.regions {
+        let top = sweep.max_force_in(a, b).max(1.0) * 1.08;
+        main = main.mark_region((a, b), (0.0, top), "");
+    }
+    let mut fig = Figure::new(1600, 1150).main_and_row(0.58);
+    fig.push(main.clone());
+    for i in 0..zoom.regions.len() {
+        fig.push(main.enlargement(i)?.legend(LegendPosition::Hidden));
+    }
+    fig.save(stem)?;
+    Ok(())
+}

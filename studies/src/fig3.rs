@@ -1,0 +1,512 @@
+//! The torque sweep behind Figure 3 (peak impact forces) and Figure 4 (impact points).
+//!
+//! For each torque ratio `r_i = lo + (hi - lo) i/(n-1)` the rotor runs from its initial
+//! state (rest by default) to its steady regime ([`crate::steady`]); the peak normal
+//! force and the disk centre of every steady impact are kept.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use integrator::{Method, Settings};
+use store::FileWriter;
+
+use crate::cli::LoadedParams;
+use crate::steady::{Impact, SteadyCriteria, SteadyResult, steady_run};
+use crate::sweep::{self, SweepSpec};
+
+/// Default relative tolerance of the sweep's runs.
+pub const DEFAULT_RTOL: f64 = 1e-9;
+
+/// Default enlarged regions of T/Ta, chosen from the baseline diagram.
+pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,22:28";
+
+const WIDTH: usize = 8;
+
+/// The enlarged regions of the figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Zoom {
+    /// `(lo, hi)` of each region, in T/Ta.
+    pub regions: Vec<(f64, f64)>,
+}
+
+impl Zoom {
+    /// Parse `lo:hi,lo:hi,...`.
+    pub fn parse(s: &str) -> Result<Zoom> {
+        let regions = s
+            .split(',')
+            .map(|part| {
+                let (a, b) = part
+                    .split_once(':')
+                    .with_context(|| format!("--zoom: region {part:?} is not lo:hi"))?;
+                let (a, b): (f64, f64) = (
+                    a.trim()
+                        .parse()
+                        .with_context(|| format!("--zoom: bad number {a:?}"))?,
+                    b.trim()
+                        .parse()
+                        .with_context(|| format!("--zoom: bad number {b:?}"))?,
+                );
+                anyhow::ensure!(a < b, "--zoom: region {part:?} must have lo < hi");
+                Ok((a, b))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Zoom { regions })
+    }
+
+    /// `a=lo:hi,b=lo:hi,...`, as stored in the file.
+    pub fn describe(&self) -> String {
+        self.regions
+            .iter()
+            .enumerate()
+            .map(|(i, (a, b))| format!("{}={a}:{b}", (b'a' + i as u8) as char))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
+/// What the sweep computes.
+#[derive(Clone, Debug)]
+pub struct Fig3Config {
+    /// Lowest torque ratio.
+    pub lo: f64,
+    /// Highest torque ratio.
+    pub hi: f64,
+    /// Number of torque values.
+    pub n: usize,
+    /// Runge-Kutta pair.
+    pub method: Method,
+    /// Integrator settings.
+    pub settings: Settings,
+    /// Transient criterion and steady recording.
+    pub criteria: SteadyCriteria,
+}
+
+impl Fig3Config {
+    /// The torque ratios of the grid.
+    pub fn grid(&self) -> Vec<f64> {
+        (0..self.n)
+            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / (self.n - 1) as f64)
+            .collect()
+    }
+}
+
+/// Status of one run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// The transient criterion was met.
+    Settled = 1,
+    /// Not settled by the time limit: flagged, its last windows recorded anyway.
+    Unsettled = 0,
+    /// The integration failed (the error was reported on stderr).
+    Failed = -1,
+}
+
+/// One torque value's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Torque ratio.
+    pub r: f64,
+    /// Status.
+    pub status: Status,
+    /// Settle time.
+    pub settle_time: f64,
+    /// Length of the recorded steady part.
+    pub duration: f64,
+    /// Mean speed of the steady part.
+    pub mean_speed: f64,
+    /// Largest radius of the steady part.
+    pub max_radius: f64,
+    /// Largest radius of the whole run.
+    pub max_radius_overall: f64,
+    /// Whether the rotor touched the bearing at any time.
+    pub touched: bool,
+    /// Steady impacts.
+    pub impacts: Vec<Impact>,
+}
+
+/// What a dot of the force diagram is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DotClass {
+    /// A pin impact of a settled run.
+    Pin = 0,
+    /// A ring contact of a settled run.
+    Ring = 1,
+    /// Any impact of a run that did not settle by the time limit.
+    Unsettled = 2,
+}
+
+impl DotClass {
+    /// Legend labels, in code order.
+    pub const LABELS: [&str; 3] = [
+        "pin impact",
+        "ring contact",
+        "run not settled by the time limit",
+    ];
+}
+
+/// The whole sweep, in grid order.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    /// Lowest torque ratio.
+    pub lo: f64,
+    /// Highest torque ratio.
+    pub hi: f64,
+    /// One entry per torque value.
+    pub points: Vec<Point>,
+}
+
+/// Where impacts appear along T/Ta.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// Smallest and largest T/Ta with impacts in the steady regime.
+    pub impact_span: Option<(f64, f64)>,
+    /// Smallest and largest T/Ta with any contact, transient included.
+    pub touch_span: Option<(f64, f64)>,
+    /// Runs flagged as not settled.
+    pub unsettled: usize,
+    /// Runs that failed.
+    pub failed: usize,
+}
+
+fn encode(r: f64, res: &Result<SteadyResult>) -> Vec<f64> {
+    match res {
+        Ok(s) => {
+            let status = if s.settled {
+                Status::Settled
+            } else {
+                Status::Unsettled
+            };
+            let mut v = vec![
+                r,
+                status as i64 as f64,
+                s.settle_time,
+                s.duration,
+                s.mean_speed,
+                s.max_radius,
+                f64::from(u8::from(s.ever_touched)),
+                s.max_radius_overall,
+            ];
+            for i in &s.impacts {
+                v.extend_from_slice(&[i.time, i.force, i.u, i.v, i.contact as f64, 0.0, 0.0, 0.0]);
+            }
+            v
+        }
+        Err(_) => vec![
+            r,
+            Status::Failed as i64 as f64,
+            f64::NAN,
+            0.0,
+            f64::NAN,
+            f64::NAN,
+            0.0,
+            f64::NAN,
+        ],
+    }
+}
+
+fn decode(payload: &[f64]) -> Point {
+    let h = &payload[..WIDTH];
+    let status = match h[1] as i64 {
+        1 => Status::Settled,
+        0 => Status::Unsettled,
+        _ => Status::Failed,
+    };
+    let impacts = payload[WIDTH..]
+        .chunks(WIDTH)
+        .map(|row| Impact {
+            time: row[0],
+            force: row[1],
+            u: row[2],
+            v: row[3],
+            contact: row[4] as i64,
+        })
+        .collect();
+    Point {
+        r: h[0],
+        status,
+        settle_time: h[2],
+        duration: h[3],
+        mean_speed: h[4],
+        max_radius: h[5],
+        touched: h[6] != 0.0,
+        max_radius_overall: h[7],
+        impacts,
+    }
+}
+
+/// The journal specification of a sweep writing to `out`.
+pub fn sweep_spec(
+    loaded: &LoadedParams,
+    c: &Fig3Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+) -> SweepSpec {
+    let description = format!(
+        "fig3 v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
+        loaded.params.to_toml(),
+        c.lo,
+        c.hi,
+        c.n,
+        c.method,
+        c.settings,
+        c.criteria
+    );
+    SweepSpec {
+        journal: SweepSpec::journal_for(out),
+        fingerprint: sweep::fingerprint(&description),
+        row_width: WIDTH,
+        label: "fig3".into(),
+        fresh,
+        stop_after,
+        progress: true,
+    }
+}
+
+/// Run the sweep (resuming from the journal next to `out` if there is one).
+pub fn run(
+    loaded: &LoadedParams,
+    c: &Fig3Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+) -> Result<Sweep> {
+    let grid = c.grid();
+    let spec = sweep_spec(loaded, c, out, fresh, stop_after);
+    let payloads = sweep::run(&spec, c.n, |i| {
+        let mut p = loaded.params.clone();
+        p.torque_ratio = grid[i];
+        let res = steady_run(&p, c.method, &c.settings, &c.criteria);
+        if let Err(e) = &res {
+            eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
+        }
+        encode(grid[i], &res)
+    })?;
+    Ok(Sweep {
+        lo: c.lo,
+        hi: c.hi,
+        points: payloads.iter().map(|p| decode(p)).collect(),
+    })
+}
+
+impl Sweep {
+    /// Where impacts appear and stop, and the flagged runs.
+    pub fn summary(&self) -> Summary {
+        let span = |pred: &dyn Fn(&Point) -> bool| {
+            let rs: Vec<f64> = self
+                .points
+                .iter()
+                .filter(|p| pred(p))
+                .map(|p| p.r)
+                .collect();
+            rs.first().map(|a| (*a, *rs.last().unwrap_or(a)))
+        };
+        Summary {
+            impact_span: span(&|p| !p.impacts.is_empty()),
+            touch_span: span(&|p| p.touched),
+            unsettled: self
+                .points
+                .iter()
+                .filter(|p| p.status == Status::Unsettled)
+                .count(),
+            failed: self
+                .points
+                .iter()
+                .filter(|p| p.status == Status::Failed)
+                .count(),
+        }
+    }
+
+    /// `(T/Ta, peak force)` of every steady impact with its class.
+    pub fn force_dots(&self) -> Vec<((f64, f64), DotClass)> {
+        let mut out = Vec::new();
+        for p in &self.points {
+            for i in &p.impacts {
+                let class = match (p.status, i.contact) {
+                    (Status::Settled, c) if c >= 0 => DotClass::Pin,
+                    (Status::Settled, _) => DotClass::Ring,
+                    _ => DotClass::Unsettled,
+                };
+                out.push(((p.r, i.force), class));
+            }
+        }
+        out
+    }
+
+    /// The largest peak force for T/Ta in `[a, b]` (0 if none).
+    pub fn max_force_in(&self, a: f64, b: f64) -> f64 {
+        self.points
+            .iter()
+            .filter(|p| p.r >= a && p.r <= b)
+            .flat_map(|p| p.impacts.iter().map(|i| i.force))
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Write the sweep to `path` (atomically) and return the path written.
+pub fn write(
+    path: &Path,
+    loaded: &LoadedParams,
+    c: &Fig3Config,
+    s: &Sweep,
+    zoom: &Zoom,
+) -> Result<PathBuf> {
+    let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
+    let n = s.points.len();
+    let col = |f: &dyn Fn(&Point) -> f64| s.points.iter().map(f).collect::<Vec<f64>>();
+    let put =
+        |w: &mut FileWriter, name: &str, data: &[f64], unit: &str, desc: &str| -> Result<()> {
+            w.write_f64(name, data, &[data.len()])?;
+            w.set_unit(name, unit, desc)?;
+            Ok(())
+        };
+    put(
+        &mut w,
+        "/sweep/torque_ratio",
+        &col(&|p| p.r),
+        "Ta",
+        "torque ratio T/Ta of each run",
+    )?;
+    w.write_i64(
+        "/sweep/status",
+        &s.points.iter().map(|p| p.status as i64).collect::<Vec<_>>(),
+        &[n],
+    )?;
+    w.set_attr(
+        "/sweep/status",
+        store::schema::ENUM_MAPPING_ATTR,
+        "1=settled,0=not_settled,-1=failed",
+    )?;
+    w.set_attr(
+        "/sweep/status",
+        "description",
+        "transient criterion met (1), not met by the time limit (0), run failed (-1)",
+    )?;
+    put(
+        &mut w,
+        "/sweep/settle_time",
+        &col(&|p| p.settle_time),
+        "1/omega",
+        "end of the transient",
+    )?;
+    put(
+        &mut w,
+        "/sweep/steady_duration",
+        &col(&|p| p.duration),
+        "1/omega",
+        "length of the recorded steady part",
+    )?;
+    put(
+        &mut w,
+        "/sweep/mean_speed",
+        &col(&|p| p.mean_speed),
+        "omega",
+        "mean rotor speed of the steady part",
+    )?;
+    put(
+        &mut w,
+        "/sweep/max_radius",
+        &col(&|p| p.max_radius),
+        "eps",
+        "largest |B| of the steady part",
+    )?;
+    put(
+        &mut w,
+        "/sweep/max_radius_overall",
+        &col(&|p| p.max_radius_overall),
+        "eps",
+        "largest |B| of the whole run",
+    )?;
+    let counts: Vec<i64> = s.points.iter().map(|p| p.impacts.len() as i64).collect();
+    w.write_i64("/sweep/impact_count", &counts, &[n])?;
+    w.set_attr(
+        "/sweep/impact_count",
+        "description",
+        "number of impacts in the steady part",
+    )?;
+    w.write_i64(
+        "/sweep/touched",
+        &s.points
+            .iter()
+            .map(|p| i64::from(p.touched))
+            .collect::<Vec<_>>(),
+        &[n],
+    )?;
+    w.set_attr(
+        "/sweep/touched",
+        "description",
+        "1 if the rotor touched the bearing at any time of the run",
+    )?;
+    let mut offsets = vec![0i64];
+    for c in &counts {
+        offsets.push(offsets.last().copied().unwrap_or(0) + c);
+    }
+    w.write_i64("/impacts/offsets", &offsets, &[n + 1])?;
+    w.set_attr(
+        "/impacts/offsets",
+        "description",
+        "impacts of run i are rows offsets[i]..offsets[i+1]",
+    )?;
+    let all: Vec<(f64, &Impact)> = s
+        .points
+        .iter()
+        .flat_map(|p| p.impacts.iter().map(move |i| (p.r, i)))
+        .collect();
+    let m = all.len();
+    put(
+        &mut w,
+        "/impacts/peak_force",
+        &all.iter().map(|(_, i)| i.force).collect::<Vec<_>>(),
+        "k1 eps",
+        "peak normal force of the contact interval",
+    )?;
+    put(
+        &mut w,
+        "/impacts/torque_ratio",
+        &all.iter().map(|(r, _)| *r).collect::<Vec<_>>(),
+        "Ta",
+        "torque ratio of the run",
+    )?;
+    put(
+        &mut w,
+        "/impacts/time",
+        &all.iter().map(|(_, i)| i.time).collect::<Vec<_>>(),
+        "1/omega",
+        "time of the force peak",
+    )?;
+    let pos: Vec<f64> = all.iter().flat_map(|(_, i)| [i.u, i.v]).collect();
+    w.write_f64("/impacts/position", &pos, &[m, 2])?;
+    w.set_unit(
+        "/impacts/position",
+        "eps",
+        "disk centre (u, v) at the force peak",
+    )?;
+    w.write_i64(
+        "/impacts/contact",
+        &all.iter().map(|(_, i)| i.contact).collect::<Vec<_>>(),
+        &[m],
+    )?;
+    w.set_attr(
+        "/impacts/contact",
+        "description",
+        "contact: pins 0..n_pins-1, ring -1",
+    )?;
+    let sum = s.summary();
+    let (a, b) = sum.impact_span.unwrap_or((f64::NAN, f64::NAN));
+    w.set_attr("/", "impacts_first_torque_ratio", a)?;
+    w.set_attr("/", "impacts_last_torque_ratio", b)?;
+    let (a, b) = sum.touch_span.unwrap_or((f64::NAN, f64::NAN));
+    w.set_attr("/", "contact_first_torque_ratio", a)?;
+    w.set_attr("/", "contact_last_torque_ratio", b)?;
+    w.set_attr("/", "enlargements", zoom.describe())?;
+    let cr = &c.criteria;
+    w.set_attr(
+        "/",
+        "steady_criterion",
+        format!(
+            "windows of {} ; settled when two successive windows agree (speed {}, impact count max({}, {} n), mean peak force {}, radius {}) after tau >= {}; limit {}; {} steady windows recorded",
+            cr.window, cr.speed_tol, cr.count_abs, cr.count_tol, cr.force_tol, cr.radius_tol, cr.min_time, cr.max_time, cr.record_windows
+        ),
+    )?;
+    Ok(w.commit()?)
+}
