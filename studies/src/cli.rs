@@ -82,3 +82,23 @@ pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
     }
     Ok(path)
 }
+
+/// Parse a range `lo:hi` with `lo < hi`.
+pub fn parse_range(s: &str) -> Result<(f64, f64)> {
+    let (a, b) = s
+        .split_once(':')
+        .with_context(|| format!("--range must be lo:hi, got {s:?}"))?;
+    let lo: f64 = a
+        .trim()
+        .parse()
+        .with_context(|| format!("--range: bad lower bound {a:?}"))?;
+    let hi: f64 = b
+        .trim()
+        .parse()
+        .with_context(|| format!("--range: bad upper bound {b:?}"))?;
+    anyhow::ensure!(
+        lo.is_finite() && hi.is_finite() && lo < hi,
+        "--range must have lo < hi, got {lo}:{hi}"
+    );
+    Ok((lo, hi))
+}

@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod fig3;
+pub mod fig6;
 pub mod output;
 pub mod run;
 pub mod steady;

@@ -53,30 +53,11 @@ struct Cli {
     stop_after: Option<usize>,
 }
 
-fn parse_range(s: &str) -> Result<(f64, f64)> {
-    let (a, b) = s
-        .split_once(':')
-        .with_context(|| format!("--range must be lo:hi, got {s:?}"))?;
-    let lo: f64 = a
-        .trim()
-        .parse()
-        .with_context(|| format!("--range: bad lower bound {a:?}"))?;
-    let hi: f64 = b
-        .trim()
-        .parse()
-        .with_context(|| format!("--range: bad upper bound {b:?}"))?;
-    anyhow::ensure!(
-        lo.is_finite() && hi.is_finite() && lo < hi,
-        "--range must have lo < hi, got {lo}:{hi}"
-    );
-    Ok((lo, hi))
-}
-
 fn main() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let (lo, hi) = parse_range(&cli.range)?;
+    let (lo, hi) = studies::cli::parse_range(&cli.range)?;
     let n = if cli.quick { 80 } else { cli.n };
     anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
     let zoom = Zoom::parse(&cli.zoom)?;

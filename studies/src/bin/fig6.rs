@@ -1,0 +1,114 @@
+//! `fig6`: the final mean speed against the torque ratio with the pinned bearing, the
+//! ring alone and no bearing (the paper's Figure 6).
+//!
+//! ```text
+//! cargo run --release -p studies --bin fig6 -- [--n 300] [--range 1:30] [--quick] [--out data/out/fig6.h5]
+//! ```
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use integrator::Method;
+use plot::{Color, Figure, LegendPosition, Panel, Scatter};
+use studies::cli::{CommonArgs, output_path};
+use studies::fig6::{self, Bearing, Fig6Config};
+use studies::run::SolverArgs;
+
+/// Final mean speed with pins, with the ring only, and without any bearing.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Number of torque values.
+    #[arg(long, default_value_t = 300)]
+    n: usize,
+    /// Torque-ratio range `lo:hi`.
+    #[arg(long, default_value = "1:30")]
+    range: String,
+    /// A coarse grid (40 values); overrides --n.
+    #[arg(long)]
+    quick: bool,
+    /// Output file (default data/out/fig6.h5).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Discard a journal left by an interrupted run instead of resuming it.
+    #[arg(long)]
+    fresh: bool,
+    /// Do not draw the figure.
+    #[arg(long)]
+    no_plot: bool,
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    cli.common.init_threads()?;
+    let loaded = cli.common.load_params()?;
+    let (lo, hi) = studies::cli::parse_range(&cli.range)?;
+    let n = if cli.quick { 40 } else { cli.n };
+    anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
+    let path = output_path(cli.out.as_deref(), "fig6")?;
+    let method: Method = cli.solver.method.into();
+    let settings = cli.solver.settings_or(studies::fig3::DEFAULT_RTOL)?;
+    let config = Fig6Config {
+        lo,
+        hi,
+        n,
+        method,
+        settings,
+        criteria: Default::default(),
+    };
+    let start = std::time::Instant::now();
+    let f = fig6::run(&loaded, &config, &path, cli.fresh)?;
+    let written = fig6::write(&path, &loaded, &config, &f)?;
+    if !cli.no_plot {
+        let stem = written.with_extension("");
+        let style = [
+            (
+                Bearing::Pinned,
+                "with pins (and ring)",
+                Color::rgb(30, 80, 200),
+                5.0,
+            ),
+            (
+                Bearing::RingOnly,
+                "ring only (pins removed)",
+                Color::rgb(30, 150, 60),
+                3.5,
+            ),
+            (Bearing::Free, "no bearing", Color::rgb(210, 40, 40), 2.5),
+        ];
+        let mut panel = Panel::new()
+            .title("Final mean speed, each run from rest")
+            .x_label("torque ratio T/Ta")
+            .y_label("mean speed phi' (omega)")
+            .x_range(lo, hi)
+            .legend(LegendPosition::TopLeft);
+        for (b, label, color, size) in style {
+            let pts =
+                f.r.iter()
+                    .zip(&f.speeds[b as usize])
+                    .map(|(r, s)| (*r, s.mean_speed))
+                    .collect();
+            panel = panel.scatter(Scatter::new(pts).color(color).size(size).label(label));
+        }
+        Figure::new(1400, 800)
+            .panel(panel)
+            .save(&stem)
+            .with_context(|| format!("drawing {}", stem.display()))?;
+    }
+    let matches = (0..n).filter(|&i| {
+        let (a, b) = (f.speeds[0][i].mean_speed, f.speeds[2][i].mean_speed);
+        (a - b).abs() <= 1e-3 * b.abs().max(0.1) && f.speeds[0][i].impacts == 0
+    });
+    println!(
+        "fig6: {n} torque values x 3 bearings in {:.1} s; the pinned rotor ends impactless at the free rotor's speed at {} of them -> {}",
+        start.elapsed().as_secs_f64(),
+        matches.count(),
+        written.display()
+    );
+    Ok(())
+}

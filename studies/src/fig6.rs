@@ -1,0 +1,219 @@
+//! The sweep behind Figure 6: the final mean speed against the torque ratio, with the
+//! pinned bearing, with the ring alone (pins removed) and with no bearing at all (the
+//! paper's hypothetical case). Where the pinned rotor's speed equals the free rotor's,
+//! it has reached the impactless circular orbit.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use integrator::{Method, Settings};
+use model::Params;
+
+use crate::cli::LoadedParams;
+use crate::steady::{SteadyCriteria, steady_run};
+use crate::sweep::{self, SweepSpec};
+
+/// The three bearings compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bearing {
+    /// Pins and ring, as in the parameters.
+    Pinned = 0,
+    /// The ring alone (`n_pins = 0`).
+    RingOnly = 1,
+    /// No bearing (`n_pins = 0`, `ring = false`).
+    Free = 2,
+}
+
+impl Bearing {
+    /// All three, in code order.
+    pub const ALL: [Bearing; 3] = [Bearing::Pinned, Bearing::RingOnly, Bearing::Free];
+
+    /// Short name (HDF5 group and legend).
+    pub fn name(self) -> &'static str {
+        match self {
+            Bearing::Pinned => "pinned",
+            Bearing::RingOnly => "ring_only",
+            Bearing::Free => "free",
+        }
+    }
+
+    /// The parameters of this bearing.
+    pub fn apply(self, p: &Params) -> Params {
+        let mut q = p.clone();
+        match self {
+            Bearing::Pinned => {}
+            Bearing::RingOnly => {
+                q.n_pins = 0;
+                q.pin_angles = None;
+            }
+            Bearing::Free => {
+                q.n_pins = 0;
+                q.pin_angles = None;
+                q.ring = false;
+            }
+        }
+        q
+    }
+}
+
+/// What the sweep computes.
+#[derive(Clone, Debug)]
+pub struct Fig6Config {
+    /// Lowest torque ratio.
+    pub lo: f64,
+    /// Highest torque ratio.
+    pub hi: f64,
+    /// Number of torque values.
+    pub n: usize,
+    /// Runge-Kutta pair.
+    pub method: Method,
+    /// Integrator settings.
+    pub settings: Settings,
+    /// Transient criterion.
+    pub criteria: SteadyCriteria,
+}
+
+/// One bearing's result at one torque value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedPoint {
+    /// 1 settled, 0 not settled by the limit, -1 failed.
+    pub status: i64,
+    /// Mean speed of the steady part.
+    pub mean_speed: f64,
+    /// Impacts in the steady part.
+    pub impacts: usize,
+    /// Whether the rotor touched the bearing at any time.
+    pub touched: bool,
+}
+
+/// The sweep: `speeds[b][i]` for bearing `b` at torque `r[i]`.
+#[derive(Clone, Debug)]
+pub struct Fig6 {
+    /// The torque ratios.
+    pub r: Vec<f64>,
+    /// Per bearing (in [`Bearing::ALL`] order), per torque value.
+    pub speeds: [Vec<SpeedPoint>; 3],
+}
+
+const WIDTH: usize = 4;
+
+/// Run the sweep, resuming from the journal next to `out`.
+pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Result<Fig6> {
+    let r: Vec<f64> = (0..c.n)
+        .map(|i| c.lo + (c.hi - c.lo) * i as f64 / (c.n - 1).max(1) as f64)
+        .collect();
+    let description = format!(
+        "fig6 v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
+        loaded.params.to_toml(),
+        c.lo,
+        c.hi,
+        c.n,
+        c.method,
+        c.settings,
+        c.criteria
+    );
+    let spec = SweepSpec {
+        journal: SweepSpec::journal_for(out),
+        fingerprint: sweep::fingerprint(&description),
+        row_width: WIDTH,
+        label: "fig6".into(),
+        fresh,
+        stop_after: None,
+        progress: true,
+    };
+    // One job per (torque, bearing): index i = 3 k + b.
+    let payloads = sweep::run(&spec, 3 * c.n, |i| {
+        let (k, b) = (i / 3, Bearing::ALL[i % 3]);
+        let mut p = b.apply(&loaded.params);
+        p.torque_ratio = r[k];
+        match steady_run(&p, c.method, &c.settings, &c.criteria) {
+            Ok(s) => vec![
+                if s.settled { 1.0 } else { 0.0 },
+                s.mean_speed,
+                s.impacts.len() as f64,
+                f64::from(u8::from(s.ever_touched)),
+            ],
+            Err(e) => {
+                eprintln!("fig6: run at T/Ta = {} ({}) failed: {e:#}", r[k], b.name());
+                vec![-1.0, f64::NAN, 0.0, 0.0]
+            }
+        }
+    })?;
+    let mut speeds: [Vec<SpeedPoint>; 3] = Default::default();
+    for (i, p) in payloads.iter().enumerate() {
+        speeds[i % 3].push(SpeedPoint {
+            status: p[0] as i64,
+            mean_speed: p[1],
+            impacts: p[2] as usize,
+            touched: p[3] != 0.0,
+        });
+    }
+    sweep::finish(&spec)?;
+    Ok(Fig6 { r, speeds })
+}
+
+/// Write the sweep to `path` (atomically).
+pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Result<PathBuf> {
+    let mut w = crate::output::create(path, loaded, c.method, &c.settings)?;
+    let n = f.r.len();
+    w.write_f64("/torque_ratio", &f.r, &[n])?;
+    w.set_unit("/torque_ratio", "Ta", "torque ratio T/Ta")?;
+    for b in Bearing::ALL {
+        let g = format!("/{}", b.name());
+        let s = &f.speeds[b as usize];
+        w.write_f64(
+            &format!("{g}/mean_speed"),
+            &s.iter().map(|p| p.mean_speed).collect::<Vec<_>>(),
+            &[n],
+        )?;
+        w.set_unit(
+            &format!("{g}/mean_speed"),
+            "omega",
+            "mean rotor speed of the steady part",
+        )?;
+        w.write_i64(
+            &format!("{g}/status"),
+            &s.iter().map(|p| p.status).collect::<Vec<_>>(),
+            &[n],
+        )?;
+        w.set_attr(
+            &format!("{g}/status"),
+            store::schema::ENUM_MAPPING_ATTR,
+            "1=settled,0=not_settled,-1=failed",
+        )?;
+        w.write_i64(
+            &format!("{g}/impact_count"),
+            &s.iter().map(|p| p.impacts as i64).collect::<Vec<_>>(),
+            &[n],
+        )?;
+        w.set_attr(
+            &format!("{g}/impact_count"),
+            "description",
+            "impacts in the steady part",
+        )?;
+        w.write_i64(
+            &format!("{g}/touched"),
+            &s.iter().map(|p| i64::from(p.touched)).collect::<Vec<_>>(),
+            &[n],
+        )?;
+        w.set_attr(
+            &format!("{g}/touched"),
+            "description",
+            "1 if the rotor touched the bearing at any time",
+        )?;
+    }
+    // Where the pinned rotor reaches the free rotor's speed: the impactless orbit.
+    let same: Vec<i64> = (0..n)
+        .map(|i| {
+            let (a, b) = (f.speeds[0][i].mean_speed, f.speeds[2][i].mean_speed);
+            i64::from((a - b).abs() <= 1e-3 * b.abs().max(0.1) && f.speeds[0][i].impacts == 0)
+        })
+        .collect();
+    w.write_i64("/pinned_matches_free", &same, &[n])?;
+    w.set_attr(
+        "/pinned_matches_free",
+        "description",
+        "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)",
+    )?;
+    Ok(w.commit()?)
+}
