@@ -510,3 +510,155 @@ pub fn write(
     )?;
     Ok(w.commit()?)
 }
+
+/// Read a sweep back from a file written by [`write`].
+pub fn read(path: &Path) -> Result<Sweep> {
+    let r = store::FileReader::open(path).with_context(|| format!("opening {}", path.display()))?;
+    let f = |name: &str| -> Result<Vec<f64>> {
+        Ok(r.read_f64(name)
+            .with_context(|| format!("{}: {name}", path.display()))?
+            .data)
+    };
+    let i = |name: &str| -> Result<Vec<i64>> {
+        Ok(r.read_i64(name)
+            .with_context(|| format!("{}: {name}", path.display()))?
+            .data)
+    };
+    let (tr, status, settle, dur, speed, rad, rad_all, touched) = (
+        f("/sweep/torque_ratio")?,
+        i("/sweep/status")?,
+        f("/sweep/settle_time")?,
+        f("/sweep/steady_duration")?,
+        f("/sweep/mean_speed")?,
+        f("/sweep/max_radius")?,
+        f("/sweep/max_radius_overall")?,
+        i("/sweep/touched")?,
+    );
+    let offsets = i("/impacts/offsets")?;
+    let (force, time, pos, contact) = (
+        f("/impacts/peak_force")?,
+        f("/impacts/time")?,
+        f("/impacts/position")?,
+        i("/impacts/contact")?,
+    );
+    let n = tr.len();
+    anyhow::ensure!(
+        offsets.len() == n + 1,
+        "{}: /impacts/offsets has {} entries for {n} runs",
+        path.display(),
+        offsets.len()
+    );
+    let points = (0..n)
+        .map(|k| {
+            let impacts = (offsets[k] as usize..offsets[k + 1] as usize)
+                .map(|m| Impact {
+                    time: time[m],
+                    force: force[m],
+                    u: pos[2 * m],
+                    v: pos[2 * m + 1],
+                    contact: contact[m],
+                })
+                .collect();
+            Point {
+                r: tr[k],
+                status: match status[k] {
+                    1 => Status::Settled,
+                    0 => Status::Unsettled,
+                    _ => Status::Failed,
+                },
+                settle_time: settle[k],
+                duration: dur[k],
+                mean_speed: speed[k],
+                max_radius: rad[k],
+                max_radius_overall: rad_all[k],
+                touched: touched[k] != 0,
+                impacts,
+            }
+        })
+        .collect();
+    let (lo, hi) = (
+        tr.first().copied().unwrap_or(0.0),
+        tr.last().copied().unwrap_or(1.0),
+    );
+    Ok(Sweep { lo, hi, points })
+}
+
+/// Tolerances of [`compare`]: what counts as the same steady regime.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance on the mean speed.
+    pub speed_rel: f64,
+    /// Impact counts agree within `max(count_abs, count_rel * max(n))`.
+    pub count_abs: usize,
+    /// See `count_abs`.
+    pub count_rel: f64,
+    /// Relative tolerance on the largest radius and the largest peak force.
+    pub size_rel: f64,
+}
+
+impl Default for Tolerances {
+    /// The settle criterion's own notion of "the same regime": speed 2e-3, impact count
+    /// max(3, 25 %), sizes 5 % (radius) and 25 % (largest peak force, which the
+    /// chaotic runs scatter).
+    fn default() -> Self {
+        Tolerances {
+            speed_rel: 2e-3,
+            count_abs: 3,
+            count_rel: 0.25,
+            size_rel: 0.05,
+        }
+    }
+}
+
+/// Compare a sweep with a reference; every difference beyond tolerance is one line.
+pub fn compare(reference: &Sweep, new: &Sweep, tol: &Tolerances) -> Vec<String> {
+    let mut out = Vec::new();
+    if reference.points.len() != new.points.len() {
+        out.push(format!(
+            "grid: {} torque values in the reference, {} now",
+            reference.points.len(),
+            new.points.len()
+        ));
+        return out;
+    }
+    let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+    for (a, b) in reference.points.iter().zip(&new.points) {
+        let at = format!("T/Ta = {:.4}", a.r);
+        if a.r != b.r {
+            out.push(format!("{at}: grid value differs ({} now)", b.r));
+            continue;
+        }
+        if a.status != b.status {
+            out.push(format!(
+                "{at}: status {:?} in the reference, {:?} now",
+                a.status, b.status
+            ));
+        }
+        if rel(a.mean_speed, b.mean_speed) > tol.speed_rel {
+            out.push(format!(
+                "{at}: mean speed {:.6} in the reference, {:.6} now",
+                a.mean_speed, b.mean_speed
+            ));
+        }
+        let (na, nb) = (a.impacts.len(), b.impacts.len());
+        if na.abs_diff(nb) as f64 > (tol.count_abs as f64).max(tol.count_rel * na.max(nb) as f64) {
+            out.push(format!(
+                "{at}: {na} steady impacts in the reference, {nb} now"
+            ));
+        }
+        if rel(a.max_radius, b.max_radius) > tol.size_rel {
+            out.push(format!(
+                "{at}: largest radius {:.4} in the reference, {:.4} now",
+                a.max_radius, b.max_radius
+            ));
+        }
+        let fa = a.impacts.iter().map(|i| i.force).fold(0.0, f64::max);
+        let fb = b.impacts.iter().map(|i| i.force).fold(0.0, f64::max);
+        if (fa > 0.0 || fb > 0.0) && rel(fa, fb) > 5.0 * tol.size_rel {
+            out.push(format!(
+                "{at}: largest peak force {fa:.2} in the reference, {fb:.2} now"
+            ));
+        }
+    }
+    out
+}

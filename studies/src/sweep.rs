@@ -157,11 +157,11 @@ where
     bar.set_prefix(spec.label.clone());
     bar.set_position(resumed as u64);
     if resumed > 0 {
-        bar.println(format!(
+        eprintln!(
             "{}: resuming, {resumed} of {n} points already in {}",
             spec.label,
             spec.journal.display()
-        ));
+        );
     }
 
     let stop = AtomicBool::new(false);

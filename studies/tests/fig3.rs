@@ -1,0 +1,214 @@
+//! The fig3 sweep as a user runs it: deterministic for any thread count, resumable after
+//! an interruption, reproducing the committed quick reference, refusing bad parameters.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use store::FileReader;
+use studies::fig3;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn fig3_bin() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_fig3"));
+    c.current_dir(workspace_root());
+    c
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+fn run_ok(cmd: &mut Command) -> Output {
+    let out = cmd.output().expect("fig3 runs");
+    assert!(out.status.success(), "fig3 failed: {}", text(&out));
+    out
+}
+
+/// Every dataset of two files, bit for bit.
+fn assert_same_datasets(a: &Path, b: &Path) {
+    let (ra, rb) = (FileReader::open(a).unwrap(), FileReader::open(b).unwrap());
+    let (da, db) = (ra.datasets().unwrap(), rb.datasets().unwrap());
+    assert_eq!(da, db, "the files hold different datasets");
+    assert!(da.len() > 5, "too few datasets: {da:?}");
+    for name in &da {
+        if let Ok(x) = ra.read_f64(name) {
+            let y = rb.read_f64(name).unwrap();
+            assert_eq!(x.shape, y.shape, "{name}: shapes differ");
+            let same = x
+                .data
+                .iter()
+                .zip(&y.data)
+                .all(|(p, q)| p.to_bits() == q.to_bits());
+            assert!(same, "{name}: values differ");
+        } else {
+            assert_eq!(
+                ra.read_i64(name).unwrap().data,
+                rb.read_i64(name).unwrap().data,
+                "{name}: values differ"
+            );
+        }
+    }
+}
+
+/// Six torque values, with impacts in the transient and a mix of steady regimes.
+fn small_sweep(out: &Path) -> Command {
+    let mut c = fig3_bin();
+    c.args([
+        "--params",
+        "data/params/baseline.toml",
+        "--range",
+        "4:10",
+        "--n",
+        "6",
+        "--no-plot",
+        "--out",
+    ])
+    .arg(out);
+    c
+}
+
+#[test]
+fn output_is_identical_for_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("one.h5"), dir.path().join("two.h5"));
+    run_ok(small_sweep(&a).args(["--threads", "1"]));
+    run_ok(small_sweep(&b).args(["--threads", "2"]));
+    assert_same_datasets(&a, &b);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_from_its_journal() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, resumed) = (dir.path().join("whole.h5"), dir.path().join("resumed.h5"));
+    run_ok(&mut small_sweep(&whole));
+    // Interrupt after two points: an error, a journal, and no output file.
+    let out = small_sweep(&resumed)
+        .args(["--stop-after", "2", "--threads", "1"])
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success(),
+        "the interrupted run must fail: {}",
+        text(&out)
+    );
+    let journal = dir.path().join("resumed.h5.journal");
+    assert!(journal.exists(), "the journal must stay for the resume");
+    assert!(
+        !resumed.exists(),
+        "nothing may be written under the final name"
+    );
+    // Resume: the two journaled points are not recomputed, and the result is the same.
+    let out = run_ok(&mut small_sweep(&resumed));
+    assert!(
+        text(&out).contains("resuming, 2 of 6 points"),
+        "{}",
+        text(&out)
+    );
+    assert!(
+        !journal.exists(),
+        "the journal is removed once the output is written"
+    );
+    assert_same_datasets(&whole, &resumed);
+}
+
+#[test]
+fn a_journal_from_another_sweep_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("s.h5");
+    let _ = small_sweep(&out_path)
+        .args(["--stop-after", "1"])
+        .output()
+        .unwrap();
+    let out = small_sweep(&out_path)
+        .args(["--set", "mu=0.2"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("belongs to a different sweep"),
+        "{}",
+        text(&out)
+    );
+}
+
+#[test]
+fn bad_parameters_are_named_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let params = dir.path().join("bad.toml");
+    std::fs::write(&params, "kp = -5.0\nlp = 9.0\n").unwrap();
+    let out_path = dir.path().join("never.h5");
+    let mut cmd = fig3_bin();
+    cmd.args(["--quick", "--no-plot", "--params"])
+        .arg(&params)
+        .arg("--out")
+        .arg(&out_path);
+    let out = cmd.output().unwrap();
+    assert!(!out.status.success());
+    let err = text(&out);
+    assert!(err.contains("kp = -5") && err.contains("lp = 9"), "{err}");
+    assert!(
+        !out_path.exists() && !dir.path().join("never.h5.journal").exists(),
+        "nothing may be written"
+    );
+}
+
+/// CI's reproducibility check: `fig3 --quick` against the committed reference, within
+/// the tolerances of `fig3::Tolerances::default()` (run status exact, mean speed 2e-3
+/// relative, steady impact count within max(3, 25 %), largest radius 5 %, largest peak
+/// force 25 %).
+#[test]
+fn quick_sweep_reproduces_the_committed_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let new = dir.path().join("fig3-quick.h5");
+    run_ok(
+        fig3_bin()
+            .args([
+                "--quick",
+                "--no-plot",
+                "--params",
+                "data/params/baseline.toml",
+                "--out",
+            ])
+            .arg(&new),
+    );
+    let reference = workspace_root().join("data/reference/fig3-quick.h5");
+    let a = fig3::read(&reference).expect("reference readable");
+    let b = fig3::read(&new).expect("new file readable");
+    let diffs = fig3::compare(&a, &b, &fig3::Tolerances::default());
+    assert!(
+        diffs.is_empty(),
+        "fig3 --quick differs from data/reference/fig3-quick.h5 in {} place(s):\n  {}\n\
+         If the change is intended, regenerate the reference:\n  \
+         cargo run --release -p studies --bin fig3 -- --quick --no-plot --params data/params/baseline.toml --out data/reference/fig3-quick.h5",
+        diffs.len(),
+        diffs.join("\n  ")
+    );
+}
+
+/// The comparison itself reports a changed run readably.
+#[test]
+fn comparison_reports_what_differs() {
+    let reference = fig3::read(&workspace_root().join("data/reference/fig3-quick.h5")).unwrap();
+    assert!(fig3::compare(&reference, &reference, &fig3::Tolerances::default()).is_empty());
+    let busy = reference
+        .points
+        .iter()
+        .position(|p| p.impacts.len() > 10)
+        .expect("a run with impacts");
+    let mut changed = reference.clone();
+    changed.points[0].mean_speed *= 1.01;
+    changed.points[busy].impacts.clear();
+    let diffs = fig3::compare(&reference, &changed, &fig3::Tolerances::default());
+    assert!(diffs.iter().any(|d| d.contains("mean speed")), "{diffs:?}");
+    assert!(
+        diffs.iter().any(|d| d.contains("steady impacts")),
+        "{diffs:?}"
+    );
+}
