@@ -1,0 +1,638 @@
+//! Poincare sections, return maps and impact maps.
+//!
+//! A section is the zero set of a smooth function crossed in a chosen direction:
+//!
+//! ```text
+//!     hyperplane:  g(x) = <n, x> - c,                      grad g = n,
+//!     angle:       g(x) = sin((x_i - phi0) / 2),            zero iff x_i = phi0 mod 2 pi,
+//!                  grad g = cos((x_i - phi0) / 2) / 2 e_i,
+//! ```
+//!
+//! and the return map is `P: x_k -> x_{k+1}`, the successive crossings of the section.
+//! The half-angle form of the angle section has simple zeros at `phi0 + 2 pi k` and no
+//! others, so every crossing is a sign change; its sign alternates from one branch to
+//! the next, so the direction (angle increasing or decreasing through `phi0`) is decided
+//! from the sign of `x_i'` at the crossing, not from the sign change of `g`.
+//!
+//! **Design: a wrapper system, not an observer.** [`Sectioned`] is a [`HybridSystem`]
+//! whose events are the inner system's events (indices `0..m`, unchanged) followed by
+//! one event per section (indices `m..m + k`). The section crossings are therefore
+//! located by the integrator's own event machinery, the one that is tested against
+//! analytic crossings, double roots inside a step and tangencies (hidden crossings),
+//! to `Settings::event_time_tol`; an impact and a section crossing at the same instant
+//! are ordered and handled in one place; and [`Variational`](integrator::Variational)
+//! wrapping a `Sectioned` system sees the section events with the identity saltation
+//! (no reset, same field on both sides), so the state-transition matrix is untouched.
+//! The price is one step cut and restart per crossing, small against the tens of steps
+//! between returns. A dense-output observer with its own root finder would save the
+//! restarts but duplicate (and risk diverging from) the integrator's event location.
+//!
+//! **Polishing.** The integrator returns the state on the far side of the crossing, at
+//! most `event_time_tol * max(1, |t|)` past it. Each recorded crossing is moved onto the
+//! section by one Newton step along the flow,
+//!
+//! ```text
+//!     t_c = t - g(x) / g'(x),      x_c = x - f(x) g(x) / g'(x),      g' = grad g . f,
+//! ```
+//!
+//! which leaves an error of order `(g / g')^2 |f'|`, far below the integration error.
+
+use std::collections::VecDeque;
+use std::f64::consts::PI;
+
+use integrator::{
+    Direction, EventAction, HybridSystem, Integrator, Method, Settings, StepOutcome, TangentSystem,
+};
+
+use crate::error::Error;
+
+/// A Poincare section: a hyperplane or an angle, with the direction of the crossings
+/// that count.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Section {
+    /// `<normal, x> = offset`; `normal` may be shorter than the state (missing components
+    /// are zero), so a section on `x` also works on the augmented state `[x; Phi]`.
+    /// [`Direction::Rising`] means `<normal, x>` increasing through `offset`.
+    Hyperplane {
+        /// The normal `n`.
+        normal: Vec<f64>,
+        /// The offset `c`.
+        offset: f64,
+        /// Which crossings count.
+        direction: Direction,
+    },
+    /// `x[index] mod 2 pi = phase`. [`Direction::Rising`] means the angle increasing
+    /// through `phase` (the usual choice for a spinning rotor, whose angle is state 4).
+    Angle {
+        /// Index of the angle in the state.
+        index: usize,
+        /// The phase `phi0`.
+        phase: f64,
+        /// Which crossings count.
+        direction: Direction,
+    },
+}
+
+impl Section {
+    /// The hyperplane `<normal, x> = offset`.
+    pub fn hyperplane(normal: Vec<f64>, offset: f64, direction: Direction) -> Result<Self, Error> {
+        if let Some(&value) = normal.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                name: "section normal component",
+                value,
+            });
+        }
+        if !offset.is_finite() {
+            return Err(Error::NonFinite {
+                name: "section offset",
+                value: offset,
+            });
+        }
+        let norm = normal.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            return Err(Error::ZeroNormal { norm });
+        }
+        Ok(Section::Hyperplane {
+            normal,
+            offset,
+            direction,
+        })
+    }
+
+    /// The coordinate section `x[index] = value`.
+    pub fn coordinate(
+        index: usize,
+        value: f64,
+        dim: usize,
+        direction: Direction,
+    ) -> Result<Self, Error> {
+        if index >= dim {
+            return Err(Error::IndexOutOfRange {
+                name: "section coordinate",
+                index,
+                dim,
+            });
+        }
+        let mut normal = vec![0.0; index + 1];
+        normal[index] = 1.0;
+        Self::hyperplane(normal, value, direction)
+    }
+
+    /// The angle section `x[index] mod 2 pi = phase`.
+    pub fn angle(index: usize, phase: f64, direction: Direction) -> Result<Self, Error> {
+        if !phase.is_finite() {
+            return Err(Error::NonFinite {
+                name: "angle section phase",
+                value: phase,
+            });
+        }
+        Ok(Section::Angle {
+            index,
+            phase,
+            direction,
+        })
+    }
+
+    /// Checks the section against a state dimension.
+    pub fn check(&self, dim: usize) -> Result<(), Error> {
+        match self {
+            Section::Hyperplane { normal, .. } if normal.len() > dim => Err(Error::NormalLength {
+                dim,
+                got: normal.len(),
+            }),
+            Section::Angle { index, .. } if *index >= dim => Err(Error::IndexOutOfRange {
+                name: "angle section",
+                index: *index,
+                dim,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The section function `g(x)`.
+    pub fn value(&self, x: &[f64]) -> f64 {
+        match self {
+            Section::Hyperplane { normal, offset, .. } => {
+                normal.iter().zip(x).map(|(n, v)| n * v).sum::<f64>() - offset
+            }
+            Section::Angle { index, phase, .. } => (0.5 * (x[*index] - phase)).sin(),
+        }
+    }
+
+    /// The rate `g' = grad g . dx` along the field value `dx`.
+    pub fn rate(&self, x: &[f64], dx: &[f64]) -> f64 {
+        match self {
+            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(n, v)| n * v).sum(),
+            Section::Angle { index, phase, .. } => {
+                0.5 * (0.5 * (x[*index] - phase)).cos() * dx[*index]
+            }
+        }
+    }
+
+    /// The gradient `grad g(x)`, written into `grad` (length `dim`).
+    pub fn gradient(&self, x: &[f64], grad: &mut [f64]) {
+        grad.fill(0.0);
+        match self {
+            Section::Hyperplane { normal, .. } => grad[..normal.len()].copy_from_slice(normal),
+            Section::Angle { index, phase, .. } => {
+                grad[*index] = 0.5 * (0.5 * (x[*index] - phase)).cos();
+            }
+        }
+    }
+
+    /// The direction handed to the integrator for this section's event function.
+    fn event_direction(&self) -> Direction {
+        match self {
+            Section::Hyperplane { direction, .. } => *direction,
+            Section::Angle { .. } => Direction::Either,
+        }
+    }
+
+    /// Whether a located crossing with field value `dx` counts (angle sections filter
+    /// their direction here; hyperplanes were filtered by the integrator).
+    fn accepts(&self, dx: &[f64]) -> bool {
+        match self {
+            Section::Hyperplane { .. } => true,
+            Section::Angle {
+                index, direction, ..
+            } => match direction {
+                Direction::Rising => dx[*index] > 0.0,
+                Direction::Falling => dx[*index] < 0.0,
+                Direction::Either => true,
+            },
+        }
+    }
+}
+
+/// One crossing of a section: the time and the state on the section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPoint {
+    /// Which section (index into the sections of [`Sectioned`]).
+    pub section: usize,
+    /// Crossing time (polished by one Newton step, see the module docs).
+    pub t: f64,
+    /// State at the crossing (polished).
+    pub x: Vec<f64>,
+}
+
+/// One recorded event of the inner system (a point of the impact map).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventPoint {
+    /// The inner event index.
+    pub event: usize,
+    /// Event time, as located by the integrator (far side of the crossing).
+    pub t: f64,
+    /// The located state before the reset.
+    pub x_before: Vec<f64>,
+    /// The state after the inner system handled every event of this switching time.
+    pub x_after: Vec<f64>,
+}
+
+/// A [`HybridSystem`] with Poincare sections added to its events, recording crossings
+/// and (optionally) the inner system's events of chosen indices.
+///
+/// Event indices `0..m` are the inner system's (unchanged), `m + k` is section `k`.
+/// Forwards [`TangentSystem`] with the identity saltation for section events, so
+/// `Variational<Sectioned<S>>` integrates the tangent flow across sections exactly, and
+/// `Sectioned<Variational<S>>` records `[x; Phi]` at the crossings.
+#[derive(Clone, Debug)]
+pub struct Sectioned<S> {
+    inner: S,
+    m: usize,
+    sections: Vec<Section>,
+    record: Vec<bool>,
+    crossings: Vec<SectionPoint>,
+    events: Vec<EventPoint>,
+    dx: Vec<f64>,
+    x_before: Vec<f64>,
+}
+
+impl<S: HybridSystem> Sectioned<S> {
+    /// Wraps `inner` with `sections` (checked against `inner.dim()`).
+    pub fn new(inner: S, sections: Vec<Section>) -> Result<Self, Error> {
+        let n = inner.dim();
+        for s in &sections {
+            s.check(n)?;
+        }
+        let m = inner.n_events();
+        Ok(Sectioned {
+            inner,
+            m,
+            sections,
+            record: vec![false; m],
+            crossings: Vec::new(),
+            events: Vec::new(),
+            dx: vec![0.0; n],
+            x_before: vec![0.0; n],
+        })
+    }
+
+    /// Also records the inner events of the given indices (the impact map).
+    pub fn with_recorded_events(mut self, events: &[usize]) -> Result<Self, Error> {
+        for &i in events {
+            if i >= self.m {
+                return Err(Error::EventIndex {
+                    index: i,
+                    n_events: self.m,
+                });
+            }
+            self.record[i] = true;
+        }
+        Ok(self)
+    }
+
+    /// The sections.
+    pub fn sections(&self) -> &[Section] {
+        &self.sections
+    }
+
+    /// The event index of section `k` (`inner.n_events() + k`).
+    pub fn section_event(&self, k: usize) -> usize {
+        self.m + k
+    }
+
+    /// The crossings recorded so far, in time order.
+    pub fn crossings(&self) -> &[SectionPoint] {
+        &self.crossings
+    }
+
+    /// The inner events recorded so far, in time order.
+    pub fn recorded_events(&self) -> &[EventPoint] {
+        &self.events
+    }
+
+    /// Takes the recorded crossings out, leaving the record empty.
+    pub fn take_crossings(&mut self) -> Vec<SectionPoint> {
+        std::mem::take(&mut self.crossings)
+    }
+
+    /// Takes the recorded inner events out, leaving the record empty.
+    pub fn take_recorded_events(&mut self) -> Vec<EventPoint> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// The inner system.
+    pub fn inner(&self) -> &S {
+        &self.inner
+    }
+
+    /// The inner system, mutably (its number of events must not change).
+    pub fn inner_mut(&mut self) -> &mut S {
+        &mut self.inner
+    }
+
+    /// Gives the inner system back.
+    pub fn into_inner(self) -> S {
+        self.inner
+    }
+
+    /// Number of leading entries of the increasing list `fired` that are inner events.
+    fn inner_prefix(&self, fired: &[usize]) -> usize {
+        fired.iter().take_while(|&&i| i < self.m).count()
+    }
+}
+
+impl<S: HybridSystem> HybridSystem for Sectioned<S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+
+    fn n_events(&self) -> usize {
+        self.m + self.sections.len()
+    }
+
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.inner.rhs(t, x, dx);
+    }
+
+    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+        let (gi, gs) = g.split_at_mut(self.m);
+        self.inner.events(t, x, gi);
+        for (s, g) in self.sections.iter().zip(gs) {
+            *g = s.value(x);
+        }
+    }
+
+    fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+        let (gi, gs) = dg.split_at_mut(self.m);
+        self.inner.event_rates(t, x, dx, gi);
+        for (s, g) in self.sections.iter().zip(gs) {
+            *g = s.rate(x, dx);
+        }
+    }
+
+    fn direction(&self, i: usize) -> Direction {
+        if i < self.m {
+            self.inner.direction(i)
+        } else {
+            self.sections[i - self.m].event_direction()
+        }
+    }
+
+    fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
+        let p = self.inner_prefix(fired);
+        // Section crossings first, on the located state (before any reset).
+        if p < fired.len() {
+            self.inner.rhs(t, x, &mut self.dx);
+            for &i in &fired[p..] {
+                let s = &self.sections[i - self.m];
+                if !s.accepts(&self.dx) {
+                    continue;
+                }
+                let rate = s.rate(x, &self.dx);
+                let shift = if rate != 0.0 && rate.is_finite() {
+                    s.value(x) / rate
+                } else {
+                    0.0
+                };
+                let xc = x.iter().zip(&self.dx).map(|(v, f)| v - f * shift).collect();
+                self.crossings.push(SectionPoint {
+                    section: i - self.m,
+                    t: t - shift,
+                    x: xc,
+                });
+            }
+        }
+        if p == 0 {
+            return EventAction::Continue;
+        }
+        let inner_fired = &fired[..p];
+        let record = inner_fired.iter().any(|&i| self.record[i]);
+        if record {
+            self.x_before.copy_from_slice(x);
+        }
+        let action = self.inner.on_events(t, x, inner_fired);
+        if record {
+            for &i in inner_fired.iter().filter(|&&i| self.record[i]) {
+                self.events.push(EventPoint {
+                    event: i,
+                    t,
+                    x_before: self.x_before.clone(),
+                    x_after: x.to_vec(),
+                });
+            }
+        }
+        action
+    }
+}
+
+impl<S: TangentSystem> TangentSystem for Sectioned<S> {
+    fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
+        self.inner.jvp(t, x, v, out);
+    }
+
+    fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {
+        if i < self.m {
+            self.inner.event_gradient(i, t, x, grad);
+        } else {
+            self.sections[i - self.m].gradient(x, grad);
+        }
+    }
+
+    fn reset_jacobian(&self, t: f64, x_minus: &[f64], fired: &[usize], jac: &mut [f64]) -> bool {
+        let p = self.inner_prefix(fired);
+        if p == 0 {
+            return false;
+        }
+        self.inner.reset_jacobian(t, x_minus, &fired[..p], jac)
+    }
+}
+
+/// Takes one step of `it` towards `t_end`; `Ok(false)` once the integration is over.
+fn advance<S: HybridSystem>(it: &mut Integrator<Sectioned<S>>, t_end: f64) -> Result<bool, Error> {
+    if it.t() >= t_end {
+        return Ok(false);
+    }
+    match it.step(t_end)? {
+        StepOutcome::Step { .. } | StepOutcome::Events { .. } => Ok(true),
+        StepOutcome::ReachedStop { .. } | StepOutcome::Terminated { .. } => Ok(false),
+    }
+}
+
+fn check_t_end(t_end: f64) -> Result<(), Error> {
+    if t_end.is_nan() {
+        return Err(Error::NonFinite {
+            name: "t_end",
+            value: t_end,
+        });
+    }
+    Ok(())
+}
+
+/// An iterator over the successive crossings of one section (the return map), driving
+/// an [`Integrator`] of a [`Sectioned`] system until `t_end`.
+///
+/// Yields `Ok(SectionPoint)` in time order, `Err` once if the integration fails, then
+/// `None`. Crossings of the other sections are discarded.
+#[derive(Debug)]
+pub struct ReturnMap<S: HybridSystem> {
+    it: Integrator<Sectioned<S>>,
+    section: usize,
+    t_end: f64,
+    queue: VecDeque<SectionPoint>,
+    running: bool,
+}
+
+impl<S: HybridSystem> ReturnMap<S> {
+    /// The return map of `section` for `system` from `(t0, x0)`, integrated up to `t_end`.
+    pub fn new(
+        system: S,
+        section: Section,
+        method: Method,
+        settings: Settings,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) -> Result<Self, Error> {
+        let sys = Sectioned::new(system, vec![section])?;
+        let it = Integrator::new(sys, method, settings, t0, x0)?;
+        Self::from_integrator(it, 0, t_end)
+    }
+
+    /// The return map of section `section` of an existing integrator of a [`Sectioned`]
+    /// system (crossings already recorded are yielded first).
+    pub fn from_integrator(
+        it: Integrator<Sectioned<S>>,
+        section: usize,
+        t_end: f64,
+    ) -> Result<Self, Error> {
+        let count = it.system().sections.len();
+        if section >= count {
+            return Err(Error::SectionIndex {
+                index: section,
+                count,
+            });
+        }
+        check_t_end(t_end)?;
+        Ok(ReturnMap {
+            it,
+            section,
+            t_end,
+            queue: VecDeque::new(),
+            running: true,
+        })
+    }
+
+    /// The integrator (its time, state, statistics, system).
+    pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
+        &self.it
+    }
+
+    /// Gives the integrator back.
+    pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
+        self.it
+    }
+
+    fn pull(&mut self) {
+        if !self.it.system().crossings.is_empty() {
+            let k = self.section;
+            let sys = self.it.system_mut();
+            self.queue
+                .extend(sys.crossings.drain(..).filter(|p| p.section == k));
+        }
+    }
+}
+
+impl<S: HybridSystem> Iterator for ReturnMap<S> {
+    type Item = Result<SectionPoint, Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            self.pull();
+            if let Some(p) = self.queue.pop_front() {
+                return Some(Ok(p));
+            }
+            if !self.running {
+                return None;
+            }
+            match advance(&mut self.it, self.t_end) {
+                Ok(r) => self.running = r,
+                Err(e) => {
+                    self.running = false;
+                    return Some(Err(e));
+                }
+            }
+        }
+    }
+}
+
+/// An iterator over the recorded inner events (the impact map): the states at every
+/// event of the chosen indices, until `t_end`.
+#[derive(Debug)]
+pub struct ImpactMap<S: HybridSystem> {
+    it: Integrator<Sectioned<S>>,
+    t_end: f64,
+    queue: VecDeque<EventPoint>,
+    running: bool,
+}
+
+impl<S: HybridSystem> ImpactMap<S> {
+    /// The impact map of the inner events `events` of `system` from `(t0, x0)` to `t_end`.
+    pub fn new(
+        system: S,
+        events: &[usize],
+        method: Method,
+        settings: Settings,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) -> Result<Self, Error> {
+        check_t_end(t_end)?;
+        let sys = Sectioned::new(system, Vec::new())?.with_recorded_events(events)?;
+        let it = Integrator::new(sys, method, settings, t0, x0)?;
+        Ok(ImpactMap {
+            it,
+            t_end,
+            queue: VecDeque::new(),
+            running: true,
+        })
+    }
+
+    /// The integrator (its time, state, statistics, system).
+    pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
+        &self.it
+    }
+
+    /// Gives the integrator back.
+    pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
+        self.it
+    }
+}
+
+impl<S: HybridSystem> Iterator for ImpactMap<S> {
+    type Item = Result<EventPoint, Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            if !self.it.system().events.is_empty() {
+                let sys = self.it.system_mut();
+                self.queue.extend(sys.events.drain(..));
+            }
+            if let Some(p) = self.queue.pop_front() {
+                return Some(Ok(p));
+            }
+            if !self.running {
+                return None;
+            }
+            match advance(&mut self.it, self.t_end) {
+                Ok(r) => self.running = r,
+                Err(e) => {
+                    self.running = false;
+                    return Some(Err(e));
+                }
+            }
+        }
+    }
+}
+
+/// Wraps an angle into `[0, 2 pi)`.
+pub fn wrap_angle(a: f64) -> f64 {
+    let w = a.rem_euclid(2.0 * PI);
+    if w >= 2.0 * PI { 0.0 } else { w }
+}
+
+/// Wraps an angle difference into `(-pi, pi]`.
+pub fn wrap_difference(d: f64) -> f64 {
+    let w = wrap_angle(d + PI) - PI;
+    if w <= -PI { w + 2.0 * PI } else { w }
+}
