@@ -1,18 +1,21 @@
 //! Poincare sections, return maps and impact maps.
 //!
-//! A section is the zero set of a smooth function crossed in a chosen direction:
+//! A section is the zero set of a function crossed in a chosen direction, and the return
+//! map is `P: x_k -> x_{k+1}`, the successive crossings of the section:
 //!
 //! ```text
-//!     hyperplane:  g(x) = <n, x> - c,                      grad g = n,
-//!     angle:       g(x) = sin((x_i - phi0) / 2),            zero iff x_i = phi0 mod 2 pi,
-//!                  grad g = cos((x_i - phi0) / 2) / 2 e_i,
+//!     hyperplane:  g(x) = <n, x> - c,                          grad g = n,
+//!     angle:       x_i = phi0 + 2 pi k,  located with the pair
+//!                  g_up(x) = x_i - (phi0 + 2 pi (k + 1))  (rising),
+//!                  g_down(x) = x_i - (phi0 + 2 pi k)      (falling),
 //! ```
 //!
-//! and the return map is `P: x_k -> x_{k+1}`, the successive crossings of the section.
-//! The half-angle form of the angle section has simple zeros at `phi0 + 2 pi k` and no
-//! others, so every crossing is a sign change; its sign alternates from one branch to
-//! the next, so the direction (angle increasing or decreasing through `phi0`) is decided
-//! from the sign of `x_i'` at the crossing, not from the sign change of `g`.
+//! where the branch `k = floor((x_i - phi0) / 2 pi)` is held by the wrapper and moved by
+//! one at each crossing. The angle's event functions are therefore linear in the state:
+//! a periodic event function such as `sin(x_i - phi0)` has many zeros inside one long
+//! step when the dynamics do not limit the step size (free flight of an impact
+//! oscillator is a polynomial, integrated exactly in huge steps), and a sign test then
+//! misses crossings; a linear function has exactly one root per branch boundary.
 //!
 //! **Design: a wrapper system, not an observer.** [`Sectioned`] is a [`HybridSystem`]
 //! whose events are the inner system's events (indices `0..m`, unchanged) followed by
@@ -149,59 +152,45 @@ impl Section {
         }
     }
 
-    /// The section function `g(x)`.
-    pub fn value(&self, x: &[f64]) -> f64 {
+    /// Whether crossings in the direction `d` (of the section function, or of the angle)
+    /// count.
+    fn accepts(&self, d: Direction) -> bool {
+        let own = match self {
+            Section::Hyperplane { direction, .. } | Section::Angle { direction, .. } => *direction,
+        };
+        own == Direction::Either || own == d
+    }
+
+    /// Number of event functions this section needs (1 for a hyperplane, 2 for an angle).
+    fn n_slots(&self) -> usize {
         match self {
-            Section::Hyperplane { normal, offset, .. } => {
-                normal.iter().zip(x).map(|(n, v)| n * v).sum::<f64>() - offset
-            }
-            Section::Angle { index, phase, .. } => (0.5 * (x[*index] - phase)).sin(),
+            Section::Hyperplane { .. } => 1,
+            Section::Angle { .. } => 2,
         }
     }
 
-    /// The rate `g' = grad g . dx` along the field value `dx`.
-    pub fn rate(&self, x: &[f64], dx: &[f64]) -> f64 {
+    /// The branch `k = floor((x_i - phi0) / 2 pi)` of an angle section at `x` (0 for a
+    /// hyperplane).
+    fn branch(&self, x: &[f64]) -> f64 {
         match self {
-            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(n, v)| n * v).sum(),
-            Section::Angle { index, phase, .. } => {
-                0.5 * (0.5 * (x[*index] - phase)).cos() * dx[*index]
-            }
+            Section::Hyperplane { .. } => 0.0,
+            Section::Angle { index, phase, .. } => ((x[*index] - phase) / (2.0 * PI)).floor(),
         }
     }
+}
 
-    /// The gradient `grad g(x)`, written into `grad` (length `dim`).
-    pub fn gradient(&self, x: &[f64], grad: &mut [f64]) {
-        grad.fill(0.0);
-        match self {
-            Section::Hyperplane { normal, .. } => grad[..normal.len()].copy_from_slice(normal),
-            Section::Angle { index, phase, .. } => {
-                grad[*index] = 0.5 * (0.5 * (x[*index] - phase)).cos();
-            }
-        }
-    }
+/// Which event function of a section an event index stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SlotKind {
+    Plane,
+    Up,
+    Down,
+}
 
-    /// The direction handed to the integrator for this section's event function.
-    fn event_direction(&self) -> Direction {
-        match self {
-            Section::Hyperplane { direction, .. } => *direction,
-            Section::Angle { .. } => Direction::Either,
-        }
-    }
-
-    /// Whether a located crossing with field value `dx` counts (angle sections filter
-    /// their direction here; hyperplanes were filtered by the integrator).
-    fn accepts(&self, dx: &[f64]) -> bool {
-        match self {
-            Section::Hyperplane { .. } => true,
-            Section::Angle {
-                index, direction, ..
-            } => match direction {
-                Direction::Rising => dx[*index] > 0.0,
-                Direction::Falling => dx[*index] < 0.0,
-                Direction::Either => true,
-            },
-        }
-    }
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Slot {
+    section: usize,
+    kind: SlotKind,
 }
 
 /// One crossing of a section: the time and the state on the section.
@@ -231,15 +220,22 @@ pub struct EventPoint {
 /// A [`HybridSystem`] with Poincare sections added to its events, recording crossings
 /// and (optionally) the inner system's events of chosen indices.
 ///
-/// Event indices `0..m` are the inner system's (unchanged), `m + k` is section `k`.
-/// Forwards [`TangentSystem`] with the identity saltation for section events, so
-/// `Variational<Sectioned<S>>` integrates the tangent flow across sections exactly, and
-/// `Sectioned<Variational<S>>` records `[x; Phi]` at the crossings.
+/// Event indices `0..m` are the inner system's (unchanged); the sections' event
+/// functions follow (one per hyperplane, two per angle section). Forwards
+/// [`TangentSystem`] with the identity saltation for section events (no reset, the same
+/// field on both sides), so `Variational<Sectioned<S>>` integrates the tangent flow
+/// across sections exactly, and `Sectioned<Variational<S>>` records `[x; Phi]` at the
+/// crossings.
+///
+/// The angle sections' branches are set from the state given to [`Sectioned::new`];
+/// after restarting an integrator from an unrelated state, call [`Sectioned::sync`].
 #[derive(Clone, Debug)]
 pub struct Sectioned<S> {
     inner: S,
     m: usize,
     sections: Vec<Section>,
+    slots: Vec<Slot>,
+    branches: Vec<f64>,
     record: Vec<bool>,
     crossings: Vec<SectionPoint>,
     events: Vec<EventPoint>,
@@ -248,23 +244,53 @@ pub struct Sectioned<S> {
 }
 
 impl<S: HybridSystem> Sectioned<S> {
-    /// Wraps `inner` with `sections` (checked against `inner.dim()`).
-    pub fn new(inner: S, sections: Vec<Section>) -> Result<Self, Error> {
+    /// Wraps `inner` with `sections` (checked against `inner.dim()`), the angle
+    /// sections' branches set from the initial state `x0`.
+    pub fn new(inner: S, sections: Vec<Section>, x0: &[f64]) -> Result<Self, Error> {
         let n = inner.dim();
+        if x0.len() != n {
+            return Err(Error::StateLength {
+                expected: n,
+                got: x0.len(),
+            });
+        }
         for s in &sections {
             s.check(n)?;
         }
         let m = inner.n_events();
-        Ok(Sectioned {
+        let slots = sections
+            .iter()
+            .enumerate()
+            .flat_map(|(k, s)| {
+                let kinds: &[SlotKind] = match s.n_slots() {
+                    1 => &[SlotKind::Plane],
+                    _ => &[SlotKind::Up, SlotKind::Down],
+                };
+                kinds.iter().map(move |&kind| Slot { section: k, kind })
+            })
+            .collect();
+        let mut w = Sectioned {
             inner,
             m,
+            branches: vec![0.0; sections.len()],
             sections,
+            slots,
             record: vec![false; m],
             crossings: Vec::new(),
             events: Vec::new(),
             dx: vec![0.0; n],
             x_before: vec![0.0; n],
-        })
+        };
+        w.sync(x0);
+        Ok(w)
+    }
+
+    /// Resets the angle sections' branches to those of the state `x` (after restarting
+    /// an integrator of this system from a state not reached by integration).
+    pub fn sync(&mut self, x: &[f64]) {
+        for (b, s) in self.branches.iter_mut().zip(&self.sections) {
+            *b = s.branch(x);
+        }
     }
 
     /// Also records the inner events of the given indices (the impact map).
@@ -284,11 +310,6 @@ impl<S: HybridSystem> Sectioned<S> {
     /// The sections.
     pub fn sections(&self) -> &[Section] {
         &self.sections
-    }
-
-    /// The event index of section `k` (`inner.n_events() + k`).
-    pub fn section_event(&self, k: usize) -> usize {
-        self.m + k
     }
 
     /// The crossings recorded so far, in time order.
@@ -330,6 +351,27 @@ impl<S: HybridSystem> Sectioned<S> {
     fn inner_prefix(&self, fired: &[usize]) -> usize {
         fired.iter().take_while(|&&i| i < self.m).count()
     }
+
+    /// Value of the event function of `slot` at `x`.
+    fn slot_value(&self, slot: Slot, x: &[f64]) -> f64 {
+        match (&self.sections[slot.section], slot.kind) {
+            (Section::Hyperplane { normal, offset, .. }, _) => {
+                normal.iter().zip(x).map(|(n, v)| n * v).sum::<f64>() - offset
+            }
+            (Section::Angle { index, phase, .. }, kind) => {
+                let k = self.branches[slot.section] + if kind == SlotKind::Up { 1.0 } else { 0.0 };
+                x[*index] - (phase + 2.0 * PI * k)
+            }
+        }
+    }
+
+    /// Rate of the event function of `slot` along the field value `dx`.
+    fn slot_rate(&self, slot: Slot, dx: &[f64]) -> f64 {
+        match &self.sections[slot.section] {
+            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(n, v)| n * v).sum(),
+            Section::Angle { index, .. } => dx[*index],
+        }
+    }
 }
 
 impl<S: HybridSystem> HybridSystem for Sectioned<S> {
@@ -338,7 +380,7 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
     }
 
     fn n_events(&self) -> usize {
-        self.m + self.sections.len()
+        self.m + self.slots.len()
     }
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
@@ -348,24 +390,28 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
     fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
         let (gi, gs) = g.split_at_mut(self.m);
         self.inner.events(t, x, gi);
-        for (s, g) in self.sections.iter().zip(gs) {
-            *g = s.value(x);
+        for (&slot, g) in self.slots.iter().zip(gs) {
+            *g = self.slot_value(slot, x);
         }
     }
 
     fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
         let (gi, gs) = dg.split_at_mut(self.m);
         self.inner.event_rates(t, x, dx, gi);
-        for (s, g) in self.sections.iter().zip(gs) {
-            *g = s.rate(x, dx);
+        for (&slot, g) in self.slots.iter().zip(gs) {
+            *g = self.slot_rate(slot, dx);
         }
     }
 
     fn direction(&self, i: usize) -> Direction {
         if i < self.m {
-            self.inner.direction(i)
-        } else {
-            self.sections[i - self.m].event_direction()
+            return self.inner.direction(i);
+        }
+        let slot = self.slots[i - self.m];
+        match (&self.sections[slot.section], slot.kind) {
+            (Section::Hyperplane { direction, .. }, _) => *direction,
+            (_, SlotKind::Up) => Direction::Rising,
+            (_, _) => Direction::Falling,
         }
     }
 
@@ -375,19 +421,31 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
         if p < fired.len() {
             self.inner.rhs(t, x, &mut self.dx);
             for &i in &fired[p..] {
-                let s = &self.sections[i - self.m];
-                if !s.accepts(&self.dx) {
+                let slot = self.slots[i - self.m];
+                let g = self.slot_value(slot, x);
+                let rate = self.slot_rate(slot, &self.dx);
+                let way = match slot.kind {
+                    SlotKind::Up => Direction::Rising,
+                    SlotKind::Down => Direction::Falling,
+                    SlotKind::Plane if rate >= 0.0 => Direction::Rising,
+                    SlotKind::Plane => Direction::Falling,
+                };
+                match slot.kind {
+                    SlotKind::Up => self.branches[slot.section] += 1.0,
+                    SlotKind::Down => self.branches[slot.section] -= 1.0,
+                    SlotKind::Plane => {}
+                }
+                if !self.sections[slot.section].accepts(way) {
                     continue;
                 }
-                let rate = s.rate(x, &self.dx);
                 let shift = if rate != 0.0 && rate.is_finite() {
-                    s.value(x) / rate
+                    g / rate
                 } else {
                     0.0
                 };
                 let xc = x.iter().zip(&self.dx).map(|(v, f)| v - f * shift).collect();
                 self.crossings.push(SectionPoint {
-                    section: i - self.m,
+                    section: slot.section,
                     t: t - shift,
                     x: xc,
                 });
@@ -423,9 +481,12 @@ impl<S: TangentSystem> TangentSystem for Sectioned<S> {
 
     fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {
         if i < self.m {
-            self.inner.event_gradient(i, t, x, grad);
-        } else {
-            self.sections[i - self.m].gradient(x, grad);
+            return self.inner.event_gradient(i, t, x, grad);
+        }
+        grad.fill(0.0);
+        match &self.sections[self.slots[i - self.m].section] {
+            Section::Hyperplane { normal, .. } => grad[..normal.len()].copy_from_slice(normal),
+            Section::Angle { index, .. } => grad[*index] = 1.0,
         }
     }
 
@@ -484,7 +545,7 @@ impl<S: HybridSystem> ReturnMap<S> {
         x0: &[f64],
         t_end: f64,
     ) -> Result<Self, Error> {
-        let sys = Sectioned::new(system, vec![section])?;
+        let sys = Sectioned::new(system, vec![section], x0)?;
         let it = Integrator::new(sys, method, settings, t0, x0)?;
         Self::from_integrator(it, 0, t_end)
     }
@@ -578,7 +639,7 @@ impl<S: HybridSystem> ImpactMap<S> {
         t_end: f64,
     ) -> Result<Self, Error> {
         check_t_end(t_end)?;
-        let sys = Sectioned::new(system, Vec::new())?.with_recorded_events(events)?;
+        let sys = Sectioned::new(system, Vec::new(), x0)?.with_recorded_events(events)?;
         let it = Integrator::new(sys, method, settings, t0, x0)?;
         Ok(ImpactMap {
             it,

@@ -47,7 +47,7 @@ fn hyperplane_crossing_times_to_1e12() {
 fn inner_events_still_fire_and_are_recorded() {
     let sys = HarmonicLevel::new(1.0, 0.5);
     let section = Section::hyperplane(vec![0.0, 1.0], 0.0, Direction::Either).unwrap();
-    let wrapped = Sectioned::new(sys, vec![section])
+    let wrapped = Sectioned::new(sys, vec![section], &[1.0, 0.0])
         .unwrap()
         .with_recorded_events(&[0])
         .unwrap();
@@ -153,7 +153,7 @@ fn impact_map_of_the_period_one_orbit() {
 fn variational_across_sections_is_exact() {
     let w = 1.0;
     let sec = Section::hyperplane(vec![1.0, 0.0], 0.2, Direction::Either).unwrap();
-    let sys = Sectioned::new(HarmonicLevel::new(w, 5.0), vec![sec]).unwrap();
+    let sys = Sectioned::new(HarmonicLevel::new(w, 5.0), vec![sec], &[1.0, 0.0]).unwrap();
     let var = Variational::new(sys);
     let z0 = var.initial_state(&[1.0, 0.0]);
     let mut it = Integrator::new(var, Method::Dop853, Settings::default(), 0.0, &z0).unwrap();
@@ -178,12 +178,101 @@ fn section_errors_name_values() {
     let e = Sectioned::new(
         HarmonicLevel::new(1.0, 0.5),
         vec![Section::angle(4, 0.0, Direction::Rising).unwrap()],
+        &[1.0, 0.0],
     )
     .unwrap_err();
     assert!(e.to_string().contains("index 4"), "{e}");
-    let e = Sectioned::new(HarmonicLevel::new(1.0, 0.5), vec![])
+    let e = Sectioned::new(HarmonicLevel::new(1.0, 0.5), vec![], &[1.0, 0.0])
         .unwrap()
         .with_recorded_events(&[3])
         .unwrap_err();
     assert!(e.to_string().contains("event index 3"), "{e}");
+}
+
+/// Regression: a periodic event function (`sin(x_i - phi0)`, `sin((x_i - phi0) / 2)`)
+/// misses crossings when a step spans several branches, as in the free flight of an
+/// impact oscillator (a polynomial, integrated exactly in long steps); the first
+/// version of the angle section found 12 of these 40 crossings. The branch-tracking
+/// linear event functions find them all.
+#[test]
+fn angle_section_in_long_polynomial_steps() {
+    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let orbit = ball.period_one_orbit(true).unwrap();
+    let sec = Section::angle(2, 0.0, Direction::Rising).unwrap();
+    let map = ReturnMap::new(
+        ball,
+        sec,
+        Method::Dop853,
+        Settings::default(),
+        0.0,
+        &orbit.state,
+        40.0 * orbit.period,
+    )
+    .unwrap();
+    let ts: Vec<f64> = map.map(|p| p.unwrap().t).collect();
+    assert_eq!(ts.len(), 40);
+    for (k, t) in ts.iter().enumerate() {
+        assert!((t - (2.0 * PI * (k + 1) as f64 - orbit.theta0)).abs() < 1e-9);
+    }
+}
+
+/// An angle swinging back and forth across several branches, `x = 7 sin t`: crossings
+/// of `x = 0 mod 2 pi` where `sin t = 2 pi k / 7`, `k in {-1, 0, 1}`, rising where
+/// `cos t > 0`, falling where `cos t < 0`.
+#[test]
+fn angle_section_both_directions() {
+    let amp = 7.0;
+    let t_end = 30.0;
+    let mut exact_up = Vec::new();
+    let mut exact_down = Vec::new();
+    for k in [-1.0, 0.0, 1.0] {
+        let a = (2.0 * PI * k / amp).asin();
+        for m in 0..6 {
+            let base = 2.0 * PI * m as f64;
+            for (t, up) in [(a + base, true), (PI - a + base, false)] {
+                if t > 1e-9 && t < t_end {
+                    if up {
+                        exact_up.push(t)
+                    } else {
+                        exact_down.push(t)
+                    }
+                }
+            }
+        }
+    }
+    exact_up.sort_by(f64::total_cmp);
+    exact_down.sort_by(f64::total_cmp);
+    for (dir, exact) in [
+        (Direction::Rising, &exact_up),
+        (Direction::Falling, &exact_down),
+    ] {
+        let sec = Section::angle(0, 0.0, dir).unwrap();
+        let map = ReturnMap::new(
+            HarmonicLevel::new(1.0, 100.0),
+            sec,
+            Method::Dop853,
+            Settings::default(),
+            0.0,
+            &[0.0, amp],
+            t_end,
+        )
+        .unwrap();
+        let ts: Vec<f64> = map.map(|p| p.unwrap().t).collect();
+        assert_eq!(ts.len(), exact.len(), "{dir:?}: {ts:?} vs {exact:?}");
+        for (t, e) in ts.iter().zip(exact.iter()) {
+            assert!((t - e).abs() < 1e-9, "{dir:?}: {t} vs {e}");
+        }
+    }
+    let sec = Section::angle(0, 0.0, Direction::Either).unwrap();
+    let map = ReturnMap::new(
+        HarmonicLevel::new(1.0, 100.0),
+        sec,
+        Method::Dop853,
+        Settings::default(),
+        0.0,
+        &[0.0, amp],
+        t_end,
+    )
+    .unwrap();
+    assert_eq!(map.count(), exact_up.len() + exact_down.len());
 }

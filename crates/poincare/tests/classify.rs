@@ -1,0 +1,193 @@
+//! Regime classification from the indicators of the other modules, on systems of known
+//! regime: Lorenz (chaotic), the Van der Pol limit cycle and the vibrating-table ball's
+//! period-one orbit (periodic, period 1), two incommensurate oscillators (quasi-periodic);
+//! and a forced disagreement that must be reported, not hidden.
+
+use integrator::{Direction, EventAction, HybridSystem, Method, Settings, TangentSystem};
+use poincare::problems::{Lorenz, TableBall, VanDerPol};
+use poincare::{
+    ClassifySettings, Indicator, Indicators, LyapunovEvidence, LyapunovSettings, PeriodSettings,
+    Regime, ReturnMap, Section, ZeroOneSettings, classify, detect_period, lyapunov_spectrum,
+    sample_states, zero_one_test,
+};
+
+/// Two uncoupled oscillators of frequencies 1 and the golden mean: a 2-torus.
+#[derive(Clone, Copy, Debug)]
+struct Torus {
+    w: f64,
+}
+
+impl HybridSystem for Torus {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = -x[0];
+        dx[2] = x[3];
+        dx[3] = -self.w * self.w * x[2];
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _f: &[usize]) -> EventAction {
+        EventAction::Continue
+    }
+}
+
+impl TangentSystem for Torus {
+    fn jvp(&self, t: f64, _x: &[f64], v: &[f64], out: &mut [f64]) {
+        self.rhs(t, v, out);
+    }
+    fn event_gradient(&self, _i: usize, _t: f64, _x: &[f64], g: &mut [f64]) {
+        g.fill(0.0);
+    }
+}
+
+/// Runs the three indicators: QR spectrum, 0-1 test on `observable` sampled every `dt`,
+/// period detection on the return map of `section` after `t_skip`.
+#[allow(clippy::too_many_arguments)]
+fn indicators<S: TangentSystem + Clone>(
+    sys: S,
+    x0: &[f64],
+    t_lyap: f64,
+    t_renorm: f64,
+    dt: f64,
+    observable: impl Fn(&[f64]) -> f64,
+    section: Section,
+    t_skip: f64,
+    t_map: f64,
+    period: &PeriodSettings,
+) -> Indicators {
+    let ls = LyapunovSettings {
+        t_total: t_lyap,
+        t_renorm,
+        ..Default::default()
+    };
+    let spec = lyapunov_spectrum(sys.clone(), 0.0, x0, &ls).unwrap();
+    let (xs, _) = sample_states(
+        sys.clone(),
+        Method::Dop853,
+        Settings::default(),
+        0.0,
+        x0,
+        100.0,
+        dt,
+        2000,
+    )
+    .unwrap();
+    let phi: Vec<f64> = xs.iter().map(|x| observable(x)).collect();
+    let k = zero_one_test(&phi, &ZeroOneSettings::default()).unwrap().k;
+    let map = ReturnMap::new(
+        sys,
+        section,
+        Method::Dop853,
+        Settings::default(),
+        0.0,
+        x0,
+        t_map,
+    )
+    .unwrap();
+    let pts: Vec<Vec<f64>> = map
+        .map(|p| p.unwrap())
+        .filter(|p| p.t > t_skip)
+        .map(|p| p.x)
+        .collect();
+    Indicators {
+        lyapunov: Some(LyapunovEvidence::from_spectrum(&spec)),
+        zero_one_k: Some(k),
+        period: Some(detect_period(&pts, period).unwrap()),
+    }
+}
+
+#[test]
+fn known_regimes() {
+    let cs = ClassifySettings::default();
+    let ps = PeriodSettings::default();
+
+    let lorenz = indicators(
+        Lorenz::default(),
+        &[1.0, 1.0, 1.0],
+        1000.0,
+        1.0,
+        0.2,
+        |x| x[0],
+        Section::coordinate(2, 27.0, 3, Direction::Falling).unwrap(),
+        50.0,
+        300.0,
+        &ps,
+    );
+    let c = classify(&lorenz, &cs);
+    println!("Lorenz: {c:?}");
+    assert_eq!(c.regime, Regime::Chaotic);
+    assert!(c.unanimous() && c.support == 3);
+
+    let vdp = indicators(
+        VanDerPol { mu: 1.0 },
+        &[2.0, 0.0],
+        1000.0,
+        1.0,
+        0.2,
+        |x| x[0],
+        Section::coordinate(0, 0.0, 2, Direction::Rising).unwrap(),
+        100.0,
+        250.0,
+        &ps,
+    );
+    let c = classify(&vdp, &cs);
+    println!("Van der Pol: {c:?}");
+    assert_eq!(c.regime, Regime::Periodic(1));
+    assert!(c.unanimous() && c.support == 3);
+
+    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let orbit = ball.period_one_orbit(true).unwrap();
+    let tp = orbit.period;
+    let bi = indicators(
+        ball,
+        &orbit.state,
+        200.0 * tp,
+        tp,
+        0.7,
+        |x| x[0],
+        Section::angle(2, 0.0, Direction::Rising).unwrap(),
+        0.0,
+        40.0 * tp,
+        &PeriodSettings {
+            angles: vec![2],
+            ..Default::default()
+        },
+    );
+    let c = classify(&bi, &cs);
+    println!("table ball: {c:?}");
+    assert_eq!(c.regime, Regime::Periodic(1));
+    assert!(c.unanimous());
+
+    let w = (1.0 + 5f64.sqrt()) / 2.0;
+    let torus = indicators(
+        Torus { w },
+        &[1.0, 0.0, 0.7, 0.0],
+        2000.0,
+        1.0,
+        0.5,
+        |x| x[0] + x[2],
+        Section::coordinate(0, 0.0, 4, Direction::Rising).unwrap(),
+        0.0,
+        300.0,
+        &ps,
+    );
+    let c = classify(&torus, &cs);
+    println!("torus: {c:?}");
+    assert_eq!(c.regime, Regime::QuasiPeriodic);
+    assert!(c.unanimous() && c.support == 3);
+
+    // Forced disagreement: period detection with a tolerance as large as the attractor
+    // calls Lorenz period 1. The majority still decides, and the dissent is on record.
+    let mut forced = lorenz.clone();
+    forced.period = Some(Some(poincare::Period {
+        k: 1,
+        mismatch: 0.5,
+    }));
+    let c = classify(&forced, &cs);
+    assert_eq!(c.regime, Regime::Chaotic);
+    assert_eq!(c.dissent, vec![Indicator::Period]);
+    assert_eq!(c.support, 2);
+    assert!(!c.unanimous());
+    assert_eq!(c.indicators, forced);
+}

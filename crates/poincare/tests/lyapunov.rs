@@ -1,0 +1,184 @@
+//! Lyapunov exponents against oracles: the published Lorenz spectrum and the Liouville
+//! identity for its sum, the clone (two-trajectory) estimate against the QR one, and
+//! the closed-form Floquet exponents of the vibrating-table ball's period-one orbit,
+//! with saltation (right) and without (measurably wrong).
+
+use integrator::Settings;
+use poincare::problems::{Lorenz, TableBall, VanDerPol};
+use poincare::{
+    CloneSettings, LyapunovSettings, NoSaltation, largest_exponent_clone, lyapunov_spectrum,
+};
+
+/// Sprott's value of the largest exponent at (10, 28, 8/3) (Chaos and Time-Series
+/// Analysis, 2003): 0.9056; the spectrum is (0.9056, 0, -14.5723).
+const LORENZ_L1: f64 = 0.9056;
+
+fn lorenz_settings() -> LyapunovSettings {
+    LyapunovSettings {
+        t_transient: 100.0,
+        t_total: 10_000.0,
+        t_renorm: 1.0,
+        integrator: Settings::with_tolerances(1e-9, 1e-11),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn lorenz_spectrum_and_clone() {
+    let lor = Lorenz::default();
+    let s = lorenz_settings();
+    let r = lyapunov_spectrum(lor, 0.0, &[1.0, 1.0, 1.0], &s).unwrap();
+    let trace = -(lor.sigma + 1.0 + lor.beta);
+    println!(
+        "Lorenz QR: exponents {:?}, std errors {:?}, spread {:?}, sum {} (exact {trace}), flow index {:?}",
+        r.exponents,
+        r.std_error,
+        r.spread,
+        r.sum(),
+        r.flow_index
+    );
+    assert!(
+        (r.largest() - LORENZ_L1).abs() < 0.005,
+        "lambda_1 = {}",
+        r.largest()
+    );
+    assert!((r.sum() - trace).abs() < 1e-3, "sum = {}", r.sum());
+    assert_eq!(r.flow_index, Some(1));
+    assert!(
+        r.exponents[1].abs() < 0.005,
+        "lambda_2 = {}",
+        r.exponents[1]
+    );
+    assert!(
+        (r.exponents[2] + 14.5723).abs() < 0.01,
+        "lambda_3 = {}",
+        r.exponents[2]
+    );
+    assert!(r.std_error[0] < 0.005 && r.std_error[0] > 0.0);
+    assert_eq!(r.history.len(), 10_000);
+    // The clone method: no Jacobian, independent of the tangent integration.
+    let c = CloneSettings {
+        t_transient: 100.0,
+        t_total: 10_000.0,
+        t_renorm: 1.0,
+        integrator: s.integrator.clone(),
+        ..Default::default()
+    };
+    let e = largest_exponent_clone(lor, 0.0, &[1.0, 1.0, 1.0], &c).unwrap();
+    let rel = (e.exponent - r.largest()).abs() / r.largest();
+    println!(
+        "Lorenz clone: {} +- {} (relative difference to QR {rel:.2e}), postponed {}",
+        e.exponent, e.std_error, e.postponed
+    );
+    assert!(rel < 0.02, "clone {} vs QR {}", e.exponent, r.largest());
+    assert_eq!(e.postponed, 0);
+}
+
+fn ball() -> TableBall {
+    TableBall::new(1.0, 0.5, 1.4829, 1.0)
+}
+
+/// The period-one orbit of the ball on the vibrating table: exponents
+/// `ln |mu_i| / T` from the closed-form impact-map Jacobian, and `0` along the flow.
+#[test]
+fn table_ball_floquet_exponents_with_and_without_saltation() {
+    let orbit = ball().period_one_orbit(true).unwrap();
+    println!("period-one orbit: {orbit:?}");
+    assert!(orbit.real_multipliers && orbit.multiplier_moduli[0] < 1.0);
+    // 60 periods of transient align the frame (0.8^60 ~ 1e-6), then 200 periods.
+    let s = LyapunovSettings {
+        t_transient: 60.0 * orbit.period,
+        t_total: 200.0 * orbit.period,
+        t_renorm: orbit.period,
+        ..Default::default()
+    };
+    let r = lyapunov_spectrum(ball(), 0.0, &orbit.state, &s).unwrap();
+    println!(
+        "ball QR: {:?} (closed form {:?} and 0), std errors {:?}, {} impacts",
+        r.exponents, orbit.exponents, r.std_error, r.events
+    );
+    assert_eq!(r.events, 200);
+    let fi = r.flow_index.unwrap();
+    assert!(
+        r.exponents[fi].abs() < 1e-6,
+        "flow exponent {}",
+        r.exponents[fi]
+    );
+    let mut transverse: Vec<f64> = (0..3)
+        .filter(|&i| i != fi)
+        .map(|i| r.exponents[i])
+        .collect();
+    transverse.sort_by(|a, b| b.total_cmp(a));
+    for (got, exact) in transverse.iter().zip(orbit.exponents) {
+        assert!((got - exact).abs() < 1e-6, "{got} vs {exact}");
+    }
+    assert!(
+        (r.sum() - (orbit.exponents[0] + orbit.exponents[1])).abs() < 1e-6,
+        "sum {} vs ln|det J|/T {}",
+        r.sum(),
+        orbit.exponents[0] + orbit.exponents[1]
+    );
+    // Without saltation the tangent flow is the free flight's shear: every exponent 0,
+    // the orbit's stability is lost entirely.
+    let wrong = lyapunov_spectrum(NoSaltation(ball()), 0.0, &orbit.state, &s).unwrap();
+    println!("ball QR without saltation: {:?}", wrong.exponents);
+    assert!(
+        wrong.exponents.iter().all(|e| e.abs() < 0.01),
+        "{:?}",
+        wrong.exponents
+    );
+    assert!((wrong.sum() - r.sum()).abs() > 0.2);
+    // The clone estimate sees the flow's zero exponent (the largest one). Renormalising
+    // at impacts postpones some renormalisations, which shifts where along the orbit the
+    // separation (|f| times the time shift) is measured: a bias of order
+    // ln(max |f| / min |f|) / T_avg ~ 1e-3 at most here.
+    let c = CloneSettings {
+        t_transient: 60.0 * orbit.period,
+        t_total: 100.0 * orbit.period,
+        t_renorm: orbit.period,
+        ..Default::default()
+    };
+    let e = largest_exponent_clone(ball(), 0.0, &orbit.state, &c).unwrap();
+    println!(
+        "ball clone: {} (postponed {}, mismatched {})",
+        e.exponent, e.postponed, e.mismatched
+    );
+    assert!(e.exponent.abs() < 1e-3, "{}", e.exponent);
+    assert_eq!(e.mismatched, 0);
+}
+
+/// A limit cycle: the flow exponent is zero, the other is its Floquet exponent
+/// (negative); the sum is the mean of the divergence `mu (1 - x^2)` over the cycle.
+#[test]
+fn van_der_pol_limit_cycle() {
+    let s = LyapunovSettings {
+        t_transient: 100.0,
+        t_total: 2000.0,
+        t_renorm: 1.0,
+        ..Default::default()
+    };
+    let r = lyapunov_spectrum(VanDerPol { mu: 1.0 }, 0.0, &[2.0, 0.0], &s).unwrap();
+    println!("Van der Pol: {:?} +- {:?}", r.exponents, r.std_error);
+    assert_eq!(r.flow_index, Some(0));
+    assert!(r.exponents[0].abs() < 2e-3);
+    let (_, lt) = r.largest_transverse();
+    assert!(lt < -0.5, "transverse exponent {lt}");
+}
+
+#[test]
+fn settings_errors_name_values() {
+    let s = LyapunovSettings {
+        t_renorm: -1.0,
+        ..Default::default()
+    };
+    let e = lyapunov_spectrum(Lorenz::default(), 0.0, &[1.0, 1.0, 1.0], &s).unwrap_err();
+    assert!(e.to_string().contains("t_renorm = -1"), "{e}");
+    let e = lyapunov_spectrum(
+        Lorenz::default(),
+        0.0,
+        &[1.0, 1.0],
+        &LyapunovSettings::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("2 components"), "{e}");
+}
