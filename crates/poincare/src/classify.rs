@@ -89,7 +89,9 @@ pub struct Indicators {
 pub struct ClassifySettings {
     /// Number of standard errors an exponent must stay away from zero (default `3`).
     pub z: f64,
-    /// Absolute floor below which an exponent counts as zero (default `1e-3`).
+    /// Absolute floor below which an exponent counts as zero (default `1e-3`). A zero
+    /// exponent converges only as `O(1/T)` (bounded growth divided by the averaging
+    /// time), which the block standard error does not capture.
     pub exponent_floor: f64,
     /// `K` at or above which the 0-1 test says chaotic (default `0.8`).
     pub k_chaotic: f64,

@@ -11,7 +11,7 @@
 //!   largest exponent,
 //! * [`zero_one`]: the 0-1 test for chaos,
 //! * [`period`]: period detection on section points, rotation and winding numbers,
-//! * [`classify`]: the regime, decided when independent indicators agree,
+//! * [`classify`](mod@classify): the regime, decided when independent indicators agree,
 //! * [`problems`]: test problems with known answers (Lorenz, Van der Pol, a ball on a
 //!   vibrating table),
 //! * [`sampling`]: stroboscopic sampling of a trajectory (series for the 0-1 test),

@@ -19,7 +19,8 @@
 //!
 //! **Design: a wrapper system, not an observer.** [`Sectioned`] is a [`HybridSystem`]
 //! whose events are the inner system's events (indices `0..m`, unchanged) followed by
-//! one event per section (indices `m..m + k`). The section crossings are therefore
+//! the sections' event functions (one per hyperplane, two per angle section). The
+//! section crossings are therefore
 //! located by the integrator's own event machinery, the one that is tested against
 //! analytic crossings, double roots inside a step and tangencies (hidden crossings),
 //! to `Settings::event_time_tol`; an impact and a section crossing at the same instant
