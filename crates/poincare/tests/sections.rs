@@ -155,7 +155,7 @@ fn variational_across_sections_is_exact() {
     let sec = Section::hyperplane(vec![1.0, 0.0], 0.2, Direction::Either).unwrap();
     let sys = Sectioned::new(HarmonicLevel::new(w, 5.0), vec![sec], &[1.0, 0.0]).unwrap();
     let var = Variational::new(sys);
-    let z0 = var.initial_state(&[1.0, 0.0]);
+    let z0 = var.initial_state(&[1.0, 0.0]).unwrap();
     let mut it = Integrator::new(var, Method::Dop853, Settings::default(), 0.0, &z0).unwrap();
     let t = 20.0;
     it.integrate(t, &mut ()).unwrap();

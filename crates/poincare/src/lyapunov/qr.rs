@@ -159,7 +159,7 @@ pub fn lyapunov_spectrum<S: TangentSystem>(
         });
     }
     let var = Variational::new(system);
-    let mut z = var.initial_state(x0);
+    let mut z = var.initial_state(x0)?;
     let mut it = Integrator::new(var, settings.method, settings.integrator.clone(), t0, &z)?;
     let tr = settings.t_renorm;
     let n_tr = (settings.t_transient / tr).ceil() as usize;
