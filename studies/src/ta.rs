@@ -1,0 +1,762 @@
+//! The passage torque `Ta = 1.3 kappa^(4/3)` (paper, Eq. 7): the least constant torque
+//! that takes the undamped, contact-free rotor from rest through its critical speed.
+//!
+//! # Equations
+//!
+//! Without contact and drag (MODEL.md §2 with `f = 0`, `tc = 0`, `cq = 0`), with
+//! `z = u + i v` and `k = kappa^2`,
+//!
+//! ```text
+//!     z'' + 2 zeta z' + z = -(e^{i phi})''
+//!     phi''               = T + k Im((z + 2 zeta z') e^{-i phi}),     T = r Ta.
+//! ```
+//!
+//! Near resonance, `z = A e^{i phi}` and `sigma = phi' - 1` obey the slow equations
+//!
+//! ```text
+//!     A' = -i (1 + 2 sigma A)/2 - zeta A,      sigma' = T + k Im A,
+//! ```
+//!
+//! which the rescaling `tau = c s`, `A = c a`, `sigma = varsigma / c`, with
+//! `c = k^(-1/3) = kappa^(-2/3)`, turns into the parameter-free system ([`ReducedSlow`])
+//!
+//! ```text
+//!     a' = -i/2 - i varsigma a - zeta_hat a,    varsigma' = T_hat + Im a,
+//!     T_hat = T kappa^(-4/3),    zeta_hat = zeta kappa^(-2/3).
+//! ```
+//!
+//! So the least passing torque is `T_min = C(zeta_hat) kappa^(4/3)` as `kappa -> 0`, and
+//! the paper's `1.3` is `C(0)`. The full derivation is in `paper/ta-derivation.md`.
+//!
+//! # What "passes" means (checked for every run, see [`Criterion`])
+//!
+//! A run integrates the full six-dimensional equations from rest (DOP853, smooth: no
+//! events) and is classified as
+//!
+//! * **passed** when the speed reaches `pass_speed` (1.6) at `t_pass` *and*, over the
+//!   confirmation window `[t_pass, t_pass + W]` with `W = confirm / T`, the speed never
+//!   drops below `fallback_speed` (1.5) and ends at least `min_rise * T * W` above
+//!   `pass_speed` (it keeps accelerating at no less than half the drive torque);
+//! * **captured** when the speed has not reached `pass_speed` by the time limit
+//!   `t_limit = pass_speed / T + slow_times * kappa^(-2/3)` (the time a free rotor needs
+//!   to reach `pass_speed`, plus a multiple of the slow time scale of the resonance) and
+//!   stayed below `capture_speed` (1.3) over the whole last `capture_window *
+//!   kappa^(-2/3)` of the run: it is held at resonance;
+//! * **undetermined** otherwise (fell back after reaching 1.6, or neither passed nor held
+//!   at resonance at the time limit). An undetermined run stops the bisection with an
+//!   error naming the case; it is never counted as either side.
+//!
+//! The bisection keeps `r_lo` captured and `r_hi` passed, and stops when
+//! `r_hi - r_lo < rel_tol * r_hi`; the final bracket width is checked against the
+//! tolerance and the passing run at `r_hi` must have passed well inside the time limit
+//! (its delay past the free-rotor time is at most half the slow-time allowance), so that
+//! a run classified as captured was not merely slow.
+
+use std::fmt;
+
+use integrator::{HybridSystem, Integrator, Method, Settings, StepOutcome};
+use model::params::minimum_torque;
+use model::state::{DPHI, U, V};
+use model::{Params, Rotor, RotorSystem};
+
+/// The exponent of `kappa` in the passage torque, `T_min ~ C kappa^(4/3)`.
+pub const TORQUE_EXPONENT: f64 = 4.0 / 3.0;
+
+/// The exponent of `kappa` in the damping scale, `zeta_hat = zeta kappa^(-2/3)`.
+pub const DAMPING_EXPONENT: f64 = 2.0 / 3.0;
+
+/// The slow time (and amplitude) scale of the resonance, `c = kappa^(-2/3) = k^(-1/3)`.
+pub fn slow_scale(kappa: f64) -> f64 {
+    kappa.powf(-DAMPING_EXPONENT)
+}
+
+/// `zeta_hat = zeta kappa^(-2/3)`.
+pub fn zeta_hat(kappa: f64, zeta: f64) -> f64 {
+    zeta * slow_scale(kappa)
+}
+
+/// `zeta = zeta_hat kappa^(2/3)`.
+pub fn zeta_from_hat(kappa: f64, zeta_hat: f64) -> f64 {
+    zeta_hat * kappa.powf(DAMPING_EXPONENT)
+}
+
+/// Errors of the study, each naming the case and the offending value.
+#[derive(Debug)]
+pub enum TaError {
+    /// A parameter out of range.
+    BadValue {
+        /// Which quantity.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The parameters were rejected by the model.
+    Params(model::params::ParamError),
+    /// The integrator failed.
+    Integrator {
+        /// The case.
+        kappa: f64,
+        /// The case.
+        zeta: f64,
+        /// The torque ratio of the run.
+        r: f64,
+        /// The integrator's error.
+        source: integrator::Error,
+    },
+    /// A run was neither clearly passed nor clearly captured.
+    Undetermined {
+        /// The case.
+        kappa: f64,
+        /// The case.
+        zeta: f64,
+        /// The run.
+        run: Box<Passage>,
+    },
+    /// No bracket [captured, passed] was found.
+    NoBracket {
+        /// The case.
+        kappa: f64,
+        /// The case.
+        zeta: f64,
+        /// Lowest torque ratio tried and its verdict.
+        lo: (f64, Verdict),
+        /// Highest torque ratio tried and its verdict.
+        hi: (f64, Verdict),
+    },
+    /// A consistency check of the bisection failed.
+    Check {
+        /// The case.
+        kappa: f64,
+        /// The case.
+        zeta: f64,
+        /// What failed.
+        message: String,
+    },
+}
+
+impl fmt::Display for TaError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TaError::BadValue {
+                name,
+                value,
+                reason,
+            } => write!(f, "{name} = {value}: {reason}"),
+            TaError::Params(e) => write!(f, "{e}"),
+            TaError::Integrator {
+                kappa,
+                zeta,
+                r,
+                source,
+            } => write!(
+                f,
+                "integration failed at kappa = {kappa}, zeta = {zeta}, r = {r}: {source}"
+            ),
+            TaError::Undetermined { kappa, zeta, run } => write!(
+                f,
+                "kappa = {kappa}, zeta = {zeta}, r = {}: the run neither passed nor was held \
+                 at resonance ({}; speed at the end {:.4} at tau = {:.1}, max speed {:.4})",
+                run.r, run.note, run.speed_end, run.t_end, run.max_speed
+            ),
+            TaError::NoBracket { kappa, zeta, lo, hi } => write!(
+                f,
+                "kappa = {kappa}, zeta = {zeta}: no [captured, passed] bracket found \
+                 (r = {} {}, r = {} {})",
+                lo.0,
+                lo.1.name(),
+                hi.0,
+                hi.1.name()
+            ),
+            TaError::Check {
+                kappa,
+                zeta,
+                message,
+            } => write!(f, "kappa = {kappa}, zeta = {zeta}: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for TaError {}
+
+impl From<model::params::ParamError> for TaError {
+    fn from(e: model::params::ParamError) -> Self {
+        TaError::Params(e)
+    }
+}
+
+/// The outcome of one run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Passed the critical speed and kept accelerating.
+    Passed,
+    /// Held at resonance up to the time limit.
+    Captured,
+    /// Neither (reported, never classified).
+    Undetermined,
+}
+
+impl Verdict {
+    /// Integer code in the output files.
+    pub fn code(self) -> i64 {
+        match self {
+            Verdict::Captured => 0,
+            Verdict::Passed => 1,
+            Verdict::Undetermined => 2,
+        }
+    }
+    /// Name in the output files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Captured => "captured",
+            Verdict::Passed => "passed",
+            Verdict::Undetermined => "undetermined",
+        }
+    }
+    /// The enum mapping attribute `"0=captured,1=passed,2=undetermined"`.
+    pub fn mapping() -> &'static str {
+        "0=captured,1=passed,2=undetermined"
+    }
+}
+
+/// The passage criterion and time limits (see the module documentation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Criterion {
+    /// Speed that counts as past the resonance (default 1.6).
+    pub pass_speed: f64,
+    /// Confirmation window `W = confirm / T` after reaching `pass_speed` (default 0.25:
+    /// a free rotor would gain 0.25 in speed).
+    pub confirm: f64,
+    /// Least speed allowed in the confirmation window (default 1.5).
+    pub fallback_speed: f64,
+    /// Least mean acceleration over the window, as a fraction of `T` (default 0.5).
+    pub min_rise: f64,
+    /// Slow-time allowance of the time limit, in units of `kappa^(-2/3)` (default 150).
+    pub slow_times: f64,
+    /// A captured run stays below this speed over the capture window (default 1.3).
+    pub capture_speed: f64,
+    /// Capture window at the end of a run, in units of `kappa^(-2/3)` (default 50).
+    pub capture_window: f64,
+    /// Relative tolerance of the integrator (default 1e-10).
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator (default 1e-12).
+    pub atol: f64,
+}
+
+impl Default for Criterion {
+    fn default() -> Self {
+        Criterion {
+            pass_speed: 1.6,
+            confirm: 0.25,
+            fallback_speed: 1.5,
+            min_rise: 0.5,
+            slow_times: 150.0,
+            capture_speed: 1.3,
+            capture_window: 50.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+        }
+    }
+}
+
+impl Criterion {
+    /// The integrator settings of every run.
+    pub fn settings(&self) -> Settings {
+        Settings::with_tolerances(self.rtol, self.atol)
+    }
+
+    /// The time limit of a run at torque `t` and eccentricity ratio `kappa`.
+    pub fn time_limit(&self, kappa: f64, torque: f64) -> f64 {
+        self.pass_speed / torque + self.slow_times * slow_scale(kappa)
+    }
+
+    /// The criterion as store parameters.
+    pub fn parameters(&self) -> Vec<store::Parameter> {
+        use store::Parameter as P;
+        vec![
+            P::new(
+                "pass_speed",
+                self.pass_speed,
+                "omega",
+                "speed that counts as past the critical speed",
+            ),
+            P::new(
+                "confirm",
+                self.confirm,
+                "1",
+                "confirmation window W = confirm / T after reaching pass_speed",
+            ),
+            P::new(
+                "fallback_speed",
+                self.fallback_speed,
+                "omega",
+                "least speed allowed in the confirmation window",
+            ),
+            P::new(
+                "min_rise",
+                self.min_rise,
+                "1",
+                "least mean acceleration over the window, fraction of T",
+            ),
+            P::new(
+                "slow_times",
+                self.slow_times,
+                "kappa^(-2/3)/omega",
+                "time limit pass_speed/T + slow_times kappa^(-2/3)",
+            ),
+            P::new(
+                "capture_speed",
+                self.capture_speed,
+                "omega",
+                "a captured run stays below this speed over the capture window",
+            ),
+            P::new(
+                "capture_window",
+                self.capture_window,
+                "kappa^(-2/3)/omega",
+                "capture window at the end of a run",
+            ),
+        ]
+    }
+}
+
+/// One run from rest at torque ratio `r`, classified.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Passage {
+    /// Torque ratio `r = T/Ta`.
+    pub r: f64,
+    /// Outcome.
+    pub verdict: Verdict,
+    /// Time the speed first reached `pass_speed` (NaN if never).
+    pub t_pass: f64,
+    /// Peak whirl radius `sqrt(u^2 + v^2)` up to `t_pass` (over the whole run if the
+    /// speed never reached `pass_speed`).
+    pub peak_radius: f64,
+    /// Speed at the peak whirl radius.
+    pub speed_at_peak: f64,
+    /// Largest speed of the run.
+    pub max_speed: f64,
+    /// Least speed in the confirmation window (NaN if not reached).
+    pub window_min_speed: f64,
+    /// Speed at the end of the run.
+    pub speed_end: f64,
+    /// Largest speed over the capture window (NaN if the run passed).
+    pub capture_max_speed: f64,
+    /// Time the run ended.
+    pub t_end: f64,
+    /// The time limit of the run.
+    pub t_limit: f64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Why the verdict is what it is.
+    pub note: &'static str,
+}
+
+impl Passage {
+    /// Delay of the passage past a free rotor, `t_pass - pass_speed / T` (NaN if none).
+    pub fn delay(&self, pass_speed: f64, torque: f64) -> f64 {
+        self.t_pass - pass_speed / torque
+    }
+}
+
+/// The contact-free, drag-free rotor from rest at `(kappa, zeta, r)`.
+pub fn contact_free_params(kappa: f64, zeta: f64, r: f64) -> Result<Params, TaError> {
+    let p = Params {
+        kappa,
+        zeta,
+        torque_ratio: r,
+        cq_hat: 0.0,
+        n_pins: 0,
+        pin_angles: None,
+        ring: false,
+        initial: [0.0; 6],
+        ..Params::baseline()
+    };
+    p.validate()?;
+    Ok(p)
+}
+
+/// Integrate one run from rest and classify it.
+pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Passage, TaError> {
+    if !(r.is_finite() && r > 0.0) {
+        return Err(TaError::BadValue {
+            name: "r",
+            value: r,
+            reason: "the torque ratio must be finite and positive",
+        });
+    }
+    let p = contact_free_params(kappa, zeta, r)?;
+    let torque = r * minimum_torque(kappa);
+    let x0 = p.initial.to_vec();
+    let sys = RotorSystem::new(Rotor::from_params(&p), &x0);
+    let fail = |source| TaError::Integrator {
+        kappa,
+        zeta,
+        r,
+        source,
+    };
+    let mut it =
+        Integrator::new(sys, Method::Dop853, crit.settings(), 0.0, &x0).map_err(fail)?;
+    let t_limit = crit.time_limit(kappa, torque);
+    let capture_from = t_limit - crit.capture_window * slow_scale(kappa);
+    let window = crit.confirm / torque;
+    let mut out = Passage {
+        r,
+        verdict: Verdict::Undetermined,
+        t_pass: f64::NAN,
+        peak_radius: 0.0,
+        speed_at_peak: 0.0,
+        max_speed: 0.0,
+        window_min_speed: f64::NAN,
+        speed_end: 0.0,
+        capture_max_speed: f64::NAN,
+        t_end: 0.0,
+        t_limit,
+        steps: 0,
+        note: "",
+    };
+    let mut buf = vec![0.0; x0.len()];
+    let mut t_stop = t_limit;
+    let mut prev_speed = 0.0;
+    const SUB: usize = 4;
+    loop {
+        let outcome = it.step(t_stop).map_err(fail)?;
+        let t_now = it.t();
+        let Some(dense) = it.dense_output() else {
+            return Err(TaError::Check {
+                kappa,
+                zeta,
+                message: "the integrator gave no dense output".into(),
+            });
+        };
+        let (ta, tb) = (dense.t_start(), dense.t_end());
+        for j in 1..=SUB {
+            let t = ta + (tb - ta) * j as f64 / SUB as f64;
+            if dense.eval(t, &mut buf).is_err() {
+                continue;
+            }
+            let speed = buf[DPHI];
+            out.max_speed = out.max_speed.max(speed);
+            if out.t_pass.is_nan() {
+                let rad = buf[U].hypot(buf[V]);
+                if rad > out.peak_radius {
+                    out.peak_radius = rad;
+                    out.speed_at_peak = speed;
+                }
+                if speed >= crit.pass_speed && prev_speed < crit.pass_speed {
+                    // Locate the crossing on the dense output.
+                    let t0 = ta + (tb - ta) * (j - 1) as f64 / SUB as f64;
+                    let (mut lo, mut hi) = (t0, t);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if dense.eval(mid, &mut buf).is_err() {
+                            break;
+                        }
+                        if buf[DPHI] >= crit.pass_speed {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    out.t_pass = hi;
+                    t_stop = hi + window;
+                    out.window_min_speed = f64::INFINITY;
+                }
+            } else if t >= out.t_pass {
+                out.window_min_speed = out.window_min_speed.min(speed);
+            }
+            if out.t_pass.is_nan() && t >= capture_from {
+                out.capture_max_speed = if out.capture_max_speed.is_nan() {
+                    speed
+                } else {
+                    out.capture_max_speed.max(speed)
+                };
+            }
+            prev_speed = speed;
+        }
+        let done = matches!(outcome, StepOutcome::ReachedStop { .. }) || t_now >= t_stop;
+        if done {
+            break;
+        }
+    }
+    out.t_end = it.t();
+    out.speed_end = it.state()[DPHI];
+    out.steps = it.stats().accepted_steps;
+    if out.t_pass.is_nan() {
+        if out.capture_max_speed < crit.capture_speed {
+            out.verdict = Verdict::Captured;
+            out.note = "held at resonance up to the time limit";
+        } else {
+            out.note = "below pass_speed at the time limit but not held at resonance";
+        }
+    } else {
+        let rise_needed = crit.pass_speed + crit.min_rise * torque * window;
+        if out.window_min_speed < crit.fallback_speed {
+            out.note = "fell back below fallback_speed after reaching pass_speed";
+        } else if out.speed_end < rise_needed {
+            out.note = "stopped accelerating after reaching pass_speed";
+        } else {
+            out.verdict = Verdict::Passed;
+            out.note = "reached pass_speed and kept accelerating";
+        }
+    }
+    Ok(out)
+}
+
+/// Bisection options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bisection {
+    /// Stop when `r_hi - r_lo < rel_tol * r_hi` (default 1e-4).
+    pub rel_tol: f64,
+    /// Initial bracket `[guess / (1 + w), guess (1 + w)]`, `w = half_width` (default 0.03).
+    pub half_width: f64,
+    /// Widenings of the initial bracket allowed (each doubles `w`; default 8).
+    pub max_widenings: usize,
+}
+
+impl Default for Bisection {
+    fn default() -> Self {
+        Bisection {
+            rel_tol: 1e-4,
+            half_width: 0.03,
+            max_widenings: 8,
+        }
+    }
+}
+
+/// The least passing torque of one case, with its bracket and every run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Threshold {
+    /// Eccentricity ratio.
+    pub kappa: f64,
+    /// Damping ratio.
+    pub zeta: f64,
+    /// Highest captured torque ratio.
+    pub r_lo: f64,
+    /// Lowest passing torque ratio.
+    pub r_hi: f64,
+    /// The run at `r_hi` (passed).
+    pub passed: Passage,
+    /// The run at `r_lo` (captured).
+    pub captured: Passage,
+    /// Every run, in the order made.
+    pub runs: Vec<Passage>,
+}
+
+impl Threshold {
+    /// `r_min = T_min / Ta`, the bracket midpoint.
+    pub fn ratio(&self) -> f64 {
+        0.5 * (self.r_lo + self.r_hi)
+    }
+    /// `T_min / kappa^(4/3) = 1.3 r_min`.
+    pub fn coefficient(&self) -> f64 {
+        model::params::TA_COEFFICIENT * self.ratio()
+    }
+    /// The bracket of the coefficient.
+    pub fn coefficient_bracket(&self) -> (f64, f64) {
+        let c = model::params::TA_COEFFICIENT;
+        (c * self.r_lo, c * self.r_hi)
+    }
+    /// `zeta_hat = zeta kappa^(-2/3)`.
+    pub fn zeta_hat(&self) -> f64 {
+        zeta_hat(self.kappa, self.zeta)
+    }
+}
+
+/// Find the least passing torque ratio of `(kappa, zeta)` by bisection, starting from a
+/// bracket around `guess` (a torque ratio; [`reduced_threshold`] gives a good one).
+pub fn find_threshold(
+    kappa: f64,
+    zeta: f64,
+    guess: f64,
+    crit: &Criterion,
+    bis: &Bisection,
+) -> Result<Threshold, TaError> {
+    if !(bis.rel_tol > 0.0 && bis.rel_tol < 0.1) {
+        return Err(TaError::BadValue {
+            name: "rel_tol",
+            value: bis.rel_tol,
+            reason: "the bisection tolerance must lie in (0, 0.1)",
+        });
+    }
+    if !(guess.is_finite() && guess > 0.0) {
+        return Err(TaError::BadValue {
+            name: "guess",
+            value: guess,
+            reason: "the initial guess must be finite and positive",
+        });
+    }
+    let mut runs = Vec::new();
+    let run = |r: f64, runs: &mut Vec<Passage>| -> Result<Passage, TaError> {
+        let p = run_passage(kappa, zeta, r, crit)?;
+        runs.push(p.clone());
+        if p.verdict == Verdict::Undetermined {
+            return Err(TaError::Undetermined {
+                kappa,
+                zeta,
+                run: Box::new(p),
+            });
+        }
+        Ok(p)
+    };
+    // Bracket: widen geometrically until lo is captured and hi passes.
+    let mut w = bis.half_width;
+    let mut lo = run(guess / (1.0 + w), &mut runs)?;
+    let mut hi = run(guess * (1.0 + w), &mut runs)?;
+    let mut widenings = 0;
+    while lo.verdict != Verdict::Captured || hi.verdict != Verdict::Passed {
+        if widenings == bis.max_widenings {
+            return Err(TaError::NoBracket {
+                kappa,
+                zeta,
+                lo: (lo.r, lo.verdict),
+                hi: (hi.r, hi.verdict),
+            });
+        }
+        widenings += 1;
+        w *= 2.0;
+        if lo.verdict == Verdict::Passed {
+            // The threshold is below lo: lo becomes the new hi.
+            hi = lo;
+            lo = run(guess / (1.0 + w), &mut runs)?;
+        } else {
+            lo = hi;
+            hi = run(guess * (1.0 + w), &mut runs)?;
+        }
+    }
+    while hi.r - lo.r >= bis.rel_tol * hi.r {
+        let mid = 0.5 * (lo.r + hi.r);
+        let p = run(mid, &mut runs)?;
+        match p.verdict {
+            Verdict::Passed => hi = p,
+            _ => lo = p,
+        }
+    }
+    // Checks: bracket, verdicts, and that the limit left room for a slow passage.
+    let check = |ok: bool, message: String| -> Result<(), TaError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(TaError::Check {
+                kappa,
+                zeta,
+                message,
+            })
+        }
+    };
+    check(
+        hi.r - lo.r < bis.rel_tol * hi.r && lo.r < hi.r,
+        format!(
+            "final bracket [{}, {}] is not narrower than rel_tol = {}",
+            lo.r, hi.r, bis.rel_tol
+        ),
+    )?;
+    check(
+        lo.verdict == Verdict::Captured && hi.verdict == Verdict::Passed,
+        format!(
+            "bracket verdicts are {} at r = {} and {} at r = {}",
+            lo.verdict.name(),
+            lo.r,
+            hi.verdict.name(),
+            hi.r
+        ),
+    )?;
+    let torque_hi = hi.r * minimum_torque(kappa);
+    let delay = hi.delay(crit.pass_speed, torque_hi);
+    let allowance = crit.slow_times * slow_scale(kappa);
+    check(
+        delay <= 0.5 * allowance,
+        format!(
+            "the passing run at r = {} was delayed by {delay:.1} past a free rotor, more \
+             than half the slow-time allowance {allowance:.1}: captured runs may be slow \
+             passages; raise slow_times",
+            hi.r
+        ),
+    )?;
+    Ok(Threshold {
+        kappa,
+        zeta,
+        r_lo: lo.r,
+        r_hi: hi.r,
+        passed: hi,
+        captured: lo,
+        runs,
+    })
+}
+
+/// The parameter-free slow system of the resonance (state `(Re a, Im a, varsigma)`):
+/// `a' = -i/2 - i varsigma a - zeta_hat a`, `varsigma' = T_hat + Im a`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReducedSlow {
+    /// Scaled torque `T_hat = T kappa^(-4/3)`.
+    pub t_hat: f64,
+    /// Scaled damping `zeta_hat = zeta kappa^(-2/3)`.
+    pub zeta_hat: f64,
+}
+
+impl HybridSystem for ReducedSlow {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        let (p, q, s) = (x[0], x[1], x[2]);
+        dx[0] = s * q - self.zeta_hat * p;
+        dx[1] = -0.5 - s * p - self.zeta_hat * q;
+        dx[2] = self.t_hat + q;
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> integrator::EventAction {
+        integrator::EventAction::Continue
+    }
+}
+
+/// Starting detuning of the reduced system, `varsigma(0) = -REDUCED_START`, on the
+/// quasi-static response `a = -i / (2 (i varsigma + zeta_hat))`.
+pub const REDUCED_START: f64 = 40.0;
+/// The reduced system counts as passed at `varsigma = REDUCED_PASS`.
+pub const REDUCED_PASS: f64 = 20.0;
+
+/// Whether the reduced system passes at `(t_hat, zeta_hat)`: started on the quasi-static
+/// response far below resonance, `varsigma` reaches [`REDUCED_PASS`] before
+/// `(REDUCED_START + REDUCED_PASS) / t_hat + 400`.
+pub fn reduced_passes(t_hat: f64, zeta_hat: f64) -> Result<bool, integrator::Error> {
+    let s0 = -REDUCED_START;
+    let d = 2.0 * (s0 * s0 + zeta_hat * zeta_hat);
+    let x0 = [-s0 / d, -zeta_hat / d, s0];
+    let sys = ReducedSlow { t_hat, zeta_hat };
+    let mut it = Integrator::new(
+        sys,
+        Method::Dop853,
+        Settings {
+            dense_output: false,
+            ..Settings::with_tolerances(1e-10, 1e-12)
+        },
+        0.0,
+        &x0,
+    )?;
+    let t_end = (REDUCED_START + REDUCED_PASS) / t_hat + 400.0;
+    loop {
+        let o = it.step(t_end)?;
+        if it.state()[2] >= REDUCED_PASS {
+            return Ok(true);
+        }
+        if matches!(o, StepOutcome::ReachedStop { .. }) {
+            return Ok(false);
+        }
+    }
+}
+
+/// The `kappa -> 0` limit of the coefficient, `C(zeta_hat) = T_hat_min`, from the reduced
+/// system, by bisection to relative `rel_tol`.
+pub fn reduced_threshold(zeta_hat: f64, rel_tol: f64) -> Result<f64, integrator::Error> {
+    let (mut lo, mut hi) = (0.01, 4.0);
+    while hi - lo > rel_tol * hi {
+        let mid = 0.5 * (lo + hi);
+        if reduced_passes(mid, zeta_hat)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
