@@ -33,24 +33,41 @@
 //! A run integrates the full six-dimensional equations from rest (DOP853, smooth: no
 //! events) and is classified as
 //!
-//! * **passed** when the speed reaches `pass_speed` (1.6) at `t_pass` *and*, over the
-//!   confirmation window `[t_pass, t_pass + W]` with `W = confirm / T`, the speed never
-//!   drops below `fallback_speed` (1.5) and ends at least `min_rise * T * W` above
-//!   `pass_speed` (it keeps accelerating at no less than half the drive torque);
-//! * **captured** when the speed has not reached `pass_speed` by the time limit
-//!   `t_limit = pass_speed / T + slow_times * kappa^(-2/3)` (the time a free rotor needs
-//!   to reach `pass_speed`, plus a multiple of the slow time scale of the resonance) and
-//!   stayed below `capture_speed` (1.3) over the whole last `capture_window *
-//!   kappa^(-2/3)` of the run: it is held at resonance;
+//! The resonance has width `kappa^(2/3)` in speed (the slow system's detuning
+//! `varsigma = (phi' - 1) kappa^(-2/3)`), and a rotor held at resonance swings in speed by
+//! a few units of `varsigma` (about 3 over the time limit). The speed thresholds are
+//! therefore set in both units:
+//!
+//! * pass speed `eta_p = max(1.6, 1 + 20 kappa^(2/3))` (1.6 for `kappa <= 0.005`; 1.6 at
+//!   `kappa = 0.1` lies inside the swing of a captured rotor);
+//! * capture speed `eta_c = 1 + 8 kappa^(2/3)` (below `eta_p` for every `kappa`).
+//!
+//! A run is
+//!
+//! * **passed** when the speed reaches `eta_p` at `t_pass` *and*, over the confirmation
+//!   window `[t_pass, t_pass + W]` with `W = confirm / T`, the speed never drops below
+//!   `eta_p - 0.1 (eta_p - 1)` and ends at least `min_rise * T * W` above `eta_p` (it
+//!   keeps accelerating at no less than half the drive torque);
+//! * **captured** when the speed has not reached `eta_p` by the time limit
+//!   `t_limit = eta_p / T + slow_times * kappa^(-2/3)` (the time a free rotor needs to
+//!   reach `eta_p`, about `1/T` to resonance, plus a multiple of the slow time scale of
+//!   the resonance) and stayed below `eta_c` over the whole last
+//!   `capture_window * kappa^(-2/3)` of the run: it is held at resonance;
 //! * **undetermined** otherwise (fell back after reaching 1.6, or neither passed nor held
 //!   at resonance at the time limit). An undetermined run stops the bisection with an
 //!   error naming the case; it is never counted as either side.
 //!
+//! A run that has neither passed nor is held at resonance at its time limit is a slow
+//! run: its limit is doubled (up to [`Criterion::extensions`] times) before it is
+//! reported. Slow runs are real: with damping, the threshold can sit at the saddle-node
+//! torque of the steady whirl ([`saddle_node`]), where the passage time diverges; the
+//! time limit adds a multiple of the bottleneck delay [`bottleneck_time`] near it.
+//!
 //! The bisection keeps `r_lo` captured and `r_hi` passed, and stops when
 //! `r_hi - r_lo < rel_tol * r_hi`; the final bracket width is checked against the
-//! tolerance and the passing run at `r_hi` must have passed well inside the time limit
-//! (its delay past the free-rotor time is at most half the slow-time allowance), so that
-//! a run classified as captured was not merely slow.
+//! tolerance, and the captured run at `r_lo` is run again with four times the slow-time
+//! allowance and must still be captured, so that a run classified as captured was not
+//! merely slow.
 
 use std::fmt;
 
@@ -223,19 +240,30 @@ impl Verdict {
 /// The passage criterion and time limits (see the module documentation).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Criterion {
-    /// Speed that counts as past the resonance (default 1.6).
+    /// Least speed that counts as past the resonance (default 1.6).
     pub pass_speed: f64,
+    /// The pass speed is at least `1 + pass_slow kappa^(2/3)` (default 20).
+    pub pass_slow: f64,
     /// Confirmation window `W = confirm / T` after reaching `pass_speed` (default 0.25:
     /// a free rotor would gain 0.25 in speed).
     pub confirm: f64,
-    /// Least speed allowed in the confirmation window (default 1.5).
-    pub fallback_speed: f64,
+    /// Least speed allowed in the confirmation window, `eta_p - fallback (eta_p - 1)`
+    /// (default 0.1).
+    pub fallback: f64,
     /// Least mean acceleration over the window, as a fraction of `T` (default 0.5).
     pub min_rise: f64,
+    /// Allowance for the slow dynamics near the saddle-node torque, in units of the
+    /// bottleneck delay [`bottleneck_time`] (default 3).
+    pub bottleneck: f64,
+    /// A run that has neither passed nor is held at resonance at its time limit gets the
+    /// limit doubled up to this many times before it is reported undetermined
+    /// (default 4).
+    pub extensions: usize,
     /// Slow-time allowance of the time limit, in units of `kappa^(-2/3)` (default 150).
     pub slow_times: f64,
-    /// A captured run stays below this speed over the capture window (default 1.3).
-    pub capture_speed: f64,
+    /// A captured run stays below `1 + capture_slow kappa^(2/3)` over the capture window
+    /// (default 8).
+    pub capture_slow: f64,
     /// Capture window at the end of a run, in units of `kappa^(-2/3)` (default 50).
     pub capture_window: f64,
     /// Relative tolerance of the integrator (default 1e-10).
@@ -248,11 +276,14 @@ impl Default for Criterion {
     fn default() -> Self {
         Criterion {
             pass_speed: 1.6,
+            pass_slow: 20.0,
             confirm: 0.25,
-            fallback_speed: 1.5,
+            fallback: 0.1,
             min_rise: 0.5,
             slow_times: 150.0,
-            capture_speed: 1.3,
+            bottleneck: 3.0,
+            extensions: 4,
+            capture_slow: 8.0,
             capture_window: 50.0,
             rtol: 1e-10,
             atol: 1e-12,
@@ -266,9 +297,28 @@ impl Criterion {
         Settings::with_tolerances(self.rtol, self.atol)
     }
 
-    /// The time limit of a run at torque `t` and eccentricity ratio `kappa`.
-    pub fn time_limit(&self, kappa: f64, torque: f64) -> f64 {
-        self.pass_speed / torque + self.slow_times * slow_scale(kappa)
+    /// The pass speed `eta_p = max(pass_speed, 1 + pass_slow kappa^(2/3))`.
+    pub fn pass_speed_for(&self, kappa: f64) -> f64 {
+        self.pass_speed.max(1.0 + self.pass_slow / slow_scale(kappa))
+    }
+
+    /// The capture speed `eta_c = 1 + capture_slow kappa^(2/3)`.
+    pub fn capture_speed_for(&self, kappa: f64) -> f64 {
+        1.0 + self.capture_slow / slow_scale(kappa)
+    }
+
+    /// The least speed allowed in the confirmation window.
+    pub fn fallback_speed_for(&self, kappa: f64) -> f64 {
+        let p = self.pass_speed_for(kappa);
+        p - self.fallback * (p - 1.0)
+    }
+
+    /// The time limit of a run at torque `torque`: `eta_p / T + slow_times kappa^(-2/3)`
+    /// plus `bottleneck` times the bottleneck delay [`bottleneck_time`] (damped rotor).
+    pub fn time_limit(&self, kappa: f64, zeta: f64, torque: f64) -> f64 {
+        self.pass_speed_for(kappa) / torque
+            + self.slow_times * slow_scale(kappa)
+            + self.bottleneck * bottleneck_time(kappa, zeta, torque)
     }
 
     /// The criterion as store parameters.
@@ -288,10 +338,16 @@ impl Criterion {
                 "confirmation window W = confirm / T after reaching pass_speed",
             ),
             P::new(
-                "fallback_speed",
-                self.fallback_speed,
-                "omega",
-                "least speed allowed in the confirmation window",
+                "pass_slow",
+                self.pass_slow,
+                "1",
+                "pass speed is max(pass_speed, 1 + pass_slow kappa^(2/3))",
+            ),
+            P::new(
+                "fallback",
+                self.fallback,
+                "1",
+                "least speed in the confirmation window eta_p - fallback (eta_p - 1)",
             ),
             P::new(
                 "min_rise",
@@ -303,13 +359,13 @@ impl Criterion {
                 "slow_times",
                 self.slow_times,
                 "kappa^(-2/3)/omega",
-                "time limit pass_speed/T + slow_times kappa^(-2/3)",
+                "time limit eta_p/T + slow_times kappa^(-2/3)",
             ),
             P::new(
-                "capture_speed",
-                self.capture_speed,
-                "omega",
-                "a captured run stays below this speed over the capture window",
+                "capture_slow",
+                self.capture_slow,
+                "1",
+                "a captured run stays below 1 + capture_slow kappa^(2/3) over the capture window",
             ),
             P::new(
                 "capture_window",
@@ -349,6 +405,8 @@ pub struct Passage {
     pub t_limit: f64,
     /// Accepted steps.
     pub steps: u64,
+    /// How many times the time limit was doubled (a slow run, see [`Criterion::extensions`]).
+    pub extensions: usize,
     /// Why the verdict is what it is.
     pub note: &'static str,
 }
@@ -398,9 +456,11 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
     };
     let mut it =
         Integrator::new(sys, Method::Dop853, crit.settings(), 0.0, &x0).map_err(fail)?;
-    let t_limit = crit.time_limit(kappa, torque);
-    let capture_from = t_limit - crit.capture_window * slow_scale(kappa);
+    let mut t_limit = crit.time_limit(kappa, zeta, torque);
+    let capture_len = crit.capture_window * slow_scale(kappa);
+    let mut capture_from = t_limit - capture_len;
     let window = crit.confirm / torque;
+    let pass_speed = crit.pass_speed_for(kappa);
     let mut out = Passage {
         r,
         verdict: Verdict::Undetermined,
@@ -414,6 +474,7 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
         t_end: 0.0,
         t_limit,
         steps: 0,
+        extensions: 0,
         note: "",
     };
     let mut buf = vec![0.0; x0.len()];
@@ -444,7 +505,7 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
                     out.peak_radius = rad;
                     out.speed_at_peak = speed;
                 }
-                if speed >= crit.pass_speed && prev_speed < crit.pass_speed {
+                if speed >= pass_speed && prev_speed < pass_speed {
                     // Locate the crossing on the dense output.
                     let t0 = ta + (tb - ta) * (j - 1) as f64 / SUB as f64;
                     let (mut lo, mut hi) = (t0, t);
@@ -453,7 +514,7 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
                         if dense.eval(mid, &mut buf).is_err() {
                             break;
                         }
-                        if buf[DPHI] >= crit.pass_speed {
+                        if buf[DPHI] >= pass_speed {
                             hi = mid;
                         } else {
                             lo = mid;
@@ -477,6 +538,19 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
         }
         let done = matches!(outcome, StepOutcome::ReachedStop { .. }) || t_now >= t_stop;
         if done {
+            let slow_but_moving = out.t_pass.is_nan()
+                && !(out.capture_max_speed < crit.capture_speed_for(kappa))
+                && out.extensions < crit.extensions;
+            if slow_but_moving {
+                // Neither passed nor held at resonance: a slow run; look further.
+                out.extensions += 1;
+                t_limit *= 2.0;
+                t_stop = t_limit;
+                capture_from = t_limit - capture_len;
+                out.capture_max_speed = f64::NAN;
+                out.t_limit = t_limit;
+                continue;
+            }
             break;
         }
     }
@@ -484,21 +558,21 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
     out.speed_end = it.state()[DPHI];
     out.steps = it.stats().accepted_steps;
     if out.t_pass.is_nan() {
-        if out.capture_max_speed < crit.capture_speed {
+        if out.capture_max_speed < crit.capture_speed_for(kappa) {
             out.verdict = Verdict::Captured;
             out.note = "held at resonance up to the time limit";
         } else {
-            out.note = "below pass_speed at the time limit but not held at resonance";
+            out.note = "below the pass speed at the time limit but not held at resonance";
         }
     } else {
-        let rise_needed = crit.pass_speed + crit.min_rise * torque * window;
-        if out.window_min_speed < crit.fallback_speed {
-            out.note = "fell back below fallback_speed after reaching pass_speed";
+        let rise_needed = pass_speed + crit.min_rise * torque * window;
+        if out.window_min_speed < crit.fallback_speed_for(kappa) {
+            out.note = "fell back below the fallback speed after reaching the pass speed";
         } else if out.speed_end < rise_needed {
-            out.note = "stopped accelerating after reaching pass_speed";
+            out.note = "stopped accelerating after reaching the pass speed";
         } else {
             out.verdict = Verdict::Passed;
-            out.note = "reached pass_speed and kept accelerating";
+            out.note = "reached the pass speed and kept accelerating";
         }
     }
     Ok(out)
@@ -540,7 +614,10 @@ pub struct Threshold {
     pub passed: Passage,
     /// The run at `r_lo` (captured).
     pub captured: Passage,
-    /// Every run, in the order made.
+    /// The run at `r_lo` again with four times the slow-time and bottleneck allowances
+    /// (captured).
+    pub recheck: Passage,
+    /// Every run of the bisection, in the order made (the recheck not included).
     pub runs: Vec<Passage>,
 }
 
@@ -662,16 +739,23 @@ pub fn find_threshold(
             hi.r
         ),
     )?;
-    let torque_hi = hi.r * minimum_torque(kappa);
-    let delay = hi.delay(crit.pass_speed, torque_hi);
-    let allowance = crit.slow_times * slow_scale(kappa);
+    // The captured end of the bracket, run again with four times the slow-time and
+    // bottleneck allowances, must still be held at resonance: not a slow passage.
+    let long = Criterion {
+        slow_times: 4.0 * crit.slow_times,
+        bottleneck: 4.0 * crit.bottleneck,
+        extensions: 0,
+        ..crit.clone()
+    };
+    let recheck = run_passage(kappa, zeta, lo.r, &long)?;
     check(
-        delay <= 0.5 * allowance,
+        recheck.verdict == Verdict::Captured,
         format!(
-            "the passing run at r = {} was delayed by {delay:.1} past a free rotor, more \
-             than half the slow-time allowance {allowance:.1}: captured runs may be slow \
-             passages; raise slow_times",
-            hi.r
+            "the captured run at r = {} is {} with four times the slow-time allowance \
+             (t_limit = {:.1}): captured runs may be slow passages; raise slow_times",
+            lo.r,
+            recheck.verdict.name(),
+            recheck.t_limit
         ),
     )?;
     Ok(Threshold {
@@ -681,8 +765,86 @@ pub fn find_threshold(
         r_hi: hi.r,
         passed: hi,
         captured: lo,
+        recheck,
         runs,
     })
+}
+
+/// The drag torque of the steady whirl at constant speed `eta`,
+///
+/// ```text
+///     D(eta) = -k Im((z + 2 zeta z') e^{-i phi}) = 2 zeta k eta^5 / ((1 - eta^2)^2 + 4 zeta^2 eta^2),
+/// ```
+///
+/// from the exact steady solution `z = eta^2 e^{i phi} / (1 - eta^2 + 2 i zeta eta)`.
+pub fn steady_drag(kappa: f64, zeta: f64, eta: f64) -> f64 {
+    let e2 = eta * eta;
+    2.0 * zeta * kappa * kappa * e2 * e2 * eta / ((1.0 - e2).powi(2) + 4.0 * zeta * zeta * e2)
+}
+
+/// The saddle-node of the damped steady whirl: the largest drag torque near resonance.
+/// Below it the rotor has a steady state at resonance (a capture); above it there is none,
+/// and the rotor passes after a delay that diverges at the saddle-node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SaddleNode {
+    /// `T_sn = max D(eta)` near `eta = 1`.
+    pub torque: f64,
+    /// The speed of the maximum.
+    pub speed: f64,
+    /// `|D''(eta)|` at the maximum.
+    pub curvature: f64,
+}
+
+/// The saddle-node torque of `(kappa, zeta)` (`None` without damping: no bound).
+/// As `kappa -> 0`, `T_sn kappa^(-4/3) -> 1 / (2 zeta_hat)`.
+pub fn saddle_node(kappa: f64, zeta: f64) -> Option<SaddleNode> {
+    if !(zeta > 0.0) {
+        return None;
+    }
+    let d = |e: f64| steady_drag(kappa, zeta, e);
+    // Coarse scan of [0.5, 1.5] (the peak sits at 1 + O(zeta^2), width zeta), then golden
+    // section around the best sample.
+    let n = 20_000;
+    let h = 1.0 / n as f64;
+    let best = (0..=n)
+        .map(|i| 0.5 + i as f64 * h)
+        .fold((1.0, f64::NEG_INFINITY), |acc, e| {
+            let v = d(e);
+            if v > acc.1 { (e, v) } else { acc }
+        })
+        .0;
+    let (mut a, mut b) = (best - h, best + h);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    while b - a > 1e-13 {
+        let (c1, c2) = (b - g * (b - a), a + g * (b - a));
+        if d(c1) > d(c2) {
+            b = c2;
+        } else {
+            a = c1;
+        }
+    }
+    let speed = 0.5 * (a + b);
+    let torque = d(speed);
+    let dh = 1e-3 * zeta;
+    let curvature = ((d(speed + dh) - 2.0 * torque + d(speed - dh)) / (dh * dh)).abs();
+    Some(SaddleNode {
+        torque,
+        speed,
+        curvature,
+    })
+}
+
+/// The slow time scale near the saddle-node torque, `pi / sqrt(|T - T_sn| |D''| / 2)`:
+/// above `T_sn` the time `eta' = T - D(eta)` takes through the ghost of the saddle-node;
+/// below it the inverse rate of the saddle and node, which a passage that barely misses
+/// (or barely makes) the capture lingers near. 0 without damping; at most `1e6`.
+pub fn bottleneck_time(kappa: f64, zeta: f64, torque: f64) -> f64 {
+    match saddle_node(kappa, zeta) {
+        Some(sn) => (std::f64::consts::PI
+            / ((torque - sn.torque).abs() * sn.curvature / 2.0).sqrt())
+        .min(1e6),
+        None => 0.0,
+    }
 }
 
 /// The parameter-free slow system of the resonance (state `(Re a, Im a, varsigma)`):
@@ -734,7 +896,15 @@ pub fn reduced_passes(t_hat: f64, zeta_hat: f64) -> Result<bool, integrator::Err
         0.0,
         &x0,
     )?;
-    let t_end = (REDUCED_START + REDUCED_PASS) / t_hat + 400.0;
+    // Just above the saddle-node torque 1/(2 zeta_hat), the passage crawls through the
+    // bottleneck at varsigma = 0 (drag curvature 1/zeta_hat^3).
+    let excess = t_hat - 0.5 / zeta_hat;
+    let bottleneck = if zeta_hat > 0.0 && excess > 0.0 {
+        std::f64::consts::PI / (excess / (2.0 * zeta_hat.powi(3))).sqrt()
+    } else {
+        0.0
+    };
+    let t_end = (REDUCED_START + REDUCED_PASS) / t_hat + 400.0 + 3.0 * bottleneck.min(1e6);
     loop {
         let o = it.step(t_end)?;
         if it.state()[2] >= REDUCED_PASS {

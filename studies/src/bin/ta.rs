@@ -164,6 +164,13 @@ fn single(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
         th.passed.peak_radius,
         written.display()
     );
+    if let Some(sn) = studies::ta::saddle_node(kappa, zeta) {
+        println!(
+            "saddle-node of the steady whirl: r_sn = {:.6} at speed {:.6}",
+            sn.torque / model::params::minimum_torque(kappa),
+            sn.speed
+        );
+    }
     println!("threshold_ratio = {:.6}", th.ratio());
     println!("threshold_coefficient = {:.6}", th.coefficient());
     Ok(())
@@ -218,7 +225,7 @@ fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
         (
             "t_pass",
             "1/omega",
-            "time the speed first reached pass_speed (NaN: never)",
+            "time the speed first reached the pass speed eta_p (NaN: never)",
             col(&|r| r.t_pass),
         ),
         (
