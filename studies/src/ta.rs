@@ -177,7 +177,12 @@ impl fmt::Display for TaError {
                  at resonance ({}; speed at the end {:.4} at tau = {:.1}, max speed {:.4})",
                 run.r, run.note, run.speed_end, run.t_end, run.max_speed
             ),
-            TaError::NoBracket { kappa, zeta, lo, hi } => write!(
+            TaError::NoBracket {
+                kappa,
+                zeta,
+                lo,
+                hi,
+            } => write!(
                 f,
                 "kappa = {kappa}, zeta = {zeta}: no [captured, passed] bracket found \
                  (r = {} {}, r = {} {})",
@@ -299,7 +304,8 @@ impl Criterion {
 
     /// The pass speed `eta_p = max(pass_speed, 1 + pass_slow kappa^(2/3))`.
     pub fn pass_speed_for(&self, kappa: f64) -> f64 {
-        self.pass_speed.max(1.0 + self.pass_slow / slow_scale(kappa))
+        self.pass_speed
+            .max(1.0 + self.pass_slow / slow_scale(kappa))
     }
 
     /// The capture speed `eta_c = 1 + capture_slow kappa^(2/3)`.
@@ -454,8 +460,7 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
         r,
         source,
     };
-    let mut it =
-        Integrator::new(sys, Method::Dop853, crit.settings(), 0.0, &x0).map_err(fail)?;
+    let mut it = Integrator::new(sys, Method::Dop853, crit.settings(), 0.0, &x0).map_err(fail)?;
     let mut t_limit = crit.time_limit(kappa, zeta, torque);
     let capture_len = crit.capture_window * slow_scale(kappa);
     let mut capture_from = t_limit - capture_len;

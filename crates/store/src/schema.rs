@@ -64,7 +64,16 @@
 //!
 //! | path | type | shape | unit | meaning |
 //! |---|---|---|---|---|
-//! | *(none yet)* | | | | |
+//! | `ta`: `/kappa_sweep/kappa` | f64 | `[n_kappa]` | `1` | eccentricity ratios of the undamped sweep |
+//! | `ta`: `/kappa_sweep/{coefficient,coefficient_lo,coefficient_hi}` | f64 | `[n_kappa]` | `1` | `T_min / kappa^(4/3)`: bracket midpoint and ends (captured, passed) |
+//! | `ta`: `/kappa_sweep/{ratio,zeta,peak_radius,t_pass,n_runs}` | f64 | `[n_kappa]` | `1`, `1`, `eps`, `1/omega`, `1` | `T_min/Ta`, damping, peak whirl radius and passage time of the passing run, runs made |
+//! | `ta`: `/damping/kappa`, `/damping/zeta_hat` | f64 | `[n_k]`, `[n_zh]` | `1` | axes of the damping sweep, `zeta_hat = zeta kappa^(-2/3)` |
+//! | `ta`: `/damping/<as /kappa_sweep>` | f64 | `[n_k, n_zh]` | as above | the same columns per `(kappa, zeta_hat)` |
+//! | `ta`: `/reduced/{zeta_hat,coefficient}` | f64 | `[n_zh]` | `1` | `kappa -> 0` limit from the parameter-free slow system |
+//! | `ta`: `/cases` | f64 | `[n_cases, 2]` | `1` | `(kappa, zeta)` of every case |
+//! | `ta`: `/runs/case`, `/runs/verdict` | i64 | `[n_runs]` | `1` | case index; enum `0=captured,1=passed,2=undetermined` |
+//! | `ta`: `/runs/{r,t_pass,peak_radius,max_speed,window_min_speed,capture_max_speed,speed_end,t_end,t_limit}` | f64 | `[n_runs]` | `1`, `1/omega`, `eps`, `omega`... | every bisection run |
+//! | `ta`: root `threshold_coefficient`, `threshold_ratio` (single-case mode) | f64 attr | | `1` | `T_min / kappa^(4/3)`, `T_min / Ta` |
 
 use crate::error::{Result, StoreError};
 

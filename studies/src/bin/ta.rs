@@ -89,10 +89,7 @@ fn main() -> Result<()> {
 /// overrides, then the bearing removed; drag and a non-rest start are refused.
 fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
     let (mut p, source) = match &common.params {
-        Some(path) => (
-            Params::from_toml_file(path)?,
-            path.display().to_string(),
-        ),
+        Some(path) => (Params::from_toml_file(path)?, path.display().to_string()),
         None => (
             Params {
                 zeta: 0.0,
@@ -120,9 +117,9 @@ fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
 
 fn progress(n: u64) -> ProgressBar {
     let pb = ProgressBar::new(n);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:40}] {pos}/{len} cases {msg}",
-    ) {
+    if let Ok(style) =
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cases {msg}")
+    {
         pb.set_style(style.progress_chars("=> "));
     }
     pb
@@ -176,7 +173,12 @@ fn single(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
     Ok(())
 }
 
-fn open(path: &Path, loaded: &LoadedParams, crit: &Criterion, bis: &Bisection) -> Result<FileWriter> {
+fn open(
+    path: &Path,
+    loaded: &LoadedParams,
+    crit: &Criterion,
+    bis: &Bisection,
+) -> Result<FileWriter> {
     let mut w = studies::output::create(path, loaded, Method::Dop853, &crit.settings())?;
     let mut ps = crit.parameters();
     ps.push(Parameter::new(
@@ -215,7 +217,10 @@ fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
     let mapping = EnumMapping::parse(Verdict::mapping())?;
     w.write_enum(
         "/runs/verdict",
-        &runs.iter().map(|(_, r)| r.verdict.code()).collect::<Vec<_>>(),
+        &runs
+            .iter()
+            .map(|(_, r)| r.verdict.code())
+            .collect::<Vec<_>>(),
         &[n],
         &mapping,
     )?;
@@ -252,9 +257,19 @@ fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
             "largest speed over the capture window (NaN: passed)",
             col(&|r| r.capture_max_speed),
         ),
-        ("speed_end", "omega", "speed at the end", col(&|r| r.speed_end)),
+        (
+            "speed_end",
+            "omega",
+            "speed at the end",
+            col(&|r| r.speed_end),
+        ),
         ("t_end", "1/omega", "time the run ended", col(&|r| r.t_end)),
-        ("t_limit", "1/omega", "time limit of the run", col(&|r| r.t_limit)),
+        (
+            "t_limit",
+            "1/omega",
+            "time limit of the run",
+            col(&|r| r.t_limit),
+        ),
     ] {
         let path = format!("/runs/{name}");
         w.write_f64(&path, &data, &[n])?;
@@ -268,7 +283,12 @@ fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
 }
 
 /// Threshold columns of a set of cases under `group`.
-fn write_thresholds(w: &mut FileWriter, group: &str, ths: &[&Threshold], shape: &[usize]) -> Result<()> {
+fn write_thresholds(
+    w: &mut FileWriter,
+    group: &str,
+    ths: &[&Threshold],
+    shape: &[usize],
+) -> Result<()> {
     let col = |f: &dyn Fn(&Threshold) -> f64| -> Vec<f64> { ths.iter().map(|t| f(t)).collect() };
     for (name, unit, desc, data) in [
         (
@@ -371,10 +391,18 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
     let mut w = open(&path, &loaded, crit, bis)?;
     w.set_attr("/", "mode", "full")?;
     w.write_f64("/kappa_sweep/kappa", &KAPPAS, &[KAPPAS.len()])?;
-    w.set_unit("/kappa_sweep/kappa", "1", "eccentricity ratio eps/Rg (zeta = 0)")?;
+    w.set_unit(
+        "/kappa_sweep/kappa",
+        "1",
+        "eccentricity ratio eps/Rg (zeta = 0)",
+    )?;
     write_thresholds(&mut w, "/kappa_sweep", &sweep, &[sweep.len()])?;
     w.write_f64("/damping/kappa", &DAMPING_KAPPAS, &[DAMPING_KAPPAS.len()])?;
-    w.set_unit("/damping/kappa", "1", "eccentricity ratios of the damping sweep")?;
+    w.set_unit(
+        "/damping/kappa",
+        "1",
+        "eccentricity ratios of the damping sweep",
+    )?;
     w.write_f64("/damping/zeta_hat", &zeta_hats, &[n_zh])?;
     w.set_unit("/damping/zeta_hat", "1", "scaled damping zeta kappa^(-2/3)")?;
     write_thresholds(&mut w, "/damping", &damped, &[DAMPING_KAPPAS.len(), n_zh])?;
@@ -394,7 +422,12 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
         figure(&sweep, &damped, &zeta_hats, &reduced, &stem)?;
     }
 
-    println!("ta: {} cases, {} runs in {wall:.1} s -> {}", ths.len(), ths.iter().map(|t| t.runs.len()).sum::<usize>(), written.display());
+    println!(
+        "ta: {} cases, {} runs in {wall:.1} s -> {}",
+        ths.len(),
+        ths.iter().map(|t| t.runs.len()).sum::<usize>(),
+        written.display()
+    );
     println!("kappa      T_min/kappa^(4/3)   bracket                 peak radius");
     for t in &sweep {
         let (lo, hi) = t.coefficient_bracket();
@@ -405,7 +438,10 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
             t.passed.peak_radius
         );
     }
-    println!("zeta_hat   reduced   {}", DAMPING_KAPPAS.map(|k| format!("kappa={k:<8}")).join(" "));
+    println!(
+        "zeta_hat   reduced   {}",
+        DAMPING_KAPPAS.map(|k| format!("kappa={k:<8}")).join(" ")
+    );
     for (j, zh) in zeta_hats.iter().enumerate() {
         let row: Vec<String> = (0..DAMPING_KAPPAS.len())
             .map(|i| format!("{:<14.6}", damped[i * n_zh + j].coefficient()))
