@@ -544,7 +544,8 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
         let done = matches!(outcome, StepOutcome::ReachedStop { .. }) || t_now >= t_stop;
         if done {
             let slow_but_moving = out.t_pass.is_nan()
-                && !(out.capture_max_speed < crit.capture_speed_for(kappa))
+                && (out.capture_max_speed.is_nan()
+                    || out.capture_max_speed >= crit.capture_speed_for(kappa))
                 && out.extensions < crit.extensions;
             if slow_but_moving {
                 // Neither passed nor held at resonance: a slow run; look further.
@@ -803,7 +804,7 @@ pub struct SaddleNode {
 /// The saddle-node torque of `(kappa, zeta)` (`None` without damping: no bound).
 /// As `kappa -> 0`, `T_sn kappa^(-4/3) -> 1 / (2 zeta_hat)`.
 pub fn saddle_node(kappa: f64, zeta: f64) -> Option<SaddleNode> {
-    if !(zeta > 0.0) {
+    if zeta.is_nan() || zeta <= 0.0 {
         return None;
     }
     let d = |e: f64| steady_drag(kappa, zeta, e);

@@ -48,7 +48,7 @@ fn coefficient_tends_to_a_constant_as_kappa_goes_to_zero() {
 #[test]
 fn damping_lowers_the_threshold_and_collapses_on_zeta_hat() {
     let undamped = threshold(0.01, 0.0).coefficient();
-    for zh in [0.4, 1.0] {
+    for zh in [0.3, 0.6] {
         let a = threshold(0.003, zh).coefficient();
         let b = threshold(0.01, zh).coefficient();
         assert!(b < undamped && a < undamped, "zeta_hat {zh}: {a}, {b}");
