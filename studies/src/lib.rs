@@ -1,5 +1,9 @@
-//! Shared plumbing of the study binaries: command-line conventions, running the rotor
-//! through the integrator, and writing results through the `store` crate.
+//! The studies: one binary per figure or study, and the library they share.
+//!
+//! Plumbing: [`cli`] (command-line conventions), [`run`] (the rotor through the
+//! integrator), [`output`] (provenance and parameters in every file), [`steady`] (a run
+//! from rest to its steady regime), [`sweep`] (parallel, resumable, deterministic
+//! sweeps). Studies: [`fig3`], [`fig6`], [`ta`].
 
 pub mod cli;
 pub mod fig3;
@@ -8,3 +12,4 @@ pub mod output;
 pub mod run;
 pub mod steady;
 pub mod sweep;
+pub mod ta;
