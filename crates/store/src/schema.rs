@@ -64,6 +64,28 @@
 //!
 //! | path | type | shape | unit | meaning |
 //! |---|---|---|---|---|
+//! | `orbit`: `/events/time` | f64 | `[n_events]` | `1/omega` | time of each contact event |
+//! | `orbit`: `/events/kind` | i64 | `[n_events]` | `1` | event kind; attribute `kinds` (and `enum_mapping`): `0=onset,1=release,2=slip_reversal,3=stick,4=unstick,5=force_peak` |
+//! | `orbit`: `/events/contact` | i64 | `[n_events]` | `1` | contact: pins `0..n_pins-1`, ring `-1` |
+//! | `orbit`: `/events/state` | f64 | `[n_events, dim]` | `eps`, `eps omega`, `rad`, `omega` | state `(u, u', v, v', phi, phi')` after the event; attribute `columns` |
+//! | `orbit`: `/events/normal_force` | f64 | `[n_events]` | `k1 eps` | normal force at the event; at a force peak, the peak force |
+//! | `orbit`: `/final_state` | f64 | `[dim]` | as `/events/state` | state at the end time |
+//! | `orbit`: `/samples` (optional) | f64 | `[n_samples, 1 + dim]` | `1/omega`, then as the state | evenly spaced dense-output samples: `tau`, state |
+//! | `fig3`: `/sweep/torque_ratio` | f64 | `[n]` | `Ta` | torque ratio of each run |
+//! | `fig3`: `/sweep/status` | i64 | `[n]` | `1` | enum `1=settled,0=not_settled,-1=failed` |
+//! | `fig3`: `/sweep/{settle_time,steady_duration}` | f64 | `[n]` | `1/omega` | end of the transient; length of the recorded steady part |
+//! | `fig3`: `/sweep/mean_speed` | f64 | `[n]` | `omega` | mean speed of the steady part |
+//! | `fig3`: `/sweep/{max_radius,max_radius_overall}` | f64 | `[n]` | `eps` | largest `\|B\|` in the steady part; over the whole run |
+//! | `fig3`: `/sweep/{impact_count,touched}` | i64 | `[n]` | `1` | steady impacts; 1 if any contact at any time |
+//! | `fig3`: `/impacts/offsets` | i64 | `[n + 1]` | `1` | impacts of run `i` are rows `offsets[i]..offsets[i+1]` of `/impacts/*` |
+//! | `fig3`: `/impacts/{peak_force,torque_ratio,time}` | f64 | `[m]` | `k1 eps`, `Ta`, `1/omega` | peak normal force of each steady contact interval, its run's torque ratio, time of the peak |
+//! | `fig3`: `/impacts/position` | f64 | `[m, 2]` | `eps` | disk centre `(u, v)` at the peak (Figure 4's impact points) |
+//! | `fig3`: `/impacts/contact` | i64 | `[m]` | `1` | pins `0..n_pins-1`, ring `-1` |
+//! | `fig3`: root `impacts_{first,last}_torque_ratio`, `contact_{first,last}_torque_ratio`, `enlargements`, `steady_criterion` | attrs | | | where steady impacts (any contact) appear and stop; the enlarged regions; the transient criterion |
+//! | `fig6`: `/torque_ratio` | f64 | `[n]` | `Ta` | torque ratios |
+//! | `fig6`: `/{pinned,ring_only,free}/mean_speed` | f64 | `[n]` | `omega` | final mean speed with pins, ring only, no bearing |
+//! | `fig6`: `/{pinned,ring_only,free}/{status,impact_count,touched}` | i64 | `[n]` | `1` | as in `fig3` |
+//! | `fig6`: `/pinned_matches_free` | i64 | `[n]` | `1` | 1 where the pinned rotor ends impactless at the free rotor's speed |
 //! | `ta`: `/kappa_sweep/kappa` | f64 | `[n_kappa]` | `1` | eccentricity ratios of the undamped sweep |
 //! | `ta`: `/kappa_sweep/{coefficient,coefficient_lo,coefficient_hi}` | f64 | `[n_kappa]` | `1` | `T_min / kappa^(4/3)`: bracket midpoint and ends (captured, passed) |
 //! | `ta`: `/kappa_sweep/{ratio,zeta,peak_radius,t_pass,n_runs}` | f64 | `[n_kappa]` | `1`, `1`, `eps`, `1/omega`, `1` | `T_min/Ta`, damping, peak whirl radius and passage time of the passing run, runs made |
