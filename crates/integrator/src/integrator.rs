@@ -272,6 +272,7 @@ impl<S: HybridSystem> Integrator<S> {
     /// next step, so a mode or parameter change made here takes effect cleanly.
     pub fn system_mut(&mut self) -> &mut S {
         self.fresh = false;
+        self.scanner.invalidate_rates();
         &mut self.system
     }
 
@@ -331,6 +332,7 @@ impl<S: HybridSystem> Integrator<S> {
         self.t = t;
         self.x.copy_from_slice(x);
         self.fresh = false;
+        self.scanner.invalidate_rates();
         self.terminated = false;
         self.dense.invalidate();
         self.zeno_count = 0;
@@ -532,6 +534,7 @@ impl<S: HybridSystem> Integrator<S> {
             });
         }
         self.fresh = false;
+        self.scanner.invalidate_rates();
         self.refresh();
 
         let window = self.settings.zeno_window * t_event.abs().max(1.0);

@@ -131,6 +131,7 @@ fn main() -> Result<()> {
     }
     let stats = it.stats();
     w.set_attr("/", "rhs_evals", stats.rhs_evals as i64)?;
+    w.set_attr("/", "event_evals", stats.event_evals as i64)?;
     w.set_attr("/", "accepted_steps", stats.accepted_steps as i64)?;
     w.set_attr("/", "rejected_steps", stats.rejected_steps as i64)?;
     let written = w.commit()?;

@@ -34,6 +34,10 @@ pub(crate) struct EventScanner {
     r_nodes: Vec<f64>,
     probe: Probe,
     root_t: Vec<f64>,
+    /// Rates at the end of the last scanned step, valid as the next step's start rates
+    /// while `rates_valid` (no event, restart or mode change in between).
+    r_end: Vec<f64>,
+    rates_valid: bool,
     /// Events fired by the last successful scan, in increasing order.
     pub(crate) fired: Vec<usize>,
     /// Event functions at the end of the step (valid after a scan).
@@ -158,9 +162,17 @@ impl EventScanner {
                 evals: 0,
             },
             root_t: vec![f64::INFINITY; n_ev],
+            r_end: vec![0.0; n_ev],
+            rates_valid: false,
             fired: Vec::with_capacity(n_ev),
             g_end: vec![0.0; n_ev],
         }
+    }
+
+    /// Forget the cached start rates (the state or the mode changed other than by a
+    /// plain accepted step).
+    pub(crate) fn invalidate_rates(&mut self) {
+        self.rates_valid = false;
     }
 
     /// Number of event-function evaluations so far.
@@ -187,32 +199,61 @@ impl EventScanner {
         let (t0, t1) = (dense.t_start(), dense.t_end());
         let tol = tol_rel * t0.abs().max(t1.abs()).max(1.0);
 
-        // Sample the nodes.
+        // The step ends: g at the start is given, g at the end and (for the hidden
+        // crossings) the rates at both ends are sampled; the start rates are those of the
+        // previous step's end when nothing happened in between.
         self.g_nodes[..n_ev].copy_from_slice(g_start);
-        if hidden {
-            self.probe.rate_at(sys, dense, t0, 0);
-            self.r_nodes[..n_ev].copy_from_slice(&self.probe.r);
-        }
+        let end = n_sub * n_ev..(n_sub + 1) * n_ev;
+        sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
+        self.probe.evals += 1;
         self.t_nodes[0] = t0;
-        for node in 1..=n_sub {
-            let range = node * n_ev..(node + 1) * n_ev;
-            if node == n_sub {
-                self.t_nodes[node] = t1;
-                sys.events(t1, x_end, &mut self.g_nodes[range.clone()]);
-                self.probe.evals += 1;
-                if hidden {
-                    let r = &mut self.r_nodes[range];
-                    r.fill(0.0);
-                    sys.event_rates(t1, x_end, f_end, r);
-                }
+        self.t_nodes[n_sub] = t1;
+        if hidden {
+            if self.rates_valid {
+                self.r_nodes[..n_ev].copy_from_slice(&self.r_end);
             } else {
-                let t = t0 + (t1 - t0) * (node as f64 / n_sub as f64);
-                self.t_nodes[node] = t;
-                self.probe.rate_at(sys, dense, t, 0);
-                sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
-                self.r_nodes[range].copy_from_slice(&self.probe.r);
+                self.probe.rate_at(sys, dense, t0, 0);
+                self.r_nodes[..n_ev].copy_from_slice(&self.probe.r);
             }
+            let r = &mut self.r_nodes[end.clone()];
+            r.fill(0.0);
+            sys.event_rates(t1, x_end, f_end, r);
+            self.probe.evals += 1;
+            self.r_end.copy_from_slice(&self.r_nodes[end.clone()]);
+            self.rates_valid = true;
         }
+        // Whole-step screen: when every event function keeps its sign over the step and
+        // its cubic Hermite interpolant stays clear of zero, no interior node is needed.
+        let n_sub = if hidden {
+            let clear = (0..n_ev).all(|i| {
+                let (ga, gb) = (self.g_nodes[i], self.g_nodes[n_sub * n_ev + i]);
+                let (ra, rb) = (self.r_nodes[i], self.r_nodes[n_sub * n_ev + i]);
+                hermite_keeps_sign(ga, ra, gb, rb, t1 - t0)
+            });
+            if clear {
+                // Collapse to a single sub-interval [t0, t1].
+                let (g1, r1) = (
+                    n_sub * n_ev..(n_sub + 1) * n_ev,
+                    n_sub * n_ev..(n_sub + 1) * n_ev,
+                );
+                self.g_nodes.copy_within(g1, n_ev);
+                self.r_nodes.copy_within(r1, n_ev);
+                self.t_nodes[1] = t1;
+                1
+            } else {
+                for node in 1..n_sub {
+                    let range = node * n_ev..(node + 1) * n_ev;
+                    let t = t0 + (t1 - t0) * (node as f64 / n_sub as f64);
+                    self.t_nodes[node] = t;
+                    self.probe.rate_at(sys, dense, t, 0);
+                    sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
+                    self.r_nodes[range].copy_from_slice(&self.probe.r);
+                }
+                n_sub
+            }
+        } else {
+            n_sub
+        };
         self.g_end
             .copy_from_slice(&self.g_nodes[n_sub * n_ev..(n_sub + 1) * n_ev]);
 
