@@ -9,10 +9,15 @@ no mode switching. The right-hand side is compiled with numba (``@njit``) and ha
     python3 scipy_rotor.py --r 5 --t-end 150            # timed run, JSON on stdout
     python3 scipy_rotor.py --check                       # RHS cross-check, exit 1 on mismatch
 
-The timed run warms up first (numba compilation and one short solve), then times one
-``solve_ivp`` call over [0, t_end] from rest and prints one JSON object on stdout:
-wall time in seconds (compilation excluded), nfev, accepted steps, status and the time
-reached.
+The timed run warms up first (numba compilation and one short solve), then times
+``--repeat`` calls of ``solve_ivp`` over [0, t_end] from rest and prints one JSON object
+on stdout: the median wall time in seconds (compilation excluded), nfev, accepted steps,
+status and the time reached.
+
+Without a stick mode, ``sgn(vt)`` chatters once a contact should stick: the first stick
+phase of the baseline at r = 5 starts at tau = 101.22 (pin 2, in the event-driven run),
+and from about tau = 101.3 on SciPy's step size collapses (tau = 101.25 takes 0.3 s,
+tau = 101.5 does not finish in 60 s, tau = 150 not in 11 minutes).
 
 ``--check`` evaluates the RHS at fixed states and compares with values computed by the
 workbench's ``Rotor::field`` (baseline parameters, r = 14.45, closed contacts slipping in
@@ -155,14 +160,17 @@ def check():
     return 0 if ok else 1
 
 
-def timed_run(r, t_end, rtol, atol):
+def timed_run(r, t_end, rtol, atol, repeat):
     rhs = make_rhs(baseline(r))
     y0 = np.zeros(6)
     rhs(0.0, y0)  # numba compilation
     solve_ivp(rhs, (0.0, 1.0), y0, method="DOP853", rtol=rtol, atol=atol)  # warm-up
-    start = time.perf_counter()
-    sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=rtol, atol=atol)
-    wall = time.perf_counter() - start
+    walls = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        sol = solve_ivp(rhs, (0.0, t_end), y0, method="DOP853", rtol=rtol, atol=atol)
+        walls.append(time.perf_counter() - start)
+    wall = float(np.median(walls))
     return {
         "peer": "scipy solve_ivp DOP853, numba rhs, sgn(vt) friction, no events",
         "scipy": __import__("scipy").__version__,
@@ -172,6 +180,7 @@ def timed_run(r, t_end, rtol, atol):
         "rtol": rtol,
         "atol": atol,
         "wall_s": wall,
+        "repeat": repeat,
         "nfev": int(sol.nfev),
         "steps": int(len(sol.t) - 1),
         "status": int(sol.status),
@@ -186,11 +195,12 @@ def main():
     ap.add_argument("--t-end", type=float, default=150.0, help="end time tau")
     ap.add_argument("--rtol", type=float, default=1e-9)
     ap.add_argument("--atol", type=float, default=1e-12)
+    ap.add_argument("--repeat", type=int, default=1, help="timed runs; the median is reported")
     ap.add_argument("--check", action="store_true", help="compare the RHS with Rotor::field")
     a = ap.parse_args()
     if a.check:
         sys.exit(check())
-    print(json.dumps(timed_run(a.r, a.t_end, a.rtol, a.atol)))
+    print(json.dumps(timed_run(a.r, a.t_end, a.rtol, a.atol, max(1, a.repeat))))
 
 
 if __name__ == "__main__":

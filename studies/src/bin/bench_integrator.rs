@@ -12,8 +12,10 @@
 //!    evaluation measured alone on the states the run visited (with their contact modes),
 //!    and the overhead ratio `wall / (rhs_evals x ns_per_eval)`.
 //! 2. **SciPy peer** (`studies/bench/peers/scipy_rotor.py`): `solve_ivp` DOP853 with a numba
-//!    right-hand side, `sgn(vt)` friction, no events, `rtol 1e-9`, at `r = 5` to `tau = 150`;
-//!    our integrator on the same problem at `rtol 1e-9` and `1e-10`.
+//!    right-hand side, `sgn(vt)` friction, no events, `rtol 1e-9`, at `r = 5` to `tau = 100`
+//!    (before the first stick phase) and to `tau = 150` (stopped after a time limit, the
+//!    ratio then a lower bound); our integrator on the same problems at `rtol 1e-9` and
+//!    `1e-10`.
 //! 3. **RK4 peer** (here): classical fixed-step RK4, step `0.02/sqrt(kp)`, contact modes
 //!    set from the state at the start of each step (closed when the gap is negative,
 //!    slipping along `sgn(vt)`, never sticking), at `r = 14.45` to `tau = 2000`; and the
@@ -30,9 +32,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use integrator::{
-    Direction, EventAction, HybridSystem, Integrator, Method, Settings, Stats,
-};
+use integrator::{Direction, EventAction, HybridSystem, Integrator, Method, Settings, Stats};
 use model::state::{MAX_DIM, ROTOR_DIM};
 use model::{ContactLaw, ContactMode, EventKind, Params, Rotor, RotorSystem, SlipDir};
 use studies::run::{EventLog, rotor_integrator, rotor_system};
@@ -53,9 +53,10 @@ struct Cli {
     /// The SciPy peer script (default: studies/bench/peers/scipy_rotor.py of this crate).
     #[arg(long, value_name = "FILE")]
     scipy_script: Option<PathBuf>,
-    /// Give up on the SciPy peer after this many seconds.
-    #[arg(long, default_value_t = 600.0, value_name = "S")]
-    scipy_timeout: f64,
+    /// Stop a SciPy peer run after this many seconds (default 300, or 60 with --quick);
+    /// the speed ratio is then a lower bound.
+    #[arg(long, value_name = "S")]
+    scipy_timeout: Option<f64>,
     /// Skip the SciPy peer.
     #[arg(long)]
     no_scipy: bool,
@@ -68,11 +69,15 @@ struct Cli {
 const R_MAIN: f64 = 14.45;
 /// The end time of the main run.
 const T_MAIN: f64 = 2000.0;
-/// The SciPy peer's problem.
+/// The torque ratio of the SciPy peer's problems.
 const R_SCIPY: f64 = 5.0;
-const T_SCIPY: f64 = 150.0;
-/// The time at which the state is compared with the reference (before chaos sets in).
-const T_CHECK: f64 = 50.0;
+/// The SciPy peer's end times: the issue's `tau = 150`, and `tau = 100`, which ends before
+/// the first stick phase (`tau = 101.22`), where SciPy's step size collapses.
+const T_SCIPY: [f64; 2] = [100.0, 150.0];
+/// The times at which the state is compared with the reference. The transient is
+/// strongly chaotic: differences grow about a hundredfold per 5 time units, so later
+/// states (`tau = 50`) differ by O(1) between any two tolerances.
+const T_CHECK: [f64; 2] = [10.0, 20.0];
 /// How many visited states the cost of one evaluation is measured on.
 const N_SAMPLES: usize = 4096;
 
@@ -207,19 +212,53 @@ impl HybridSystem for Recording {
     }
 }
 
+/// Visited states in one flat layout: state, rate and contact modes of each sample.
+struct Samples {
+    x: Vec<[f64; ROTOR_DIM]>,
+    dx: Vec<[f64; ROTOR_DIM]>,
+    modes: Vec<ContactMode>,
+    n_contacts: usize,
+}
+
+impl Samples {
+    fn len(&self) -> usize {
+        self.x.len()
+    }
+    fn modes(&self, i: usize) -> &[ContactMode] {
+        &self.modes[i * self.n_contacts..(i + 1) * self.n_contacts]
+    }
+}
+
 /// What the instrumented run saw.
 struct Census {
     stats: Stats,
     event_calls: u64,
     rate_calls: u64,
-    rhs_samples: Vec<Visit>,
-    event_samples: Vec<Visit>,
+    rhs_samples: Samples,
+    event_samples: Samples,
 }
 
-/// Every `len / n`-th element, `n` of them at most.
-fn thin(v: Vec<Visit>, n: usize) -> Vec<Visit> {
-    let stride = v.len().div_ceil(n).max(1);
-    v.into_iter().step_by(stride).collect()
+/// `N_CHUNKS` runs of consecutive visits, evenly spread over the run, `N_SAMPLES` visits
+/// in all: consecutive calls keep the run's mode sequence (and so its branch pattern).
+fn chunks(v: Vec<Visit>, n_contacts: usize) -> Samples {
+    const N_CHUNKS: usize = 16;
+    let len = N_SAMPLES / N_CHUNKS;
+    let mut out = Samples {
+        x: Vec::with_capacity(N_SAMPLES),
+        dx: Vec::with_capacity(N_SAMPLES),
+        modes: Vec::with_capacity(N_SAMPLES * n_contacts),
+        n_contacts,
+    };
+    let span = v.len().saturating_sub(len);
+    for c in 0..N_CHUNKS {
+        let start = span * c / (N_CHUNKS - 1);
+        for s in v.iter().skip(start).take(len) {
+            out.x.push(s.x);
+            out.dx.push(s.dx);
+            out.modes.extend_from_slice(&s.modes);
+        }
+    }
+    out
 }
 
 /// Runs the main problem once through the recording wrapper.
@@ -238,6 +277,7 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
     it.integrate(t_end, &mut ())?;
     let stats = it.stats();
     let rec = it.into_system();
+    let nc = rec.inner.rotor().n_contacts();
     anyhow::ensure!(
         rec.rhs_calls.get() == stats.rhs_evals,
         "Stats.rhs_evals ({}) differs from the rhs calls counted ({})",
@@ -248,8 +288,8 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         stats,
         event_calls: rec.event_calls.get(),
         rate_calls: rec.rate_calls.get(),
-        rhs_samples: thin(rec.rhs_visits.into_inner(), N_SAMPLES),
-        event_samples: thin(rec.event_visits.into_inner(), N_SAMPLES),
+        rhs_samples: chunks(rec.rhs_visits.into_inner(), nc),
+        event_samples: chunks(rec.event_visits.into_inner(), nc),
     })
 }
 
@@ -289,34 +329,38 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
     let rotor = Rotor::from_params(p);
     let dim = rotor.dim();
     let mut dx = [0.0; MAX_DIM];
-    let rhs_ns = ns_per_call(c.rhs_samples.len(), budget, |i| {
-        let s = &c.rhs_samples[i];
+    let rs = &c.rhs_samples;
+    let rhs_ns = ns_per_call(rs.len(), budget, |i| {
         rotor.field(
-            black_box(&s.x[..]),
-            black_box(&s.modes[..]),
+            black_box(&rs.x[i][..]),
+            black_box(rs.modes(i)),
             &mut dx[..dim],
         );
         black_box(&dx);
     });
-    // The event functions go through the system, whose modes are set per sample.
-    let (sys0, _) = rotor_system(p);
-    let systems: Vec<RotorSystem> = c
-        .event_samples
-        .iter()
-        .map(|s| {
-            let mut sys = sys0.clone();
-            sys.set_modes(&s.modes);
-            sys
-        })
-        .collect();
-    let mut g = vec![0.0; sys0.n_events()];
-    let events_ns = ns_per_call(systems.len(), budget, |i| {
-        systems[i].events(0.0, black_box(&c.event_samples[i].x[..]), &mut g);
+    // The event functions go through the system (one, as in the run), its modes switched
+    // when the sample's differ.
+    let es = &c.event_samples;
+    let (mut sys, _) = rotor_system(p);
+    let mut g = vec![0.0; sys.n_events()];
+    let set = |sys: &mut RotorSystem, i: usize| {
+        if sys.modes() != es.modes(i) {
+            sys.set_modes(es.modes(i));
+        }
+    };
+    let events_ns = ns_per_call(es.len(), budget, |i| {
+        set(&mut sys, i);
+        sys.events(0.0, black_box(&es.x[i][..]), &mut g);
         black_box(&g);
     });
-    let rates_ns = ns_per_call(systems.len(), budget, |i| {
-        let s = &c.event_samples[i];
-        systems[i].event_rates(0.0, black_box(&s.x[..]), black_box(&s.dx[..]), &mut g);
+    let rates_ns = ns_per_call(es.len(), budget, |i| {
+        set(&mut sys, i);
+        sys.event_rates(
+            0.0,
+            black_box(&es.x[i][..]),
+            black_box(&es.dx[i][..]),
+            &mut g,
+        );
         black_box(&g);
     });
     UnitCosts {
@@ -327,16 +371,16 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
 }
 
 /// Shares of the sampled field evaluations by contact configuration.
-fn mode_mix(samples: &[Visit]) -> String {
-    let n = samples.len().max(1) as f64;
-    let count = |f: &dyn Fn(&Visit) -> bool| samples.iter().filter(|s| f(s)).count() as f64 / n;
-    let closed = |s: &Visit| s.modes.iter().filter(|m| m.is_closed()).count();
+fn mode_mix(s: &Samples) -> String {
+    let n = s.len().max(1) as f64;
+    let closed = |i: usize| s.modes(i).iter().filter(|m| m.is_closed()).count();
+    let count = |f: &dyn Fn(usize) -> bool| (0..s.len()).filter(|&i| f(i)).count() as f64 / n;
     format!(
         "{:.1}% no contact, {:.1}% one, {:.1}% two or more, {:.1}% with a sticking contact",
-        100.0 * count(&|s| closed(s) == 0),
-        100.0 * count(&|s| closed(s) == 1),
-        100.0 * count(&|s| closed(s) >= 2),
-        100.0 * count(&|s| s.modes.contains(&ContactMode::Stick)),
+        100.0 * count(&|i| closed(i) == 0),
+        100.0 * count(&|i| closed(i) == 1),
+        100.0 * count(&|i| closed(i) >= 2),
+        100.0 * count(&|i| s.modes(i).contains(&ContactMode::Stick)),
     )
 }
 
@@ -365,7 +409,8 @@ fn rk4(p: &Params, h: f64, t_end: f64) -> Rk4Run {
     let mut first_pin_onset = None;
     let mut x = [0.0; ROTOR_DIM];
     x.copy_from_slice(&p.initial);
-    let (mut k1, mut k2, mut k3, mut k4, mut y) = ([0.0; ROTOR_DIM], [0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
+    let (mut k1, mut k2, mut k3, mut k4, mut y) =
+        ([0.0; ROTOR_DIM], [0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
     let n_full = (t_end / h).floor() as u64;
     let start = Instant::now();
     let mut steps = 0u64;
@@ -461,19 +506,31 @@ fn json_number(json: &str, key: &str) -> Result<f64> {
         .with_context(|| format!("`{key}` is not a number in the peer's output: {json}"))
 }
 
-fn run_scipy(cli: &Cli) -> Result<ScipyRun> {
+/// How a SciPy peer run ended.
+enum ScipyOutcome {
+    /// It finished.
+    Done(ScipyRun),
+    /// It was stopped after this many seconds.
+    TimedOut(f64),
+}
+
+fn run_scipy(cli: &Cli, t_end: f64, repeat: usize) -> Result<ScipyOutcome> {
     let script = cli.scipy_script.clone().unwrap_or_else(|| {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bench/peers/scipy_rotor.py")
     });
     let mut child = Command::new(&cli.python)
         .arg(&script)
-        .args(["--r", &R_SCIPY.to_string(), "--t-end", &T_SCIPY.to_string()])
+        .args(["--r", &R_SCIPY.to_string(), "--t-end", &t_end.to_string()])
         .args(["--rtol", "1e-9", "--atol", "1e-12"])
+        .args(["--repeat", &repeat.to_string()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .with_context(|| format!("starting `{}`", cli.python))?;
-    let deadline = Instant::now() + Duration::from_secs_f64(cli.scipy_timeout);
+    let limit = cli
+        .scipy_timeout
+        .unwrap_or(if cli.quick { 60.0 } else { 300.0 });
+    let deadline = Instant::now() + Duration::from_secs_f64(limit);
     let status = loop {
         if let Some(status) = child.try_wait()? {
             break status;
@@ -481,7 +538,7 @@ fn run_scipy(cli: &Cli) -> Result<ScipyRun> {
         if Instant::now() > deadline {
             child.kill().ok();
             child.wait().ok();
-            bail!("did not finish within {} s", cli.scipy_timeout);
+            return Ok(ScipyOutcome::TimedOut(limit));
         }
         std::thread::sleep(Duration::from_millis(50));
     };
@@ -500,7 +557,7 @@ fn run_scipy(cli: &Cli) -> Result<ScipyRun> {
     if !status.success() {
         bail!("exited with {status}: {}", err.trim());
     }
-    Ok(ScipyRun {
+    Ok(ScipyOutcome::Done(ScipyRun {
         wall: json_number(&line, "wall_s")?,
         nfev: json_number(&line, "nfev")?,
         steps: json_number(&line, "steps")?,
@@ -511,7 +568,7 @@ fn run_scipy(cli: &Cli) -> Result<ScipyRun> {
             json_field(&line, "scipy").unwrap_or("?"),
             json_field(&line, "numba").unwrap_or("?")
         ),
-    })
+    }))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -587,7 +644,9 @@ fn main() -> Result<()> {
     let rhs_cost = s.rhs_evals as f64 * u.rhs_ns * 1e-9;
     let ev_cost = (c.event_calls as f64 * u.events_ns + c.rate_calls as f64 * u.rates_ns) * 1e-9;
     let log = &ours.log;
-    println!("== ours: DOP853 rtol {rtol:e} atol {atol:e}, r = {R_MAIN}, tau = 0..{T_MAIN}, event log on");
+    println!(
+        "== ours: DOP853 rtol {rtol:e} atol {atol:e}, r = {R_MAIN}, tau = 0..{T_MAIN}, event log on"
+    );
     println!("  wall time                  {:>12.4} s", ours.wall);
     println!("  rhs evaluations            {:>12}", s.rhs_evals);
     println!(
@@ -618,7 +677,10 @@ fn main() -> Result<()> {
         u.rhs_ns,
         c.rhs_samples.len()
     );
-    println!("    mode mix of those states              {}", mode_mix(&c.rhs_samples));
+    println!(
+        "    mode mix of those states              {}",
+        mode_mix(&c.rhs_samples)
+    );
     println!(
         "  ns per events / event_rates call {:>6.1} / {:.1}   alone, on {} visited states",
         u.events_ns,
@@ -647,31 +709,54 @@ fn main() -> Result<()> {
 
     // 2. The SciPy peer.
     println!(
-        "== SciPy peer: solve_ivp DOP853 + numba rhs, sgn(vt) friction, no events, rtol 1e-9 atol 1e-12, r = {R_SCIPY}, tau = 0..{T_SCIPY}"
+        "== SciPy peer: solve_ivp DOP853 + numba rhs, sgn(vt) friction, no events, rtol 1e-9 atol 1e-12, r = {R_SCIPY}, from rest"
     );
     if cli.no_scipy {
         println!("  skipped (--no-scipy)");
     } else {
-        match run_scipy(&cli) {
-            Err(e) => println!("  skipped: SciPy peer unavailable: {e:#}"),
-            Ok(sp) => {
-                let p5 = baseline(R_SCIPY)?;
-                println!(
-                    "  scipy ({})  wall {:.4} s, nfev {}, steps {}, status {}, reached tau = {}",
-                    sp.versions, sp.wall, sp.nfev, sp.steps, sp.status, sp.t_reached
-                );
-                for our_rtol in [1e-9, 1e-10] {
-                    let o = time_ours(&p5, our_rtol, atol, T_SCIPY, reps)?;
-                    println!(
-                        "  ours rtol {our_rtol:e}: wall {:.5} s, rhs evals {}, steps {}, events {}  ->  SPEED RATIO {:.0}x   (target >= 100x; nfev ratio {:.1})",
-                        o.wall,
-                        o.stats.rhs_evals,
-                        o.stats.accepted_steps,
-                        o.stats.event_calls,
-                        sp.wall / o.wall,
-                        sp.nfev / o.stats.rhs_evals as f64
-                    );
+        let p5 = baseline(R_SCIPY)?;
+        for t_end in T_SCIPY {
+            let outcome = match run_scipy(&cli, t_end, reps.min(3)) {
+                Err(e) => {
+                    println!("  skipped: SciPy peer unavailable: {e:#}");
+                    break;
                 }
+                Ok(o) => o,
+            };
+            println!("  -- tau = 0..{t_end}");
+            let scipy_wall = match &outcome {
+                ScipyOutcome::Done(sp) => {
+                    println!(
+                        "  scipy ({}): wall {:.4} s, nfev {}, steps {}, status {}, reached tau = {}",
+                        sp.versions, sp.wall, sp.nfev, sp.steps, sp.status, sp.t_reached
+                    );
+                    sp.wall
+                }
+                ScipyOutcome::TimedOut(limit) => {
+                    println!(
+                        "  scipy: did not finish in {limit} s (stopped; step size collapse once a contact should stick)"
+                    );
+                    *limit
+                }
+            };
+            for our_rtol in [1e-9, 1e-10] {
+                let o = time_ours(&p5, our_rtol, atol, t_end, reps)?;
+                let (bound, nfev_ratio) = match &outcome {
+                    ScipyOutcome::Done(sp) => (
+                        "",
+                        format!("nfev ratio {:.2}", sp.nfev / o.stats.rhs_evals as f64),
+                    ),
+                    ScipyOutcome::TimedOut(_) => (">", "lower bound".to_string()),
+                };
+                println!(
+                    "  ours rtol {our_rtol:e}: wall {:.5} s, rhs evals {}, steps {}, events {} ({} sticks)  ->  SPEED RATIO {bound}{:.0}x  (target >= 100x; {nfev_ratio})",
+                    o.wall,
+                    o.stats.rhs_evals,
+                    o.stats.accepted_steps,
+                    o.stats.event_calls,
+                    o.log.count(EventKind::Stick),
+                    scipy_wall / o.wall,
+                );
             }
         }
     }
@@ -704,34 +789,53 @@ fn main() -> Result<()> {
     );
     println!();
 
-    let reference = run_ours(&p, 1e-13, 1e-14, T_CHECK)?;
-    let ours50 = run_ours(&p, rtol, atol, T_CHECK)?;
-    let rk50 = rk4(&p, h, T_CHECK);
-    let ref_onset = first_pin_onset(&reference.log);
+    let (ref_rtol, ref_atol) = (1e-13, 1e-14);
+    let reference: Vec<OurRun> = T_CHECK
+        .iter()
+        .map(|&t| run_ours(&p, ref_rtol, ref_atol, t))
+        .collect::<Result<_>>()?;
+    let ref_onset = first_pin_onset(&reference[0].log);
     println!(
-        "== accuracy at r = {R_MAIN} against our DOP853 at rtol 1e-13 atol 1e-14 (first pin onset tau = {}, {} rhs evals to tau = {T_CHECK})",
+        "== accuracy at r = {R_MAIN} against our DOP853 at rtol {ref_rtol:e} atol {ref_atol:e} (first pin onset at tau = {})",
         ref_onset.map_or("none".into(), |t| format!("{t:.12}")),
-        reference.stats.rhs_evals
     );
     let onset_err = |t: Option<f64>| match (t, ref_onset) {
         (Some(a), Some(b)) => format!("{:.2e}", (a - b).abs()),
         _ => "n/a".into(),
     };
-    println!(
-        "  {:<28} {:>18} {:>26}",
-        "", "|error| first onset", "max |error| state tau=50"
-    );
-    println!(
-        "  {:<28} {:>18} {:>26.2e}",
-        format!("ours rtol {rtol:e}"),
-        onset_err(first_pin_onset(&ours50.log)),
-        max_diff(&ours50.state, &reference.state)
-    );
-    println!(
-        "  {:<28} {:>18} {:>26.2e}",
-        "rk4 h = 0.02/sqrt(kp)",
-        onset_err(rk50.first_pin_onset),
-        max_diff(&rk50.state, &reference.state)
-    );
+    let mut header = format!("  {:<34} {:>20}", "", "|error| first onset");
+    for t in T_CHECK {
+        header += &format!(" {:>20}", format!("max|error| tau={t}"));
+    }
+    println!("{header}");
+    let row = |name: String, onset: Option<f64>, states: Vec<Vec<f64>>| {
+        let mut line = format!("  {name:<34} {:>20}", onset_err(onset));
+        for (s, r) in states.iter().zip(&reference) {
+            line += &format!(" {:>20.2e}", max_diff(s, &r.state));
+        }
+        println!("{line}");
+    };
+    for (rt, at) in [(rtol, atol), (1e-12, 1e-14)] {
+        let runs: Vec<OurRun> = T_CHECK
+            .iter()
+            .map(|&t| run_ours(&p, rt, at, t))
+            .collect::<Result<_>>()?;
+        row(
+            format!("ours rtol {rt:e} atol {at:e}"),
+            first_pin_onset(&runs[0].log),
+            runs.into_iter().map(|r| r.state).collect(),
+        );
+    }
+    for (name, step) in [
+        ("rk4 h = 0.02/sqrt(kp)", h),
+        ("rk4 h/4 (for its convergence)", h / 4.0),
+    ] {
+        let runs: Vec<Rk4Run> = T_CHECK.iter().map(|&t| rk4(&p, step, t)).collect();
+        row(
+            name.to_string(),
+            runs[0].first_pin_onset,
+            runs.iter().map(|r| r.state.to_vec()).collect(),
+        );
+    }
     Ok(())
 }
