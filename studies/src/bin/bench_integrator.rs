@@ -130,10 +130,11 @@ fn run_ours(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<OurRun> {
     })
 }
 
-/// Median wall time of `reps` runs; the counters and log of the last one.
+/// Median wall time of `reps` runs after one untimed warm-up run; the counters and log of
+/// the last one.
 fn time_ours(p: &Params, rtol: f64, atol: f64, t_end: f64, reps: usize) -> Result<OurRun> {
     let mut walls = Vec::with_capacity(reps);
-    let mut last = None;
+    let mut last = Some(run_ours(p, rtol, atol, t_end)?);
     for _ in 0..reps {
         let run = run_ours(p, rtol, atol, t_end)?;
         walls.push(run.wall);
@@ -768,6 +769,7 @@ fn main() -> Result<()> {
         "== RK4 peer: fixed step h = 0.02/sqrt(kp) = {h:.6e}, modes from the state each step (no stick), r = {R_MAIN}, tau = 0..{T_MAIN}"
     );
     let mut walls = Vec::new();
+    black_box(rk4(&p, h, T_MAIN / 10.0).state); // warm-up
     let mut rk = None;
     for _ in 0..reps.min(3) {
         let run = rk4(&p, h, T_MAIN);
