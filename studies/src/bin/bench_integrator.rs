@@ -41,7 +41,7 @@ use studies::run::{EventLog, rotor_integrator, rotor_system};
 #[derive(Parser, Debug)]
 #[command(version, about)]
 struct Cli {
-    /// Fewer repetitions (a rough figure in a few seconds).
+    /// Fewer repetitions and a 60 s limit on the SciPy peer (about a minute in all).
     #[arg(long)]
     quick: bool,
     /// Repetitions of each timed run (default 7, or 3 with --quick); the median counts.
