@@ -7,7 +7,7 @@
 //! ```
 //!
 //! 1. **Our run**: DOP853 at `rtol 1e-10`, `atol 1e-12`, baseline rotor at `r = 14.45` from
-//!    rest to `tau = 2000`, every contact transition logged ([`EventLog`]). Median wall
+//!    rest to `tau = 2000`, every contact transition logged ([`ContactLog`]). Median wall
 //!    time of several repetitions, the work counters, the cost of one right-hand-side
 //!    evaluation measured alone on the states the run visited (with their contact modes),
 //!    and the overhead ratio `wall / (rhs_evals x ns_per_eval)`.
@@ -35,7 +35,7 @@ use clap::Parser;
 use integrator::{Direction, EventAction, HybridSystem, Integrator, Method, Settings, Stats};
 use model::state::{MAX_DIM, ROTOR_DIM};
 use model::{ContactLaw, ContactMode, EventKind, Params, Rotor, RotorSystem, SlipDir};
-use studies::run::{EventLog, rotor_integrator, rotor_system};
+use studies::run::{ContactLog, rotor_integrator, rotor_system};
 
 /// Benchmark of the event-driven integrator against SciPy and a fixed-step RK4.
 #[derive(Parser, Debug)]
@@ -99,7 +99,7 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// The first onset at a pin (not the ring) in an event log.
-fn first_pin_onset(log: &EventLog) -> Option<f64> {
+fn first_pin_onset(log: &ContactLog) -> Option<f64> {
     (0..log.len())
         .find(|&i| log.kind[i] == EventKind::Onset.code() && log.contact[i] >= 0)
         .map(|i| log.time[i])
@@ -112,13 +112,13 @@ fn first_pin_onset(log: &EventLog) -> Option<f64> {
 struct OurRun {
     wall: f64,
     stats: Stats,
-    log: EventLog,
+    log: ContactLog,
     state: Vec<f64>,
 }
 
 fn run_ours(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<OurRun> {
     let mut it = rotor_integrator(p, Method::Dop853, Settings::with_tolerances(rtol, atol))?;
-    let mut log = EventLog::default();
+    let mut log = ContactLog::default();
     let start = Instant::now();
     it.integrate(t_end, &mut log)?;
     let wall = start.elapsed().as_secs_f64();
