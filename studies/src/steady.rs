@@ -18,8 +18,8 @@
 //! so that nothing is silently kept or dropped.
 
 use anyhow::Result;
-use integrator::{DenseOutput, Method, Observer, Settings};
-use model::state::{PHI, U, V};
+use integrator::{Method, Observer, Settings};
+use model::state::{DU, DV, PHI, U, V};
 use model::{EventKind, Params, RotorSystem};
 
 use crate::run::rotor_integrator;
@@ -131,6 +131,42 @@ pub struct SteadyResult {
     pub rhs_evals: u64,
 }
 
+/// The largest `|B|` over a step from its end states: the maximum of the cubic Hermite
+/// interpolant of `q = u^2 + v^2` (with `q' = 2 (u u' + v v')` from the states), whose
+/// error on an accepted step is far below the radius itself.
+fn hermite_max_radius(x0: &[f64], x1: &[f64], h: f64) -> f64 {
+    let q = |x: &[f64]| x[U] * x[U] + x[V] * x[V];
+    let dq = |x: &[f64]| 2.0 * (x[U] * x[DU] + x[V] * x[DV]);
+    let (qa, qb, ma, mb) = (q(x0), q(x1), h * dq(x0), h * dq(x1));
+    let p = |s: f64| {
+        let (s2, s3) = (s * s, s * s * s);
+        (2.0 * s3 - 3.0 * s2 + 1.0) * qa
+            + (s3 - 2.0 * s2 + s) * ma
+            + (-2.0 * s3 + 3.0 * s2) * qb
+            + (s3 - s2) * mb
+    };
+    // Interior extrema: roots of p'(s) = a s^2 + b s + c.
+    let a = 6.0 * (qa - qb) + 3.0 * (ma + mb);
+    let b = -6.0 * (qa - qb) - 4.0 * ma - 2.0 * mb;
+    let c = ma;
+    let mut best = qa.max(qb);
+    let disc = b * b - 4.0 * a * c;
+    if a.abs() > 1e-300 && disc >= 0.0 {
+        let sq = disc.sqrt();
+        for s in [(-b + sq) / (2.0 * a), (-b - sq) / (2.0 * a)] {
+            if s > 0.0 && s < 1.0 {
+                best = best.max(p(s));
+            }
+        }
+    } else if a.abs() <= 1e-300 && b != 0.0 {
+        let s = -c / b;
+        if s > 0.0 && s < 1.0 {
+            best = best.max(p(s));
+        }
+    }
+    best.max(0.0).sqrt()
+}
+
 /// Collects the window statistics from the integrator's callbacks.
 #[derive(Default)]
 struct WindowObserver {
@@ -140,7 +176,6 @@ struct WindowObserver {
     touched: bool,
     /// Peak so far of each contact's open interval, with the state there.
     open_peak: Vec<Option<Impact>>,
-    buf: [f64; 6],
 }
 
 impl WindowObserver {
@@ -157,14 +192,9 @@ impl WindowObserver {
 }
 
 impl Observer<RotorSystem> for WindowObserver {
-    fn on_step(&mut self, dense: &DenseOutput, _system: &RotorSystem) {
-        let (a, b) = (dense.t_start(), dense.t_end());
-        for q in 1..=4 {
-            let t = a + (b - a) * q as f64 / 4.0;
-            if dense.eval(t, &mut self.buf).is_ok() {
-                self.max_radius = self.max_radius.max(self.buf[U].hypot(self.buf[V]));
-            }
-        }
+    fn on_accepted(&mut self, t0: f64, x0: &[f64], t1: f64, x1: &[f64], _system: &RotorSystem) {
+        let r = hermite_max_radius(x0, x1, t1 - t0);
+        self.max_radius = self.max_radius.max(r);
     }
 
     fn on_event(
@@ -220,7 +250,12 @@ pub fn steady_run(
         c.window > 0.0 && c.max_time >= c.window,
         "bad steady criteria {c:?}"
     );
-    let mut it = rotor_integrator(p, method, settings.clone())?;
+    // No observer here needs the dense output: it is built only where events need it.
+    let settings = Settings {
+        dense_output: false,
+        ..settings.clone()
+    };
+    let mut it = rotor_integrator(p, method, settings)?;
     let mut obs = WindowObserver::default();
     let mut history: Vec<WindowStats> = Vec::new();
     let mut overall_radius = 0.0_f64;

@@ -86,6 +86,11 @@ pub trait Observer<S: ?Sized> {
     /// Not called when dense output is off (`Settings::dense_output = false` and no events).
     fn on_step(&mut self, _dense: &DenseOutput, _system: &S) {}
 
+    /// After each accepted step, with its start `(t0, x0)` and end `(t1, x1)` (the end is
+    /// the located state before the reset when the step ended in an event). Called for
+    /// every step, with or without dense output; nothing is computed for it.
+    fn on_accepted(&mut self, _t0: f64, _x0: &[f64], _t1: f64, _x1: &[f64], _system: &S) {}
+
     /// After each switching time `t`: the located state before the reset, the state after
     /// it, the events that fired (increasing order), and the system in its new mode.
     fn on_event(
@@ -106,6 +111,10 @@ impl<S: ?Sized, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
     fn on_step(&mut self, dense: &DenseOutput, system: &S) {
         self.0.on_step(dense, system);
         self.1.on_step(dense, system);
+    }
+    fn on_accepted(&mut self, t0: f64, x0: &[f64], t1: f64, x1: &[f64], system: &S) {
+        self.0.on_accepted(t0, x0, t1, x1, system);
+        self.1.on_accepted(t0, x0, t1, x1, system);
     }
     fn on_event(&mut self, t: f64, x_before: &[f64], x_after: &[f64], fired: &[usize], system: &S) {
         self.0.on_event(t, x_before, x_after, fired, system);
@@ -135,6 +144,9 @@ pub struct Integrator<S: HybridSystem> {
     h: f64,
     last_rejected: bool,
     x_before: Vec<f64>,
+    /// Start of the last accepted step.
+    x_start: Vec<f64>,
+    t_start: f64,
     terminated: bool,
     zeno_last: f64,
     zeno_count: usize,
@@ -197,6 +209,8 @@ impl<S: HybridSystem> Integrator<S> {
             h: 0.0,
             last_rejected: false,
             x_before: vec![0.0; dim],
+            x_start: vec![0.0; dim],
+            t_start: t0,
             terminated: false,
             zeno_last: f64::NEG_INFINITY,
             zeno_count: 0,
@@ -369,12 +383,21 @@ impl<S: HybridSystem> Integrator<S> {
         }
         while self.t < t_end {
             let outcome = self.step_with_budget(t_end, &mut budget)?;
-            if self.dense.is_ready() {
+            if self.settings.dense_output && self.dense.is_ready() {
                 observer.on_step(&self.dense, &self.system);
             }
             match outcome {
-                StepOutcome::Step { .. } | StepOutcome::ReachedStop { .. } => {}
+                StepOutcome::Step { t } | StepOutcome::ReachedStop { t } => {
+                    observer.on_accepted(self.t_start, &self.x_start, t, &self.x, &self.system);
+                }
                 StepOutcome::Events { t } | StepOutcome::Terminated { t } => {
+                    observer.on_accepted(
+                        self.t_start,
+                        &self.x_start,
+                        t,
+                        &self.x_before,
+                        &self.system,
+                    );
                     observer.on_event(
                         t,
                         &self.x_before,
@@ -475,7 +498,21 @@ impl<S: HybridSystem> Integrator<S> {
         let n_main = self.stepper.tab.n_main;
         let n_ev = self.g.len();
 
-        if n_ev > 0 || self.settings.dense_output {
+        // Events first on the step ends alone; the dense output (and DOP853's extra
+        // stages) only when a crossing may lie inside or an observer wants it.
+        let clear = n_ev == 0
+            || self.scanner.screen(
+                &self.system,
+                t,
+                &self.x,
+                &self.stepper.k[0],
+                &self.g,
+                t_new,
+                &self.stepper.y_new,
+                &self.stepper.k[n_main],
+                self.settings.hidden_crossings,
+            );
+        if !clear || self.settings.dense_output {
             self.stepper.extra_stages(&self.system, t, &self.x, h);
             self.dense.build(
                 self.stepper.tab,
@@ -489,19 +526,18 @@ impl<S: HybridSystem> Integrator<S> {
         } else {
             self.dense.invalidate();
         }
+        self.x_start.copy_from_slice(&self.x);
+        self.t_start = t;
 
-        let event = if n_ev > 0 {
+        let event = if clear {
+            None
+        } else {
             self.scanner.scan(
                 &self.system,
                 &self.dense,
-                &self.g,
-                &self.stepper.y_new,
-                &self.stepper.k[n_main],
                 self.settings.hidden_crossings,
                 self.settings.event_time_tol,
             )
-        } else {
-            None
         };
 
         let Some(t_event) = event else {

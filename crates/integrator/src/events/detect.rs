@@ -38,6 +38,9 @@ pub(crate) struct EventScanner {
     /// while `rates_valid` (no event, restart or mode change in between).
     r_end: Vec<f64>,
     rates_valid: bool,
+    /// The step being scanned.
+    t0: f64,
+    t1: f64,
     /// Events fired by the last successful scan, in increasing order.
     pub(crate) fired: Vec<usize>,
     /// Event functions at the end of the step (valid after a scan).
@@ -164,6 +167,8 @@ impl EventScanner {
             root_t: vec![f64::INFINITY; n_ev],
             r_end: vec![0.0; n_ev],
             rates_valid: false,
+            t0: 0.0,
+            t1: 0.0,
             fired: Vec::with_capacity(n_ev),
             g_end: vec![0.0; n_ev],
         }
@@ -180,82 +185,93 @@ impl EventScanner {
         self.probe.evals
     }
 
-    /// Scans the step covered by `dense` (which must start at the state where `g_start`
-    /// was evaluated and end at `x_end` with derivative `f_end`). Returns the event time
-    /// (the far end of the located bracket) and fills `fired`, or `None`.
+    /// First phase of the scan of an accepted step `[t0, t1]`, before any dense output:
+    /// samples `g` at the end and, for hidden crossings, the rates at both ends (the start
+    /// rates come from the previous step when nothing happened in between). Returns `true`
+    /// when no event can lie in the step: every event function keeps its sign and, with
+    /// hidden crossings on, its cubic Hermite interpolant stays clear of zero. Then the
+    /// step needs no dense output for events and [`scan`](Self::scan) is not called.
     #[allow(clippy::too_many_arguments)]
+    pub(crate) fn screen<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t0: f64,
+        x0: &[f64],
+        f0: &[f64],
+        g_start: &[f64],
+        t1: f64,
+        x_end: &[f64],
+        f_end: &[f64],
+        hidden: bool,
+    ) -> bool {
+        let n_ev = self.n_ev;
+        let last = self.n_sub;
+        self.t0 = t0;
+        self.t1 = t1;
+        self.g_nodes[..n_ev].copy_from_slice(g_start);
+        let end = last * n_ev..(last + 1) * n_ev;
+        sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
+        self.probe.evals += 1;
+        self.g_end.copy_from_slice(&self.g_nodes[end.clone()]);
+        if !hidden {
+            return (0..n_ev).all(|i| !sys.direction(i).accepts(self.g_nodes[i], self.g_end[i]));
+        }
+        if !self.rates_valid {
+            let r = &mut self.r_nodes[..n_ev];
+            r.fill(0.0);
+            sys.event_rates(t0, x0, f0, r);
+            self.probe.evals += 1;
+        } else {
+            self.r_nodes[..n_ev].copy_from_slice(&self.r_end);
+        }
+        let r = &mut self.r_nodes[end.clone()];
+        r.fill(0.0);
+        sys.event_rates(t1, x_end, f_end, r);
+        self.probe.evals += 1;
+        self.r_end.copy_from_slice(&self.r_nodes[end]);
+        self.rates_valid = true;
+        (0..n_ev).all(|i| {
+            let (ga, gb) = (self.g_nodes[i], self.g_end[i]);
+            let (ra, rb) = (self.r_nodes[i], self.r_end[i]);
+            hermite_keeps_sign(ga, ra, gb, rb, t1 - t0)
+        })
+    }
+
+    /// Second phase, for a step the [`screen`](Self::screen) did not clear: samples the
+    /// interior nodes on `dense` (which covers the screened step) and locates the earliest
+    /// root. Returns the event time (the far end of the located bracket) and fills
+    /// `fired`, or `None`.
     pub(crate) fn scan<S: HybridSystem + ?Sized>(
         &mut self,
         sys: &S,
         dense: &DenseOutput,
-        g_start: &[f64],
-        x_end: &[f64],
-        f_end: &[f64],
         hidden: bool,
         tol_rel: f64,
     ) -> Option<f64> {
         let n_ev = self.n_ev;
-        let n_sub = if hidden { self.n_sub } else { 1 };
-        let (t0, t1) = (dense.t_start(), dense.t_end());
+        let (t0, t1) = (self.t0, self.t1);
         let tol = tol_rel * t0.abs().max(t1.abs()).max(1.0);
-
-        // The step ends: g at the start is given, g at the end and (for the hidden
-        // crossings) the rates at both ends are sampled; the start rates are those of the
-        // previous step's end when nothing happened in between.
-        self.g_nodes[..n_ev].copy_from_slice(g_start);
-        let end = n_sub * n_ev..(n_sub + 1) * n_ev;
-        sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
-        self.probe.evals += 1;
-        self.t_nodes[0] = t0;
-        self.t_nodes[n_sub] = t1;
-        if hidden {
-            if self.rates_valid {
-                self.r_nodes[..n_ev].copy_from_slice(&self.r_end);
-            } else {
-                self.probe.rate_at(sys, dense, t0, 0);
-                self.r_nodes[..n_ev].copy_from_slice(&self.probe.r);
-            }
-            let r = &mut self.r_nodes[end.clone()];
-            r.fill(0.0);
-            sys.event_rates(t1, x_end, f_end, r);
-            self.probe.evals += 1;
-            self.r_end.copy_from_slice(&self.r_nodes[end.clone()]);
-            self.rates_valid = true;
-        }
-        // Whole-step screen: when every event function keeps its sign over the step and
-        // its cubic Hermite interpolant stays clear of zero, no interior node is needed.
         let n_sub = if hidden {
-            let clear = (0..n_ev).all(|i| {
-                let (ga, gb) = (self.g_nodes[i], self.g_nodes[n_sub * n_ev + i]);
-                let (ra, rb) = (self.r_nodes[i], self.r_nodes[n_sub * n_ev + i]);
-                hermite_keeps_sign(ga, ra, gb, rb, t1 - t0)
-            });
-            if clear {
-                // Collapse to a single sub-interval [t0, t1].
-                let (g1, r1) = (
-                    n_sub * n_ev..(n_sub + 1) * n_ev,
-                    n_sub * n_ev..(n_sub + 1) * n_ev,
-                );
-                self.g_nodes.copy_within(g1, n_ev);
-                self.r_nodes.copy_within(r1, n_ev);
-                self.t_nodes[1] = t1;
-                1
-            } else {
-                for node in 1..n_sub {
-                    let range = node * n_ev..(node + 1) * n_ev;
-                    let t = t0 + (t1 - t0) * (node as f64 / n_sub as f64);
-                    self.t_nodes[node] = t;
-                    self.probe.rate_at(sys, dense, t, 0);
-                    sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
-                    self.r_nodes[range].copy_from_slice(&self.probe.r);
-                }
-                n_sub
+            self.t_nodes[0] = t0;
+            self.t_nodes[self.n_sub] = t1;
+            for node in 1..self.n_sub {
+                let range = node * n_ev..(node + 1) * n_ev;
+                let t = t0 + (t1 - t0) * (node as f64 / self.n_sub as f64);
+                self.t_nodes[node] = t;
+                self.probe.rate_at(sys, dense, t, 0);
+                sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
+                self.r_nodes[range].copy_from_slice(&self.probe.r);
             }
+            self.n_sub
         } else {
-            n_sub
+            // A single sub-interval: move the end values next to the start.
+            let last = self.n_sub;
+            self.g_nodes
+                .copy_within(last * n_ev..(last + 1) * n_ev, n_ev);
+            self.t_nodes[0] = t0;
+            self.t_nodes[1] = t1;
+            1
         };
-        self.g_end
-            .copy_from_slice(&self.g_nodes[n_sub * n_ev..(n_sub + 1) * n_ev]);
 
         // The earliest root of each event.
         let mut t_min = f64::INFINITY;
