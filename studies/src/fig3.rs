@@ -504,8 +504,17 @@ pub fn write(
         "/",
         "steady_criterion",
         format!(
-            "windows of {} ; settled when two successive windows agree (speed {}, impact count max({}, {} n), mean peak force {}, radius {}) after tau >= {}; limit {}; {} steady windows recorded",
-            cr.window, cr.speed_tol, cr.count_abs, cr.count_tol, cr.force_tol, cr.radius_tol, cr.min_time, cr.max_time, cr.record_windows
+            "windows of {}; settled when two successive windows agree (speed {}, impact count max({}, {} n), mean peak force {}, radius growth {}) after tau >= {}; limit {}; then {} windows or {} impacts recorded, whichever first",
+            cr.window,
+            cr.speed_tol,
+            cr.count_abs,
+            cr.count_tol,
+            cr.force_tol,
+            cr.radius_tol,
+            cr.min_time,
+            cr.max_time,
+            cr.record_windows,
+            cr.max_impacts
         ),
     )?;
     Ok(w.commit()?)

@@ -12,8 +12,10 @@
 //! The transient is over at the end of window `k` (the *settle time*) once
 //! `t_k + W >= t_min` and windows `k-1` and `k` agree: `|s_k - s_{k-1}| <= eps_s max(s, 0.1)`,
 //! `|n_k - n_{k-1}| <= max(n_abs, eps_n max(n))`, `|F_k - F_{k-1}| <= eps_F max(F)` and
-//! `|R_k - R_{k-1}| <= eps_R max(R)`. The steady regime is then recorded over the next
-//! `m` windows: every impact's peak force and the disk centre at the peak. A run that
+//! `R_k - R_{k-1} <= eps_R max(R)` (a shrinking orbit, a decaying free whirl, cannot bring
+//! new impacts, so only growth keeps the transient open). The steady regime is then recorded over the next
+//! `m` windows (or until `max_impacts` impacts are in): every impact's peak force and
+//! the disk centre at the peak. A run that
 //! has not settled by `t_max` is flagged and its last `m` windows are recorded anyway,
 //! so that nothing is silently kept or dropped.
 
@@ -45,6 +47,9 @@ pub struct SteadyCriteria {
     pub radius_tol: f64,
     /// Number of steady windows `m` recorded after the settle time.
     pub record_windows: usize,
+    /// Stop recording earlier, at the end of a tenth of a window, once this many steady
+    /// impacts are in (a rubbing regime makes thousands per window).
+    pub max_impacts: usize,
 }
 
 impl Default for SteadyCriteria {
@@ -59,6 +64,7 @@ impl Default for SteadyCriteria {
             force_tol: 0.25,
             radius_tol: 0.05,
             record_windows: 3,
+            max_impacts: 1000,
         }
     }
 }
@@ -102,8 +108,10 @@ impl WindowStats {
             || o.impacts == 0
             || (self.mean_force - o.mean_force).abs()
                 <= c.force_tol * self.mean_force.max(o.mean_force);
-        let radius = (self.max_radius - o.max_radius).abs()
-            <= c.radius_tol * self.max_radius.max(o.max_radius);
+        // `self` is the newer window. A shrinking orbit (a decaying free whirl) cannot
+        // bring new impacts: only growth of the largest radius keeps the transient open.
+        let radius =
+            self.max_radius - o.max_radius <= c.radius_tol * self.max_radius.max(o.max_radius);
         speed && count && force && radius
     }
 }
@@ -290,9 +298,14 @@ pub fn steady_run(
     let mut impacts = Vec::new();
     let mut max_radius = 0.0_f64;
     let phi0 = it.state()[PHI];
-    for _ in 0..c.record_windows {
-        let (stats, imp) = window(&mut it, &mut obs)?;
-        max_radius = max_radius.max(stats.max_radius);
+    // Record in tenths of a window, up to `record_windows` windows or `max_impacts`
+    // impacts, whichever comes first.
+    let chunk = c.window / 10.0;
+    let record_end = settle_time + c.window * c.record_windows as f64;
+    while it.t() < record_end * (1.0 - 1e-15) && impacts.len() < c.max_impacts {
+        it.integrate((it.t() + chunk).min(record_end), &mut obs)?;
+        let (imp, _, radius) = obs.reset_window();
+        max_radius = max_radius.max(radius);
         impacts.extend(imp);
     }
     overall_radius = overall_radius.max(max_radius);

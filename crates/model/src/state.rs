@@ -19,6 +19,6 @@ pub const DPHI: usize = 5;
 /// Number of rotor states.
 pub const ROTOR_DIM: usize = 6;
 /// Largest state dimension the model supports (rotor plus contact-law states).
-pub const MAX_DIM: usize = 32;
+pub const MAX_DIM: usize = 16;
 /// Names of the rotor states, in order.
 pub const NAMES: [&str; ROTOR_DIM] = ["u", "du", "v", "dv", "phi", "dphi"];

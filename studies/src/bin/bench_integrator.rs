@@ -117,7 +117,12 @@ struct OurRun {
 }
 
 fn run_ours(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<OurRun> {
-    let mut it = rotor_integrator(p, Method::Dop853, Settings::with_tolerances(rtol, atol))?;
+    // The event log needs no dense output: it is built only for steps with an event.
+    let settings = Settings {
+        dense_output: false,
+        ..Settings::with_tolerances(rtol, atol)
+    };
+    let mut it = rotor_integrator(p, Method::Dop853, settings)?;
     let mut log = ContactLog::default();
     let start = Instant::now();
     it.integrate(t_end, &mut log)?;
@@ -273,7 +278,10 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         rhs_visits: RefCell::new(Vec::new()),
         event_visits: RefCell::new(Vec::new()),
     };
-    let settings = Settings::with_tolerances(rtol, atol);
+    let settings = Settings {
+        dense_output: false,
+        ..Settings::with_tolerances(rtol, atol)
+    };
     let mut it = Integrator::new(rec, Method::Dop853, settings, 0.0, &x0)?;
     it.integrate(t_end, &mut ())?;
     let stats = it.stats();

@@ -48,7 +48,11 @@ fn main() -> Result<()> {
     let loaded = cli.common.load_params()?;
     let path = output_path(cli.out.as_deref(), "orbit")?;
     let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings()?;
+    // Dense output on every step only when samples are asked for.
+    let settings = integrator::Settings {
+        dense_output: cli.samples.is_some(),
+        ..cli.solver.settings()?
+    };
 
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;

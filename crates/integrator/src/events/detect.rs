@@ -100,6 +100,11 @@ fn hermite_keeps_sign(ga: f64, ra: f64, gb: f64, rb: f64, h: f64) -> bool {
     }
     let margin = 0.5 * ga.abs().min(gb.abs());
     let (ma, mb) = (ra * h, rb * h);
+    // Fast path: the Hermite basis functions of the slopes are bounded by 4/27, so the
+    // cubic stays within (4/27)(|ma| + |mb|) of the chord between ga and gb.
+    if (4.0 / 27.0) * (ma.abs() + mb.abs()) <= margin {
+        return true;
+    }
     let p = |s: f64| {
         let (s2, s3) = (s * s, s * s * s);
         (2.0 * s3 - 3.0 * s2 + 1.0) * ga
