@@ -204,8 +204,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
 
     /// The rotor accelerations and rates for a given contact wrench (rotor part of `dx`).
     #[inline]
-    fn accelerate<R: Real>(&self, x: &[R], w: &Wrench<R>, dx: &mut [R]) {
-        let (s, c) = x[PHI].sin_cos();
+    fn accelerate<R: Real>(&self, x: &[R], (s, c): (R, R), w: &Wrench<R>, dx: &mut [R]) {
         let z2 = 2.0 * self.zeta;
         let dphi = x[DPHI];
         let phidd = self.drive.torque(dphi)
@@ -223,8 +222,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// The change of the rates caused by a unit tangential force at a contact (the
     /// linear part of [`Rotor::accelerate`] in the wrench).
     #[inline]
-    fn unit_response<R: Real>(&self, x: &[R], kin: &Kinematics<R>, dx: &mut [R]) {
-        let (s, c) = x[PHI].sin_cos();
+    fn unit_response<R: Real>(&self, (s, c): (R, R), kin: &Kinematics<R>, dx: &mut [R]) {
         let (tx, ty) = (kin.tangent[0], kin.tangent[1]);
         let phidd = (kin.lever + s * tx - c * ty) * self.k;
         for d in dx.iter_mut() {
@@ -252,6 +250,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     fn visit_contacts<R: Real>(
         &self,
         x: &[R],
+        trig: Option<(R, R)>,
         modes: &[ContactMode],
         mut visit: impl FnMut(usize, &Kinematics<R>, R, R),
     ) -> Wrench<R> {
@@ -295,7 +294,8 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             visit(j, &kin, normal_force, tangential);
         }
         if stick.n > 0 {
-            let lambda = self.solve_stick(x, &w, &stick);
+            let trig = trig.unwrap_or_else(|| x[PHI].sin_cos());
+            let lambda = self.solve_stick(x, trig, &w, &stick);
             for s in 0..stick.n {
                 let kin = stick.kin[s].as_ref().expect("filled above");
                 w.add(kin, R::zero(), lambda[s]);
@@ -306,17 +306,23 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     }
 
     /// Tangential forces of the sticking contacts: `grad(vt_i) . f(x; w0 + sum lambda_s t_s) = 0`.
-    fn solve_stick<R: Real>(&self, x: &[R], w0: &Wrench<R>, stick: &StickSet<R>) -> [R; MAX_STICK] {
+    fn solve_stick<R: Real>(
+        &self,
+        x: &[R],
+        trig: (R, R),
+        w0: &Wrench<R>,
+        stick: &StickSet<R>,
+    ) -> [R; MAX_STICK] {
         let n = self.dim();
         let m = stick.n;
         let mut f0 = [R::zero(); MAX_DIM];
-        self.rates(x, w0, &mut f0[..n]);
+        self.rates(x, trig, w0, &mut f0[..n]);
         let mut a = [[R::zero(); MAX_STICK]; MAX_STICK];
         let mut b = [R::zero(); MAX_STICK];
         let mut resp = [R::zero(); MAX_DIM];
         for s in 0..m {
             let kin = stick.kin[s].as_ref().expect("filled");
-            self.unit_response(x, kin, &mut resp[..n]);
+            self.unit_response(trig, kin, &mut resp[..n]);
             for i in 0..m {
                 a[i][s] = self.slip_rate(stick.index[i], x, &resp[..n]);
             }
@@ -353,8 +359,8 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     }
 
     /// Full rates for a given contact wrench, contact-law states without reactions.
-    fn rates<R: Real>(&self, x: &[R], w: &Wrench<R>, dx: &mut [R]) {
-        self.accelerate(x, w, dx);
+    fn rates<R: Real>(&self, x: &[R], trig: (R, R), w: &Wrench<R>, dx: &mut [R]) {
+        self.accelerate(x, trig, w, dx);
         if self.contacts.extra_dim() > 0 {
             self.contacts.extra_rhs(ROTOR_DIM, x, dx);
         }
@@ -363,10 +369,12 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// The vector field `dx = f(x)` with the contacts in `modes`.
     pub fn field<R: Real>(&self, x: &[R], modes: &[ContactMode], dx: &mut [R]) {
         debug_assert_eq!(modes.len(), self.n_contacts());
-        let w = self.visit_contacts(x, modes, |_, _, _, _| {});
-        self.rates(x, &w, dx);
+        // sin and cos of the angle once per evaluation, shared with the stick solve.
+        let trig = x[PHI].sin_cos();
+        let w = self.visit_contacts(x, Some(trig), modes, |_, _, _, _| {});
+        self.rates(x, trig, &w, dx);
         if self.contacts.extra_dim() > 0 {
-            self.visit_contacts(x, modes, |j, kin, f, t| {
+            self.visit_contacts(x, Some(trig), modes, |j, kin, f, t| {
                 self.contacts.add_reaction(ROTOR_DIM, j, kin, f, t, dx)
             });
         }
@@ -388,7 +396,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         modes: &[ContactMode],
         mut visit: impl FnMut(usize, &Kinematics<f64>, f64, f64),
     ) {
-        self.visit_contacts(x, modes, |j, k, f, t| visit(j, k, f, t));
+        self.visit_contacts(x, None, modes, |j, k, f, t| visit(j, k, f, t));
     }
 
     /// The energy at a state with the contacts in `modes`.
@@ -443,7 +451,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             sink(3 * j + 1, R::cst(1.0));
             sink(3 * j + 2, R::cst(1.0));
         }
-        self.visit_contacts(x, modes, |j, kin, normal_force, lambda| {
+        self.visit_contacts(x, None, modes, |j, kin, normal_force, lambda| {
             sink(3 * j + 2, kin.penetration_rate);
             let slip = match (modes[j], self.friction) {
                 (ContactMode::Slip(dir), FrictionLaw::Coulomb) => kin.slip * dir.sign(),
