@@ -146,6 +146,9 @@ pub struct Integrator<S: HybridSystem> {
     x_before: Vec<f64>,
     /// Start of the last accepted step.
     x_start: Vec<f64>,
+    /// State at an observed event, and a scratch copy handed to the system.
+    x_obs: Vec<f64>,
+    x_obs_scratch: Vec<f64>,
     t_start: f64,
     terminated: bool,
     zeno_last: f64,
@@ -210,6 +213,8 @@ impl<S: HybridSystem> Integrator<S> {
             last_rejected: false,
             x_before: vec![0.0; dim],
             x_start: vec![0.0; dim],
+            x_obs: vec![0.0; dim],
+            x_obs_scratch: vec![0.0; dim],
             t_start: t0,
             terminated: false,
             zeno_last: f64::NEG_INFINITY,
@@ -362,7 +367,7 @@ impl<S: HybridSystem> Integrator<S> {
     /// Takes one step towards `t_stop` (never past it) and says why it returned.
     pub fn step(&mut self, t_stop: f64) -> Result<StepOutcome, Error> {
         let mut budget = self.settings.max_steps;
-        self.step_with_budget(t_stop, &mut budget)
+        self.step_with_budget(t_stop, &mut budget, &mut ())
     }
 
     /// Integrates to `t_end`, reporting accepted steps and events to `observer`.
@@ -382,7 +387,7 @@ impl<S: HybridSystem> Integrator<S> {
             });
         }
         while self.t < t_end {
-            let outcome = self.step_with_budget(t_end, &mut budget)?;
+            let outcome = self.step_with_budget(t_end, &mut budget, observer)?;
             if self.settings.dense_output && self.dense.is_ready() {
                 observer.on_step(&self.dense, &self.system);
             }
@@ -414,7 +419,12 @@ impl<S: HybridSystem> Integrator<S> {
         Ok(IntegrateOutcome::Reached { t: self.t })
     }
 
-    fn step_with_budget(&mut self, t_stop: f64, budget: &mut usize) -> Result<StepOutcome, Error> {
+    fn step_with_budget<O: Observer<S>>(
+        &mut self,
+        t_stop: f64,
+        budget: &mut usize,
+        observer: &mut O,
+    ) -> Result<StepOutcome, Error> {
         if t_stop.is_nan() || t_stop < self.t {
             return Err(Error::BackwardStop { t: self.t, t_stop });
         }
@@ -539,6 +549,16 @@ impl<S: HybridSystem> Integrator<S> {
                 self.settings.event_time_tol,
             )
         };
+
+        // Observed events: handed over in time order, without cutting the step.
+        for k in 0..self.scanner.observed.len() {
+            let (t_obs, i) = self.scanner.observed[k];
+            self.dense.eval_unchecked(t_obs, &mut self.x_obs);
+            self.x_obs_scratch.copy_from_slice(&self.x_obs);
+            self.system.on_events(t_obs, &mut self.x_obs_scratch, std::slice::from_ref(&i));
+            self.fired_events += 1;
+            observer.on_event(t_obs, &self.x_obs, &self.x_obs, std::slice::from_ref(&i), &self.system);
+        }
 
         let Some(t_event) = event else {
             self.t = t_new;

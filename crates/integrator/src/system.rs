@@ -90,6 +90,16 @@ pub trait HybridSystem {
         Direction::Either
     }
 
+    /// Whether event `i` switches (changes the mode or the state, the default) or is only
+    /// observed. An observed event is located like any other and handed to
+    /// [`on_events`](HybridSystem::on_events) on its own, but the step is not cut there and
+    /// the integration goes on as if nothing happened: `on_events` must leave the mode and
+    /// the state alone for it. Use it for quantities that are logged, not acted on (force
+    /// peaks, section crossings).
+    fn switches(&self, _i: usize) -> bool {
+        true
+    }
+
     /// Handle the events `fired` (indices in increasing order, all located at time `t`).
     ///
     /// `x` holds the located state on the far side of the crossing; the system may change

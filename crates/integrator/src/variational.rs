@@ -200,6 +200,10 @@ impl<S: TangentSystem> HybridSystem for Variational<S> {
         self.inner.event_rates(t, &z[..self.n], &dz[..self.n], dg);
     }
 
+    fn switches(&self, i: usize) -> bool {
+        self.inner.switches(i)
+    }
+
     fn direction(&self, i: usize) -> Direction {
         self.inner.direction(i)
     }

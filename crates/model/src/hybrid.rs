@@ -222,6 +222,11 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
         }
     }
 
+    /// Force peaks are only observed: they are logged without cutting the step.
+    fn switches(&self, i: usize) -> bool {
+        i % 3 != 2
+    }
+
     fn on_events(&mut self, _t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
         self.transitions.clear();
         for &i in fired {

@@ -404,6 +404,11 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
         }
     }
 
+    fn switches(&self, i: usize) -> bool {
+        // Section events switch (they may nudge the state onto the section).
+        i >= self.m || self.inner.switches(i)
+    }
+
     fn direction(&self, i: usize) -> Direction {
         if i < self.m {
             return self.inner.direction(i);

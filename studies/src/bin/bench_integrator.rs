@@ -213,6 +213,9 @@ impl HybridSystem for Recording {
     fn direction(&self, i: usize) -> Direction {
         self.inner.direction(i)
     }
+    fn switches(&self, i: usize) -> bool {
+        self.inner.switches(i)
+    }
     fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
         self.inner.on_events(t, x, fired)
     }

@@ -43,6 +43,9 @@ pub(crate) struct EventScanner {
     t1: f64,
     /// Events fired by the last successful scan, in increasing order.
     pub(crate) fired: Vec<usize>,
+    /// Observed (non-switching) events of the last scan before its switching time (or in
+    /// the whole step), `(time, index)` in time order.
+    pub(crate) observed: Vec<(f64, usize)>,
     /// Event functions at the end of the step (valid after a scan).
     pub(crate) g_end: Vec<f64>,
 }
@@ -175,6 +178,7 @@ impl EventScanner {
             t0: 0.0,
             t1: 0.0,
             fired: Vec::with_capacity(n_ev),
+            observed: Vec::with_capacity(n_ev),
             g_end: vec![0.0; n_ev],
         }
     }
@@ -278,73 +282,81 @@ impl EventScanner {
             1
         };
 
-        // The earliest root of each event.
+        // The earliest root of each switching event, then the roots of the observed
+        // events up to it.
         let mut t_min = f64::INFINITY;
         for i in 0..n_ev {
             self.root_t[i] = f64::INFINITY;
-            let dir = sys.direction(i);
-            for seg in 0..n_sub {
-                let (a, b) = (self.t_nodes[seg], self.t_nodes[seg + 1]);
-                let (ga, gb) = (
-                    self.g_nodes[seg * n_ev + i],
-                    self.g_nodes[(seg + 1) * n_ev + i],
-                );
-                let mut found = None;
-                let (ra, rb) = (
-                    self.r_nodes[seg * n_ev + i],
-                    self.r_nodes[(seg + 1) * n_ev + i],
-                );
-                if hidden && ra * rb < 0.0 && !hermite_keeps_sign(ga, ra, gb, rb, b - a) {
-                    let (tm, gm) = self.extremum(sys, dense, i, a, b, ra, rb, tol);
-                    if dir.accepts(ga, gm) {
-                        found = Some(Bracket {
-                            lo: a,
-                            g_lo: ga,
-                            hi: tm,
-                            g_hi: gm,
-                        });
-                    } else if dir.accepts(gm, gb) {
-                        found = Some(Bracket {
-                            lo: tm,
-                            g_lo: gm,
-                            hi: b,
-                            g_hi: gb,
-                        });
-                    }
-                } else if dir.accepts(ga, gb) {
-                    found = Some(Bracket {
-                        lo: a,
-                        g_lo: ga,
-                        hi: b,
-                        g_hi: gb,
-                    });
-                }
-                if let Some(br) = found {
-                    let probe = &mut self.probe;
-                    let root = locate(
-                        |t| probe.g_at(sys, dense, t, i),
-                        far_side(dir, br.g_lo),
-                        br,
-                        tol,
-                    );
-                    self.root_t[i] = root.hi;
-                    t_min = t_min.min(root.hi);
-                    break;
-                }
+            if sys.switches(i)
+                && let Some(t) = self.first_root(sys, dense, i, n_sub, hidden, tol, f64::INFINITY)
+            {
+                self.root_t[i] = t;
+                t_min = t_min.min(t);
             }
         }
-        if t_min == f64::INFINITY {
-            return None;
-        }
-        self.fired.clear();
         let mut t_event = t_min;
-        for i in 0..n_ev {
-            if self.root_t[i] <= t_min + tol {
-                self.fired.push(i);
-                t_event = t_event.max(self.root_t[i]);
+        self.fired.clear();
+        if t_min < f64::INFINITY {
+            for i in 0..n_ev {
+                if self.root_t[i] <= t_min + tol {
+                    self.fired.push(i);
+                    t_event = t_event.max(self.root_t[i]);
+                }
             }
         }
-        Some(t_event)
+        self.observed.clear();
+        for i in 0..n_ev {
+            if !sys.switches(i)
+                && let Some(t) = self.first_root(sys, dense, i, n_sub, hidden, tol, t_event)
+                && t <= t_event
+            {
+                self.observed.push((t, i));
+            }
+        }
+        self.observed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        (t_min < f64::INFINITY).then_some(t_event)
+    }
+
+    /// The first root of event `i` in the scanned step, looking only at sub-intervals
+    /// that start before `t_limit`.
+    #[allow(clippy::too_many_arguments)]
+    fn first_root<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        i: usize,
+        n_sub: usize,
+        hidden: bool,
+        tol: f64,
+        t_limit: f64,
+    ) -> Option<f64> {
+        let n_ev = self.n_ev;
+        let dir = sys.direction(i);
+        for seg in 0..n_sub {
+            let (a, b) = (self.t_nodes[seg], self.t_nodes[seg + 1]);
+            if a > t_limit {
+                return None;
+            }
+            let (ga, gb) = (self.g_nodes[seg * n_ev + i], self.g_nodes[(seg + 1) * n_ev + i]);
+            let (ra, rb) = (self.r_nodes[seg * n_ev + i], self.r_nodes[(seg + 1) * n_ev + i]);
+            let mut found = None;
+            if hidden && ra * rb < 0.0 && !hermite_keeps_sign(ga, ra, gb, rb, b - a) {
+                let (tm, gm) = self.extremum(sys, dense, i, a, b, ra, rb, tol);
+                if dir.accepts(ga, gm) {
+                    found = Some(Bracket { lo: a, g_lo: ga, hi: tm, g_hi: gm });
+                } else if dir.accepts(gm, gb) {
+                    found = Some(Bracket { lo: tm, g_lo: gm, hi: b, g_hi: gb });
+                }
+            } else if dir.accepts(ga, gb) {
+                found = Some(Bracket { lo: a, g_lo: ga, hi: b, g_hi: gb });
+            }
+            if let Some(br) = found {
+                let probe = &mut self.probe;
+                let root = locate(|t| probe.g_at(sys, dense, t, i), far_side(dir, br.g_lo), br, tol);
+                return Some(root.hi);
+            }
+        }
+        None
     }
 
     /// Locates the extremum of `g_i` in `[a, b]` where the rate changes sign from `ra`
