@@ -122,6 +122,38 @@ impl<S: ?Sized, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
     }
 }
 
+/// The step size last proposed in each of the most recently visited modes (keyed by
+/// [`HybridSystem::mode_key`]); a fixed-size table, least recently stored entry replaced.
+#[derive(Clone, Copy, Debug, Default)]
+struct StepMemory {
+    entries: [(u64, f64); 8],
+    len: usize,
+    next: usize,
+}
+
+impl StepMemory {
+    fn remember(&mut self, key: u64, h: f64) {
+        if let Some(e) = self.entries[..self.len].iter_mut().find(|e| e.0 == key) {
+            e.1 = h;
+            return;
+        }
+        if self.len < self.entries.len() {
+            self.entries[self.len] = (key, h);
+            self.len += 1;
+        } else {
+            self.entries[self.next] = (key, h);
+            self.next = (self.next + 1) % self.entries.len();
+        }
+    }
+
+    fn recall(&self, key: u64) -> Option<f64> {
+        self.entries[..self.len]
+            .iter()
+            .find(|e| e.0 == key)
+            .map(|e| e.1)
+    }
+}
+
 /// An event-driven integrator of a [`HybridSystem`].
 ///
 /// Only forward integration is supported. All buffers are allocated in
@@ -144,6 +176,8 @@ pub struct Integrator<S: HybridSystem> {
     h: f64,
     last_rejected: bool,
     x_before: Vec<f64>,
+    /// The step size last settled on in recently visited modes.
+    h_memory: StepMemory,
     /// Start of the last accepted step.
     x_start: Vec<f64>,
     /// State at an observed event, and a scratch copy handed to the system.
@@ -212,6 +246,7 @@ impl<S: HybridSystem> Integrator<S> {
             h: 0.0,
             last_rejected: false,
             x_before: vec![0.0; dim],
+            h_memory: StepMemory::default(),
             x_start: vec![0.0; dim],
             x_obs: vec![0.0; dim],
             x_obs_scratch: vec![0.0; dim],
@@ -488,6 +523,7 @@ impl<S: HybridSystem> Integrator<S> {
                 // A step shortened to hit t_stop says little about the next one.
                 if !last || h_new > self.h {
                     self.h = h_new;
+                    self.h_memory.remember(self.system.mode_key(), self.h);
                 }
                 self.last_rejected = false;
                 break (h, last);
@@ -555,9 +591,16 @@ impl<S: HybridSystem> Integrator<S> {
             let (t_obs, i) = self.scanner.observed[k];
             self.dense.eval_unchecked(t_obs, &mut self.x_obs);
             self.x_obs_scratch.copy_from_slice(&self.x_obs);
-            self.system.on_events(t_obs, &mut self.x_obs_scratch, std::slice::from_ref(&i));
+            self.system
+                .on_events(t_obs, &mut self.x_obs_scratch, std::slice::from_ref(&i));
             self.fired_events += 1;
-            observer.on_event(t_obs, &self.x_obs, &self.x_obs, std::slice::from_ref(&i), &self.system);
+            observer.on_event(
+                t_obs,
+                &self.x_obs,
+                &self.x_obs,
+                std::slice::from_ref(&i),
+                &self.system,
+            );
         }
 
         let Some(t_event) = event else {
@@ -576,9 +619,17 @@ impl<S: HybridSystem> Integrator<S> {
         self.dense.truncate(t_event);
         self.dense.eval_unchecked(t_event, &mut self.x_before);
         self.x.copy_from_slice(&self.x_before);
+        let key_before = self.system.mode_key();
         let action = self
             .system
             .on_events(t_event, &mut self.x, &self.scanner.fired);
+        let key_after = self.system.mode_key();
+        if key_after != key_before
+            && self.settings.fixed_step.is_none()
+            && let Some(h) = self.h_memory.recall(key_after)
+        {
+            self.h = h;
+        }
         self.t = t_event;
         self.event_calls += 1;
         self.fired_events += self.scanner.fired.len() as u64;

@@ -100,6 +100,15 @@ pub trait HybridSystem {
         true
     }
 
+    /// A key of the current mode for the integrator's step-size memory: after a switch
+    /// into a mode it has integrated before, the next step starts from the step size it
+    /// last settled on there (a stiff contact and free flight want very different steps,
+    /// and rediscovering them costs rejected steps). The default, one key for every mode,
+    /// keeps the current step size across switches.
+    fn mode_key(&self) -> u64 {
+        0
+    }
+
     /// Handle the events `fired` (indices in increasing order, all located at time `t`).
     ///
     /// `x` holds the located state on the far side of the crossing; the system may change

@@ -204,6 +204,10 @@ impl<S: TangentSystem> HybridSystem for Variational<S> {
         self.inner.switches(i)
     }
 
+    fn mode_key(&self) -> u64 {
+        self.inner.mode_key()
+    }
+
     fn direction(&self, i: usize) -> Direction {
         self.inner.direction(i)
     }

@@ -222,6 +222,16 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
         }
     }
 
+    /// Which contacts are closed (bit `j` for contact `j`, the first 64): the step size
+    /// an impact needs depends on the contacts touching, not on the slip direction.
+    fn mode_key(&self) -> u64 {
+        self.modes
+            .iter()
+            .take(64)
+            .enumerate()
+            .fold(0, |k, (j, m)| k | (u64::from(m.is_closed()) << j))
+    }
+
     /// Force peaks are only observed: they are logged without cutting the step.
     fn switches(&self, i: usize) -> bool {
         i % 3 != 2

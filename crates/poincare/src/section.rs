@@ -404,6 +404,10 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
         }
     }
 
+    fn mode_key(&self) -> u64 {
+        self.inner.mode_key()
+    }
+
     fn switches(&self, i: usize) -> bool {
         // Section events switch (they may nudge the state onto the section).
         i >= self.m || self.inner.switches(i)

@@ -216,6 +216,9 @@ impl HybridSystem for Recording {
     fn switches(&self, i: usize) -> bool {
         self.inner.switches(i)
     }
+    fn mode_key(&self) -> u64 {
+        self.inner.mode_key()
+    }
     fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
         self.inner.on_events(t, x, fired)
     }

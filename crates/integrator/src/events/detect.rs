@@ -313,7 +313,8 @@ impl EventScanner {
                 self.observed.push((t, i));
             }
         }
-        self.observed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.observed
+            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         (t_min < f64::INFINITY).then_some(t_event)
     }
 
@@ -337,22 +338,48 @@ impl EventScanner {
             if a > t_limit {
                 return None;
             }
-            let (ga, gb) = (self.g_nodes[seg * n_ev + i], self.g_nodes[(seg + 1) * n_ev + i]);
-            let (ra, rb) = (self.r_nodes[seg * n_ev + i], self.r_nodes[(seg + 1) * n_ev + i]);
+            let (ga, gb) = (
+                self.g_nodes[seg * n_ev + i],
+                self.g_nodes[(seg + 1) * n_ev + i],
+            );
+            let (ra, rb) = (
+                self.r_nodes[seg * n_ev + i],
+                self.r_nodes[(seg + 1) * n_ev + i],
+            );
             let mut found = None;
             if hidden && ra * rb < 0.0 && !hermite_keeps_sign(ga, ra, gb, rb, b - a) {
                 let (tm, gm) = self.extremum(sys, dense, i, a, b, ra, rb, tol);
                 if dir.accepts(ga, gm) {
-                    found = Some(Bracket { lo: a, g_lo: ga, hi: tm, g_hi: gm });
+                    found = Some(Bracket {
+                        lo: a,
+                        g_lo: ga,
+                        hi: tm,
+                        g_hi: gm,
+                    });
                 } else if dir.accepts(gm, gb) {
-                    found = Some(Bracket { lo: tm, g_lo: gm, hi: b, g_hi: gb });
+                    found = Some(Bracket {
+                        lo: tm,
+                        g_lo: gm,
+                        hi: b,
+                        g_hi: gb,
+                    });
                 }
             } else if dir.accepts(ga, gb) {
-                found = Some(Bracket { lo: a, g_lo: ga, hi: b, g_hi: gb });
+                found = Some(Bracket {
+                    lo: a,
+                    g_lo: ga,
+                    hi: b,
+                    g_hi: gb,
+                });
             }
             if let Some(br) = found {
                 let probe = &mut self.probe;
-                let root = locate(|t| probe.g_at(sys, dense, t, i), far_side(dir, br.g_lo), br, tol);
+                let root = locate(
+                    |t| probe.g_at(sys, dense, t, i),
+                    far_side(dir, br.g_lo),
+                    br,
+                    tol,
+                );
                 return Some(root.hi);
             }
         }
