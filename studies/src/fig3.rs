@@ -7,12 +7,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use integrator::{Method, Settings};
 use store::FileWriter;
 
 use crate::cli::LoadedParams;
-use crate::steady::{Impact, SteadyCriteria, SteadyResult, steady_run};
-use crate::sweep::{self, SweepSpec};
+use crate::steady::{Impact, SteadyResult, steady_run};
+use crate::sweep::{self, SweepSpec, TorqueSweep};
 
 /// Default relative tolerance of the sweep's runs.
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -65,30 +64,7 @@ impl Zoom {
 }
 
 /// What the sweep computes.
-#[derive(Clone, Debug)]
-pub struct Fig3Config {
-    /// Lowest torque ratio.
-    pub lo: f64,
-    /// Highest torque ratio.
-    pub hi: f64,
-    /// Number of torque values.
-    pub n: usize,
-    /// Runge-Kutta pair.
-    pub method: Method,
-    /// Integrator settings.
-    pub settings: Settings,
-    /// Transient criterion and steady recording.
-    pub criteria: SteadyCriteria,
-}
-
-impl Fig3Config {
-    /// The torque ratios of the grid.
-    pub fn grid(&self) -> Vec<f64> {
-        (0..self.n)
-            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / (self.n - 1) as f64)
-            .collect()
-    }
-}
+pub type Fig3Config = TorqueSweep;
 
 /// Status of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -242,25 +218,7 @@ pub fn sweep_spec(
     fresh: bool,
     stop_after: Option<usize>,
 ) -> SweepSpec {
-    let description = format!(
-        "fig3 v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
-        loaded.params.to_toml(),
-        c.lo,
-        c.hi,
-        c.n,
-        c.method,
-        c.settings,
-        c.criteria
-    );
-    SweepSpec {
-        journal: SweepSpec::journal_for(out),
-        fingerprint: sweep::fingerprint(&description),
-        row_width: WIDTH,
-        label: "fig3".into(),
-        fresh,
-        stop_after,
-        progress: true,
-    }
+    c.spec("fig3", WIDTH, loaded, out, fresh, stop_after)
 }
 
 /// Run the sweep (resuming from the journal next to `out` if there is one).

@@ -6,12 +6,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use integrator::{Method, Settings};
 use model::Params;
 
 use crate::cli::LoadedParams;
-use crate::steady::{SteadyCriteria, steady_run};
-use crate::sweep::{self, SweepSpec};
+use crate::steady::steady_run;
+use crate::sweep::{self, TorqueSweep};
 
 /// The three bearings compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,21 +56,7 @@ impl Bearing {
 }
 
 /// What the sweep computes.
-#[derive(Clone, Debug)]
-pub struct Fig6Config {
-    /// Lowest torque ratio.
-    pub lo: f64,
-    /// Highest torque ratio.
-    pub hi: f64,
-    /// Number of torque values.
-    pub n: usize,
-    /// Runge-Kutta pair.
-    pub method: Method,
-    /// Integrator settings.
-    pub settings: Settings,
-    /// Transient criterion.
-    pub criteria: SteadyCriteria,
-}
+pub type Fig6Config = TorqueSweep;
 
 /// One bearing's result at one torque value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,28 +84,8 @@ const WIDTH: usize = 4;
 
 /// Run the sweep, resuming from the journal next to `out`.
 pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Result<Fig6> {
-    let r: Vec<f64> = (0..c.n)
-        .map(|i| c.lo + (c.hi - c.lo) * i as f64 / (c.n - 1).max(1) as f64)
-        .collect();
-    let description = format!(
-        "fig6 v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
-        loaded.params.to_toml(),
-        c.lo,
-        c.hi,
-        c.n,
-        c.method,
-        c.settings,
-        c.criteria
-    );
-    let spec = SweepSpec {
-        journal: SweepSpec::journal_for(out),
-        fingerprint: sweep::fingerprint(&description),
-        row_width: WIDTH,
-        label: "fig6".into(),
-        fresh,
-        stop_after: None,
-        progress: true,
-    };
+    let r = c.grid();
+    let spec = c.spec("fig6", WIDTH, loaded, out, fresh, None);
     // One job per (torque, bearing): index i = 3 k + b.
     let payloads = sweep::run(&spec, 3 * c.n, |i| {
         let (k, b) = (i / 3, Bearing::ALL[i % 3]);

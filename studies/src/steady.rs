@@ -20,6 +20,7 @@
 //! so that nothing is silently kept or dropped.
 
 use anyhow::Result;
+use integrator::hermite::CubicHermite;
 use integrator::{Method, Observer, Settings};
 use model::state::{DU, DV, PHI, U, V};
 use model::{EventKind, Params, RotorSystem};
@@ -145,34 +146,10 @@ pub struct SteadyResult {
 fn hermite_max_radius(x0: &[f64], x1: &[f64], h: f64) -> f64 {
     let q = |x: &[f64]| x[U] * x[U] + x[V] * x[V];
     let dq = |x: &[f64]| 2.0 * (x[U] * x[DU] + x[V] * x[DV]);
-    let (qa, qb, ma, mb) = (q(x0), q(x1), h * dq(x0), h * dq(x1));
-    let p = |s: f64| {
-        let (s2, s3) = (s * s, s * s * s);
-        (2.0 * s3 - 3.0 * s2 + 1.0) * qa
-            + (s3 - 2.0 * s2 + s) * ma
-            + (-2.0 * s3 + 3.0 * s2) * qb
-            + (s3 - s2) * mb
-    };
-    // Interior extrema: roots of p'(s) = a s^2 + b s + c.
-    let a = 6.0 * (qa - qb) + 3.0 * (ma + mb);
-    let b = -6.0 * (qa - qb) - 4.0 * ma - 2.0 * mb;
-    let c = ma;
-    let mut best = qa.max(qb);
-    let disc = b * b - 4.0 * a * c;
-    if a.abs() > 1e-300 && disc >= 0.0 {
-        let sq = disc.sqrt();
-        for s in [(-b + sq) / (2.0 * a), (-b - sq) / (2.0 * a)] {
-            if s > 0.0 && s < 1.0 {
-                best = best.max(p(s));
-            }
-        }
-    } else if a.abs() <= 1e-300 && b != 0.0 {
-        let s = -c / b;
-        if s > 0.0 && s < 1.0 {
-            best = best.max(p(s));
-        }
-    }
-    best.max(0.0).sqrt()
+    CubicHermite::new(q(x0), dq(x0), q(x1), dq(x1), h)
+        .max()
+        .max(0.0)
+        .sqrt()
 }
 
 /// Collects the window statistics from the integrator's callbacks.

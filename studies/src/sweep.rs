@@ -27,6 +27,11 @@ use rayon::prelude::*;
 use store::FileReader;
 use store::append::RowLog;
 
+use integrator::{Method, Settings};
+
+use crate::cli::LoadedParams;
+use crate::steady::SteadyCriteria;
+
 const FINGERPRINT: f64 = -1.0;
 const RECORD: f64 = -2.0;
 const DATASET: &str = "journal";
@@ -248,4 +253,65 @@ pub fn finish(spec: &SweepSpec) -> Result<()> {
             .with_context(|| format!("removing {}", spec.journal.display()))?;
     }
     Ok(())
+}
+
+/// A sweep of runs from rest over an evenly spaced grid of torque ratios, each to its
+/// steady regime: what `fig3`, `fig6` and the studies built on them compute.
+#[derive(Clone, Debug)]
+pub struct TorqueSweep {
+    /// Lowest torque ratio.
+    pub lo: f64,
+    /// Highest torque ratio.
+    pub hi: f64,
+    /// Number of torque values.
+    pub n: usize,
+    /// Runge-Kutta pair.
+    pub method: Method,
+    /// Integrator settings.
+    pub settings: Settings,
+    /// Transient criterion and steady recording.
+    pub criteria: SteadyCriteria,
+}
+
+impl TorqueSweep {
+    /// The torque ratios `lo + (hi - lo) i / (n - 1)`.
+    pub fn grid(&self) -> Vec<f64> {
+        let d = (self.n.max(2) - 1) as f64;
+        (0..self.n)
+            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / d)
+            .collect()
+    }
+
+    /// The journal specification of this sweep (study `label`, payload rows of
+    /// `row_width`) writing to `out`: its fingerprint covers the parameters, the grid, the
+    /// solver and the criteria.
+    pub fn spec(
+        &self,
+        label: &str,
+        row_width: usize,
+        loaded: &LoadedParams,
+        out: &Path,
+        fresh: bool,
+        stop_after: Option<usize>,
+    ) -> SweepSpec {
+        let description = format!(
+            "{label} v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
+            loaded.params.to_toml(),
+            self.lo,
+            self.hi,
+            self.n,
+            self.method,
+            self.settings,
+            self.criteria
+        );
+        SweepSpec {
+            journal: SweepSpec::journal_for(out),
+            fingerprint: fingerprint(&description),
+            row_width,
+            label: label.into(),
+            fresh,
+            stop_after,
+            progress: true,
+        }
+    }
 }

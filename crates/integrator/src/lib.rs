@@ -43,6 +43,7 @@
 
 pub mod error;
 mod events;
+pub mod hermite;
 pub mod integrator;
 pub mod observers;
 pub mod problems;

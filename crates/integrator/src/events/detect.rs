@@ -21,6 +21,7 @@
 //! with it. One extremum per sub-interval is resolved: more sub-intervals resolve more.
 
 use super::locate::{Bracket, locate};
+use crate::hermite::CubicHermite;
 use crate::system::{Direction, HybridSystem};
 use crate::tableau::DenseOutput;
 
@@ -91,54 +92,14 @@ impl Probe {
     }
 }
 
-/// Screen for an extremum of `g` inside `[a, a + h]` (where the rate changes sign):
-/// whether the cubic Hermite interpolant of `(g_a, r_a, g_b, r_b)` stays on the side of
-/// `g_a` with a margin of half the smaller end value. The cubic's error,
+/// Screen for an extremum of `g` inside `[a, a + h]`: whether the cubic Hermite
+/// interpolant of `(g_a, r_a, g_b, r_b)` stays on the side of `g_a` with a margin of half
+/// the smaller end value ([`CubicHermite::keeps_sign`]). The cubic's error,
 /// `O(h^4 max|g^(4)|)`, is far below that margin on any step the error control accepts,
-/// so the extremum need not be located: it cannot reach zero. Near zero (grazing) the
-/// screen fails and the extremum is located.
+/// so such a step holds no root; near zero (grazing) the screen fails and the extremum is
+/// located.
 fn hermite_keeps_sign(ga: f64, ra: f64, gb: f64, rb: f64, h: f64) -> bool {
-    if ga == 0.0 || gb == 0.0 || (ga > 0.0) != (gb > 0.0) {
-        return false;
-    }
-    let margin = 0.5 * ga.abs().min(gb.abs());
-    let (ma, mb) = (ra * h, rb * h);
-    // Fast path: the Hermite basis functions of the slopes are bounded by 4/27, so the
-    // cubic stays within (4/27)(|ma| + |mb|) of the chord between ga and gb.
-    if (4.0 / 27.0) * (ma.abs() + mb.abs()) <= margin {
-        return true;
-    }
-    let p = |s: f64| {
-        let (s2, s3) = (s * s, s * s * s);
-        (2.0 * s3 - 3.0 * s2 + 1.0) * ga
-            + (s3 - 2.0 * s2 + s) * ma
-            + (-2.0 * s3 + 3.0 * s2) * gb
-            + (s3 - s2) * mb
-    };
-    // Interior extrema of the cubic: roots of p'(s) = A s^2 + B s + C in (0, 1).
-    let a = 6.0 * (ga - gb) + 3.0 * (ma + mb);
-    let b = -6.0 * (ga - gb) - 4.0 * ma - 2.0 * mb;
-    let c = ma;
-    let mut roots = [f64::NAN; 2];
-    if a.abs() <= 1e-300 {
-        if b != 0.0 {
-            roots[0] = -c / b;
-        }
-    } else {
-        let disc = b * b - 4.0 * a * c;
-        if disc >= 0.0 {
-            // Numerically stable quadratic roots.
-            let q = -0.5 * (b + b.signum() * disc.sqrt());
-            roots[0] = q / a;
-            if q != 0.0 {
-                roots[1] = c / q;
-            }
-        }
-    }
-    roots.iter().filter(|s| **s > 0.0 && **s < 1.0).all(|&s| {
-        let v = p(s);
-        v.signum() == ga.signum() && v.abs() >= margin
-    })
+    CubicHermite::new(ga, ra, gb, rb, h).keeps_sign()
 }
 
 /// The predicate "on the far side" of a crossing that starts from value `g_a`.
