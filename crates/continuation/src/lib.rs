@@ -1,0 +1,23 @@
+//! Periodic orbits of hybrid systems and their continuation.
+//!
+//! * [`section`]: sections and the stopping wrapper [`section::Shot`],
+//! * [`shooting`]: the section map `P^k`, its saltation-aware derivative, Newton,
+//!   Floquet multipliers,
+//! * [`continuation`]: pseudo-arclength continuation in a parameter ([`Family`]),
+//!   bifurcation test functions and their location, grazing detection,
+//! * [`basins`]: basins of attraction on a grid, basin entropy,
+//! * [`problems`]: test systems with known answers (Shaw-Holmes impact oscillator,
+//!   forced Duffing).
+
+pub mod basins;
+pub mod continuation;
+pub mod error;
+pub mod linalg;
+pub mod problems;
+pub mod section;
+pub mod shooting;
+
+pub use continuation::{Bifurcation, BifurcationKind, Branch, BranchPoint, ContSettings, Family};
+pub use error::Error;
+pub use section::Section;
+pub use shooting::{PeriodicOrbit, ShootSettings, find_orbit, multipliers, section_map};

@@ -1,0 +1,149 @@
+//! Shaw-Holmes impact oscillator: period-one orbits, multipliers, fold, period doubling
+//! and grazing against the closed form.
+
+use continuation::continuation::continue_branch;
+use continuation::problems::ShawHolmes;
+use continuation::{BifurcationKind, ContSettings, Family, Section, ShootSettings, find_orbit, multipliers};
+
+const ZETA: f64 = 0.05;
+const E: f64 = 0.8;
+
+struct InOmega {
+    d: f64,
+}
+
+impl Family for InOmega {
+    type System = ShawHolmes;
+    fn build(&self, p: f64) -> ShawHolmes {
+        ShawHolmes::new(ZETA, p, E, self.d)
+    }
+}
+
+fn section() -> Section {
+    Section::Angle { index: 2, phase: 0.0 }
+}
+
+/// Bisection on a closed-form scalar function.
+fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let fa = f(a);
+    assert!(fa * f(b) < 0.0, "no bracket");
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if f(m) * fa > 0.0 {
+            a = m
+        } else {
+            b = m
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[test]
+fn orbit_and_multipliers_match_closed_form() {
+    let set = ShootSettings::default();
+    for &(d, w, sign) in &[(0.0, 2.0, 1.0), (0.0, 2.6, 1.0), (0.5, 1.6, 1.0), (0.5, 1.8, -1.0), (0.2, 1.5, 1.0)] {
+        let sys = ShawHolmes::new(ZETA, w, E, d);
+        let exact = sys.period_one(sign).unwrap();
+        assert!(exact.velocity > 0.0);
+        let mut guess = exact.state_at_zero_phase;
+        guess[0] += 1e-3;
+        guess[1] -= 1e-3;
+        let orbit = find_orbit(&sys, &section(), &guess, &set).unwrap();
+        let ex = (orbit.x[0] - exact.state_at_zero_phase[0]).abs();
+        let ev = (orbit.x[1] - exact.state_at_zero_phase[1]).abs();
+        let mu = multipliers(&section(), &orbit.ret.dp, 3).unwrap();
+        let emu = (0..2)
+            .map(|i| (mu[i].0 - exact.multipliers[i].0).hypot(mu[i].1 - exact.multipliers[i].1))
+            .fold(0.0f64, f64::max);
+        println!(
+            "d={d} omega={w}: |dx|={ex:.1e} |dv|={ev:.1e} multipliers {mu:?} exact {:?} err {emu:.1e} ({} iters)",
+            exact.multipliers, orbit.iterations
+        );
+        assert!(ex < 1e-9 && ev < 1e-9);
+        assert!(emu < 1e-8);
+    }
+}
+
+#[test]
+fn period_doubling_matches_closed_form() {
+    // d = 0: the stable branch loses stability through -1 near omega = 2.67.
+    let d = 0.0;
+    let pd = |w: f64| {
+        let o = ShawHolmes::new(ZETA, w, E, d).period_one(1.0).unwrap();
+        let j = o.jacobian;
+        1.0 + j[0][0] + j[1][1] + (j[0][0] * j[1][1] - j[0][1] * j[1][0])
+    };
+    let w_pd = bisect(pd, 2.6, 2.75);
+    let w0 = 2.5;
+    let x0 = ShawHolmes::new(ZETA, w0, E, d).period_one(1.0).unwrap().state_at_zero_phase;
+    let set = ContSettings {
+        h0: 0.02,
+        h_max: 0.05,
+        steps: 20,
+        p_max: 2.8,
+        ..ContSettings::default()
+    };
+    let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
+    let b = br
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
+        .expect("period doubling detected");
+    println!("PD: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}, multipliers {:?}", b.point.p, w_pd, b.point.p - w_pd, b.point.multipliers);
+    assert!((b.point.p - w_pd).abs() < 1e-8);
+}
+
+#[test]
+fn fold_and_grazing_match_closed_form() {
+    // d = 0.5: the stable branch and the saddle branch meet at a fold near omega = 1.87;
+    // the saddle branch grazes (impact velocity -> 0) at the closed-form grazing frequency.
+    let d = 0.5;
+    let c = |w: f64| ShawHolmes::new(ZETA, w, E, d).existence_cosine().abs() - 1.0;
+    let w_fold = bisect(c, 1.85, 1.9);
+    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
+    let w0 = 1.7;
+    let x0 = ShawHolmes::new(ZETA, w0, E, d).period_one(1.0).unwrap().state_at_zero_phase;
+    let set = ContSettings {
+        h0: 0.02,
+        h_max: 0.1,
+        steps: 60,
+        graze_stop: 0.05,
+        ..ContSettings::default()
+    };
+    let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
+    let fold = br
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::Fold)
+        .expect("fold detected");
+    println!("fold: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}", fold.point.p, w_fold, fold.point.p - w_fold);
+    assert!((fold.point.p - w_fold).abs() < 1e-8);
+    let last = br.points.last().unwrap();
+    println!("grazing test at the end: v = {:.3e} at omega = {:.9} (grazing {:.12})", last.tests[3], last.p, w_graze);
+    assert!(last.tests[3] < 0.05);
+    // Locate grazing: impact velocity v(omega) on the saddle branch, three points near
+    // v = 0, quadratic extrapolation of omega(v) to v = 0.
+    let sys_at = |w: f64| ShawHolmes::new(ZETA, w, E, d);
+    let set_s = ShootSettings::default();
+    let mut x = last.x.clone();
+    let mut pts = Vec::new();
+    for &dw in &[3e-3, 2e-3, 1e-3] {
+        let w = w_graze + dw;
+        let o = find_orbit(&sys_at(w), &section(), &x, &set_s).unwrap();
+        x = o.x.clone();
+        pts.push((o.ret.min_rate[0], w));
+    }
+    // Lagrange interpolation of omega as a function of v, evaluated at v = 0.
+    let mut w_est = 0.0;
+    for i in 0..3 {
+        let mut l = 1.0;
+        for j in 0..3 {
+            if i != j {
+                l *= (0.0 - pts[j].0) / (pts[i].0 - pts[j].0);
+            }
+        }
+        w_est += l * pts[i].1;
+    }
+    println!("grazing: extrapolated omega = {:.12}, closed form {:.12}, diff {:.1e}; points {pts:?}", w_est, w_graze, w_est - w_graze);
+    assert!((w_est - w_graze).abs() < 1e-8);
+}
