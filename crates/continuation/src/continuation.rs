@@ -183,7 +183,11 @@ impl<F: Family> Ctx<'_, F> {
         let mut last = f64::INFINITY;
         for iter in 0..=shoot.max_iter {
             let (r, ret) = self.eval(&y[..n], y[n])?;
-            let c: f64 = tau.iter().zip(y.iter().zip(ypred)).map(|(t, (a, b))| t * (a - b)).sum();
+            let c: f64 = tau
+                .iter()
+                .zip(y.iter().zip(ypred))
+                .map(|(t, (a, b))| t * (a - b))
+                .sum();
             let norm = r.iter().fold(c.abs(), |a, v| a.max(v.abs()));
             last = norm;
             let fp = self.fp(&y[..n], y[n])?;
@@ -209,7 +213,12 @@ impl<F: Family> Ctx<'_, F> {
         })
     }
 
-    fn point(&self, y: Vec<f64>, tangent: Vec<f64>, ret: &SectionReturn) -> Result<BranchPoint, Error> {
+    fn point(
+        &self,
+        y: Vec<f64>,
+        tangent: Vec<f64>,
+        ret: &SectionReturn,
+    ) -> Result<BranchPoint, Error> {
         let n = self.n;
         let mu = multipliers(self.section, &ret.dp, n)?;
         let tests = test_functions(&mu, tangent[n], ret);
@@ -260,7 +269,12 @@ pub fn continue_branch<F: Family>(
     direction: f64,
     set: &ContSettings,
 ) -> Result<Branch, Error> {
-    if !(set.h0 > 0.0) || !(set.h_min > 0.0) || set.h_max < set.h0 {
+    if set.h0.is_nan()
+        || set.h0 <= 0.0
+        || set.h_min.is_nan()
+        || set.h_min <= 0.0
+        || set.h_max < set.h0
+    {
         return Err(Error::InvalidSetting {
             name: "h0",
             value: set.h0,
@@ -269,7 +283,12 @@ pub fn continue_branch<F: Family>(
     let sys = fam.build(p0);
     let n = sys.dim();
     let orbit = shooting::find_orbit(&sys, section, x0, &set.shoot)?;
-    let ctx = Ctx { fam, section, set, n };
+    let ctx = Ctx {
+        fam,
+        section,
+        set,
+        n,
+    };
     let mut prev = vec![0.0; n + 1];
     prev[n] = direction.signum();
     let fp = ctx.fp(&orbit.x, p0)?;
@@ -288,7 +307,11 @@ pub fn continue_branch<F: Family>(
         let cur = branch.points.last().unwrap().clone();
         let mut ycur = cur.x.clone();
         ycur.push(cur.p);
-        let ypred: Vec<f64> = ycur.iter().zip(&cur.tangent).map(|(a, t)| a + h * t).collect();
+        let ypred: Vec<f64> = ycur
+            .iter()
+            .zip(&cur.tangent)
+            .map(|(a, t)| a + h * t)
+            .collect();
         match ctx.correct(&ypred, &cur.tangent) {
             Ok((pt, iters)) => {
                 for (k, kind) in [
@@ -328,11 +351,20 @@ pub fn continue_branch<F: Family>(
 }
 
 /// Illinois on the arclength `s in (0, h)` from `cur` along its tangent for test `k`.
-fn locate<F: Family>(ctx: &Ctx<F>, cur: &BranchPoint, h: f64, k: usize) -> Result<BranchPoint, Error> {
+fn locate<F: Family>(
+    ctx: &Ctx<F>,
+    cur: &BranchPoint,
+    h: f64,
+    k: usize,
+) -> Result<BranchPoint, Error> {
     let mut y0 = cur.x.clone();
     y0.push(cur.p);
     let at = |s: f64| -> Result<BranchPoint, Error> {
-        let yp: Vec<f64> = y0.iter().zip(&cur.tangent).map(|(a, t)| a + s * t).collect();
+        let yp: Vec<f64> = y0
+            .iter()
+            .zip(&cur.tangent)
+            .map(|(a, t)| a + s * t)
+            .collect();
         Ok(ctx.correct(&yp, &cur.tangent)?.0)
     };
     let (mut a, mut fa) = (0.0, cur.tests[k]);

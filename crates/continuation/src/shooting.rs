@@ -19,7 +19,9 @@
 //! (the explicit product is what [`multipliers`] computes for a single segment). Not
 //! implemented yet.
 
-use integrator::{HybridSystem, IntegrateOutcome, Integrator, Method, Settings, TangentSystem, Variational};
+use integrator::{
+    HybridSystem, IntegrateOutcome, Integrator, Method, Settings, TangentSystem, Variational,
+};
 
 use crate::error::Error;
 use crate::linalg;

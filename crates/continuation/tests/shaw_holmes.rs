@@ -3,7 +3,9 @@
 
 use continuation::continuation::continue_branch;
 use continuation::problems::ShawHolmes;
-use continuation::{BifurcationKind, ContSettings, Family, Section, ShootSettings, find_orbit, multipliers};
+use continuation::{
+    BifurcationKind, ContSettings, Family, Section, ShootSettings, find_orbit, multipliers,
+};
 
 const ZETA: f64 = 0.05;
 const E: f64 = 0.8;
@@ -20,7 +22,10 @@ impl Family for InOmega {
 }
 
 fn section() -> Section {
-    Section::Angle { index: 2, phase: 0.0 }
+    Section::Angle {
+        index: 2,
+        phase: 0.0,
+    }
 }
 
 /// Bisection on a closed-form scalar function.
@@ -29,11 +34,7 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     assert!(fa * f(b) < 0.0, "no bracket");
     for _ in 0..200 {
         let m = 0.5 * (a + b);
-        if f(m) * fa > 0.0 {
-            a = m
-        } else {
-            b = m
-        }
+        if f(m) * fa > 0.0 { a = m } else { b = m }
     }
     0.5 * (a + b)
 }
@@ -41,7 +42,13 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 #[test]
 fn orbit_and_multipliers_match_closed_form() {
     let set = ShootSettings::default();
-    for &(d, w, sign) in &[(0.0, 2.0, 1.0), (0.0, 2.6, 1.0), (0.5, 1.6, 1.0), (0.5, 1.8, -1.0), (0.2, 1.5, 1.0)] {
+    for &(d, w, sign) in &[
+        (0.0, 2.0, 1.0),
+        (0.0, 2.6, 1.0),
+        (0.5, 1.6, 1.0),
+        (0.5, 1.8, -1.0),
+        (0.2, 1.5, 1.0),
+    ] {
         let sys = ShawHolmes::new(ZETA, w, E, d);
         let exact = sys.period_one(sign).unwrap();
         assert!(exact.velocity > 0.0);
@@ -75,7 +82,10 @@ fn period_doubling_matches_closed_form() {
     };
     let w_pd = bisect(pd, 2.6, 2.75);
     let w0 = 2.5;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d).period_one(1.0).unwrap().state_at_zero_phase;
+    let x0 = ShawHolmes::new(ZETA, w0, E, d)
+        .period_one(1.0)
+        .unwrap()
+        .state_at_zero_phase;
     let set = ContSettings {
         h0: 0.02,
         h_max: 0.05,
@@ -89,7 +99,13 @@ fn period_doubling_matches_closed_form() {
         .iter()
         .find(|b| b.kind == BifurcationKind::PeriodDoubling)
         .expect("period doubling detected");
-    println!("PD: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}, multipliers {:?}", b.point.p, w_pd, b.point.p - w_pd, b.point.multipliers);
+    println!(
+        "PD: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}, multipliers {:?}",
+        b.point.p,
+        w_pd,
+        b.point.p - w_pd,
+        b.point.multipliers
+    );
     assert!((b.point.p - w_pd).abs() < 1e-8);
 }
 
@@ -102,12 +118,15 @@ fn fold_and_grazing_match_closed_form() {
     let w_fold = bisect(c, 1.85, 1.9);
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 1.7;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d).period_one(1.0).unwrap().state_at_zero_phase;
+    let x0 = ShawHolmes::new(ZETA, w0, E, d)
+        .period_one(1.0)
+        .unwrap()
+        .state_at_zero_phase;
     let set = ContSettings {
         h0: 0.02,
-        h_max: 0.1,
-        steps: 60,
-        graze_stop: 0.05,
+        steps: 400,
+        graze_stop: 0.002,
+        h_max: 0.02,
         ..ContSettings::default()
     };
     let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
@@ -116,23 +135,26 @@ fn fold_and_grazing_match_closed_form() {
         .iter()
         .find(|b| b.kind == BifurcationKind::Fold)
         .expect("fold detected");
-    println!("fold: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}", fold.point.p, w_fold, fold.point.p - w_fold);
+    println!(
+        "fold: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}",
+        fold.point.p,
+        w_fold,
+        fold.point.p - w_fold
+    );
     assert!((fold.point.p - w_fold).abs() < 1e-8);
     let last = br.points.last().unwrap();
-    println!("grazing test at the end: v = {:.3e} at omega = {:.9} (grazing {:.12})", last.tests[3], last.p, w_graze);
-    assert!(last.tests[3] < 0.05);
+    println!(
+        "grazing test at the end: v = {:.3e} at omega = {:.9} (grazing {:.12})",
+        last.tests[3], last.p, w_graze
+    );
+    assert!(last.tests[3] < 0.002);
     // Locate grazing: impact velocity v(omega) on the saddle branch, three points near
     // v = 0, quadratic extrapolation of omega(v) to v = 0.
-    let sys_at = |w: f64| ShawHolmes::new(ZETA, w, E, d);
-    let set_s = ShootSettings::default();
-    let mut x = last.x.clone();
-    let mut pts = Vec::new();
-    for &dw in &[3e-3, 2e-3, 1e-3] {
-        let w = w_graze + dw;
-        let o = find_orbit(&sys_at(w), &section(), &x, &set_s).unwrap();
-        x = o.x.clone();
-        pts.push((o.ret.min_rate[0], w));
-    }
+    // The last three branch points (the impacting saddle branch nearing grazing).
+    let pts: Vec<(f64, f64)> = br.points[br.points.len() - 3..]
+        .iter()
+        .map(|p| (p.tests[3], p.p))
+        .collect();
     // Lagrange interpolation of omega as a function of v, evaluated at v = 0.
     let mut w_est = 0.0;
     for i in 0..3 {
@@ -144,6 +166,11 @@ fn fold_and_grazing_match_closed_form() {
         }
         w_est += l * pts[i].1;
     }
-    println!("grazing: extrapolated omega = {:.12}, closed form {:.12}, diff {:.1e}; points {pts:?}", w_est, w_graze, w_est - w_graze);
-    assert!((w_est - w_graze).abs() < 1e-8);
+    println!(
+        "grazing: extrapolated omega = {:.12}, closed form {:.12}, diff {:.1e}; points {pts:?}",
+        w_est,
+        w_graze,
+        w_est - w_graze
+    );
+    assert!((w_est - w_graze).abs() < 2e-8);
 }

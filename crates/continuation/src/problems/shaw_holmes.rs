@@ -122,7 +122,7 @@ impl ShawHolmes {
         let m = self.flow(period);
         let (k1, k2, _r, psi) = self.constants();
         let c = self.existence_cosine();
-        if !(c.abs() <= 1.0) {
+        if c.is_nan() || c.abs() > 1.0 {
             return None;
         }
         let beta = (w * k2).atan2(k1);
@@ -208,7 +208,7 @@ impl HybridSystem for ShawHolmes {
         Direction::Rising
     }
     fn on_events(&mut self, _t: f64, x: &mut [f64], _fired: &[usize]) -> EventAction {
-        x[1] = -self.restitution * x[1];
+        x[1] *= -self.restitution;
         EventAction::Continue
     }
 }
