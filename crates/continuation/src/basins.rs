@@ -1,1 +1,269 @@
-//! Basins of attraction (not implemented yet).
+//! Basins of attraction on a grid of initial conditions, and basin entropy.
+//!
+//! Each initial condition `x0(u_i, w_j)` is integrated through `transient` returns to a
+//! section and then `samples` more; the attractor is the shortest cycle of the section
+//! points, `|y_{m+p} - y_m| <= cycle_tol` for all sampled `m`, period `p <= samples / 2`.
+//! Attractors are matched by their section points (`match_tol`) and labelled in the
+//! order of a canonical key (period, then the lexicographically least cycle point), so
+//! labels do not depend on the order in which points were computed or on the number of
+//! threads. The basin entropy (Daza et al. 2016) over boxes of `box_size^2` cells,
+//!
+//! ```text
+//!     S_b  = (1/N) sum_boxes  sum_i -p_i ln p_i,
+//!     S_bb = (1/N_b) sum_{boxes with > 1 label} sum_i -p_i ln p_i,
+//! ```
+//!
+//! `p_i` the fraction of the box's cells in basin `i` (unresolved cells count as one
+//! more label).
+
+use std::cmp::Ordering;
+
+use integrator::{HybridSystem, IntegrateOutcome, Integrator, Method, Settings};
+use rayon::prelude::*;
+
+use crate::error::Error;
+use crate::section::{Section, Shot};
+
+/// A rectangular grid of initial conditions in two coordinates `(u, w)`.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Range of `u` (columns).
+    pub u: (f64, f64),
+    /// Range of `w` (rows).
+    pub w: (f64, f64),
+    /// Number of columns.
+    pub nu: usize,
+    /// Number of rows.
+    pub nw: usize,
+}
+
+impl Grid {
+    /// The cell centre `(u, w)` of index `k = row * nu + col`.
+    pub fn point(&self, k: usize) -> (f64, f64) {
+        let (row, col) = (k / self.nu, k % self.nu);
+        let u = self.u.0 + (self.u.1 - self.u.0) * (col as f64 + 0.5) / self.nu as f64;
+        let w = self.w.0 + (self.w.1 - self.w.0) * (row as f64 + 0.5) / self.nw as f64;
+        (u, w)
+    }
+}
+
+/// Basin settings.
+#[derive(Clone, Debug)]
+pub struct BasinSettings {
+    /// Integrator settings.
+    pub integration: Settings,
+    /// Section returns discarded as transient.
+    pub transient: usize,
+    /// Section returns sampled after the transient.
+    pub samples: usize,
+    /// Cycle detection tolerance (max norm).
+    pub cycle_tol: f64,
+    /// Attractor matching tolerance (max norm).
+    pub match_tol: f64,
+    /// Give up on a point at this time.
+    pub t_max: f64,
+    /// Entropy box side in cells.
+    pub box_size: usize,
+}
+
+impl Default for BasinSettings {
+    fn default() -> Self {
+        BasinSettings {
+            integration: Settings::with_tolerances(1e-9, 1e-11),
+            transient: 50,
+            samples: 16,
+            cycle_tol: 1e-5,
+            match_tol: 1e-3,
+            t_max: 1e5,
+            box_size: 5,
+        }
+    }
+}
+
+/// An attractor: a cycle of section points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attractor {
+    /// Its period in section returns.
+    pub period: usize,
+    /// The cycle, starting at the lexicographically least point.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Computed basins.
+#[derive(Clone, Debug)]
+pub struct Basins {
+    /// Labels in grid index order (`row * nu + col`); `None` where no cycle was found.
+    pub labels: Vec<Option<usize>>,
+    /// The attractors, in canonical order.
+    pub attractors: Vec<Attractor>,
+    /// Fraction of the grid in each attractor's basin.
+    pub fractions: Vec<f64>,
+    /// Fraction of unresolved cells.
+    pub unresolved: f64,
+    /// Basin entropy `S_b`.
+    pub entropy: f64,
+    /// Boundary basin entropy `S_bb`.
+    pub boundary_entropy: f64,
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+fn lex(a: &[f64], b: &[f64]) -> Ordering {
+    for (x, y) in a.iter().zip(b) {
+        match x.total_cmp(y) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+    }
+    Ordering::Equal
+}
+
+/// The attractor reached from `x0`, or `None` (no cycle).
+fn attractor_of<S: HybridSystem + Clone>(
+    system: &S,
+    section: &Section,
+    x0: &[f64],
+    set: &BasinSettings,
+) -> Result<Option<Attractor>, Error> {
+    let mut x = x0.to_vec();
+    section.project(&mut x);
+    let total = set.transient + set.samples;
+    let mut shot = Shot::new(system.clone(), section.clone(), &x, total);
+    shot.record = true;
+    let mut it = Integrator::new(shot, Method::Dop853, set.integration.clone(), 0.0, &x)?;
+    let out = it.integrate(set.t_max, &mut ())?;
+    let pts = &it.system().points;
+    if !matches!(out, IntegrateOutcome::Terminated { .. }) || pts.len() < total {
+        return Ok(None);
+    }
+    let mut ys: Vec<Vec<f64>> = pts[set.transient..].to_vec();
+    for y in &mut ys {
+        section.project(y);
+        if let Section::Angle { index, phase } = section {
+            y[*index] = *phase;
+        }
+    }
+    for p in 1..=set.samples / 2 {
+        if (0..ys.len() - p).all(|m| dist(&ys[m + p], &ys[m]) <= set.cycle_tol) {
+            let cyc = &ys[ys.len() - p..];
+            let start = (0..p).min_by(|&a, &b| lex(&cyc[a], &cyc[b])).unwrap();
+            let points = (0..p).map(|j| cyc[(start + j) % p].clone()).collect();
+            return Ok(Some(Attractor { period: p, points }));
+        }
+    }
+    Ok(None)
+}
+
+/// Computes the basins on `grid`, the initial state of cell `(u, w)` given by `state`.
+/// Parallel over cells (rayon, the current pool); results in index order.
+pub fn basins<S, F>(
+    system: &S,
+    section: &Section,
+    grid: &Grid,
+    state: F,
+    set: &BasinSettings,
+) -> Result<Basins, Error>
+where
+    S: HybridSystem + Clone + Sync,
+    F: Fn(f64, f64) -> Vec<f64> + Sync,
+{
+    if grid.nu == 0 || grid.nw == 0 || set.samples < 2 || set.box_size == 0 {
+        return Err(Error::InvalidSetting {
+            name: "grid size, samples or box size",
+            value: (grid.nu.min(grid.nw).min(set.samples).min(set.box_size)) as f64,
+        });
+    }
+    let n = grid.nu * grid.nw;
+    let found: Vec<Option<Attractor>> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let (u, w) = grid.point(k);
+            attractor_of(system, section, &state(u, w), set)
+        })
+        .collect::<Result<_, _>>()?;
+    // Distinct attractors, in index order of first appearance.
+    let mut list: Vec<Attractor> = Vec::new();
+    let mut raw: Vec<Option<usize>> = Vec::with_capacity(n);
+    for a in &found {
+        raw.push(a.as_ref().map(|a| {
+            match list.iter().position(|b| {
+                b.period == a.period
+                    && b.points
+                        .iter()
+                        .any(|q| dist(q, &a.points[0]) <= set.match_tol)
+            }) {
+                Some(i) => i,
+                None => {
+                    list.push(a.clone());
+                    list.len() - 1
+                }
+            }
+        }));
+    }
+    // Canonical order.
+    let mut order: Vec<usize> = (0..list.len()).collect();
+    order.sort_by(|&a, &b| {
+        list[a]
+            .period
+            .cmp(&list[b].period)
+            .then(lex(&list[a].points[0], &list[b].points[0]))
+    });
+    let mut relabel = vec![0; list.len()];
+    for (new, &old) in order.iter().enumerate() {
+        relabel[old] = new;
+    }
+    let attractors: Vec<Attractor> = order.iter().map(|&i| list[i].clone()).collect();
+    let labels: Vec<Option<usize>> = raw.iter().map(|l| l.map(|l| relabel[l])).collect();
+    let na = attractors.len();
+    let mut counts = vec![0usize; na + 1];
+    for l in &labels {
+        counts[l.unwrap_or(na)] += 1;
+    }
+    let fractions = counts[..na].iter().map(|&c| c as f64 / n as f64).collect();
+    let unresolved = counts[na] as f64 / n as f64;
+    // Entropy over complete boxes.
+    let b = set.box_size;
+    let (mut sum, mut boxes, mut sum_b, mut boxes_b) = (0.0, 0usize, 0.0, 0usize);
+    for br in 0..grid.nw / b {
+        for bc in 0..grid.nu / b {
+            let mut c = vec![0usize; na + 1];
+            for r in 0..b {
+                for q in 0..b {
+                    let k = (br * b + r) * grid.nu + bc * b + q;
+                    c[labels[k].unwrap_or(na)] += 1;
+                }
+            }
+            let tot = (b * b) as f64;
+            let s: f64 = c
+                .iter()
+                .filter(|&&v| v > 0)
+                .map(|&v| {
+                    let p = v as f64 / tot;
+                    -p * p.ln()
+                })
+                .sum();
+            sum += s;
+            boxes += 1;
+            if c.iter().filter(|&&v| v > 0).count() > 1 {
+                sum_b += s;
+                boxes_b += 1;
+            }
+        }
+    }
+    Ok(Basins {
+        labels,
+        attractors,
+        fractions,
+        unresolved,
+        entropy: if boxes > 0 { sum / boxes as f64 } else { 0.0 },
+        boundary_entropy: if boxes_b > 0 {
+            sum_b / boxes_b as f64
+        } else {
+            0.0
+        },
+    })
+}

@@ -172,6 +172,10 @@ pub struct Shot<S> {
     pub min_rate: Vec<f64>,
     /// Number of firings of each inner event.
     pub count: Vec<usize>,
+    /// Whether to record the states at the section crossings in [`Shot::points`].
+    pub record: bool,
+    /// The recorded crossing states (far side of each crossing, within the event tolerance).
+    pub points: Vec<Vec<f64>>,
 }
 
 impl<S: HybridSystem> Shot<S> {
@@ -198,6 +202,8 @@ impl<S: HybridSystem> Shot<S> {
             rates: vec![0.0; m],
             min_rate: vec![f64::INFINITY; m],
             count: vec![0; m],
+            record: false,
+            points: Vec::new(),
         }
     }
 
@@ -279,6 +285,9 @@ impl<S: HybridSystem> HybridSystem for Shot<S> {
         }
         if p < fired.len() {
             self.crossed += 1;
+            if self.record {
+                self.points.push(x.to_vec());
+            }
             if let Section::Angle { .. } = self.section {
                 self.target += 2.0 * PI;
             }
