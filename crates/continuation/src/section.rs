@@ -179,15 +179,16 @@ pub struct Shot<S> {
 }
 
 impl<S: HybridSystem> Shot<S> {
-    /// Wraps `inner`, starting from `x0` (on the section), stopping at the `returns`-th
-    /// crossing.
+    /// Wraps `inner`, starting from `x0`, stopping at the `returns`-th crossing (an
+    /// angle section's first target is the first branch strictly ahead of `x0`).
     pub fn new(inner: S, section: Section, x0: &[f64], returns: usize) -> Self {
         let m = inner.n_events();
         let n = inner.dim();
         let target = match &section {
             Section::Angle { index, phase } => {
-                let j = ((x0[*index] - phase) / (2.0 * PI)).round();
-                phase + 2.0 * PI * (j + 1.0)
+                // The first branch strictly ahead of x0 (x0 on the section: the next one).
+                let j = ((x0[*index] - phase) / (2.0 * PI) + 1e-9).ceil();
+                phase + 2.0 * PI * j
             }
             Section::Hyperplane { .. } => 0.0,
         };

@@ -11,13 +11,7 @@
 //! section's tangent space, `M = Q^T DP Q` (`Q` an orthonormal basis): the trivial
 //! multiplier of the flow direction (or of the phase) is removed by the section.
 //!
-//! **Multiple shooting (design).** For long or unstable orbits split the period at
-//! sections `S_1 .. S_m` (`S_{m+1} = S_1`): unknowns `x_1 .. x_m`, equations
-//! `P_j(x_j) - x_{j+1} = 0`, block-cyclic Jacobian with blocks `DP_j` and `-I`. The
-//! multipliers are those of the cyclic product `DP_m ... DP_1`; for a stable product
-//! form use the periodic Schur decomposition of the factors, not the explicit product
-//! (the explicit product is what [`multipliers`] computes for a single segment). Not
-//! implemented yet.
+//! Multiple shooting through several sections is in [`crate::multishoot`].
 
 use integrator::{
     HybridSystem, IntegrateOutcome, Integrator, Method, Settings, TangentSystem, Variational,
