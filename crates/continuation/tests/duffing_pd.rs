@@ -1,0 +1,100 @@
+//! Forced double-well Duffing oscillator: a period doubling located by continuation in
+//! the forcing amplitude against a brute-force sweep of the stroboscopic map.
+
+use continuation::continuation::continue_branch;
+use continuation::problems::Duffing;
+use continuation::section::Section;
+use continuation::shooting::{ShootSettings, find_orbit, section_map};
+use continuation::{BifurcationKind, ContSettings, Family};
+
+struct InForce(Duffing);
+
+impl Family for InForce {
+    type System = Duffing;
+    fn build(&self, p: f64) -> Duffing {
+        Duffing {
+            force: p,
+            ..self.0.clone()
+        }
+    }
+}
+
+fn base() -> Duffing {
+    Duffing {
+        c: 0.3,
+        k: -1.0,
+        b: 1.0,
+        force: 0.1,
+        omega: 1.2,
+    }
+}
+
+/// Brute force: iterate the stroboscopic map 600 times from `x`, report whether the
+/// last points repeat with period one (returns the final point too).
+fn period_one_after(sys: &Duffing, x: &[f64]) -> (bool, Vec<f64>) {
+    let sec = Section::Angle {
+        index: 2,
+        phase: 0.0,
+    };
+    let set = ShootSettings {
+        returns: 600,
+        ..ShootSettings::default()
+    };
+    let a = section_map(sys, &sec, x, &set).unwrap().x;
+    let mut a0 = a.clone();
+    a0[2] = 0.0;
+    let one = ShootSettings::default();
+    let b = section_map(sys, &sec, &a0, &one).unwrap().x;
+    ((a0[0] - b[0]).abs() + (a0[1] - b[1]).abs() < 1e-6, a0)
+}
+
+#[test]
+fn period_doubling_matches_sweep() {
+    let sec = Section::Angle {
+        index: 2,
+        phase: 0.0,
+    };
+    let d = base();
+    let orbit = find_orbit(&d, &sec, &[1.0, 0.0, 0.0], &ShootSettings::default()).unwrap();
+    let set = ContSettings {
+        h0: 0.01,
+        h_max: 0.02,
+        steps: 300,
+        p_max: 0.4,
+        ..ContSettings::default()
+    };
+    let br = continue_branch(&InForce(d.clone()), &sec, &orbit.x, d.force, 1.0, &set).unwrap();
+    for b in &br.bifurcations {
+        println!(
+            "{:?} at F = {:.10}, multipliers {:?}",
+            b.kind, b.point.p, b.point.multipliers
+        );
+    }
+    let pd = br
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
+        .expect("a period doubling")
+        .point
+        .p;
+    // Sweep F upwards with the attractor followed (start from the previous end point).
+    let mut x = orbit.x.clone();
+    let df = 1e-3;
+    let mut f = pd - 0.01;
+    let mut last_one = None;
+    while f < pd + 0.01 {
+        let (one, end) = period_one_after(&InForce(d.clone()).build(f), &x);
+        x = end;
+        if one {
+            last_one = Some(f);
+        } else {
+            break;
+        }
+        f += df;
+    }
+    let last_one = last_one.expect("period one below the PD");
+    println!(
+        "sweep: period one up to F = {last_one:.4}, period two at F = {f:.4}; continuation PD at {pd:.8}"
+    );
+    assert!(last_one <= pd + 1e-9 && pd <= f + 1e-9);
+}
