@@ -3,8 +3,9 @@
 //! Plumbing: [`cli`] (command-line conventions), [`run`] (the rotor through the
 //! integrator), [`output`] (provenance and parameters in every file), [`steady`] (a run
 //! from rest to its steady regime), [`sweep`] (parallel, resumable, deterministic
-//! sweeps). Studies: [`fig3`], [`fig6`], [`ta`].
+//! sweeps). Studies: [`calibrate`], [`fig3`], [`fig6`], [`ta`].
 
+pub mod calibrate;
 pub mod cli;
 pub mod fig3;
 pub mod fig6;

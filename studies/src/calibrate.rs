@@ -1,0 +1,856 @@
+//! Calibration of the unpublished parameters against the two thresholds the paper states
+//! (MODEL.md §4): above `r = 27.5` a run from rest never touches a pin, below `r = 1.5` it
+//! never touches a pin and stays below the critical speed.
+//!
+//! # The two thresholds
+//!
+//! Each run starts from rest and is integrated in short chunks by [`touch_run`], which
+//! stops as soon as the outcome is known ([`Outcome`]):
+//!
+//! * **pin touch**: the first onset of a contact with a pin (contact id `>= 0`);
+//! * **passed**: the speed is above [`TouchOptions::pass_speed`] and the largest radius
+//!   `|B|` over the last [`TouchOptions::pass_window`] stayed below
+//!   [`TouchOptions::pass_clear`] times the pin gap `g = R0 - lp`. Past resonance the
+//!   free whirl decays and the synchronous response shrinks as the speed grows, so the
+//!   envelope of `|B|` only decreases: no pin can be touched later;
+//! * **settled**: after [`TouchOptions::min_time`], two successive windows of
+//!   [`TouchOptions::window`] agree in mean speed (relative
+//!   [`TouchOptions::speed_tol`]) and the largest radius does not grow (relative
+//!   [`TouchOptions::radius_tol`]): the rotor is captured (sub- or supercritical) without
+//!   touching;
+//! * **limit**: [`TouchOptions::max_time`] reached without any of the above (counted as
+//!   "no pin touch", flagged).
+//!
+//! Definitions (`touch(r)`: the run at `r` touches a pin; `quiet(r)`: it does not touch a
+//! pin and its final mean speed is below 1, the critical speed):
+//!
+//! * **upper threshold** `r_up`: on a geometric scan grid over
+//!   [`ThresholdOptions::upper_range`], the largest grid value that touches, `r_a`, and
+//!   the next one, `r_b`; the bracket `[r_a, r_b]` is bisected (keeping a touching left
+//!   end and a non-touching right end) and `r_up` is its midpoint. Every run above `r_b`
+//!   on the grid passes without touching.
+//! * **lower threshold** `r_lo`: on a linear scan grid over
+//!   [`ThresholdOptions::lower_range`], the first grid value that is not quiet, `r_b`, and
+//!   the one before, `r_a`; bisected the same way, `r_lo` is the midpoint. Every grid run
+//!   below `r_a` is quiet.
+//!
+//! The scan reports how often the predicate changes along the grid
+//! ([`Threshold::changes`]): more than one change means the relation is not monotone on
+//! the grid, and the threshold is the outermost boundary as defined above.
+//!
+//! # The objective
+//!
+//! `J = ln(r_up / 27.5)^2 + ln(r_lo / 1.5)^2`. Bisection makes `J` piecewise constant on
+//! the scale of the bisection tolerance, and the touch/no-touch switch is discontinuous
+//! in the parameters, so it is minimised with the derivative-free Nelder-Mead simplex
+//! (argmin) in logarithmic coordinates (`ln kappa`, `ln cq_hat`, optionally `ln kp`,
+//! `mu`). A candidate outside the bounds, with non-finite values, with parameters the
+//! model rejects, or with a failing run gets the penalty [`PENALTY`] (plus its squared
+//! distance to the box, so the simplex is pushed back) and a logged reason; it never
+//! stops the calibration.
+
+use std::sync::Mutex;
+
+use anyhow::Result;
+use argmin::core::{CostFunction, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use integrator::{Method, Observer, Settings};
+use model::state::{DPHI, PHI, U, V};
+use model::{EventKind, Params, RotorSystem};
+use rayon::prelude::*;
+
+use crate::run::rotor_integrator;
+
+/// The paper's upper threshold: above it a run from rest never touches a pin.
+pub const TARGET_UPPER: f64 = 27.5;
+/// The paper's lower threshold: below it a run never touches and stays subcritical.
+pub const TARGET_LOWER: f64 = 1.5;
+/// Objective value of a rejected candidate (before the distance-to-box term).
+pub const PENALTY: f64 = 100.0;
+/// Default relative tolerance of the threshold runs.
+pub const DEFAULT_RTOL: f64 = 1e-8;
+
+/// How a run from rest ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// A pin was touched (first onset).
+    PinTouch = 0,
+    /// Past resonance and clear of the pins: no pin can be touched later.
+    Passed = 1,
+    /// Captured in a steady state without touching a pin.
+    Settled = 2,
+    /// The time limit came first (counted as no pin touch).
+    Limit = 3,
+    /// The integration failed.
+    Failed = -1,
+}
+
+/// Stop rules of [`touch_run`] (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TouchOptions {
+    /// Integration chunk between checks.
+    pub chunk: f64,
+    /// Speed above which passage may be declared.
+    pub pass_speed: f64,
+    /// Length of the radius window checked for passage.
+    pub pass_window: f64,
+    /// Fraction of the pin gap the radius must stay below for passage.
+    pub pass_clear: f64,
+    /// Window of the settle test.
+    pub window: f64,
+    /// No settle before this time.
+    pub min_time: f64,
+    /// Give up here.
+    pub max_time: f64,
+    /// Relative mean-speed tolerance of the settle test.
+    pub speed_tol: f64,
+    /// Relative radius-growth tolerance of the settle test.
+    pub radius_tol: f64,
+}
+
+impl Default for TouchOptions {
+    fn default() -> Self {
+        TouchOptions {
+            chunk: 2.0,
+            pass_speed: 1.5,
+            pass_window: 25.0,
+            pass_clear: 0.9,
+            window: 50.0,
+            min_time: 300.0,
+            max_time: 1500.0,
+            speed_tol: 2e-3,
+            radius_tol: 2e-3,
+        }
+    }
+}
+
+/// The result of one run from rest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TouchRun {
+    /// Torque ratio.
+    pub r: f64,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Time of the first pin onset (NaN if none).
+    pub t_touch: f64,
+    /// Time the run stopped.
+    pub t_end: f64,
+    /// Mean speed over the last window (the last chunk if shorter).
+    pub mean_speed: f64,
+    /// Largest radius `|B|` of the run.
+    pub max_radius: f64,
+    /// Whether the ring was touched before the run stopped.
+    pub ring_touch: bool,
+    /// The error of a failed run.
+    pub error: Option<String>,
+}
+
+impl TouchRun {
+    /// Whether a pin was touched.
+    pub fn touches_pin(&self) -> bool {
+        self.outcome == Outcome::PinTouch
+    }
+    /// No pin touched and final mean speed below the critical speed 1.
+    pub fn quiet(&self) -> bool {
+        !self.touches_pin() && self.outcome != Outcome::Failed && self.mean_speed < 1.0
+    }
+}
+
+#[derive(Default)]
+struct TouchObserver {
+    pin_touch: Option<f64>,
+    ring_touch: bool,
+    max_radius: f64,
+}
+
+impl Observer<RotorSystem> for TouchObserver {
+    fn on_accepted(&mut self, _t0: f64, _x0: &[f64], _t1: f64, x1: &[f64], _s: &RotorSystem) {
+        self.max_radius = self.max_radius.max(x1[U].hypot(x1[V]));
+    }
+    fn on_event(&mut self, t: f64, _xb: &[f64], xa: &[f64], _f: &[usize], s: &RotorSystem) {
+        self.max_radius = self.max_radius.max(xa[U].hypot(xa[V]));
+        for tr in s.last_transitions() {
+            if tr.kind == EventKind::Onset {
+                if tr.contact >= 0 {
+                    self.pin_touch.get_or_insert(t);
+                } else {
+                    self.ring_touch = true;
+                }
+            }
+        }
+    }
+}
+
+/// Run the rotor of `p` (its initial state; rest by default) until the pin-touch outcome
+/// is known. Never panics; an integration error gives [`Outcome::Failed`].
+pub fn touch_run(p: &Params, method: Method, settings: &Settings, o: &TouchOptions) -> TouchRun {
+    let mut out = TouchRun {
+        r: p.torque_ratio,
+        outcome: Outcome::Failed,
+        t_touch: f64::NAN,
+        t_end: 0.0,
+        mean_speed: f64::NAN,
+        max_radius: 0.0,
+        ring_touch: false,
+        error: None,
+    };
+    if let Err(e) = touch_run_inner(p, method, settings, o, &mut out) {
+        out.outcome = Outcome::Failed;
+        out.error = Some(format!("{e:#}"));
+    }
+    out
+}
+
+fn touch_run_inner(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    o: &TouchOptions,
+    out: &mut TouchRun,
+) -> Result<()> {
+    p.validate()?;
+    anyhow::ensure!(
+        o.chunk > 0.0 && o.window >= o.chunk && o.pass_window >= o.chunk,
+        "bad touch options {o:?}"
+    );
+    let gap = p.pin_gap();
+    let settings = Settings {
+        dense_output: false,
+        ..settings.clone()
+    };
+    let mut it = rotor_integrator(p, method, settings)?;
+    let mut obs = TouchObserver::default();
+    let per_window = (o.window / o.chunk).round().max(1.0) as usize;
+    let per_pass = (o.pass_window / o.chunk).round().max(1.0) as usize;
+    // Per chunk: (phi at its end, largest radius in it).
+    let mut phis: Vec<f64> = vec![it.state()[PHI]];
+    let mut radii: Vec<f64> = Vec::new();
+    loop {
+        let t0 = it.t();
+        let t1 = (t0 + o.chunk).min(o.max_time);
+        obs.max_radius = 0.0;
+        it.integrate(t1, &mut obs)?;
+        let x = it.state();
+        anyhow::ensure!(
+            x.iter().all(|v| v.is_finite()),
+            "non-finite state at tau = {t1}"
+        );
+        phis.push(x[PHI]);
+        radii.push(obs.max_radius);
+        out.max_radius = out.max_radius.max(obs.max_radius);
+        out.t_end = it.t();
+        out.ring_touch = obs.ring_touch;
+        let k = radii.len();
+        let w = per_window.min(k);
+        out.mean_speed = (phis[k] - phis[k - w]) / (o.chunk * w as f64);
+        if let Some(t) = obs.pin_touch {
+            out.outcome = Outcome::PinTouch;
+            out.t_touch = t;
+            return Ok(());
+        }
+        if x[DPHI] > o.pass_speed && k >= per_pass {
+            let recent = radii[k - per_pass..].iter().copied().fold(0.0, f64::max);
+            if recent < o.pass_clear * gap {
+                out.outcome = Outcome::Passed;
+                return Ok(());
+            }
+        }
+        if it.t() >= o.min_time && k >= 2 * per_window {
+            let s1 = (phis[k] - phis[k - per_window]) / o.window;
+            let s0 = (phis[k - per_window] - phis[k - 2 * per_window]) / o.window;
+            let r1 = radii[k - per_window..].iter().copied().fold(0.0, f64::max);
+            let r0 = radii[k - 2 * per_window..k - per_window]
+                .iter()
+                .copied()
+                .fold(0.0, f64::max);
+            if (s1 - s0).abs() <= o.speed_tol * s1.abs().max(s0.abs()).max(0.1)
+                && r1 - r0 <= o.radius_tol * r1.max(r0)
+            {
+                out.outcome = Outcome::Settled;
+                return Ok(());
+            }
+        }
+        if it.t() >= o.max_time * (1.0 - 1e-12) {
+            out.outcome = Outcome::Limit;
+            return Ok(());
+        }
+    }
+}
+
+/// Scan grids and bisection depth of the two thresholds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThresholdOptions {
+    /// Geometric scan interval of the upper threshold.
+    pub upper_range: (f64, f64),
+    /// Points of the upper scan.
+    pub upper_points: usize,
+    /// Linear scan interval of the lower threshold.
+    pub lower_range: (f64, f64),
+    /// Points of the lower scan.
+    pub lower_points: usize,
+    /// Bisection steps after each scan.
+    pub bisections: usize,
+    /// Stop rules of every run.
+    pub touch: TouchOptions,
+}
+
+impl Default for ThresholdOptions {
+    fn default() -> Self {
+        ThresholdOptions {
+            upper_range: (8.0, 80.0),
+            upper_points: 16,
+            lower_range: (0.5, 6.0),
+            lower_points: 23,
+            bisections: 12,
+            touch: TouchOptions::default(),
+        }
+    }
+}
+
+impl ThresholdOptions {
+    /// Small grids for tests and `--quick`.
+    pub fn quick() -> Self {
+        ThresholdOptions {
+            upper_points: 6,
+            lower_points: 6,
+            bisections: 5,
+            ..Default::default()
+        }
+    }
+}
+
+/// How a threshold was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bracket {
+    /// Bracketed inside the scan interval and bisected.
+    Found = 0,
+    /// The boundary lies below the scan interval (value: the interval's low end).
+    BelowRange = 1,
+    /// The boundary lies above the scan interval (value: the interval's high end).
+    AboveRange = 2,
+    /// A run failed.
+    Failed = -1,
+}
+
+/// One threshold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Threshold {
+    /// The threshold (bracket midpoint, or the clipped scan end).
+    pub value: f64,
+    /// The final bracket `(a, b)`.
+    pub bracket: (f64, f64),
+    /// How it was found.
+    pub status: Bracket,
+    /// Changes of the predicate along the scan grid (1: monotone on the grid).
+    pub changes: usize,
+    /// Every run made, scan first, then bisection.
+    pub runs: Vec<TouchRun>,
+}
+
+fn scan_and_bisect(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    o: &ThresholdOptions,
+    grid: Vec<f64>,
+    // `true` where the run is on the "far" side of the boundary we look for.
+    upper: bool,
+) -> Threshold {
+    let run_at = |r: f64| {
+        let mut q = p.clone();
+        q.torque_ratio = r;
+        touch_run(&q, method, settings, &o.touch)
+    };
+    let runs: Vec<TouchRun> = grid.par_iter().map(|&r| run_at(r)).collect();
+    let fail = |runs: Vec<TouchRun>| Threshold {
+        value: f64::NAN,
+        bracket: (f64::NAN, f64::NAN),
+        status: Bracket::Failed,
+        changes: 0,
+        runs,
+    };
+    if runs.iter().any(|r| r.outcome == Outcome::Failed) {
+        return fail(runs);
+    }
+    // Upper: the predicate is touch; lower: the predicate is "not quiet".
+    let pred = |t: &TouchRun| if upper { t.touches_pin() } else { !t.quiet() };
+    let flags: Vec<bool> = runs.iter().map(pred).collect();
+    let changes = flags.windows(2).filter(|w| w[0] != w[1]).count();
+    let n = grid.len();
+    let (mut a, mut b) = if upper {
+        match flags.iter().rposition(|&f| f) {
+            None => {
+                return Threshold {
+                    value: grid[0],
+                    bracket: (f64::NAN, grid[0]),
+                    status: Bracket::BelowRange,
+                    changes,
+                    runs,
+                };
+            }
+            Some(i) if i == n - 1 => {
+                return Threshold {
+                    value: grid[n - 1],
+                    bracket: (grid[n - 1], f64::NAN),
+                    status: Bracket::AboveRange,
+                    changes,
+                    runs,
+                };
+            }
+            Some(i) => (grid[i], grid[i + 1]),
+        }
+    } else {
+        match flags.iter().position(|&f| f) {
+            None => {
+                return Threshold {
+                    value: grid[n - 1],
+                    bracket: (grid[n - 1], f64::NAN),
+                    status: Bracket::AboveRange,
+                    changes,
+                    runs,
+                };
+            }
+            Some(0) => {
+                return Threshold {
+                    value: grid[0],
+                    bracket: (f64::NAN, grid[0]),
+                    status: Bracket::BelowRange,
+                    changes,
+                    runs,
+                };
+            }
+            Some(i) => (grid[i - 1], grid[i]),
+        }
+    };
+    let mut runs = runs;
+    for _ in 0..o.bisections {
+        let m = if upper { (a * b).sqrt() } else { 0.5 * (a + b) };
+        let t = run_at(m);
+        let failed = t.outcome == Outcome::Failed;
+        let f = pred(&t);
+        runs.push(t);
+        if failed {
+            return fail(runs);
+        }
+        // Upper: a touches, b does not. Lower: a quiet, b not (f is "not quiet").
+        if f == upper {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Threshold {
+        value: 0.5 * (a + b),
+        bracket: (a, b),
+        status: Bracket::Found,
+        changes,
+        runs,
+    }
+}
+
+fn upper_grid(o: &ThresholdOptions) -> Vec<f64> {
+    let (lo, hi) = o.upper_range;
+    let n = o.upper_points.max(2);
+    (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+fn lower_grid(o: &ThresholdOptions) -> Vec<f64> {
+    let (lo, hi) = o.lower_range;
+    let n = o.lower_points.max(2);
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The upper threshold of `p` (its torque ratio is ignored).
+pub fn upper_threshold(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    o: &ThresholdOptions,
+) -> Threshold {
+    scan_and_bisect(p, method, settings, o, upper_grid(o), true)
+}
+
+/// The lower threshold of `p` (its torque ratio is ignored).
+pub fn lower_threshold(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    o: &ThresholdOptions,
+) -> Threshold {
+    scan_and_bisect(p, method, settings, o, lower_grid(o), false)
+}
+
+/// A free parameter of the fit and its bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FreeParam {
+    /// Parameter key (MODEL.md §4).
+    pub key: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+    /// Whether the optimiser works on `ln(value)`.
+    pub log: bool,
+}
+
+impl FreeParam {
+    /// The default bounds of a key (`kappa`, `cq_hat`, `kp`, `mu`; see `paper/calibration.md`).
+    pub fn default_for(key: &str) -> Result<FreeParam> {
+        let (lo, hi, log) = match key {
+            "kappa" => (0.01, 0.1, true),
+            "cq_hat" => (0.5, 6.0, true),
+            "kp" => (200.0, 5000.0, true),
+            "mu" => (0.0, 0.3, false),
+            "zeta" => (0.002, 0.05, true),
+            other => anyhow::bail!(
+                "cannot calibrate {other:?}: free parameters are kappa, cq_hat, kp, mu, zeta"
+            ),
+        };
+        Ok(FreeParam {
+            key: key.into(),
+            lo,
+            hi,
+            log,
+        })
+    }
+    fn to_x(&self, v: f64) -> f64 {
+        if self.log { v.ln() } else { v }
+    }
+    fn from_x(&self, x: f64) -> f64 {
+        if self.log { x.exp() } else { x }
+    }
+}
+
+/// Phase of the calibration an evaluation belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// The landscape grid over `kappa` x `cq_hat`.
+    Landscape = 0,
+    /// The Nelder-Mead search.
+    Search = 1,
+    /// The sensitivity study around the best point.
+    Sensitivity = 2,
+}
+
+/// One evaluation of the objective.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Phase.
+    pub phase: Phase,
+    /// Values of the free parameters (natural units), in [`Calibration::free`] order.
+    pub values: Vec<f64>,
+    /// The full parameter set's `kappa`, `cq_hat`, `zeta`, `kp`, `mu`.
+    pub model: [f64; 5],
+    /// Upper threshold (NaN if not evaluated).
+    pub upper: f64,
+    /// Lower threshold (NaN if not evaluated).
+    pub lower: f64,
+    /// Bracket status of the upper and lower thresholds ([`Bracket`] codes).
+    pub status: [i64; 2],
+    /// Changes of the predicate along the upper and lower scans.
+    pub changes: [i64; 2],
+    /// Objective value.
+    pub objective: f64,
+    /// Whether this evaluation was penalised.
+    pub penalised: bool,
+    /// Why it was penalised or flagged (empty if nothing to say).
+    pub reason: String,
+    /// Runs made.
+    pub runs: usize,
+}
+
+/// The objective of two thresholds: the sum of squared log ratios to the targets.
+pub fn objective(upper: f64, lower: f64) -> f64 {
+    (upper / TARGET_UPPER).ln().powi(2) + (lower / TARGET_LOWER).ln().powi(2)
+}
+
+/// The calibration problem: base parameters, free parameters, how thresholds are found.
+pub struct Calibration {
+    /// Parameters the free ones are set into.
+    pub base: Params,
+    /// Free parameters.
+    pub free: Vec<FreeParam>,
+    /// Runge-Kutta pair.
+    pub method: Method,
+    /// Integrator settings.
+    pub settings: Settings,
+    /// Threshold scans.
+    pub options: ThresholdOptions,
+    log: Mutex<Vec<Evaluation>>,
+    phase: Mutex<Phase>,
+}
+
+fn model_of(p: &Params) -> [f64; 5] {
+    [p.kappa, p.cq_hat, p.zeta, p.kp, p.mu]
+}
+
+impl Calibration {
+    /// A calibration of `free` starting from `base`.
+    pub fn new(
+        base: Params,
+        free: Vec<FreeParam>,
+        method: Method,
+        settings: Settings,
+        options: ThresholdOptions,
+    ) -> Self {
+        Calibration {
+            base,
+            free,
+            method,
+            settings,
+            options,
+            log: Mutex::new(Vec::new()),
+            phase: Mutex::new(Phase::Search),
+        }
+    }
+
+    /// Set the phase recorded with the next evaluations.
+    pub fn set_phase(&self, phase: Phase) {
+        if let Ok(mut p) = self.phase.lock() {
+            *p = phase;
+        }
+    }
+
+    /// Every evaluation so far, in order.
+    pub fn evaluations(&self) -> Vec<Evaluation> {
+        self.log.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
+    /// The parameter set of natural values `values` (free order); errors name the problem.
+    pub fn params_of(&self, values: &[f64]) -> Result<Params> {
+        anyhow::ensure!(
+            values.len() == self.free.len(),
+            "{} values for {} free parameters",
+            values.len(),
+            self.free.len()
+        );
+        let mut p = self.base.clone();
+        for (f, &v) in self.free.iter().zip(values) {
+            p.set(&f.key, model::params::Value::Number(v))?;
+        }
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Natural values of optimiser coordinates.
+    pub fn values_of(&self, x: &[f64]) -> Vec<f64> {
+        self.free.iter().zip(x).map(|(f, &x)| f.from_x(x)).collect()
+    }
+
+    /// Optimiser coordinates of natural values.
+    pub fn coords_of(&self, values: &[f64]) -> Vec<f64> {
+        self.free
+            .iter()
+            .zip(values)
+            .map(|(f, &v)| f.to_x(v))
+            .collect()
+    }
+
+    /// Evaluate the objective at natural values `values` (logged; never fails).
+    pub fn evaluate(&self, values: &[f64]) -> Evaluation {
+        let phase = self.phase.lock().map(|p| *p).unwrap_or(Phase::Search);
+        let e = self.evaluate_unlogged(values, phase);
+        if let Ok(mut l) = self.log.lock() {
+            l.push(e.clone());
+        }
+        if e.penalised {
+            eprintln!("calibrate: penalised candidate {values:?}: {}", e.reason);
+        }
+        e
+    }
+
+    /// Evaluate many points in parallel; logged in input order.
+    pub fn evaluate_many(&self, points: &[Vec<f64>], phase: Phase) -> Vec<Evaluation> {
+        let out: Vec<Evaluation> = points
+            .par_iter()
+            .map(|v| self.evaluate_unlogged(v, phase))
+            .collect();
+        if let Ok(mut l) = self.log.lock() {
+            l.extend(out.iter().cloned());
+        }
+        for (v, e) in points.iter().zip(&out) {
+            if e.penalised {
+                eprintln!("calibrate: penalised candidate {v:?}: {}", e.reason);
+            }
+        }
+        out
+    }
+
+    fn evaluate_unlogged(&self, values: &[f64], phase: Phase) -> Evaluation {
+        let mut e = Evaluation {
+            phase,
+            values: values.to_vec(),
+            model: [f64::NAN; 5],
+            upper: f64::NAN,
+            lower: f64::NAN,
+            status: [Bracket::Failed as i64; 2],
+            changes: [0; 2],
+            objective: PENALTY,
+            penalised: true,
+            reason: String::new(),
+            runs: 0,
+        };
+        // Bounds and finiteness first.
+        let mut dist = 0.0;
+        let mut why = Vec::new();
+        for (f, &v) in self.free.iter().zip(values) {
+            if !v.is_finite() {
+                why.push(format!("{} = {v} is not finite", f.key));
+                dist += 1.0;
+            } else if v < f.lo || v > f.hi {
+                why.push(format!("{} = {v} outside [{}, {}]", f.key, f.lo, f.hi));
+                let (a, b, x) = (f.to_x(f.lo), f.to_x(f.hi), f.to_x(v.max(f.lo * 1e-300)));
+                let d = if v < f.lo { a - x } else { x - b } / (b - a).max(1e-300);
+                dist += if d.is_finite() { d * d } else { 1.0 };
+            }
+        }
+        if !why.is_empty() {
+            e.objective = PENALTY + dist;
+            e.reason = why.join("; ");
+            return e;
+        }
+        let p = match self.params_of(values) {
+            Ok(p) => p,
+            Err(err) => {
+                e.reason = format!("rejected by the model: {err:#}");
+                return e;
+            }
+        };
+        e.model = model_of(&p);
+        let (up, lo) = rayon::join(
+            || upper_threshold(&p, self.method, &self.settings, &self.options),
+            || lower_threshold(&p, self.method, &self.settings, &self.options),
+        );
+        e.runs = up.runs.len() + lo.runs.len();
+        e.upper = up.value;
+        e.lower = lo.value;
+        e.status = [up.status as i64, lo.status as i64];
+        e.changes = [up.changes as i64, lo.changes as i64];
+        let mut notes = Vec::new();
+        for (name, t) in [("upper", &up), ("lower", &lo)] {
+            if t.status == Bracket::Failed {
+                let err = t
+                    .runs
+                    .iter()
+                    .find_map(|r| r.error.as_ref().map(|m| format!("r = {}: {m}", r.r)))
+                    .unwrap_or_default();
+                notes.push(format!("{name} threshold: a run failed ({err})"));
+            } else if t.status != Bracket::Found {
+                notes.push(format!(
+                    "{name} threshold outside the scan range, clipped to {}",
+                    t.value
+                ));
+            }
+            if t.changes > 1 {
+                notes.push(format!("{name} scan not monotone ({} changes)", t.changes));
+            }
+            let limits = t
+                .runs
+                .iter()
+                .filter(|r| r.outcome == Outcome::Limit)
+                .count();
+            if limits > 0 {
+                notes.push(format!("{name}: {limits} runs hit the time limit"));
+            }
+        }
+        e.reason = notes.join("; ");
+        if up.status == Bracket::Failed || lo.status == Bracket::Failed {
+            e.objective = PENALTY;
+            return e;
+        }
+        e.objective = objective(up.value, lo.value);
+        e.penalised = false;
+        e
+    }
+}
+
+impl CostFunction for &Calibration {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Self::Param) -> Result<f64, argmin::core::Error> {
+        let v = self.values_of(x);
+        Ok(self.evaluate(&v).objective)
+    }
+}
+
+/// A small deterministic generator (SplitMix64) for the initial simplex.
+#[derive(Clone, Debug)]
+pub struct SplitMix(u64);
+
+impl SplitMix {
+    /// Seeded generator.
+    pub fn new(seed: u64) -> Self {
+        SplitMix(seed)
+    }
+    /// Next value in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The initial simplex: the start point and one vertex per coordinate, displaced by
+/// `step` (coordinate units) times a seed-dependent factor in `[0.75, 1.25]`, with a
+/// seed-dependent sign.
+pub fn initial_simplex(start: &[f64], step: f64, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = SplitMix::new(seed);
+    let mut out = vec![start.to_vec()];
+    for i in 0..start.len() {
+        let mut v = start.to_vec();
+        let f = 0.75 + 0.5 * rng.next_f64();
+        let s = if rng.next_f64() < 0.5 { -1.0 } else { 1.0 };
+        v[i] += s * f * step;
+        out.push(v);
+    }
+    out
+}
+
+/// Result of the Nelder-Mead search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchResult {
+    /// Best natural values found.
+    pub best: Vec<f64>,
+    /// Objective there.
+    pub objective: f64,
+    /// Iterations made.
+    pub iterations: u64,
+    /// Why the search stopped.
+    pub termination: String,
+}
+
+/// Minimise with Nelder-Mead from `start` (natural values).
+pub fn search(
+    cal: &Calibration,
+    start: &[f64],
+    step: f64,
+    seed: u64,
+    max_iters: u64,
+    sd_tol: f64,
+) -> Result<SearchResult> {
+    cal.set_phase(Phase::Search);
+    let x0 = cal.coords_of(start);
+    let simplex = initial_simplex(&x0, step, seed);
+    let solver = NelderMead::new(simplex).with_sd_tolerance(sd_tol)?;
+    let res = Executor::new(cal, solver)
+        .configure(|s| s.max_iters(max_iters))
+        .run()?;
+    let state = res.state();
+    let best_x = state
+        .get_best_param()
+        .cloned()
+        .ok_or_else(|| anyhow::anyhow!("Nelder-Mead returned no best point"))?;
+    Ok(SearchResult {
+        best: cal.values_of(&best_x),
+        objective: state.get_best_cost(),
+        iterations: state.get_iter(),
+        termination: format!("{:?}", state.get_termination_status()),
+    })
+}
