@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p studies --bin calibrate -- [--quick] [--seed 1] \
-//!     [--free kappa,cq_hat] [--landscape 12] [--max-iters 60] \
+//!     [--free kappa,cq_hat] [--landscape 24] [--max-iters 100] \
 //!     [--params FILE] [--set key=value ...] [--out data/out/calibrate.h5] \
 //!     [--write-params data/params/calibrated.toml | --no-write-params]
 //! ```
@@ -55,7 +55,7 @@ struct Cli {
     #[arg(long)]
     max_iters: Option<u64>,
     /// Nelder-Mead stop: standard deviation of the simplex costs.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-10)]
     sd_tol: f64,
     /// Initial simplex size in log coordinates.
     #[arg(long, default_value_t = 0.1)]
@@ -116,8 +116,8 @@ fn main() -> Result<()> {
         .map(|k| FreeParam::default_for(k.trim()))
         .collect::<Result<Vec<_>>>()?;
     anyhow::ensure!(!free.is_empty(), "--free: no free parameters");
-    let n_land = cli.landscape.unwrap_or(if cli.quick { 3 } else { 12 });
-    let max_iters = cli.max_iters.unwrap_or(if cli.quick { 4 } else { 60 });
+    let n_land = cli.landscape.unwrap_or(if cli.quick { 3 } else { 24 });
+    let max_iters = cli.max_iters.unwrap_or(if cli.quick { 4 } else { 100 });
     anyhow::ensure!(
         cli.sd_tol.is_finite() && cli.sd_tol > 0.0,
         "--sd-tol must be positive"
@@ -611,14 +611,22 @@ fn draw(
 ) -> Result<()> {
     let ik = cal.free.iter().position(|f| f.key == "kappa").unwrap_or(0);
     let ic = cal.free.iter().position(|f| f.key == "cq_hat").unwrap_or(1);
-    // Colour: log10 of the objective from 1e-4 (dark) to 1e1 (light).
+    // Colour: log10 of the objective from 1e-3 (dark blue) through teal to 1e1 (yellow).
     let shade = |j: f64| {
-        let s = ((j.max(1e-4).log10() + 4.0) / 5.0).clamp(0.0, 1.0);
-        Color::rgb(
-            (30.0 + 225.0 * s) as u8,
-            (40.0 + 180.0 * s) as u8,
-            (120.0 - 100.0 * s) as u8,
-        )
+        let s = ((j.max(1e-3).log10() + 3.0) / 4.0).clamp(0.0, 1.0);
+        let mix = |a: (f64, f64, f64), b: (f64, f64, f64), t: f64| {
+            Color::rgb(
+                (a.0 + (b.0 - a.0) * t) as u8,
+                (a.1 + (b.1 - a.1) * t) as u8,
+                (a.2 + (b.2 - a.2) * t) as u8,
+            )
+        };
+        let (lo, mid, hi) = ((20.0, 20.0, 110.0), (30.0, 150.0, 140.0), (250.0, 230.0, 40.0));
+        if s < 0.5 {
+            mix(lo, mid, 2.0 * s)
+        } else {
+            mix(mid, hi, 2.0 * s - 2.0 * 0.5)
+        }
     };
     let pts = |es: &[&Evaluation]| -> Vec<(f64, f64)> {
         es.iter()
@@ -633,7 +641,7 @@ fn draw(
         .collect();
     let f = &cal.free;
     let panel = Panel::new()
-        .title("Objective ln(up/27.5)^2 + ln(lo/1.5)^2 (dark: small, light: large)")
+        .title("Objective ln(up/27.5)^2 + ln(lo/1.5)^2: dark blue <= 1e-3, teal 1e-1, yellow >= 10")
         .x_label("kappa")
         .y_label("cq_hat")
         .x_log()
@@ -643,7 +651,7 @@ fn draw(
         .scatter(
             Scatter::new(pts(&land))
                 .colors(colors)
-                .size(14.0)
+                .size(9.0)
                 .label("landscape grid"),
         )
         .scatter(
