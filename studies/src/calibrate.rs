@@ -615,6 +615,13 @@ impl Calibration {
         }
     }
 
+    /// Append an evaluation made elsewhere (e.g. by a derived calibration) to the log.
+    pub fn record(&self, e: Evaluation) {
+        if let Ok(mut l) = self.log.lock() {
+            l.push(e);
+        }
+    }
+
     /// Every evaluation so far, in order.
     pub fn evaluations(&self) -> Vec<Evaluation> {
         self.log.lock().map(|l| l.clone()).unwrap_or_default()

@@ -96,6 +96,17 @@
 //! | `ta`: `/runs/case`, `/runs/verdict` | i64 | `[n_runs]` | `1` | case index; enum `0=captured,1=passed,2=undetermined` |
 //! | `ta`: `/runs/{r,t_pass,peak_radius,max_speed,window_min_speed,capture_max_speed,speed_end,t_end,t_limit}` | f64 | `[n_runs]` | `1`, `1/omega`, `eps`, `omega`... | every bisection run |
 //! | `ta`: root `threshold_coefficient`, `threshold_ratio` (single-case mode) | f64 attr | | `1` | `T_min / kappa^(4/3)`, `T_min / Ta` |
+//! | `calibrate`: `/evaluations/values` | f64 | `[n_eval, n_free]` | `1` | free-parameter values of every evaluation; attribute `columns` |
+//! | `calibrate`: `/evaluations/model` | f64 | `[n_eval, 5]` | `1` | `kappa, cq_hat, zeta, kp, mu` of the evaluated set (NaN if rejected) |
+//! | `calibrate`: `/evaluations/{upper,lower}` | f64 | `[n_eval]` | `Ta` | upper threshold (no pin touch above), lower threshold (no touch and subcritical below) |
+//! | `calibrate`: `/evaluations/objective` | f64 | `[n_eval]` | `1` | `ln(upper/27.5)^2 + ln(lower/1.5)^2`, or the penalty |
+//! | `calibrate`: `/evaluations/{phase,penalised,runs}` | i64 | `[n_eval]` | `1` | enum `0=landscape,1=search,2=sensitivity`; 1 if penalised; runs made |
+//! | `calibrate`: `/evaluations/{bracket,scan_changes}` | i64 | `[n_eval, 2]` | `1` | per threshold (upper, lower): enum `0=found,1=below_range,2=above_range,-1=failed`; predicate changes along the scan |
+//! | `calibrate`: `/evaluations` attr `reasons` | string | | | `index: reason` lines for penalised or flagged evaluations |
+//! | `calibrate`: `/landscape/{kappa,cq_hat}` | f64 | `[n_k]`, `[n_c]` | `1` | axes of the landscape grid |
+//! | `calibrate`: `/landscape/{objective,upper,lower}` | f64 | `[n_k, n_c]` | `1`, `Ta`, `Ta` | objective and thresholds on the grid |
+//! | `calibrate`: `/sensitivity/{factor,upper,lower}` | f64 | `[n_s]` | `1`, `Ta`, `Ta` | factor applied to one parameter (attribute `parameters` names it per row) and the thresholds |
+//! | `calibrate`: root `seed`, `best_{upper,lower,objective,values}`, `target_{upper,lower}`, `bounds`, `threshold_method`, `nelder_mead_{iterations,termination}` | attrs | | | the fit's result and method |
 
 use crate::error::{Result, StoreError};
 

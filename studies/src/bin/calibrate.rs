@@ -149,7 +149,9 @@ fn main() -> Result<()> {
             (0..n_land)
                 .map(|i| {
                     let s = i as f64 / (n_land - 1) as f64;
-                    (f.lo.ln() + (f.hi.ln() - f.lo.ln()) * s).exp()
+                    // Exact ends: exp(ln(hi)) may round just outside the bounds.
+                    let v = (f.lo.ln() + (f.hi.ln() - f.lo.ln()) * s).exp();
+                    v.clamp(f.lo, f.hi)
                 })
                 .collect()
         };
@@ -224,6 +226,17 @@ fn main() -> Result<()> {
         eprintln!("calibrate: sensitivity, {} points", points.len());
         let evals = sens.evaluate_many(&points, Phase::Sensitivity);
         for ((k, f), e) in labels.into_iter().zip(evals) {
+            // Also in the main log, with the main fit's free-parameter columns.
+            let mut logged = e.clone();
+            logged.values = cal
+                .free
+                .iter()
+                .map(|fp| match keys.iter().position(|k| *k == fp.key) {
+                    Some(j) => e.model[j],
+                    None => f64::NAN,
+                })
+                .collect();
+            cal.record(logged);
             sens_rows.push((k, f, e));
         }
     }
@@ -621,7 +634,11 @@ fn draw(
                 (a.2 + (b.2 - a.2) * t) as u8,
             )
         };
-        let (lo, mid, hi) = ((20.0, 20.0, 110.0), (30.0, 150.0, 140.0), (250.0, 230.0, 40.0));
+        let (lo, mid, hi) = (
+            (20.0, 20.0, 110.0),
+            (30.0, 150.0, 140.0),
+            (250.0, 230.0, 40.0),
+        );
         if s < 0.5 {
             mix(lo, mid, 2.0 * s)
         } else {
