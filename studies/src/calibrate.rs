@@ -520,7 +520,7 @@ impl FreeParam {
     fn to_x(&self, v: f64) -> f64 {
         if self.log { v.ln() } else { v }
     }
-    fn from_x(&self, x: f64) -> f64 {
+    fn value_of(&self, x: f64) -> f64 {
         if self.log { x.exp() } else { x }
     }
 }
@@ -645,7 +645,7 @@ impl Calibration {
 
     /// Natural values of optimiser coordinates.
     pub fn values_of(&self, x: &[f64]) -> Vec<f64> {
-        self.free.iter().zip(x).map(|(f, &x)| f.from_x(x)).collect()
+        self.free.iter().zip(x).map(|(f, &x)| f.value_of(x)).collect()
     }
 
     /// Optimiser coordinates of natural values.
