@@ -645,7 +645,11 @@ impl Calibration {
 
     /// Natural values of optimiser coordinates.
     pub fn values_of(&self, x: &[f64]) -> Vec<f64> {
-        self.free.iter().zip(x).map(|(f, &x)| f.value_of(x)).collect()
+        self.free
+            .iter()
+            .zip(x)
+            .map(|(f, &x)| f.value_of(x))
+            .collect()
     }
 
     /// Optimiser coordinates of natural values.
