@@ -58,7 +58,7 @@ impl Default for SteadyCriteria {
         SteadyCriteria {
             window: 100.0,
             min_time: 300.0,
-            max_time: 3000.0,
+            max_time: 2000.0,
             speed_tol: 2e-3,
             count_tol: 0.25,
             count_abs: 3,
