@@ -3,12 +3,14 @@
 //! Plumbing: [`cli`] (command-line conventions), [`run`] (the rotor through the
 //! integrator), [`output`] (provenance and parameters in every file), [`steady`] (a run
 //! from rest to its steady regime), [`sweep`] (parallel, resumable, deterministic
-//! sweeps). Studies: [`fig3`], [`fig6`], [`ta`].
+//! sweeps). Studies: [`fig3`], [`fig6`], [`ta`], [`regime`] (Lyapunov exponents, 0-1 test,
+//! period, classification of one run).
 
 pub mod cli;
 pub mod fig3;
 pub mod fig6;
 pub mod output;
+pub mod regime;
 pub mod run;
 pub mod steady;
 pub mod sweep;

@@ -1,0 +1,377 @@
+//! The regime of one run: Lyapunov exponents, the 0-1 test, the period on a section,
+//! and the classification that weighs them.
+//!
+//! From the initial state of the parameters the rotor is integrated through a transient
+//! of length `t_s` (fixed, or the settle time of [`steady_run`]); the hybrid state at
+//! `t_s` (continuous state and contact modes) is the start of every indicator:
+//!
+//! ```text
+//!     spectrum   lambda_i = (1/(K T)) sum_k ln |R_k,ii|      Phi_T Q_{k-1} = Q_k R_k,
+//!                (tangent flow with saltation at every switching event)
+//!     clone      lambda_1 = (1/(K T)) sum_k ln(d_k / d0)    (perturbed copy, no Jacobian)
+//!     section    phi = phi0 (mod 2 pi), phi rising: points p_j = (u, u', v, v', phi')
+//!     0-1 test   K on the series phi'_j (the speed on the section)
+//!     period     smallest k with |p_{j+k} - p_j| <= tol over the tail
+//! ```
+//!
+//! All three time averages run over the same interval `[t_s, t_s + t_total]` (the
+//! spectrum and the clone after a short frame-alignment time `t_align` that is part of
+//! the interval). The indicators are kept side by side in [`RegimeReport`] and
+//! [`poincare::classify`] decides; disagreements stay visible in its `dissent`.
+
+use anyhow::{Context, Result};
+use integrator::{Direction, IntegrateOutcome, Method, Settings};
+use model::state::{DPHI, PHI};
+use model::{Params, RotorSystem};
+use poincare::{
+    Classification, ClassifySettings, CloneEstimate, CloneSettings, Indicators, LyapunovEvidence,
+    LyapunovSettings, LyapunovSpectrum, Period, PeriodSettings, Regime, ReturnMap, Section,
+    ZeroOneResult, ZeroOneSettings,
+};
+
+use crate::run::rotor_integrator;
+use crate::steady::{SteadyCriteria, steady_run};
+
+/// How the transient is skipped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Transient {
+    /// A fixed transient length (unit `1/omega`).
+    Fixed(f64),
+    /// Until the settle time of [`steady_run`] with these criteria (the run is repeated
+    /// up to that time to get the hybrid state there).
+    Steady(SteadyCriteria),
+}
+
+/// Settings of [`analyse`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegimeSettings {
+    /// The transient (default: fixed, `600`, which covers the run-up through the
+    /// critical speed at the baseline for `T/Ta >= 1.5`).
+    pub transient: Transient,
+    /// Averaging time of every indicator, after the transient (default `1000`).
+    pub t_total: f64,
+    /// Part of `t_total` spent aligning the tangent frame (spectrum) and the
+    /// perturbation (clone) before averaging (default `200`).
+    pub t_align: f64,
+    /// Re-orthonormalisation / renormalisation interval `T` (default `1`).
+    pub t_renorm: f64,
+    /// Separation of the clone (default `1e-8`).
+    pub clone_d0: f64,
+    /// Integration method (default DOP853).
+    pub method: Method,
+    /// Relative tolerance (default `1e-10`; `atol = rtol / 100`). Only the state is
+    /// error-controlled (`error_dim = n`), also in the tangent run: its state then
+    /// follows the same steps as the clone's reference, bit for bit as long as the
+    /// clone postpones no renormalisation, so both estimates measure the same
+    /// trajectory (a chaotic trajectory otherwise decorrelates after `~ ln(1/rtol) /
+    /// lambda_1`, and the comparison would be statistical).
+    pub rtol: f64,
+    /// Phase `phi0` of the rotor-angle section (default `0`).
+    pub section_phase: f64,
+    /// The 0-1 test.
+    pub zero_one: ZeroOneSettings,
+    /// Period detection on the section points (default: `k_max = 32`, `tol = 1e-5`).
+    pub period: PeriodSettings,
+    /// The classification thresholds.
+    pub classify: ClassifySettings,
+    /// Record the running estimates every this many intervals (default `10`).
+    pub history_stride: usize,
+}
+
+impl Default for RegimeSettings {
+    fn default() -> Self {
+        RegimeSettings {
+            transient: Transient::Fixed(600.0),
+            t_total: 1000.0,
+            t_align: 200.0,
+            t_renorm: 1.0,
+            clone_d0: 1e-8,
+            method: Method::Dop853,
+            rtol: 1e-10,
+            section_phase: 0.0,
+            zero_one: ZeroOneSettings::default(),
+            period: PeriodSettings {
+                tol: 1e-5,
+                ..PeriodSettings::default()
+            },
+            classify: ClassifySettings::default(),
+            history_stride: 10,
+        }
+    }
+}
+
+impl RegimeSettings {
+    /// The integrator settings (`rtol`, `atol = rtol / 100`).
+    pub fn integrator(&self) -> Settings {
+        Settings::with_tolerances(self.rtol, self.rtol * 1e-2)
+    }
+}
+
+/// Everything [`analyse`] measured.
+#[derive(Clone, Debug)]
+pub struct RegimeReport {
+    /// End of the transient, `t_s`.
+    pub t_start: f64,
+    /// State at `t_s`.
+    pub x_start: Vec<f64>,
+    /// Whether the steady criterion was met (always `true` for a fixed transient).
+    pub settled: bool,
+    /// The Lyapunov spectrum with saltation.
+    pub spectrum: LyapunovSpectrum,
+    /// The clone estimate of the largest exponent.
+    pub clone: CloneEstimate,
+    /// Section points `(t, u, u', v, v', phi, phi')`, one row per crossing.
+    pub section_points: Vec<(f64, Vec<f64>)>,
+    /// The 0-1 test on the speed at the section, if enough points.
+    pub zero_one: Option<ZeroOneResult>,
+    /// The period on the section, if enough points (`Some(None)`: none up to `k_max`).
+    pub period: Option<Option<Period>>,
+    /// Mean speed over the steady part.
+    pub mean_speed: f64,
+    /// The classification (from the spectrum's largest transverse exponent, `K`, the
+    /// period).
+    pub classification: Classification,
+}
+
+impl RegimeReport {
+    /// The regime as a short string: `periodic(k)`, `quasi-periodic`, `chaotic`,
+    /// `undetermined`.
+    pub fn regime_name(&self) -> String {
+        regime_name(self.classification.regime)
+    }
+}
+
+/// The regime as a short string: `periodic(k)`, `quasi-periodic`, `chaotic`,
+/// `undetermined`.
+pub fn regime_name(r: Regime) -> String {
+    match r {
+        Regime::Periodic(k) => format!("periodic({k})"),
+        Regime::QuasiPeriodic => "quasi-periodic".into(),
+        Regime::Chaotic => "chaotic".into(),
+        Regime::Undetermined => "undetermined".into(),
+    }
+}
+
+/// The hybrid state (time, state, system with its contact modes) at the end of the
+/// transient, and whether the steady criterion was met.
+pub fn end_of_transient(
+    p: &Params,
+    s: &RegimeSettings,
+) -> Result<(f64, Vec<f64>, RotorSystem, bool)> {
+    let settings = Settings {
+        dense_output: false,
+        ..s.integrator()
+    };
+    let (t_s, settled) = match &s.transient {
+        Transient::Fixed(t) => {
+            anyhow::ensure!(
+                t.is_finite() && *t >= 0.0,
+                "transient must be non-negative, got {t}"
+            );
+            (*t, true)
+        }
+        Transient::Steady(c) => {
+            let r = steady_run(p, s.method, &settings, c).context("finding the settle time")?;
+            (r.settle_time, r.settled)
+        }
+    };
+    let mut it = rotor_integrator(p, s.method, settings).context("setting up the integrator")?;
+    if let IntegrateOutcome::Terminated { t } = it.integrate(t_s, &mut ())? {
+        anyhow::bail!("integration stopped at tau = {t} before the end of the transient {t_s}");
+    }
+    Ok((it.t(), it.state().to_vec(), it.system().clone(), settled))
+}
+
+/// Analyse the regime of the run of `p` (see the module docs).
+pub fn analyse(p: &Params, s: &RegimeSettings) -> Result<RegimeReport> {
+    anyhow::ensure!(
+        s.t_total.is_finite() && s.t_total > s.t_align && s.t_align >= 0.0,
+        "need 0 <= t_align < t_total, got t_align = {}, t_total = {}",
+        s.t_align,
+        s.t_total
+    );
+    let (t0, x0, sys, settled) = end_of_transient(p, s)?;
+    analyse_from(t0, &x0, sys, settled, s)
+}
+
+/// Analyse from a given hybrid state (the transient already skipped).
+pub fn analyse_from(
+    t0: f64,
+    x0: &[f64],
+    sys: RotorSystem,
+    settled: bool,
+    s: &RegimeSettings,
+) -> Result<RegimeReport> {
+    let averaging = s.t_total - s.t_align;
+    let ls = LyapunovSettings {
+        t_transient: s.t_align,
+        t_total: averaging,
+        t_renorm: s.t_renorm,
+        method: s.method,
+        integrator: Settings {
+            error_dim: Some(x0.len()),
+            ..s.integrator()
+        },
+        history_stride: s.history_stride,
+        ..LyapunovSettings::default()
+    };
+    let spectrum = poincare::lyapunov_spectrum(sys.clone(), t0, x0, &ls)
+        .context("computing the Lyapunov spectrum")?;
+    let cs = CloneSettings {
+        t_transient: s.t_align,
+        t_total: averaging,
+        t_renorm: s.t_renorm,
+        d0: s.clone_d0,
+        method: s.method,
+        integrator: s.integrator(),
+        history_stride: s.history_stride,
+        ..CloneSettings::default()
+    };
+    let clone = poincare::largest_exponent_clone(sys.clone(), t0, x0, &cs)
+        .context("computing the clone estimate")?;
+
+    // The rotor-angle section.
+    let section = Section::angle(PHI, s.section_phase, Direction::Rising)?;
+    let settings = Settings {
+        dense_output: false,
+        ..s.integrator()
+    };
+    let map = ReturnMap::new(sys, section, s.method, settings, t0, x0, t0 + s.t_total)?;
+    let mut section_points = Vec::new();
+    for pt in map {
+        let pt = pt.context("integrating the section run")?;
+        section_points.push((pt.t, pt.x));
+    }
+    let speeds: Vec<f64> = section_points.iter().map(|(_, x)| x[DPHI]).collect();
+    let zero_one = if speeds.len() >= poincare::zero_one::MIN_SAMPLES {
+        Some(poincare::zero_one_test(&speeds, &s.zero_one)?)
+    } else {
+        None
+    };
+    let coords: Vec<Vec<f64>> = section_points
+        .iter()
+        .map(|(_, x)| {
+            x.iter()
+                .enumerate()
+                .filter(|(i, _)| *i != PHI)
+                .map(|(_, v)| *v)
+                .collect()
+        })
+        .collect();
+    let period = if coords.len() >= 2 * (s.period.repeats + 1) {
+        Some(poincare::detect_period(&coords, &s.period)?)
+    } else {
+        None
+    };
+    let mean_speed = (spectrum.final_state[PHI] - x0[PHI]) / (spectrum.final_time - t0);
+    let indicators = Indicators {
+        lyapunov: Some(LyapunovEvidence::from_spectrum(&spectrum)),
+        zero_one_k: zero_one.as_ref().map(|z| z.k),
+        period,
+    };
+    let classification = poincare::classify(&indicators, &s.classify);
+    Ok(RegimeReport {
+        t_start: t0,
+        x_start: x0.to_vec(),
+        settled,
+        spectrum,
+        clone,
+        section_points,
+        zero_one,
+        period,
+        mean_speed,
+        classification,
+    })
+}
+
+/// The largest exponent by both methods on the same trajectory, segment by segment.
+///
+/// Over a long chaotic run the tangent run and the clone's reference separate (at the
+/// first renormalisation the clone postpones, their steps differ and the rounding
+/// difference grows like `exp(lambda_1 t)`), so the two long-run estimates differ by
+/// their statistical errors (~ 10 % over `tau = 3000` at the baseline). Here the run is
+/// cut into `segments` pieces of `t_align + t_segment`; each piece restarts both
+/// methods from the same hybrid state (the clone's reference and the tangent run then
+/// take identical steps, bit for bit, until a postponement, and stay within
+/// `~ 1e-16 exp(lambda_1 t_segment)` after), and the estimates are the
+/// time-weighted means over the pieces:
+///
+/// ```text
+///     lambda_qr    = sum_s lambda_1,s^qr T_s / sum_s T_s,
+///     lambda_clone = sum_s lambda_s^clone T'_s / sum_s T'_s.
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairedEstimate {
+    /// Largest exponent of the QR spectrum with saltation.
+    pub qr: f64,
+    /// Clone estimate.
+    pub clone: f64,
+    /// Total averaging time (QR).
+    pub averaging_time: f64,
+    /// Renormalisations the clone postponed, over all segments.
+    pub postponed: usize,
+    /// Renormalisations the clone made with different event counts.
+    pub mismatched: usize,
+}
+
+/// Computes a [`PairedEstimate`] from the hybrid state `(t0, x0, sys)` (see there):
+/// `segments` pieces, each aligned for `s.t_align` then averaged over `t_segment`.
+pub fn paired_largest_exponent(
+    t0: f64,
+    x0: &[f64],
+    sys: RotorSystem,
+    segments: usize,
+    t_segment: f64,
+    s: &RegimeSettings,
+) -> Result<PairedEstimate> {
+    anyhow::ensure!(segments >= 1, "need at least one segment");
+    let ls = LyapunovSettings {
+        t_transient: s.t_align,
+        t_total: t_segment,
+        t_renorm: s.t_renorm,
+        method: s.method,
+        integrator: Settings {
+            error_dim: Some(x0.len()),
+            ..s.integrator()
+        },
+        history_stride: 0,
+        ..LyapunovSettings::default()
+    };
+    let cs = CloneSettings {
+        t_transient: s.t_align,
+        t_total: t_segment,
+        t_renorm: s.t_renorm,
+        d0: s.clone_d0,
+        method: s.method,
+        integrator: s.integrator(),
+        history_stride: 0,
+        ..CloneSettings::default()
+    };
+    let mut it = integrator::Integrator::new(sys, s.method, s.integrator(), t0, x0)?;
+    let mut out = PairedEstimate {
+        qr: 0.0,
+        clone: 0.0,
+        averaging_time: 0.0,
+        postponed: 0,
+        mismatched: 0,
+    };
+    let mut clone_time = 0.0;
+    for _ in 0..segments {
+        let (t, x, sys) = (it.t(), it.state().to_vec(), it.system().clone());
+        let sp = poincare::lyapunov_spectrum(sys.clone(), t, &x, &ls)?;
+        let cl = poincare::largest_exponent_clone(sys, t, &x, &cs)?;
+        out.qr += sp.exponents[0] * sp.averaging_time;
+        out.averaging_time += sp.averaging_time;
+        out.clone += cl.exponent * cl.averaging_time;
+        clone_time += cl.averaging_time;
+        out.postponed += cl.postponed;
+        out.mismatched += cl.mismatched;
+        let t_next = sp.final_time;
+        if let IntegrateOutcome::Terminated { t } = it.integrate(t_next, &mut ())? {
+            anyhow::bail!("integration stopped at tau = {t}");
+        }
+    }
+    out.qr /= out.averaging_time;
+    out.clone /= clone_time;
+    Ok(out)
+}
