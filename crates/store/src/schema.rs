@@ -96,6 +96,16 @@
 //! | `ta`: `/runs/case`, `/runs/verdict` | i64 | `[n_runs]` | `1` | case index; enum `0=captured,1=passed,2=undetermined` |
 //! | `ta`: `/runs/{r,t_pass,peak_radius,max_speed,window_min_speed,capture_max_speed,speed_end,t_end,t_limit}` | f64 | `[n_runs]` | `1`, `1/omega`, `eps`, `omega`... | every bisection run |
 //! | `ta`: root `threshold_coefficient`, `threshold_ratio` (single-case mode) | f64 attr | | `1` | `T_min / kappa^(4/3)`, `T_min / Ta` |
+//! | `lyapunov`: `/lyapunov/spectrum` | f64 | `[dim]` | `omega` | Lyapunov exponents, QR of the tangent flow with saltation, in column order (decreasing in practice) |
+//! | `lyapunov`: `/lyapunov/std_error` | f64 | `[dim]` | `omega` | block-averaged standard error of each exponent |
+//! | `lyapunov`: `/lyapunov/clone_max` | f64 | `[1]` | `omega` | largest exponent from a perturbed copy; attributes `std_error`, `mismatched` |
+//! | `lyapunov`: `/lyapunov/history` | f64 | `[n, 1 + dim]` | `1/omega`, `omega` | running estimates: column 0 the averaging time since the frame was aligned, then the exponents; attribute `columns` |
+//! | `lyapunov`: `/lyapunov/clone_history` | f64 | `[n, 2]` | `1/omega`, `omega` | running clone estimate: averaging time, exponent |
+//! | `lyapunov`: `/lyapunov` attrs `averaging_time`, `t_renorm`, `t_start`, `events`, `flow_index` | attrs | | | averaging time, re-orthonormalisation interval, end of the transient, switching events averaged over, index of the flow's exponent (-1 none) |
+//! | `lyapunov`: `/zero_one_k` | f64 | `[1]` | `1` | 0-1 test `K` on the speed `phi'` at the section `phi = 0 mod 2 pi` (NaN: fewer than 100 points) |
+//! | `lyapunov`: `/section/points` | f64 | `[m, 1 + dim]` | `1/omega`, then as the state | crossings of `phi = 0 mod 2 pi` (rising): `tau`, state |
+//! | `lyapunov`: `/period` | i64 | `[1]` | `1` | returns per period on the section; 0 none up to `k_max`, -1 not tested |
+//! | `lyapunov`: root `regime`, `regime_dissent`, `regime_support`, `mean_speed`, `settled` | attrs | | | `periodic(k)`, `quasi-periodic`, `chaotic` or `undetermined`; dissenting indicators; supporting verdicts; mean speed; transient criterion met |
 
 use crate::error::{Result, StoreError};
 
