@@ -375,3 +375,165 @@ pub fn paired_largest_exponent(
     out.clone /= clone_time;
     Ok(out)
 }
+
+/// The steady orbit of one run: the disk-centre path and the contacts over the steady
+/// part (the orbit figures 4 and 5).
+#[derive(Clone, Debug)]
+pub struct SteadyOrbit {
+    /// End of the transient.
+    pub t_start: f64,
+    /// Whether the transient criterion was met.
+    pub settled: bool,
+    /// Samples `(tau, u, v)` of the steady part, evenly spaced.
+    pub path: Vec<[f64; 3]>,
+    /// Contact events of the steady part.
+    pub events: crate::run::ContactLog,
+    /// Impacts (contact onsets) of the steady part.
+    pub impacts: usize,
+    /// Revolutions of the disk over the steady part, `(phi_end - phi_start) / 2 pi`.
+    pub revolutions: f64,
+    /// Mean speed over the steady part.
+    pub mean_speed: f64,
+    /// The contacts touched over the steady part (pins `0..np-1`, ring `-1`), sorted.
+    pub contacts_hit: Vec<i64>,
+    /// Disk centre `(u, v)` at every contact onset of the steady part.
+    pub impact_points: Vec<(f64, f64)>,
+}
+
+impl SteadyOrbit {
+    /// Impacts per revolution.
+    pub fn impacts_per_revolution(&self) -> f64 {
+        if self.revolutions > 0.0 {
+            self.impacts as f64 / self.revolutions
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// A label such as `"4.00 impacts/rev, pins 0,1,2,3"` or `"no contact"`.
+    pub fn label(&self) -> String {
+        if self.impacts == 0 {
+            return "no contact".into();
+        }
+        let pins: Vec<String> = self
+            .contacts_hit
+            .iter()
+            .map(|&c| {
+                if c < 0 {
+                    "ring".to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        format!(
+            "{:.2} impacts/rev, contacts {}",
+            self.impacts_per_revolution(),
+            pins.join(",")
+        )
+    }
+}
+
+/// Integrates the run of `p` through `transient`, then records `duration` of steady
+/// motion with `samples + 1` evenly spaced samples and every contact event.
+pub fn steady_orbit(
+    p: &Params,
+    method: Method,
+    rtol: f64,
+    transient: &Transient,
+    duration: f64,
+    samples: usize,
+) -> Result<SteadyOrbit> {
+    use integrator::observers::Sampler;
+    use model::EventKind;
+    use model::state::{U, V};
+    anyhow::ensure!(
+        duration.is_finite() && duration > 0.0 && samples >= 1,
+        "need a positive duration and at least one sample"
+    );
+    let s = RegimeSettings {
+        transient: transient.clone(),
+        method,
+        rtol,
+        ..RegimeSettings::default()
+    };
+    let (t0, x0, sys, settled) = end_of_transient(p, &s)?;
+    let settings = Settings {
+        dense_output: true,
+        ..s.integrator()
+    };
+    let mut it = integrator::Integrator::new(sys, method, settings, t0, &x0)?;
+    let times: Vec<f64> = (0..=samples)
+        .map(|i| t0 + duration * i as f64 / samples as f64)
+        .collect();
+    let mut rec = (crate::run::ContactLog::default(), Sampler::new(times));
+    if let IntegrateOutcome::Terminated { t } = it.integrate(t0 + duration, &mut rec)? {
+        anyhow::bail!("integration stopped at tau = {t}");
+    }
+    let (events, sampler) = rec;
+    let path = sampler
+        .samples
+        .iter()
+        .map(|(t, x)| [*t, x[U], x[V]])
+        .collect();
+    let onset = EventKind::Onset.code();
+    let mut contacts_hit: Vec<i64> = Vec::new();
+    let mut impact_points = Vec::new();
+    let dim = events.dim.max(1);
+    for (i, (&k, &c)) in events.kind.iter().zip(&events.contact).enumerate() {
+        if k == onset {
+            if !contacts_hit.contains(&c) {
+                contacts_hit.push(c);
+            }
+            let x = &events.state[i * dim..(i + 1) * dim];
+            impact_points.push((x[U], x[V]));
+        }
+    }
+    contacts_hit.sort_unstable();
+    let dphi = it.state()[PHI] - x0[PHI];
+    Ok(SteadyOrbit {
+        t_start: t0,
+        settled,
+        path,
+        impacts: impact_points.len(),
+        revolutions: dphi / (2.0 * std::f64::consts::PI),
+        mean_speed: dphi / duration,
+        contacts_hit,
+        impact_points,
+        events,
+    })
+}
+
+/// The bearing seen by the disk centre `B = (u, v)`: the ring `|B| = R0` and, for each
+/// pin `i`, the arc of `|P_i - B| = rho` (`P_i = (rho + g) e_i`) inside `|B| <= R0`,
+/// beyond which pin `i` is in contact. Each curve is a polyline of `(u, v)` points.
+pub fn bearing_outline(p: &Params) -> Vec<Vec<(f64, f64)>> {
+    use std::f64::consts::PI;
+    let r0 = p.get("R0").unwrap_or(f64::NAN);
+    let rho = p.disk_radius();
+    let g = p.pin_gap();
+    let mut out = vec![
+        (0..=360)
+            .map(|i| {
+                let a = 2.0 * PI * i as f64 / 360.0;
+                (r0 * a.cos(), r0 * a.sin())
+            })
+            .collect::<Vec<_>>(),
+    ];
+    for a in p.pin_angle_list() {
+        let (pc, ps) = ((rho + g) * a.cos(), (rho + g) * a.sin());
+        // Half-angle of the arc inside |B| <= R0: the law of cosines on the triangle
+        // origin, P_i, B with |B| = R0.
+        let d = rho + g;
+        let c = ((d * d + rho * rho - r0 * r0) / (2.0 * d * rho)).clamp(-1.0, 1.0);
+        let half = c.acos();
+        let arc: Vec<(f64, f64)> = (0..=100)
+            .map(|i| {
+                let th = a + PI - half + 2.0 * half * i as f64 / 100.0;
+                (pc + rho * th.cos(), ps + rho * th.sin())
+            })
+            .collect();
+        out.push(arc);
+    }
+    out
+}
