@@ -249,3 +249,46 @@ fn exponent_sum_equals_mean_contraction() {
     );
     let _ = contraction(3.0);
 }
+
+/// The `lyapunov` binary writes the contract names (`/lyapunov/spectrum`,
+/// `/lyapunov/clone_max`, `/lyapunov/history`, `/zero_one_k`, root `regime`).
+#[test]
+fn lyapunov_binary_writes_the_contract() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("l.h5");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_lyapunov"))
+        .args([
+            "--set",
+            "torque_ratio=3",
+            "--t-total",
+            "800",
+            "--t-align",
+            "50",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .expect("lyapunov runs");
+    assert!(st.success());
+    let r = store::FileReader::open(&out).expect("opens");
+    let sp = r.read_f64("/lyapunov/spectrum").expect("spectrum");
+    assert_eq!(sp.shape, vec![6]);
+    assert_eq!(
+        r.read_f64("/lyapunov/clone_max").expect("clone").shape,
+        vec![1]
+    );
+    let h = r.read_f64("/lyapunov/history").expect("history");
+    assert_eq!(h.shape[1], 7);
+    assert_eq!(r.read_f64("/zero_one_k").expect("K").shape, vec![1]);
+    let regime = r.attr_str("/", "regime").expect("regime");
+    println!(
+        "lyapunov binary at T/Ta = 3: regime {regime}, spectrum {:?}",
+        sp.data
+    );
+    assert!(
+        regime == "chaotic"
+            || regime == "quasi-periodic"
+            || regime == "undetermined"
+            || regime.starts_with("periodic(")
+    );
+}

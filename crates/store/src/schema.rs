@@ -106,6 +106,13 @@
 //! | `lyapunov`: `/section/points` | f64 | `[m, 1 + dim]` | `1/omega`, then as the state | crossings of `phi = 0 mod 2 pi` (rising): `tau`, state |
 //! | `lyapunov`: `/period` | i64 | `[1]` | `1` | returns per period on the section; 0 none up to `k_max`, -1 not tested |
 //! | `lyapunov`: root `regime`, `regime_dissent`, `regime_support`, `mean_speed`, `settled` | attrs | | | `periodic(k)`, `quasi-periodic`, `chaotic` or `undetermined`; dissenting indicators; supporting verdicts; mean speed; transient criterion met |
+//! | `fig4`: `/impacts/points` | f64 | `[m, 3]` | `Ta`, `eps`, `eps` | steady impacts of the source sweep (attribute `source`): torque ratio, disk centre `(u, v)` at the force peak |
+//! | `fig4`: `/impacts/contact` | i64 | `[m]` | `1` | pins `0..n_pins-1`, ring `-1` |
+//! | `fig4`: `/orbits/torque_ratio` | f64 | `[k]` | `Ta` | torque ratio of orbit group `/orbits/<i>` |
+//! | `fig4`, `fig5`: `/orbits/<i>/orbit`, `/<run>/orbit` (`run` = `rest`, `displaced`) | f64 | `[n, 3]` | `1/omega`, `eps`, `eps` | steady part: `tau, u, v`; group attributes `impacts`, `revolutions`, `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label` (and `u0` in `fig5`) |
+//! | `fig5`: `/<run>/impact_points` | f64 | `[m, 2]` | `eps` | disk centre at each contact onset of the steady part |
+//! | `fig5`: `/<run>/contacts_hit` | i64 | `[k]` | `1` | contacts touched in the steady part (pins `0..n_pins-1`, ring `-1`) |
+//! | `fig4`, `fig5`: `/bearing/curve_<j>` | f64 | `[n, 2]` | `eps` | disk-centre workspace: curve 0 the ring `\|B\| = R0`, then pin `j-1`'s contact arc `\|P - B\| = rho` |
 
 use crate::error::{Result, StoreError};
 
