@@ -60,11 +60,11 @@ pub struct RegimeSettings {
     /// Integration method (default DOP853).
     pub method: Method,
     /// Relative tolerance (default `1e-10`; `atol = rtol / 100`). Only the state is
-    /// error-controlled (`error_dim = n`), also in the tangent run: its state then
-    /// follows the same steps as the clone's reference, bit for bit as long as the
-    /// clone postpones no renormalisation, so both estimates measure the same
-    /// trajectory (a chaotic trajectory otherwise decorrelates after `~ ln(1/rtol) /
-    /// lambda_1`, and the comparison would be statistical).
+    /// error-controlled (`error_dim = n`), also in the tangent run, so that its state
+    /// takes the same steps as a plain run of the rotor (bit for bit when restarted at
+    /// the same times) and stays close to the clone's reference (which is never
+    /// restarted, so rounding differs and a chaotic pair separates after `~ 35 /
+    /// lambda_1`; see [`paired_largest_exponent`]).
     pub rtol: f64,
     /// Phase `phi0` of the rotor-angle section (default `0`).
     pub section_phase: f64,
@@ -291,10 +291,10 @@ pub fn analyse_from(
 /// difference grows like `exp(lambda_1 t)`), so the two long-run estimates differ by
 /// their statistical errors (~ 10 % over `tau = 3000` at the baseline). Here the run is
 /// cut into `segments` pieces of `t_align + t_segment`; each piece restarts both
-/// methods from the same hybrid state (the clone's reference and the tangent run then
-/// take identical steps, bit for bit, until a postponement, and stay within
-/// `~ 1e-16 exp(lambda_1 t_segment)` after), and the estimates are the
-/// time-weighted means over the pieces:
+/// methods from the same hybrid state, so their trajectories stay within
+/// `~ 1e-16 exp(lambda_1 (t_align + t_segment))` of each other (keep that small:
+/// `lambda_1 (t_align + t_segment) < ~ 20`), and the estimates are the time-weighted
+/// means over the pieces:
 ///
 /// ```text
 ///     lambda_qr    = sum_s lambda_1,s^qr T_s / sum_s T_s,

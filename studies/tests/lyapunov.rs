@@ -292,3 +292,25 @@ fn lyapunov_binary_writes_the_contract() {
             || regime.starts_with("periodic(")
     );
 }
+
+/// Baseline, `T/Ta = 4.5`: over one long run the clone postpones renormalisations, its
+/// reference leaves the tangent run's trajectory and the two estimates differ by their
+/// statistical errors; restarted segment by segment from common states they agree.
+#[test]
+fn paired_segments_agree_where_one_long_run_does_not() {
+    let s = RegimeSettings {
+        transient: Transient::Fixed(600.0),
+        t_align: 20.0,
+        ..RegimeSettings::default()
+    };
+    let (t0, x0, sys, _) = end_of_transient(&params(4.5), &s).expect("transient");
+    let e = studies::regime::paired_largest_exponent(t0, &x0, sys, 40, 60.0, &s)
+        .expect("paired estimate");
+    let rel = (e.qr - e.clone).abs() / e.qr.abs();
+    println!(
+        "T/Ta = 4.5, 40 segments of 20 + 60: QR {:.6}, clone {:.6}, rel. diff {rel:.3e}, postponed {}, mismatched {}",
+        e.qr, e.clone, e.postponed, e.mismatched
+    );
+    assert!(e.qr > 0.05);
+    assert!(rel <= 0.02, "paired estimates differ by {rel}");
+}
