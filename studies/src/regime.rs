@@ -17,7 +17,7 @@
 //! All three time averages run over the same interval `[t_s, t_s + t_total]` (the
 //! spectrum and the clone after a short frame-alignment time `t_align` that is part of
 //! the interval). The indicators are kept side by side in [`RegimeReport`] and
-//! [`poincare::classify`] decides; disagreements stay visible in its `dissent`.
+//! [`poincare::classify()`] decides; disagreements stay visible in its `dissent`.
 
 use anyhow::{Context, Result};
 use integrator::{Direction, IntegrateOutcome, Method, Settings};
