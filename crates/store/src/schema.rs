@@ -107,6 +107,23 @@
 //! | `calibrate`: `/landscape/{objective,upper,lower}` | f64 | `[n_k, n_c]` | `1`, `Ta`, `Ta` | objective and thresholds on the grid |
 //! | `calibrate`: `/sensitivity/{factor,upper,lower}` | f64 | `[n_s]` | `1`, `Ta`, `Ta` | factor applied to one parameter (attribute `parameters` names it per row) and the thresholds |
 //! | `calibrate`: root `seed`, `best_{upper,lower,objective,values}`, `target_{upper,lower}`, `bounds`, `threshold_method`, `nelder_mead_{iterations,termination}` | attrs | | | the fit's result and method |
+//! | `lyapunov`: `/lyapunov/spectrum` | f64 | `[dim]` | `omega` | Lyapunov exponents, QR of the tangent flow with saltation, in column order (decreasing in practice) |
+//! | `lyapunov`: `/lyapunov/std_error` | f64 | `[dim]` | `omega` | block-averaged standard error of each exponent |
+//! | `lyapunov`: `/lyapunov/clone_max` | f64 | `[1]` | `omega` | largest exponent from a perturbed copy; attributes `std_error`, `mismatched` |
+//! | `lyapunov`: `/lyapunov/history` | f64 | `[n, 1 + dim]` | `1/omega`, `omega` | running estimates: column 0 the averaging time since the frame was aligned, then the exponents; attribute `columns` |
+//! | `lyapunov`: `/lyapunov/clone_history` | f64 | `[n, 2]` | `1/omega`, `omega` | running clone estimate: averaging time, exponent |
+//! | `lyapunov`: `/lyapunov` attrs `averaging_time`, `t_renorm`, `t_start`, `events`, `flow_index` | attrs | | | averaging time, re-orthonormalisation interval, end of the transient, switching events averaged over, index of the flow's exponent (-1 none) |
+//! | `lyapunov`: `/zero_one_k` | f64 | `[1]` | `1` | 0-1 test `K` on the speed `phi'` at the section `phi = 0 mod 2 pi` (NaN: fewer than 100 points) |
+//! | `lyapunov`: `/section/points` | f64 | `[m, 1 + dim]` | `1/omega`, then as the state | crossings of `phi = 0 mod 2 pi` (rising): `tau`, state |
+//! | `lyapunov`: `/period` | i64 | `[1]` | `1` | returns per period on the section; 0 none up to `k_max`, -1 not tested |
+//! | `lyapunov`: root `regime`, `regime_dissent`, `regime_support`, `mean_speed`, `settled` | attrs | | | `periodic(k)`, `quasi-periodic`, `chaotic` or `undetermined`; dissenting indicators; supporting verdicts; mean speed; transient criterion met |
+//! | `fig4`: `/impacts/points` | f64 | `[m, 3]` | `Ta`, `eps`, `eps` | steady impacts of the source sweep (attribute `source`): torque ratio, disk centre `(u, v)` at the force peak |
+//! | `fig4`: `/impacts/contact` | i64 | `[m]` | `1` | pins `0..n_pins-1`, ring `-1` |
+//! | `fig4`: `/orbits/torque_ratio` | f64 | `[k]` | `Ta` | torque ratio of orbit group `/orbits/<i>` |
+//! | `fig4`, `fig5`: `/orbits/<i>/orbit`, `/<run>/orbit` (`run` = `rest`, `displaced`) | f64 | `[n, 3]` | `1/omega`, `eps`, `eps` | steady part: `tau, u, v`; group attributes `impacts`, `revolutions`, `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label` (and `u0` in `fig5`) |
+//! | `fig5`: `/<run>/impact_points` | f64 | `[m, 2]` | `eps` | disk centre at each contact onset of the steady part |
+//! | `fig5`: `/<run>/contacts_hit` | i64 | `[k]` | `1` | contacts touched in the steady part (pins `0..n_pins-1`, ring `-1`) |
+//! | `fig4`, `fig5`: `/bearing/curve_<j>` | f64 | `[n, 2]` | `eps` | disk-centre workspace: curve 0 the ring `\|B\| = R0`, then pin `j-1`'s contact arc `\|P - B\| = rho` |
 
 use crate::error::{Result, StoreError};
 
