@@ -16,8 +16,9 @@ use crate::sweep::{self, SweepSpec, TorqueSweep};
 /// Default relative tolerance of the sweep's runs.
 pub const DEFAULT_RTOL: f64 = 1e-9;
 
-/// Default enlarged regions of T/Ta, chosen from the baseline diagram.
-pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,22:28";
+/// Default enlarged regions of T/Ta, chosen from the diagram of the calibrated set: the
+/// onset of impacts, the irregular band, the ring-rubbing band.
+pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,19:27";
 
 const WIDTH: usize = 8;
 
@@ -478,7 +479,7 @@ pub fn write(
     Ok(w.commit()?)
 }
 
-/// Read a sweep back from a file written by [`write`].
+/// Read a sweep back from a file written by [`write()`].
 pub fn read(path: &Path) -> Result<Sweep> {
     let r = store::FileReader::open(path).with_context(|| format!("opening {}", path.display()))?;
     let f = |name: &str| -> Result<Vec<f64>> {
