@@ -180,20 +180,7 @@ fn main() -> Result<()> {
     )?;
     for (i, (_, o)) in orbits.iter().enumerate() {
         let g = format!("/orbits/{i}");
-        let f: Vec<f64> = o.path.iter().flatten().copied().collect();
-        w.write_f64(&format!("{g}/orbit"), &f, &[o.path.len(), 3])?;
-        w.set_unit(
-            &format!("{g}/orbit"),
-            "1/omega, eps, eps",
-            "steady part: tau, u, v",
-        )?;
-        w.set_attr(&g, "impacts", o.impacts as i64)?;
-        w.set_attr(&g, "revolutions", o.revolutions)?;
-        w.set_attr(&g, "impacts_per_revolution", o.impacts_per_revolution())?;
-        w.set_attr(&g, "mean_speed", o.mean_speed)?;
-        w.set_attr(&g, "t_start", o.t_start)?;
-        w.set_attr(&g, "settled", i64::from(o.settled))?;
-        w.set_attr(&g, "label", o.label())?;
+        o.write(&mut w, &g)?;
     }
     let written = w.commit()?;
     let stem = written.with_extension("");

@@ -105,13 +105,7 @@ fn main() -> Result<()> {
     let mut panels = Vec::new();
     for (k, (name, u0, o)) in runs.iter().enumerate() {
         let g = format!("/{name}");
-        let flat: Vec<f64> = o.path.iter().flatten().copied().collect();
-        w.write_f64(&format!("{g}/orbit"), &flat, &[o.path.len(), 3])?;
-        w.set_unit(
-            &format!("{g}/orbit"),
-            "1/omega, eps, eps",
-            "steady part: tau, u, v",
-        )?;
+        o.write(&mut w, &g)?;
         let ip: Vec<f64> = o.impact_points.iter().flat_map(|&(a, b)| [a, b]).collect();
         w.write_f64(
             &format!("{g}/impact_points"),
@@ -133,14 +127,7 @@ fn main() -> Result<()> {
             "description",
             "contacts touched in the steady part: pins 0..n_pins-1, ring -1",
         )?;
-        w.set_attr(&g, "impacts", o.impacts as i64)?;
-        w.set_attr(&g, "revolutions", o.revolutions)?;
-        w.set_attr(&g, "impacts_per_revolution", o.impacts_per_revolution())?;
-        w.set_attr(&g, "mean_speed", o.mean_speed)?;
-        w.set_attr(&g, "t_start", o.t_start)?;
-        w.set_attr(&g, "settled", i64::from(o.settled))?;
         w.set_attr(&g, "u0", *u0)?;
-        w.set_attr(&g, "label", o.label())?;
         let mut panel = Panel::new()
             .title(format!(
                 "T/Ta = {}, u(0) = {u0}: {}",
