@@ -33,7 +33,13 @@ fn h5dump_reads_every_engine_file() {
     let dir = tempfile::tempdir().unwrap();
     for &engine in Engine::all() {
         let path = write_for(engine, dir.path());
-        let out = Command::new("h5dump").arg(&path).output().unwrap();
+        // Read-only inspection needs no file locks; HDF5 1.10's locking is known to refuse
+        // files spuriously on some file systems and under load.
+        let out = Command::new("h5dump")
+            .env("HDF5_USE_FILE_LOCKING", "FALSE")
+            .arg(&path)
+            .output()
+            .unwrap();
         let stdout = String::from_utf8_lossy(&out.stdout);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(
@@ -115,7 +121,13 @@ fn appended_row_log_opens_in_tools() {
     }
     drop(log);
     if have("h5dump", &["--version"]) {
-        let out = Command::new("h5dump").arg(&path).output().unwrap();
+        // Read-only inspection needs no file locks; HDF5 1.10's locking is known to refuse
+        // files spuriously on some file systems and under load.
+        let out = Command::new("h5dump")
+            .env("HDF5_USE_FILE_LOCKING", "FALSE")
+            .arg(&path)
+            .output()
+            .unwrap();
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{stdout}");
         assert!(stdout.contains("( 14 ) / ( H5S_UNLIMITED )"), "{stdout}");
