@@ -99,6 +99,74 @@ pub struct Point {
     pub touched: bool,
     /// Steady impacts.
     pub impacts: Vec<Impact>,
+    /// The regime of the steady part, when the sweep classified its runs (`--regimes`).
+    pub regime: Option<RegimeInfo>,
+}
+
+/// The regime of one run as the sweep records it ([`crate::regime::analyse`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegimeInfo {
+    /// [`REGIME_MAPPING`] code: -1 analysis failed, 0 undetermined, 1 periodic,
+    /// 2 quasi-periodic, 3 chaotic.
+    pub code: i64,
+    /// Period on the rotor-angle section (returns), 0 if none.
+    pub period: i64,
+    /// Largest Lyapunov exponent of the spectrum (with saltation).
+    pub largest_exponent: f64,
+    /// 0-1 test `K` (NaN if not computed).
+    pub zero_one_k: f64,
+}
+
+/// The enum mapping of `/sweep/regime`.
+pub const REGIME_MAPPING: &str = "-1=failed,0=undetermined,1=periodic,2=quasi_periodic,3=chaotic";
+
+/// Legend labels of the regime colours, in code order 0..=3, then failed.
+pub const REGIME_LABELS: [&str; 5] = [
+    "undetermined",
+    "periodic",
+    "quasi-periodic",
+    "chaotic",
+    "analysis failed",
+];
+
+/// Tag in column 0 of the payload row that carries a run's regime (impact rows hold a
+/// time, never negative, there).
+const REGIME_ROW: f64 = -1.0;
+
+fn classify(p: &model::Params, c: &Fig3Config) -> RegimeInfo {
+    use poincare::Regime;
+    let settings = crate::regime::RegimeSettings {
+        transient: crate::regime::Transient::Steady(c.criteria),
+        ..Default::default()
+    };
+    match crate::regime::analyse(p, &settings) {
+        Ok(rep) => {
+            let (code, period) = match rep.classification.regime {
+                Regime::Undetermined => (0, 0),
+                Regime::Periodic(k) => (1, k as i64),
+                Regime::QuasiPeriodic => (2, 0),
+                Regime::Chaotic => (3, 0),
+            };
+            RegimeInfo {
+                code,
+                period,
+                largest_exponent: rep.spectrum.largest(),
+                zero_one_k: rep.zero_one.map_or(f64::NAN, |z| z.k),
+            }
+        }
+        Err(e) => {
+            eprintln!(
+                "fig3: regime analysis at T/Ta = {} failed: {e:#}",
+                p.torque_ratio
+            );
+            RegimeInfo {
+                code: -1,
+                period: 0,
+                largest_exponent: f64::NAN,
+                zero_one_k: f64::NAN,
+            }
+        }
+    }
 }
 
 /// What a dot of the force diagram is.
@@ -145,7 +213,24 @@ pub struct Summary {
     pub failed: usize,
 }
 
-fn encode(r: f64, res: &Result<SteadyResult>) -> Vec<f64> {
+fn encode(r: f64, res: &Result<SteadyResult>, regime: Option<RegimeInfo>) -> Vec<f64> {
+    let mut v = encode_run(r, res);
+    if let Some(g) = regime {
+        v.extend_from_slice(&[
+            REGIME_ROW,
+            g.code as f64,
+            g.period as f64,
+            g.largest_exponent,
+            g.zero_one_k,
+            0.0,
+            0.0,
+            0.0,
+        ]);
+    }
+    v
+}
+
+fn encode_run(r: f64, res: &Result<SteadyResult>) -> Vec<f64> {
     match res {
         Ok(s) => {
             let status = if s.settled {
@@ -188,8 +273,18 @@ fn decode(payload: &[f64]) -> Point {
         0 => Status::Unsettled,
         _ => Status::Failed,
     };
+    let regime = payload[WIDTH..]
+        .chunks(WIDTH)
+        .find(|row| row[0] == REGIME_ROW)
+        .map(|row| RegimeInfo {
+            code: row[1] as i64,
+            period: row[2] as i64,
+            largest_exponent: row[3],
+            zero_one_k: row[4],
+        });
     let impacts = payload[WIDTH..]
         .chunks(WIDTH)
+        .filter(|row| row[0] != REGIME_ROW)
         .map(|row| Impact {
             time: row[0],
             force: row[1],
@@ -208,6 +303,7 @@ fn decode(payload: &[f64]) -> Point {
         touched: h[6] != 0.0,
         max_radius_overall: h[7],
         impacts,
+        regime,
     }
 }
 
@@ -222,6 +318,17 @@ pub fn sweep_spec(
     c.spec("fig3", WIDTH, loaded, out, fresh, stop_after)
 }
 
+/// The journal specification of a sweep that also classifies every run.
+pub fn sweep_spec_with_regimes(
+    loaded: &LoadedParams,
+    c: &Fig3Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+) -> SweepSpec {
+    c.spec("fig3+regimes", WIDTH, loaded, out, fresh, stop_after)
+}
+
 /// Run the sweep (resuming from the journal next to `out` if there is one).
 pub fn run(
     loaded: &LoadedParams,
@@ -229,9 +336,14 @@ pub fn run(
     out: &Path,
     fresh: bool,
     stop_after: Option<usize>,
+    regimes: bool,
 ) -> Result<Sweep> {
     let grid = c.grid();
-    let spec = sweep_spec(loaded, c, out, fresh, stop_after);
+    let spec = if regimes {
+        sweep_spec_with_regimes(loaded, c, out, fresh, stop_after)
+    } else {
+        sweep_spec(loaded, c, out, fresh, stop_after)
+    };
     let payloads = sweep::run(&spec, c.n, |i| {
         let mut p = loaded.params.clone();
         p.torque_ratio = grid[i];
@@ -239,7 +351,8 @@ pub fn run(
         if let Err(e) = &res {
             eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
         }
-        encode(grid[i], &res)
+        let regime = regimes.then(|| classify(&p, c));
+        encode(grid[i], &res, regime)
     })?;
     Ok(Sweep {
         lo: c.lo,
@@ -396,6 +509,51 @@ pub fn write(
         "description",
         "1 if the rotor touched the bearing at any time of the run",
     )?;
+    if s.points.iter().any(|p| p.regime.is_some()) {
+        let g = |f: &dyn Fn(&RegimeInfo) -> f64| -> Vec<f64> {
+            s.points
+                .iter()
+                .map(|p| p.regime.as_ref().map_or(f64::NAN, f))
+                .collect()
+        };
+        let codes: Vec<i64> = s
+            .points
+            .iter()
+            .map(|p| p.regime.map_or(-1, |r| r.code))
+            .collect();
+        w.write_i64("/sweep/regime", &codes, &[n])?;
+        w.set_attr(
+            "/sweep/regime",
+            store::schema::ENUM_MAPPING_ATTR,
+            REGIME_MAPPING,
+        )?;
+        w.set_attr("/sweep/regime", "description", "regime of the steady part: two indicators agreeing (Lyapunov spectrum, 0-1 test, period)")?;
+        let periods: Vec<i64> = s
+            .points
+            .iter()
+            .map(|p| p.regime.map_or(0, |r| r.period))
+            .collect();
+        w.write_i64("/sweep/period", &periods, &[n])?;
+        w.set_attr(
+            "/sweep/period",
+            "description",
+            "period on the rotor-angle section (returns); 0 if none",
+        )?;
+        put(
+            &mut w,
+            "/sweep/largest_exponent",
+            &g(&|r| r.largest_exponent),
+            "omega",
+            "largest Lyapunov exponent (QR with saltation)",
+        )?;
+        put(
+            &mut w,
+            "/sweep/zero_one_k",
+            &g(&|r| r.zero_one_k),
+            "1",
+            "0-1 test K on the section speed",
+        )?;
+    }
     let mut offsets = vec![0i64];
     for c in &counts {
         offsets.push(offsets.last().copied().unwrap_or(0) + c);
@@ -510,6 +668,16 @@ pub fn read(path: &Path) -> Result<Sweep> {
         i("/impacts/contact")?,
     );
     let n = tr.len();
+    let regimes = if r.exists("/sweep/regime") {
+        Some((
+            i("/sweep/regime")?,
+            i("/sweep/period")?,
+            f("/sweep/largest_exponent")?,
+            f("/sweep/zero_one_k")?,
+        ))
+    } else {
+        None
+    };
     anyhow::ensure!(
         offsets.len() == n + 1,
         "{}: /impacts/offsets has {} entries for {n} runs",
@@ -541,6 +709,12 @@ pub fn read(path: &Path) -> Result<Sweep> {
                 max_radius_overall: rad_all[k],
                 touched: touched[k] != 0,
                 impacts,
+                regime: regimes.as_ref().map(|(c, p, l, z)| RegimeInfo {
+                    code: c[k],
+                    period: p[k],
+                    largest_exponent: l[k],
+                    zero_one_k: z[k],
+                }),
             }
         })
         .collect();

@@ -212,3 +212,49 @@ fn comparison_reports_what_differs() {
         "{diffs:?}"
     );
 }
+
+/// `--regimes` classifies each run: at T/Ta = 3 (baseline) the steady impacting motion is
+/// chaotic by both the Lyapunov spectrum and the 0-1 test, and the figure can be coloured
+/// by regime.
+#[test]
+fn regimes_are_recorded_per_torque_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("regimes.h5");
+    let mut cmd = fig3_bin();
+    cmd.args([
+        "--params",
+        "data/params/baseline.toml",
+        "--range",
+        "3:10",
+        "--n",
+        "2",
+        "--regimes",
+        "--colour",
+        "regime",
+        "--out",
+    ])
+    .arg(&out);
+    run_ok(&mut cmd);
+    assert!(
+        dir.path().join("regimes.png").exists(),
+        "the regime-coloured figure is drawn"
+    );
+    let r = FileReader::open(&out).unwrap();
+    let codes = r.read_i64("/sweep/regime").unwrap().data;
+    let largest = r.read_f64("/sweep/largest_exponent").unwrap().data;
+    let k = r.read_f64("/sweep/zero_one_k").unwrap().data;
+    assert_eq!(codes.len(), 2);
+    assert_eq!(
+        codes[0], 3,
+        "T/Ta = 3 should be chaotic: codes {codes:?}, exponents {largest:?}, K {k:?}"
+    );
+    assert!(
+        largest[0] > 0.05 && k[0] > 0.8,
+        "largest exponent {} and K {} at T/Ta = 3",
+        largest[0],
+        k[0]
+    );
+    // Read back through the library too.
+    let s = fig3::read(&out).unwrap();
+    assert_eq!(s.points[0].regime.map(|g| g.code), Some(3));
+}

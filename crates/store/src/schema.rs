@@ -77,6 +77,9 @@
 //! | `fig3`: `/sweep/mean_speed` | f64 | `[n]` | `omega` | mean speed of the steady part |
 //! | `fig3`: `/sweep/{max_radius,max_radius_overall}` | f64 | `[n]` | `eps` | largest `\|B\|` in the steady part; over the whole run |
 //! | `fig3`: `/sweep/{impact_count,touched}` | i64 | `[n]` | `1` | steady impacts; 1 if any contact at any time |
+//! | `fig3`: `/sweep/regime` (with `--regimes`) | i64 | `[n]` | `1` | enum `-1=failed,0=undetermined,1=periodic,2=quasi_periodic,3=chaotic`: two indicators agreeing (Lyapunov spectrum with saltation, 0-1 test, period) |
+//! | `fig3`: `/sweep/period` (with `--regimes`) | i64 | `[n]` | `1` | period on the rotor-angle section, 0 if none |
+//! | `fig3`: `/sweep/{largest_exponent,zero_one_k}` (with `--regimes`) | f64 | `[n]` | `omega`, `1` | largest Lyapunov exponent; 0-1 test `K` |
 //! | `fig3`: `/impacts/offsets` | i64 | `[n + 1]` | `1` | impacts of run `i` are rows `offsets[i]..offsets[i+1]` of `/impacts/*` |
 //! | `fig3`: `/impacts/{peak_force,torque_ratio,time}` | f64 | `[m]` | `k1 eps`, `Ta`, `1/omega` | peak normal force of each steady contact interval, its run's torque ratio, time of the peak |
 //! | `fig3`: `/impacts/position` | f64 | `[m, 2]` | `eps` | disk centre `(u, v)` at the peak (Figure 4's impact points) |

@@ -48,9 +48,26 @@ struct Cli {
     /// Do not draw the figure.
     #[arg(long)]
     no_plot: bool,
+    /// Also classify every run (Lyapunov spectrum with saltation, 0-1 test, period):
+    /// records `/sweep/regime`, `/sweep/largest_exponent`, ...; several times slower.
+    #[arg(long)]
+    regimes: bool,
+    /// Colour the dots by `contact` (pin, ring, not settled) or by `regime` (needs
+    /// `--regimes`).
+    #[arg(long, value_enum, default_value_t = Colour::Contact)]
+    colour: Colour,
     /// Stop after this many new points (simulates an interruption, for tests).
     #[arg(long, hide = true)]
     stop_after: Option<usize>,
+}
+
+/// What the dots' colours show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Colour {
+    /// Pin impact, ring contact, run not settled.
+    Contact,
+    /// The run's regime.
+    Regime,
 }
 
 fn main() -> Result<()> {
@@ -61,6 +78,10 @@ fn main() -> Result<()> {
     let n = if cli.quick { 80 } else { cli.n };
     anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
     let zoom = Zoom::parse(&cli.zoom)?;
+    anyhow::ensure!(
+        cli.colour == Colour::Contact || cli.regimes,
+        "--colour regime needs --regimes"
+    );
     let path = output_path(cli.out.as_deref(), "fig3")?;
     let method: Method = cli.solver.method.into();
     let settings = cli.solver.settings_or(fig3::DEFAULT_RTOL)?;
@@ -74,14 +95,27 @@ fn main() -> Result<()> {
     };
 
     let start = std::time::Instant::now();
-    let sweep = fig3::run(&loaded, &config, &path, cli.fresh, cli.stop_after)?;
+    let sweep = fig3::run(
+        &loaded,
+        &config,
+        &path,
+        cli.fresh,
+        cli.stop_after,
+        cli.regimes,
+    )?;
     let wall = start.elapsed().as_secs_f64();
     let written = fig3::write(&path, &loaded, &config, &sweep, &zoom)?;
-    studies::sweep::finish(&fig3::sweep_spec(&loaded, &config, &path, false, None))?;
+    let spec = if cli.regimes {
+        fig3::sweep_spec_with_regimes(&loaded, &config, &path, false, None)
+    } else {
+        fig3::sweep_spec(&loaded, &config, &path, false, None)
+    };
+    studies::sweep::finish(&spec)?;
 
     if !cli.no_plot {
         let stem = written.with_extension("");
-        draw(&sweep, &zoom, &stem).with_context(|| format!("drawing {}", stem.display()))?;
+        draw(&sweep, &zoom, &stem, cli.colour)
+            .with_context(|| format!("drawing {}", stem.display()))?;
     }
     let s = sweep.summary();
     println!(
@@ -97,12 +131,29 @@ fn main() -> Result<()> {
     Ok(())
 }
 
-fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path) -> Result<()> {
+fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path, colour: Colour) -> Result<()> {
     let dots = sweep.force_dots();
     let fmax = dots.iter().map(|d| d.0.1).fold(1.0_f64, f64::max);
     let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
-    let classes: Vec<u16> = dots.iter().map(|d| d.1 as u16).collect();
-    let labels = DotClass::LABELS.iter().map(|s| s.to_string()).collect();
+    let (classes, labels): (Vec<u16>, Vec<String>) = match colour {
+        Colour::Contact => (
+            dots.iter().map(|d| d.1 as u16).collect(),
+            DotClass::LABELS.iter().map(|s| s.to_string()).collect(),
+        ),
+        Colour::Regime => (
+            sweep
+                .points
+                .iter()
+                .flat_map(|p| {
+                    let c = p
+                        .regime
+                        .map_or(4, |r| if r.code < 0 { 4 } else { r.code as u16 });
+                    std::iter::repeat_n(c, p.impacts.len())
+                })
+                .collect(),
+            fig3::REGIME_LABELS.iter().map(|s| s.to_string()).collect(),
+        ),
+    };
     let mut main = Panel::new()
         .title("Peak impact force in the steady regime, each run from rest")
         .x_label("torque ratio T/Ta")

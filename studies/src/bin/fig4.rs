@@ -94,7 +94,7 @@ fn quick_points(
         criteria: Default::default(),
     };
     let journal = out.with_extension("quick_sweep.h5");
-    let sweep = fig3::run(loaded, &config, &journal, true, None)?;
+    let sweep = fig3::run(loaded, &config, &journal, true, None, false)?;
     studies::sweep::finish(&fig3::sweep_spec(loaded, &config, &journal, false, None))?;
     let mut pts = Vec::new();
     let mut contact = Vec::new();
