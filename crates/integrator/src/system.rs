@@ -94,7 +94,7 @@ pub trait HybridSystem {
     /// observed. An observed event is located like any other and handed to
     /// [`on_events`](HybridSystem::on_events) on its own, but the step is not cut there and
     /// the integration goes on as if nothing happened: `on_events` must leave the mode and
-    /// the state alone for it. Use it for quantities that are logged, not acted on (force
+    /// the state alone for it, and an [`EventAction::Stop`] it returns is not acted on. Use it for quantities that are logged, not acted on (force
     /// peaks, section crossings).
     fn switches(&self, _i: usize) -> bool {
         true

@@ -3,9 +3,28 @@
 
 use std::path::Path;
 
-use crate::error::Result;
+use crate::error::{Result, StoreError};
 use crate::tree::GroupNode;
-use crate::value::{AttrValue, DatasetInfo};
+use crate::value::{AttrValue, DType, DatasetInfo};
+
+/// The check every engine makes before reading a dataset as `requested`: its stored
+/// type must be `expected`.
+pub(crate) fn expect_dtype(
+    path: &str,
+    info: &DatasetInfo,
+    expected: DType,
+    requested: &'static str,
+) -> Result<()> {
+    if info.dtype == expected {
+        Ok(())
+    } else {
+        Err(StoreError::TypeMismatch {
+            path: path.to_owned(),
+            found: info.dtype.to_string(),
+            requested,
+        })
+    }
+}
 
 pub(crate) mod pure;
 

@@ -222,28 +222,14 @@ impl crate::engine::ReadBackend for Reader {
     }
 
     fn read_f64(&self, path: &str) -> Result<Vec<f64>> {
-        let info = self.info(path)?;
-        if info.dtype != DType::Float {
-            return Err(StoreError::TypeMismatch {
-                path: path.to_owned(),
-                found: info.dtype.to_string(),
-                requested: "f64",
-            });
-        }
+        super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
         self.dataset(path)?
             .read_f64()
             .map_err(|e| engine_err(path, e))
     }
 
     fn read_i64(&self, path: &str) -> Result<Vec<i64>> {
-        let info = self.info(path)?;
-        if info.dtype != DType::Integer {
-            return Err(StoreError::TypeMismatch {
-                path: path.to_owned(),
-                found: info.dtype.to_string(),
-                requested: "i64",
-            });
-        }
+        super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
         self.dataset(path)?
             .read_i64()
             .map_err(|e| engine_err(path, e))
