@@ -13,15 +13,27 @@
 //!     fold:             tau_p  (the parameter component of the tangent; also det(M - I)),
 //!     period doubling:  det(M + I) = prod (lambda_i + 1),
 //!     Neimark-Sacker:   prod_{i<j} (lambda_i lambda_j - 1)   (real part),
-//!     grazing:          min over impacts of |dg/dt|  (normal velocity -> 0).
+//!     grazing:          s_i = least free gap, or -(least |dg_i/dt| at impacts)   ([`crate::grazing`]).
 //! ```
 //!
-//! A sign change between two branch points is located by the Illinois (regula falsi)
-//! method in the arclength, re-correcting at each trial point.
+//! A sign change of the fold, period-doubling or Neimark-Sacker test between two branch
+//! points is located by the Illinois (regula falsi) method in the arclength, re-correcting
+//! at each trial point.
+//!
+//! Grazing changes the impact signature (which gap events fire on the orbit). It is
+//! detected when the signature differs between two branch points, or when an impact's
+//! normal velocity (or a least free gap) extrapolates to zero within the next step, and
+//! located by a secant iteration on the least gap of the virtual free-flight family
+//! (the grazed events masked), where the least gap is smooth in the parameter. The branch
+//! then carries on beyond the grazing point with the new signature: along the
+//! continuation itself when the corrector crossed it (compliant contacts, where the
+//! section map is `C^1` at grazing), or restarted on the other branch that meets there
+//! (rigid impacts, where the map has a square-root singularity).
 
 use integrator::{HybridSystem, TangentSystem};
 
 use crate::error::Error;
+use crate::grazing::{GapState, gap_states};
 use crate::linalg;
 use crate::section::Section;
 use crate::shooting::{self, SectionReturn, ShootSettings, multipliers, residual, section_map};
@@ -55,8 +67,14 @@ pub struct ContSettings {
     pub fd_step: f64,
     /// Locate bifurcations to this arclength.
     pub locate_tol: f64,
-    /// Stop when a grazing test value falls below this.
+    /// Stop when the normal velocity of an impact (a firing gap event's least `|dg/dt|`)
+    /// falls below this (0: never).
     pub graze_stop: f64,
+    /// The inner events that are gaps, whose grazings are watched (`None`: every
+    /// switching event of the system).
+    pub gap_events: Option<Vec<usize>>,
+    /// Locate grazings and continue past them (see the module documentation).
+    pub grazing: bool,
 }
 
 impl Default for ContSettings {
@@ -72,6 +90,8 @@ impl Default for ContSettings {
             fd_step: 1e-6,
             locate_tol: 1e-10,
             graze_stop: 0.0,
+            gap_events: None,
+            grazing: true,
         }
     }
 }
@@ -89,8 +109,18 @@ pub struct BranchPoint {
     pub period: f64,
     /// Floquet multipliers `(re, im)`.
     pub multipliers: Vec<(f64, f64)>,
-    /// Test functions `[fold, period doubling, Neimark-Sacker, grazing]`.
+    /// Test functions `[fold, period doubling, Neimark-Sacker, grazing]`; the grazing
+    /// one is the signed distance `s_i` of least modulus over the gap events.
     pub tests: [f64; 4],
+    /// Grazing state of each gap event ([`ContSettings::gap_events`], in that order).
+    pub gaps: Vec<GapState>,
+}
+
+impl BranchPoint {
+    /// The impact signature: for each gap event, whether it fires on the orbit.
+    pub fn signature(&self) -> Vec<bool> {
+        self.gaps.iter().map(|g| g.fired > 0).collect()
+    }
 }
 
 /// Kinds of detected points.
@@ -102,7 +132,8 @@ pub enum BifurcationKind {
     PeriodDoubling,
     /// A complex pair through the unit circle.
     NeimarkSacker,
-    /// An impact's normal velocity reaching zero (located by extrapolation).
+    /// An impact's normal velocity, or a least free-flight gap, reaching zero: the
+    /// impact signature changes.
     Grazing,
 }
 
@@ -111,8 +142,11 @@ pub enum BifurcationKind {
 pub struct Bifurcation {
     /// Its kind.
     pub kind: BifurcationKind,
-    /// The branch point at the location.
+    /// The branch point at the location (for a grazing: the grazing orbit, computed as
+    /// the virtual free-flight orbit whose least gap is zero).
     pub point: BranchPoint,
+    /// For a grazing: the gap events (inner indices) that graze.
+    pub events: Vec<usize>,
 }
 
 /// A computed branch.
@@ -129,6 +163,21 @@ struct Ctx<'a, F: Family> {
     section: &'a Section,
     set: &'a ContSettings,
     n: usize,
+    /// Gap events watched for grazing (inner indices).
+    gaps: Vec<usize>,
+}
+
+/// A grazing located on the virtual free-flight family.
+struct Graze {
+    /// The grazing orbit's section point and parameter.
+    x: Vec<f64>,
+    p: f64,
+    /// `dL/dp` at the grazing (the free orbit is real where `L > 0`).
+    slope: f64,
+    /// The masked orbit's section return at the grazing.
+    ret: SectionReturn,
+    /// Positions (in `ctx.gaps`) of the grazed events.
+    which: Vec<usize>,
 }
 
 impl<F: Family> Ctx<'_, F> {
@@ -213,6 +262,8 @@ impl<F: Family> Ctx<'_, F> {
         })
     }
 
+    /// A converged orbit `(x, p)` with its tangent and return: multipliers, gap states,
+    /// test functions.
     fn point(
         &self,
         y: Vec<f64>,
@@ -221,7 +272,13 @@ impl<F: Family> Ctx<'_, F> {
     ) -> Result<BranchPoint, Error> {
         let n = self.n;
         let mu = multipliers(self.section, &ret.dp, n)?;
-        let tests = test_functions(&mu, tangent[n], ret);
+        let gaps = if self.gaps.is_empty() {
+            Vec::new()
+        } else {
+            let sys = self.fam.build(y[n]);
+            gap_states(&sys, self.section, &y[..n], &self.gaps, &self.set.shoot)?
+        };
+        let tests = test_functions(&mu, tangent[n], &gaps);
         Ok(BranchPoint {
             p: y[n],
             x: y[..n].to_vec(),
@@ -229,13 +286,170 @@ impl<F: Family> Ctx<'_, F> {
             period: ret.t,
             multipliers: mu,
             tests,
+            gaps,
         })
+    }
+
+    /// The full point (tangent in the direction of `prev`) of a converged orbit.
+    fn point_from_orbit(
+        &self,
+        x: &[f64],
+        p: f64,
+        ret: &SectionReturn,
+        prev: &[f64],
+    ) -> Result<BranchPoint, Error> {
+        let fp = self.fp(x, p)?;
+        let jac = self.jac(ret, &fp);
+        let tangent = self.tangent(&jac, prev)?;
+        let mut y = x.to_vec();
+        y.push(p);
+        self.point(y, tangent, ret)
+    }
+
+    /// Shooting settings with the gap events at positions `which` masked.
+    fn masked(&self, which: &[usize]) -> ShootSettings {
+        let mut set = self.set.shoot.clone();
+        set.masked.extend(which.iter().map(|&k| self.gaps[k]));
+        set
+    }
+
+    /// The virtual free-flight orbit at `p` (events `which` masked) from the guess `x`,
+    /// and its least gap `L = min_k gamma_k` over the masked events.
+    fn free_orbit(
+        &self,
+        x: &[f64],
+        p: f64,
+        which: &[usize],
+    ) -> Result<(shooting::PeriodicOrbit, f64), Error> {
+        let set = self.masked(which);
+        let sys = self.fam.build(p);
+        let orbit = shooting::find_orbit(&sys, self.section, x, &set)?;
+        let events: Vec<usize> = which.iter().map(|&k| self.gaps[k]).collect();
+        let st = gap_states(&sys, self.section, &orbit.x, &events, &set)?;
+        let l = st.iter().fold(f64::INFINITY, |a, g| a.min(g.least_gap));
+        Ok((orbit, l))
+    }
+
+    /// Secant iteration on `L(p) = 0` along the virtual free-flight family, from the two
+    /// starts `(xa, pa)`, `(xb, pb)`.
+    fn locate_graze(
+        &self,
+        (xa, pa): (&[f64], f64),
+        (xb, pb): (&[f64], f64),
+        which: &[usize],
+    ) -> Result<Graze, Error> {
+        let (oa, la) = self.free_orbit(xa, pa, which)?;
+        let (ob, lb) = self.free_orbit(xb, pb, which)?;
+        let (mut a, mut b) = ((oa, pa, la), (ob, pb, lb));
+        for _ in 0..40 {
+            let (pa, la) = (a.1, a.2);
+            let (pb, lb) = (b.1, b.2);
+            if lb == 0.0 || (pb - pa).abs() <= self.set.locate_tol * (1.0 + pb.abs()) {
+                break;
+            }
+            if la == lb {
+                return Err(Error::NoBracket { a: la, b: lb });
+            }
+            let pn = pb - lb * (pb - pa) / (lb - la);
+            // Linear extrapolation of the section point as the next guess.
+            let w = (pn - pb) / (pb - pa);
+            let guess: Vec<f64> =
+                b.0.x
+                    .iter()
+                    .zip(&a.0.x)
+                    .map(|(xb, xa)| xb + w * (xb - xa))
+                    .collect();
+            let (on, ln) = self.free_orbit(&guess, pn, which)?;
+            a = b;
+            b = (on, pn, ln);
+        }
+        let slope = if b.1 != a.1 {
+            (b.2 - a.2) / (b.1 - a.1)
+        } else {
+            0.0
+        };
+        Ok(Graze {
+            x: b.0.x.clone(),
+            p: b.1,
+            slope,
+            ret: b.0.ret,
+            which: which.to_vec(),
+        })
+    }
+
+    /// The grazing as a branch point and bifurcation record.
+    fn graze_record(&self, g: &Graze, tangent: &[f64]) -> Result<Bifurcation, Error> {
+        let mut y = g.x.clone();
+        y.push(g.p);
+        let point = self.point(y, tangent.to_vec(), &g.ret)?;
+        Ok(Bifurcation {
+            kind: BifurcationKind::Grazing,
+            point,
+            events: g.which.iter().map(|&k| self.gaps[k]).collect(),
+        })
+    }
+
+    /// The orbit beyond a located grazing whose signature differs from `before`, at
+    /// `p_g +- delta`, by Newton from the grazing orbit `x_g` (which finds the real
+    /// free-flight orbit on the side where `L > 0`), then by damped Newton from `x_g`
+    /// (which finds an impacting orbit with a small impact velocity where full Newton
+    /// steps leap across the square-root singularity of rigid impacts).
+    fn beyond(
+        &self,
+        g: &Graze,
+        before: &[bool],
+        dir: f64,
+        delta: f64,
+    ) -> Option<(shooting::PeriodicOrbit, f64)> {
+        let mut sides = vec![dir];
+        if !sides.contains(&-dir) {
+            sides.push(-dir);
+        }
+        if g.slope != 0.0 && g.slope.signum() != dir {
+            sides.swap(0, 1);
+        }
+        let try_orbit = |guess: &[f64], p1: f64| -> Option<(shooting::PeriodicOrbit, bool)> {
+            let sys = self.fam.build(p1);
+            let orbit = shooting::find_orbit(&sys, self.section, guess, &self.set.shoot)
+                .or_else(|_| {
+                    shooting::find_orbit_damped(&sys, self.section, guess, &self.set.shoot)
+                })
+                .ok()?;
+            let dist = orbit
+                .x
+                .iter()
+                .zip(&g.x)
+                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+            if dist > 100.0 * delta.max(1e-6) {
+                return None;
+            }
+            let st = gap_states(&sys, self.section, &orbit.x, &self.gaps, &self.set.shoot).ok()?;
+            let sig: Vec<bool> = st.iter().map(|g| g.fired > 0).collect();
+            let new = sig != before;
+            Some((orbit, new))
+        };
+        for s in sides {
+            let p1 = g.p + s * delta;
+            let Some((free, new)) = try_orbit(&g.x, p1) else {
+                continue;
+            };
+            if new {
+                return Some((free, p1));
+            }
+            let sys = self.fam.build(p1);
+            if let Ok(o) = shooting::find_orbit_damped(&sys, self.section, &g.x, &self.set.shoot)
+                && let Some((orbit, true)) = try_orbit(&o.x, p1)
+            {
+                return Some((orbit, p1));
+            }
+        }
+        None
     }
 }
 
 /// The test functions `[fold, PD, NS, grazing]` from multipliers, the parameter
-/// component of the tangent and a section return.
-pub fn test_functions(mu: &[(f64, f64)], tau_p: f64, ret: &SectionReturn) -> [f64; 4] {
+/// component of the tangent and the gap states.
+pub fn test_functions(mu: &[(f64, f64)], tau_p: f64, gaps: &[GapState]) -> [f64; 4] {
     let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
     let mut pd = (1.0, 0.0);
     for &l in mu {
@@ -248,19 +462,37 @@ pub fn test_functions(mu: &[(f64, f64)], tau_p: f64, ret: &SectionReturn) -> [f6
             ns = mul(ns, (l.0 - 1.0, l.1));
         }
     }
-    let graze = ret
-        .min_rate
+    let graze = gaps
         .iter()
-        .zip(&ret.count)
-        .filter(|(_, c)| **c > 0)
-        .fold(f64::INFINITY, |a, (r, _)| a.min(*r));
+        .map(GapState::signed_distance)
+        .fold(f64::INFINITY, |a, s| if s.abs() < a.abs() { s } else { a });
     [tau_p, pd.0, ns.0, graze]
+}
+
+/// Positions `k` of gap events whose signed distance, extrapolated linearly in the
+/// arclength from `a` to `b` (`h` apart), reaches zero within `ahead` beyond `b`.
+fn imminent(a: &BranchPoint, b: &BranchPoint, h: f64, ahead: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    for (k, (ga, gb)) in a.gaps.iter().zip(&b.gaps).enumerate() {
+        if (ga.fired > 0) != (gb.fired > 0) {
+            continue;
+        }
+        let (sa, sb) = (ga.signed_distance(), gb.signed_distance());
+        if !sa.is_finite() || !sb.is_finite() || sa.abs() <= sb.abs() {
+            continue;
+        }
+        let rate = (sa.abs() - sb.abs()) / h;
+        if sb.abs() <= rate * ahead {
+            out.push(k);
+        }
+    }
+    out
 }
 
 /// Continues the orbit through `x0` at `p0` (refined first by Newton) with
 /// pseudo-arclength steps, initial direction of increasing (`direction = 1`) or
-/// decreasing (`-1`) parameter; locates folds, period doublings and Neimark-Sacker
-/// points on the way.
+/// decreasing (`-1`) parameter; locates folds, period doublings, Neimark-Sacker points
+/// and grazings on the way, and continues past grazings (see the module documentation).
 pub fn continue_branch<F: Family>(
     fam: &F,
     section: &Section,
@@ -282,29 +514,39 @@ pub fn continue_branch<F: Family>(
     }
     let sys = fam.build(p0);
     let n = sys.dim();
+    let gaps = match &set.gap_events {
+        Some(g) => {
+            if let Some(&bad) = g.iter().find(|&&i| i >= sys.n_events()) {
+                return Err(Error::InvalidSetting {
+                    name: "gap event index",
+                    value: bad as f64,
+                });
+            }
+            g.clone()
+        }
+        None => (0..sys.n_events()).filter(|&i| sys.switches(i)).collect(),
+    };
     let orbit = shooting::find_orbit(&sys, section, x0, &set.shoot)?;
     let ctx = Ctx {
         fam,
         section,
         set,
         n,
+        gaps,
     };
     let mut prev = vec![0.0; n + 1];
     prev[n] = direction.signum();
-    let fp = ctx.fp(&orbit.x, p0)?;
-    let jac = ctx.jac(&orbit.ret, &fp);
-    let tangent = ctx.tangent(&jac, &prev)?;
-    let mut y = orbit.x.clone();
-    y.push(p0);
-    let first = ctx.point(y, tangent, &orbit.ret)?;
+    let first = ctx.point_from_orbit(&orbit.x, p0, &orbit.ret, &prev)?;
     let mut branch = Branch {
         points: vec![first],
         bifurcations: Vec::new(),
     };
     let mut h = set.h0;
     let mut steps = 0;
+    // Arclength of the last accepted step (for grazing extrapolation).
+    let mut last_h = 0.0;
     while steps < set.steps {
-        let cur = branch.points.last().unwrap().clone();
+        let cur = branch.points.last().expect("a branch has a point").clone();
         let mut ycur = cur.x.clone();
         ycur.push(cur.p);
         let ypred: Vec<f64> = ycur
@@ -322,14 +564,51 @@ pub fn continue_branch<F: Family>(
                     let (a, b) = (cur.tests[k], pt.tests[k]);
                     if a * b < 0.0 {
                         let loc = locate(&ctx, &cur, h, k)?;
-                        branch.bifurcations.push(Bifurcation { kind, point: loc });
+                        branch.bifurcations.push(Bifurcation {
+                            kind,
+                            point: loc,
+                            events: Vec::new(),
+                        });
                     }
                 }
-                let stop = pt.p < set.p_min || pt.p > set.p_max || pt.tests[3] < set.graze_stop;
+                let changed: Vec<usize> = (0..ctx.gaps.len())
+                    .filter(|&k| (cur.gaps[k].fired > 0) != (pt.gaps[k].fired > 0))
+                    .collect();
+                if set.grazing && !changed.is_empty() {
+                    // The corrector crossed a grazing: locate it, carry on from `pt`.
+                    if let Ok(g) = ctx.locate_graze((&cur.x, cur.p), (&pt.x, pt.p), &changed) {
+                        branch.bifurcations.push(ctx.graze_record(&g, &pt.tangent)?);
+                    }
+                }
+                let stop = pt.p < set.p_min
+                    || pt.p > set.p_max
+                    || pt
+                        .gaps
+                        .iter()
+                        .any(|g| g.fired > 0 && g.min_rate < set.graze_stop);
+                let soon = if set.grazing && steps > 0 {
+                    imminent(&cur, &pt, h, h.max(last_h))
+                } else {
+                    Vec::new()
+                };
                 branch.points.push(pt);
                 steps += 1;
+                last_h = h;
                 if stop {
                     break;
+                }
+                if !soon.is_empty() {
+                    // A grazing the corrector may not cross (rigid impacts): locate it on
+                    // the free-flight family and restart beyond it.
+                    let pt = branch.points.last().expect("just pushed").clone();
+                    match graze_and_restart(&ctx, &cur, &pt, &soon, h, &mut branch)? {
+                        Restart::Continued => {
+                            h = set.h0.min(h);
+                            continue;
+                        }
+                        Restart::Ended => break,
+                        Restart::NotFound => {}
+                    }
                 }
                 if iters <= 3 {
                     h = (h * 1.5).min(set.h_max);
@@ -348,6 +627,62 @@ pub fn continue_branch<F: Family>(
         }
     }
     Ok(branch)
+}
+
+/// What [`graze_and_restart`] did.
+enum Restart {
+    /// A grazing was located and the branch goes on beyond it.
+    Continued,
+    /// A grazing was located but no orbit beyond it was found: the branch ends there.
+    Ended,
+    /// No grazing near: carry on.
+    NotFound,
+}
+
+/// Locates a grazing of the gap events `soon` ahead of `pt` (from `cur`, `h` behind) on
+/// the free-flight family and restarts the branch on the orbit beyond it.
+fn graze_and_restart<F: Family>(
+    ctx: &Ctx<F>,
+    cur: &BranchPoint,
+    pt: &BranchPoint,
+    soon: &[usize],
+    h: f64,
+    branch: &mut Branch,
+) -> Result<Restart, Error> {
+    // Parameter of the extrapolated zero of the signed distance.
+    let (sa, sb) = soon.iter().fold((0.0f64, f64::INFINITY), |acc, &k| {
+        let (a, b) = (
+            cur.gaps[k].signed_distance().abs(),
+            pt.gaps[k].signed_distance().abs(),
+        );
+        if b < acc.1 { (a, b) } else { acc }
+    });
+    let w = if sa > sb { sb / (sa - sb) } else { 1.0 };
+    let p_est = pt.p + w * (pt.p - cur.p);
+    let Ok(g) = ctx.locate_graze((&pt.x, pt.p), (&pt.x, p_est), soon) else {
+        return Ok(Restart::NotFound);
+    };
+    // Accept only a grazing within reach of the extrapolation.
+    let reach = 2.0 * (1.0 + w) * (pt.p - cur.p).abs() + 10.0 * ctx.set.locate_tol;
+    if (g.p - pt.p).abs() > reach {
+        return Ok(Restart::NotFound);
+    }
+    let record = ctx.graze_record(&g, &pt.tangent)?;
+    branch.bifurcations.push(record);
+    let before = pt.signature();
+    let dir = (pt.p - cur.p).signum();
+    let delta = 0.5 * h.min((pt.p - cur.p).abs().max(ctx.set.h_min));
+    match ctx.beyond(&g, &before, dir, delta) {
+        Some((orbit, p1)) => {
+            let n = ctx.n;
+            let mut prev = vec![0.0; n + 1];
+            prev[n] = (p1 - g.p).signum();
+            let first = ctx.point_from_orbit(&orbit.x, p1, &orbit.ret, &prev)?;
+            branch.points.push(first);
+            Ok(Restart::Continued)
+        }
+        None => Ok(Restart::Ended),
+    }
 }
 
 /// Illinois on the arclength `s in (0, h)` from `cur` along its tangent for test `k`.

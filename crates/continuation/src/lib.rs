@@ -5,6 +5,7 @@
 //!   Floquet multipliers,
 //! * [`continuation`]: pseudo-arclength continuation in a parameter ([`Family`]),
 //!   bifurcation test functions and their location, grazing detection,
+//! * [`grazing`]: signed distances to grazing, least free-flight gaps,
 //! * [`multishoot`]: multiple shooting through several sections,
 //! * [`basins`]: basins of attraction on a grid, basin entropy,
 //! * [`problems`]: test systems with known answers (Shaw-Holmes impact oscillator,
@@ -13,6 +14,7 @@
 pub mod basins;
 pub mod continuation;
 pub mod error;
+pub mod grazing;
 pub mod linalg;
 pub mod multishoot;
 pub mod problems;

@@ -176,6 +176,8 @@ pub struct Shot<S> {
     pub record: bool,
     /// The recorded crossing states (far side of each crossing, within the event tolerance).
     pub points: Vec<Vec<f64>>,
+    /// Inner events switched off (see [`Shot::with_mask`]).
+    masked: Vec<usize>,
 }
 
 impl<S: HybridSystem> Shot<S> {
@@ -205,7 +207,18 @@ impl<S: HybridSystem> Shot<S> {
             count: vec![0; m],
             record: false,
             points: Vec::new(),
+            masked: Vec::new(),
         }
+    }
+
+    /// Switches off the inner events `masked`: they never fire, so the flow stays in its
+    /// mode through them. The orbit of a masked gap event is the *virtual* orbit that
+    /// ignores the obstacle; its least gap passes smoothly through zero at a grazing,
+    /// which is how grazings are located (see [`crate::grazing`]). Indices beyond the
+    /// inner events are ignored.
+    pub fn with_mask(mut self, masked: &[usize]) -> Self {
+        self.masked = masked.iter().copied().filter(|&i| i < self.m).collect();
+        self
     }
 
     /// The inner system.
@@ -248,10 +261,16 @@ impl<S: HybridSystem> HybridSystem for Shot<S> {
     }
     fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
         self.inner.events(t, x, &mut g[..self.m]);
+        for &i in &self.masked {
+            g[i] = 1.0;
+        }
         g[self.m] = self.section_value(x);
     }
     fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
         self.inner.event_rates(t, x, dx, &mut dg[..self.m]);
+        for &i in &self.masked {
+            dg[i] = 0.0;
+        }
         dg[self.m] = self.section_rate(dx);
     }
     fn direction(&self, i: usize) -> Direction {

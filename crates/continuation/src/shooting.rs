@@ -34,6 +34,9 @@ pub struct ShootSettings {
     pub tol: f64,
     /// Newton iteration limit.
     pub max_iter: usize,
+    /// Inner events switched off ([`Shot::with_mask`]): the orbits are then the virtual
+    /// ones that ignore those obstacles. Empty by default.
+    pub masked: Vec<usize>,
 }
 
 impl Default for ShootSettings {
@@ -44,6 +47,7 @@ impl Default for ShootSettings {
             t_max: 1e4,
             tol: 1e-10,
             max_iter: 30,
+            masked: Vec::new(),
         }
     }
 }
@@ -81,7 +85,7 @@ pub fn section_map<S: TangentSystem + Clone>(
         });
     }
     section.check(n)?;
-    let shot = Shot::new(system.clone(), section.clone(), x0, set.returns);
+    let shot = Shot::new(system.clone(), section.clone(), x0, set.returns).with_mask(&set.masked);
     let var = Variational::new(shot);
     let z0 = var.initial_state(x0)?;
     let mut it = Integrator::new(var, Method::Dop853, set.integration.clone(), 0.0, &z0)?;
@@ -213,6 +217,72 @@ pub fn find_orbit<S: TangentSystem + Clone>(
     Err(Error::NewtonFailed {
         iterations: set.max_iter,
         residual: last,
+    })
+}
+
+/// Newton's method with backtracking: a step is halved (up to 30 times) until the
+/// residual's max norm decreases. Slower than [`find_orbit`] far from a solution's
+/// neighbourhood of quadratic convergence, but it does not leap across a non-smooth
+/// section map (near a grazing of rigid impacts the map has a square-root singularity
+/// and full steps jump to another fixed point).
+pub fn find_orbit_damped<S: TangentSystem + Clone>(
+    system: &S,
+    section: &Section,
+    x0: &[f64],
+    set: &ShootSettings,
+) -> Result<PeriodicOrbit, Error> {
+    let n = system.dim();
+    let mut x = x0.to_vec();
+    section.project(&mut x);
+    let mut ret = section_map(system, section, &x, set)?;
+    let mut r = residual(section, &x, &ret, set.returns);
+    let inf = |r: &[f64]| r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut norm = inf(&r);
+    for iter in 0..=set.max_iter {
+        if !norm.is_finite() {
+            return Err(Error::NonFinite {
+                name: "shooting residual",
+                value: norm,
+            });
+        }
+        if norm <= set.tol {
+            return Ok(PeriodicOrbit {
+                period: ret.t,
+                x,
+                ret,
+                iterations: iter,
+                residual: norm,
+            });
+        }
+        let mut a = ret.dp.clone();
+        for i in 0..n {
+            a[i * n + i] -= 1.0;
+        }
+        let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+        let dx = linalg::solve(&a, &rhs)?;
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let mut y: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + lambda * d).collect();
+            section.project(&mut y);
+            if let Ok(rt) = section_map(system, section, &y, set) {
+                let ry = residual(section, &y, &rt, set.returns);
+                let ny = inf(&ry);
+                if ny < norm {
+                    (x, ret, r, norm) = (y, rt, ry, ny);
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    Err(Error::NewtonFailed {
+        iterations: set.max_iter,
+        residual: norm,
     })
 }
 

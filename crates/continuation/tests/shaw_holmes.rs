@@ -110,13 +110,12 @@ fn period_doubling_matches_closed_form() {
 }
 
 #[test]
-fn fold_and_grazing_match_closed_form() {
-    // d = 0.5: the stable branch and the saddle branch meet at a fold near omega = 1.87;
-    // the saddle branch grazes (impact velocity -> 0) at the closed-form grazing frequency.
+fn fold_matches_closed_form() {
+    // d = 0.5: the stable branch and the saddle branch meet at a fold near omega = 1.87.
+    // (The saddle branch then grazes: tests/grazing.rs.)
     let d = 0.5;
     let c = |w: f64| ShawHolmes::new(ZETA, w, E, d).existence_cosine().abs() - 1.0;
     let w_fold = bisect(c, 1.85, 1.9);
-    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 1.7;
     let x0 = ShawHolmes::new(ZETA, w0, E, d)
         .period_one(1.0)
@@ -125,8 +124,9 @@ fn fold_and_grazing_match_closed_form() {
     let set = ContSettings {
         h0: 0.02,
         steps: 400,
-        graze_stop: 0.002,
+        p_max: 1.95,
         h_max: 0.02,
+        grazing: false,
         ..ContSettings::default()
     };
     let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
@@ -142,35 +142,4 @@ fn fold_and_grazing_match_closed_form() {
         fold.point.p - w_fold
     );
     assert!((fold.point.p - w_fold).abs() < 1e-8);
-    let last = br.points.last().unwrap();
-    println!(
-        "grazing test at the end: v = {:.3e} at omega = {:.9} (grazing {:.12})",
-        last.tests[3], last.p, w_graze
-    );
-    assert!(last.tests[3] < 0.002);
-    // Locate grazing: impact velocity v(omega) on the saddle branch, three points near
-    // v = 0, quadratic extrapolation of omega(v) to v = 0.
-    // The last three branch points (the impacting saddle branch nearing grazing).
-    let pts: Vec<(f64, f64)> = br.points[br.points.len() - 3..]
-        .iter()
-        .map(|p| (p.tests[3], p.p))
-        .collect();
-    // Lagrange interpolation of omega as a function of v, evaluated at v = 0.
-    let mut w_est = 0.0;
-    for i in 0..3 {
-        let mut l = 1.0;
-        for j in 0..3 {
-            if i != j {
-                l *= (0.0 - pts[j].0) / (pts[i].0 - pts[j].0);
-            }
-        }
-        w_est += l * pts[i].1;
-    }
-    println!(
-        "grazing: extrapolated omega = {:.12}, closed form {:.12}, diff {:.1e}; points {pts:?}",
-        w_est,
-        w_graze,
-        w_est - w_graze
-    );
-    assert!((w_est - w_graze).abs() < 2e-8);
 }
