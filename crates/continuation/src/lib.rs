@@ -7,6 +7,7 @@
 //!   bifurcation test functions and their location, grazing detection,
 //! * [`grazing`]: signed distances to grazing, least free-flight gaps,
 //! * [`multishoot`]: multiple shooting through several sections,
+//! * [`two_param`]: two-parameter curves of folds, period doublings, grazings,
 //! * [`basins`]: basins of attraction on a grid, basin entropy,
 //! * [`problems`]: test systems with known answers (Shaw-Holmes impact oscillator,
 //!   forced Duffing).
@@ -20,6 +21,7 @@ pub mod multishoot;
 pub mod problems;
 pub mod section;
 pub mod shooting;
+pub mod two_param;
 
 pub use continuation::{Bifurcation, BifurcationKind, Branch, BranchPoint, ContSettings, Family};
 pub use error::Error;
