@@ -80,6 +80,12 @@ pub enum Error {
         /// Value at the other end.
         b: f64,
     },
+    /// Branch switching onto a doubled branch was asked at another kind of point.
+    #[error("branch switching needs a period doubling, got a {kind:?} point")]
+    NotPeriodDoubling {
+        /// The kind given.
+        kind: crate::continuation::BifurcationKind,
+    },
     /// A rayon pool could not be built.
     #[error("thread pool: {0}")]
     Pool(String),

@@ -7,6 +7,7 @@
 //!   bifurcation test functions and their location, grazing detection,
 //! * [`grazing`]: signed distances to grazing, least free-flight gaps,
 //! * [`multishoot`]: multiple shooting through several sections,
+//! * [`switching`]: branch switching at a period doubling onto the doubled branch,
 //! * [`two_param`]: two-parameter curves of folds, period doublings, grazings,
 //! * [`basins`]: basins of attraction on a grid, basin entropy,
 //! * [`problems`]: test systems with known answers (Shaw-Holmes impact oscillator,
@@ -21,6 +22,7 @@ pub mod multishoot;
 pub mod problems;
 pub mod section;
 pub mod shooting;
+pub mod switching;
 pub mod two_param;
 
 pub use continuation::{Bifurcation, BifurcationKind, Branch, BranchPoint, ContSettings, Family};
