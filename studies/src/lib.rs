@@ -8,6 +8,7 @@
 
 pub mod calibrate;
 pub mod cli;
+pub mod curves;
 pub mod fig3;
 pub mod fig6;
 pub mod output;

@@ -143,7 +143,8 @@ pub struct Bifurcation {
     /// Its kind.
     pub kind: BifurcationKind,
     /// The branch point at the location (for a grazing: the grazing orbit, computed as
-    /// the virtual free-flight orbit whose least gap is zero).
+    /// the virtual free-flight orbit whose least gap is zero; its `gaps` are those of
+    /// that virtual orbit).
     pub point: BranchPoint,
     /// For a grazing: the gap events (inner indices) that graze.
     pub events: Vec<usize>,
@@ -306,9 +307,13 @@ impl<F: Family> Ctx<'_, F> {
         self.point(y, tangent, ret)
     }
 
-    /// Shooting settings with the gap events at positions `which` masked.
+    /// Shooting settings with the gap events at positions `which` masked, and a Newton
+    /// tolerance a hundred times tighter: the orbit's error is the residual times
+    /// `|(DP - I)^-1|`, large where a multiplier nears 1 (a slow drive mode), and the
+    /// least gap inherits it.
     fn masked(&self, which: &[usize]) -> ShootSettings {
         let mut set = self.set.shoot.clone();
+        set.tol *= 1e-2;
         set.masked.extend(which.iter().map(|&k| self.gaps[k]));
         set
     }
@@ -381,7 +386,12 @@ impl<F: Family> Ctx<'_, F> {
     fn graze_record(&self, g: &Graze, tangent: &[f64]) -> Result<Bifurcation, Error> {
         let mut y = g.x.clone();
         y.push(g.p);
-        let point = self.point(y, tangent.to_vec(), &g.ret)?;
+        let mut point = self.point(y, tangent.to_vec(), &g.ret)?;
+        // The grazing orbit's gap states on the virtual family (the real flow from a
+        // grazing orbit may touch or not, by rounding).
+        let sys = self.fam.build(g.p);
+        point.gaps = gap_states(&sys, self.section, &g.x, &self.gaps, &self.masked(&g.which))?;
+        point.tests = test_functions(&point.multipliers, point.tangent[self.n], &point.gaps);
         Ok(Bifurcation {
             kind: BifurcationKind::Grazing,
             point,
@@ -469,6 +479,26 @@ pub fn test_functions(mu: &[(f64, f64)], tau_p: f64, gaps: &[GapState]) -> [f64;
     [tau_p, pd.0, ns.0, graze]
 }
 
+/// Widens a set of grazing gap events (positions) by every other gap event as close to
+/// grazing at `a` or `b` (within twice the farthest of the set): simultaneous grazings
+/// (symmetric obstacles) must all be masked, or the virtual orbit of the others touches.
+fn widen(a: &BranchPoint, b: &BranchPoint, which: &[usize]) -> Vec<usize> {
+    let reach = |p: &BranchPoint| {
+        which
+            .iter()
+            .map(|&k| p.gaps[k].signed_distance().abs())
+            .fold(0.0f64, f64::max)
+    };
+    let (ra, rb) = (2.0 * reach(a), 2.0 * reach(b));
+    (0..a.gaps.len())
+        .filter(|k| {
+            which.contains(k)
+                || a.gaps[*k].signed_distance().abs() <= ra
+                || b.gaps[*k].signed_distance().abs() <= rb
+        })
+        .collect()
+}
+
 /// Positions `k` of gap events whose signed distance, extrapolated linearly in the
 /// arclength from `a` to `b` (`h` apart), reaches zero within `ahead` beyond `b`.
 fn imminent(a: &BranchPoint, b: &BranchPoint, h: f64, ahead: f64) -> Vec<usize> {
@@ -545,6 +575,9 @@ pub fn continue_branch<F: Family>(
     let mut steps = 0;
     // Arclength of the last accepted step (for grazing extrapolation).
     let mut last_h = 0.0;
+    // A grazing was located with no orbit beyond it found by Newton: if the corrector
+    // cannot go on either, the branch ends there (not an error).
+    let mut graze_end = false;
     while steps < set.steps {
         let cur = branch.points.last().expect("a branch has a point").clone();
         let mut ycur = cur.x.clone();
@@ -574,9 +607,18 @@ pub fn continue_branch<F: Family>(
                 let changed: Vec<usize> = (0..ctx.gaps.len())
                     .filter(|&k| (cur.gaps[k].fired > 0) != (pt.gaps[k].fired > 0))
                     .collect();
+                if !changed.is_empty() {
+                    graze_end = false;
+                }
                 if set.grazing && !changed.is_empty() {
                     // The corrector crossed a grazing: locate it, carry on from `pt`.
-                    if let Ok(g) = ctx.locate_graze((&cur.x, cur.p), (&pt.x, pt.p), &changed) {
+                    let which = widen(&cur, &pt, &changed);
+                    if let Ok(g) = ctx.locate_graze((&cur.x, cur.p), (&pt.x, pt.p), &which)
+                        && !branch.bifurcations.iter().any(|b| {
+                            b.kind == BifurcationKind::Grazing
+                                && (b.point.p - g.p).abs() <= 1e-6 * (1.0 + g.p.abs())
+                        })
+                    {
                         branch.bifurcations.push(ctx.graze_record(&g, &pt.tangent)?);
                     }
                 }
@@ -587,7 +629,12 @@ pub fn continue_branch<F: Family>(
                         .iter()
                         .any(|g| g.fired > 0 && g.min_rate < set.graze_stop);
                 let soon = if set.grazing && steps > 0 {
-                    imminent(&cur, &pt, h, h.max(last_h))
+                    let soon = imminent(&cur, &pt, h, h.max(last_h));
+                    if soon.is_empty() {
+                        soon
+                    } else {
+                        widen(&cur, &pt, &soon)
+                    }
                 } else {
                     Vec::new()
                 };
@@ -597,7 +644,7 @@ pub fn continue_branch<F: Family>(
                 if stop {
                     break;
                 }
-                if !soon.is_empty() {
+                if !soon.is_empty() && !graze_end {
                     // A grazing the corrector may not cross (rigid impacts): locate it on
                     // the free-flight family and restart beyond it.
                     let pt = branch.points.last().expect("just pushed").clone();
@@ -606,7 +653,10 @@ pub fn continue_branch<F: Family>(
                             h = set.h0.min(h);
                             continue;
                         }
-                        Restart::Ended => break,
+                        // No orbit found beyond by Newton: carry on along the branch (a
+                        // compliant contact's map is C^1 at grazing, and the corrector
+                        // goes round the corner); if it cannot, the branch ends here.
+                        Restart::Ended => graze_end = true,
                         Restart::NotFound => {}
                     }
                 }
@@ -616,6 +666,9 @@ pub fn continue_branch<F: Family>(
             }
             Err(_) => {
                 h *= 0.5;
+                if h < set.h_min && graze_end {
+                    break;
+                }
                 if h < set.h_min {
                     return Err(Error::StepTooSmall {
                         step: h,
@@ -633,7 +686,8 @@ pub fn continue_branch<F: Family>(
 enum Restart {
     /// A grazing was located and the branch goes on beyond it.
     Continued,
-    /// A grazing was located but no orbit beyond it was found: the branch ends there.
+    /// A grazing was located but Newton found no orbit beyond it: the branch goes on
+    /// along the corrector if it can, and ends there if it cannot.
     Ended,
     /// No grazing near: carry on.
     NotFound,

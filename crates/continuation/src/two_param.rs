@@ -8,7 +8,8 @@
 //! `psi` the test function of the point's kind ([`crate::continuation`]). The curve is
 //! followed with `q` as its parameter: at each `q_j` the one-parameter branch in `p` is
 //! restarted a distance `backoff` before the previous point (on the side it was
-//! approached from, where the orbit is known to exist), from that point's orbit, and the
+//! approached from, where the orbit is known to exist), from the previous slice's orbit
+//! there, and the
 //! first point of the kind is located on it by the one-parameter machinery. This needs
 //! the curve to be a graph over `q` between consecutive values (no turning point in `q`);
 //! where that fails the curve stops and says so.
@@ -119,8 +120,21 @@ pub fn follow_curve<F: Family2>(
         if kind == BifurcationKind::Grazing {
             cont.grazing = true;
         }
+        // The guess: the previous slice's orbit at the back-off point (on the side the
+        // point was approached from, so clear of whatever happens at the point itself).
+        let q_prev = curve.points.last().map_or(q0, |c| c.q);
+        let prev_slice = Slice { fam, q: q_prev };
+        let guess = match crate::shooting::find_orbit(
+            &prev_slice.build(p_start),
+            section,
+            &last.x,
+            &cont.shoot,
+        ) {
+            Ok(o) => o.x,
+            Err(_) => last.x.clone(),
+        };
         let slice = Slice { fam, q };
-        let found = continue_branch(&slice, section, &last.x, p_start, dir, &cont).map(|br| {
+        let found = continue_branch(&slice, section, &guess, p_start, dir, &cont).map(|br| {
             br.bifurcations
                 .into_iter()
                 .find(|b| b.kind == kind && (b.point.p - p_start) * dir >= 0.0)

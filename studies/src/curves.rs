@@ -1,0 +1,179 @@
+//! The rotor's circular whirl and its grazing of the pins, in one and two parameters.
+//!
+//! Without contact and at constant speed `phi' = s` the disk centre whirls on a circle,
+//! `z = u + i v = s^2 e^{i phi} / (1 - s^2 + 2 i zeta s)` (radius `a = s^2 / sqrt(D)`,
+//! `D = (1 - s^2)^2 + (2 zeta s)^2`), and the rotation equation (MODEL.md §2) balances
+//! when, for the quadratic drag drive,
+//!
+//! ```text
+//!     r = T0/Ta = cq_hat s^2 + 2 k zeta s^5 / (D Ta).
+//! ```
+//!
+//! The pins' tips sit at `rho + g` from the bearing centre, `g = R0 - lp`, so the whirl
+//! grazes all of them at once when `a = g`: `(a^2 - 1) S^2 - 2 a^2 (1 - 2 zeta^2) S + a^2 = 0`
+//! with `S = s^2` (the supercritical root is the larger). This closed form is the oracle
+//! of the continuation's grazing location on the rotor ([`whirl_grazing`]), and
+//! [`grazing_curve`] follows the grazing in the (`T/Ta`, gap) plane.
+
+use anyhow::{Context, Result, bail};
+use continuation::continuation::{
+    Bifurcation, BifurcationKind, ContSettings, Family, continue_branch,
+};
+use continuation::two_param::{Curve, CurveSettings, Family2, follow_curve};
+use continuation::{Section, ShootSettings, find_orbit};
+use integrator::Settings;
+use model::params::Value;
+use model::{Params, RotorSystem};
+
+use crate::run::rotor_system;
+
+/// The rotor-angle section `phi = 0 mod 2 pi` (state index 4).
+pub const ANGLE_SECTION: Section = Section::Angle {
+    index: 4,
+    phase: 0.0,
+};
+
+/// The gap events of the rotor's contacts (`3 j`, one per pin and the ring).
+pub fn gap_events(p: &Params) -> Vec<usize> {
+    let (sys, _) = rotor_system(p);
+    (0..sys.rotor().n_contacts()).map(|j| 3 * j).collect()
+}
+
+/// The rotor at `T/Ta = p`.
+#[derive(Clone, Debug)]
+pub struct InTorque(pub Params);
+
+impl Family for InTorque {
+    type System = RotorSystem;
+    fn build(&self, p: f64) -> RotorSystem {
+        let mut q = self.0.clone();
+        q.torque_ratio = p;
+        rotor_system(&q).0
+    }
+}
+
+/// The rotor at `T/Ta = p` and the gap parameter `key = q` (`lp` or `R0`).
+#[derive(Clone, Debug)]
+pub struct InTorqueAndGap {
+    /// The other parameters.
+    pub params: Params,
+    /// `"lp"` or `"R0"`.
+    pub key: &'static str,
+}
+
+impl Family2 for InTorqueAndGap {
+    type System = RotorSystem;
+    fn build(&self, p: f64, q: f64) -> RotorSystem {
+        let mut par = self.params.clone();
+        par.torque_ratio = p;
+        // Validated keys and finite values: setting cannot fail.
+        let _ = par.set(self.key, Value::Number(q));
+        rotor_system(&par).0
+    }
+}
+
+/// The circular whirl at speed `s`: its section state `(u, u', v, v', 0, s)` and the
+/// torque ratio that sustains it.
+pub fn whirl(p: &Params, s: f64) -> ([f64; 6], f64) {
+    let z = p.zeta;
+    let d = (1.0 - s * s).powi(2) + (2.0 * z * s).powi(2);
+    let (ac, as_) = (s * s * (1.0 - s * s) / d, 2.0 * z * s.powi(3) / d);
+    let r = p.cq_hat * s * s + 2.0 * p.k() * z * s.powi(5) / (d * p.ta());
+    ([ac, s * as_, -as_, s * ac, 0.0, s], r)
+}
+
+/// The closed-form grazing of the pins by the supercritical whirl: `(speed, T/Ta)`.
+pub fn whirl_grazing(p: &Params) -> Result<(f64, f64)> {
+    if p.drive != model::params::DriveKind::QuadraticDrag {
+        bail!("the closed-form whirl needs drive = \"quadratic\"");
+    }
+    let a = p.pin_gap();
+    if a <= 1.0 {
+        bail!("pin gap R0 - lp = {a} <= 1: no supercritical whirl reaches it");
+    }
+    let z = p.zeta;
+    let (qa, qb, qc) = (a * a - 1.0, -2.0 * a * a * (1.0 - 2.0 * z * z), a * a);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        bail!("no whirl of radius {a} (damping ratio {z})");
+    }
+    let s2 = (-qb + disc.sqrt()) / (2.0 * qa);
+    let s = s2.sqrt();
+    Ok((s, whirl(p, s).1))
+}
+
+/// Continuation settings for the rotor's periodic orbits on the angle section.
+pub fn rotor_cont_settings(p: &Params, rtol: f64) -> ContSettings {
+    ContSettings {
+        shoot: ShootSettings {
+            integration: Settings::with_tolerances(rtol, rtol * 0.1),
+            t_max: 500.0,
+            ..ShootSettings::default()
+        },
+        h0: 0.05,
+        h_max: 0.2,
+        steps: 200,
+        gap_events: Some(gap_events(p)),
+        ..ContSettings::default()
+    }
+}
+
+/// Follows the whirl from speed `s0` toward decreasing torque until it grazes the pins;
+/// returns the located grazing.
+pub fn locate_whirl_grazing(p: &Params, s0: f64, set: &ContSettings) -> Result<Bifurcation> {
+    let (x0, r0) = whirl(p, s0);
+    let fam = InTorque(p.clone());
+    let orbit = find_orbit(&fam.build(r0), &ANGLE_SECTION, &x0, &set.shoot)
+        .with_context(|| format!("no whirl at speed {s0} (T/Ta = {r0})"))?;
+    let br = continue_branch(&fam, &ANGLE_SECTION, &orbit.x, r0, -1.0, set)
+        .context("continuing the whirl")?;
+    br.bifurcations
+        .into_iter()
+        .find(|b| b.kind == BifurcationKind::Grazing)
+        .with_context(|| {
+            format!(
+                "the whirl did not graze down to T/Ta = {}",
+                br.points.last().map_or(r0, |q| q.p)
+            )
+        })
+}
+
+/// The whirl's grazing curve in the (`T/Ta`, gap) plane through the gap values `qs` of
+/// `key` (`lp` or `R0`), starting from the grazing at the parameters `p`.
+pub fn grazing_curve(
+    p: &Params,
+    key: &'static str,
+    qs: &[f64],
+    cont: &ContSettings,
+) -> Result<Curve> {
+    let q0 = match key {
+        "lp" => p.lp,
+        "R0" => p.r0,
+        _ => bail!("gap parameter must be lp or R0, got {key:?}"),
+    };
+    let (s_g, _) = whirl_grazing(p)?;
+    let start = locate_whirl_grazing(p, s_g + 0.2, cont)?;
+    let fam = InTorqueAndGap {
+        params: p.clone(),
+        key,
+    };
+    let set = CurveSettings {
+        cont: ContSettings {
+            h0: 0.02,
+            h_max: 0.05,
+            steps: 60,
+            ..cont.clone()
+        },
+        backoff: 0.3,
+        reach: 1.0,
+    };
+    Ok(follow_curve(
+        &fam,
+        &ANGLE_SECTION,
+        &start,
+        q0,
+        -1.0,
+        qs,
+        &set,
+    )?)
+}
