@@ -14,7 +14,7 @@
 use crate::error::Error;
 use crate::events::detect::EventScanner;
 use crate::settings::Settings;
-use crate::step_control::{PiController, error_norm, initial_step};
+use crate::step_control::{ErrorWeights, PiController, error_norm, initial_step};
 use crate::stepper::Stepper;
 use crate::system::{EventAction, HybridSystem};
 use crate::tableau::{DenseOutput, Method};
@@ -163,7 +163,7 @@ pub struct Integrator<S: HybridSystem> {
     system: S,
     method: Method,
     settings: Settings,
-    n_err: usize,
+    weights: ErrorWeights,
     t: f64,
     x: Vec<f64>,
     stepper: Stepper,
@@ -234,7 +234,7 @@ impl<S: HybridSystem> Integrator<S> {
         let n_err = settings.error_dim.unwrap_or(dim);
         let mut it = Integrator {
             method,
-            n_err,
+            weights: ErrorWeights::new(&settings.rtol, &settings.atol, n_err),
             t: t0,
             x: x0.to_vec(),
             stepper: Stepper::new(tab, dim),
@@ -267,19 +267,18 @@ impl<S: HybridSystem> Integrator<S> {
         it.h = match (it.settings.fixed_step, it.settings.h_init) {
             (Some(h), _) | (None, Some(h)) => h,
             (None, None) => {
-                let (k0, rest) = it.stepper.k.split_at_mut(1);
-                let (y1, f1) = rest.split_at_mut(1);
+                let (mut y1, mut f1) = (vec![0.0; dim], vec![0.0; dim]);
                 it.own_rhs_evals += 1;
                 initial_step(
                     &it.system,
                     t0,
                     &it.x,
-                    &k0[0],
+                    it.stepper.k(0),
                     tab.order,
                     &it.settings,
                     n_err,
-                    &mut y1[0],
-                    &mut f1[0],
+                    &mut y1,
+                    &mut f1,
                 )
             }
         };
@@ -289,7 +288,7 @@ impl<S: HybridSystem> Integrator<S> {
     /// Re-evaluates `f` and `g` at the current state in the current mode if needed.
     fn refresh(&mut self) {
         if !self.fresh {
-            self.system.rhs(self.t, &self.x, &mut self.stepper.k[0]);
+            self.system.rhs(self.t, &self.x, self.stepper.k_mut(0));
             self.system.events(self.t, &self.x, &mut self.g);
             self.own_rhs_evals += 1;
             self.own_event_evals += 1;
@@ -503,21 +502,12 @@ impl<S: HybridSystem> Integrator<S> {
             }
             self.stepper.step(&self.system, t, &self.x, h);
             if self.settings.fixed_step.is_some() {
-                if self.stepper.y_new.iter().any(|v| !v.is_finite()) {
+                if self.stepper.y_new().iter().any(|v| !v.is_finite()) {
                     return Err(Error::NonFiniteStep { t, h });
                 }
                 break (h, last);
             }
-            let err = error_norm(
-                self.stepper.tab,
-                &self.stepper.k,
-                h,
-                &self.x,
-                &self.stepper.y_new,
-                &self.settings.rtol,
-                &self.settings.atol,
-                self.n_err,
-            );
+            let err = error_norm(&self.stepper, h, &self.weights);
             let (accepted, h_new) = self.controller.decide(err, h, self.last_rejected);
             if accepted {
                 // A step shortened to hit t_stop says little about the next one.
@@ -551,23 +541,16 @@ impl<S: HybridSystem> Integrator<S> {
                 &self.system,
                 t,
                 &self.x,
-                &self.stepper.k[0],
+                self.stepper.k(0),
                 &self.g,
                 t_new,
-                &self.stepper.y_new,
-                &self.stepper.k[n_main],
+                self.stepper.y_new(),
+                self.stepper.k(n_main),
                 self.settings.hidden_crossings,
             );
         if !clear || self.settings.dense_output {
-            self.stepper.extra_stages(&self.system, t, &self.x, h);
-            self.dense.build(
-                self.stepper.tab,
-                t,
-                h,
-                &self.x,
-                &self.stepper.y_new,
-                &self.stepper.k,
-            );
+            self.stepper.extra_stages(&self.system, t, h);
+            self.dense.build(&self.stepper, t, h);
             self.dense.truncate(t_new);
         } else {
             self.dense.invalidate();
@@ -605,8 +588,8 @@ impl<S: HybridSystem> Integrator<S> {
 
         let Some(t_event) = event else {
             self.t = t_new;
-            self.x.copy_from_slice(&self.stepper.y_new);
-            self.stepper.k.swap(0, n_main);
+            self.x.copy_from_slice(self.stepper.y_new());
+            self.stepper.fsal();
             self.g.copy_from_slice(&self.scanner.g_end);
             return Ok(if last {
                 StepOutcome::ReachedStop { t: t_new }

@@ -18,55 +18,100 @@
 //! step. After a rejection the step may not grow.
 
 use crate::settings::{Settings, Tolerance};
+use crate::stepper::{Chunk, LANES, Stepper, n_chunks};
 use crate::system::HybridSystem;
-use crate::tableau::{ErrorEstimate, Tableau};
+use crate::tableau::ErrorEstimate;
 
-/// The weight `sk_i` of component `i`.
-#[inline]
-fn weight(rtol: &Tolerance, atol: &Tolerance, i: usize, y: f64, y_new: f64) -> f64 {
-    atol.get(i) + rtol.get(i) * y.abs().max(y_new.abs())
+/// The tolerances of the first `n_err` components in chunks (padding lanes hold `1`).
+#[derive(Clone, Debug)]
+pub(crate) struct ErrorWeights {
+    atol: Vec<Chunk>,
+    rtol: Vec<Chunk>,
+    n_err: usize,
 }
 
-/// Weighted RMS norm of the local error estimate of a step of size `h` from `y` to
-/// `y_new` with stages `k`, over the first `n_err` components.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn error_norm(
-    tab: &Tableau,
-    k: &[Vec<f64>],
-    h: f64,
-    y: &[f64],
-    y_new: &[f64],
-    rtol: &Tolerance,
-    atol: &Tolerance,
-    n_err: usize,
-) -> f64 {
-    match tab.error {
+impl ErrorWeights {
+    pub(crate) fn new(rtol: &Tolerance, atol: &Tolerance, n_err: usize) -> Self {
+        let nc = n_chunks(n_err);
+        let mut w = ErrorWeights {
+            atol: vec![[1.0; LANES]; nc],
+            rtol: vec![[1.0; LANES]; nc],
+            n_err,
+        };
+        for i in 0..n_err {
+            w.atol[i / LANES][i % LANES] = atol.get(i);
+            w.rtol[i / LANES][i % LANES] = rtol.get(i);
+        }
+        w
+    }
+
+    /// The weights `sk_i` of chunk `c` of a step from `y` to `y_new`.
+    #[inline(always)]
+    fn chunk(&self, c: usize, y: &Chunk, y_new: &Chunk) -> Chunk {
+        let (atol, rtol) = (&self.atol[c], &self.rtol[c]);
+        std::array::from_fn(|l| atol[l] + rtol[l] * y[l].abs().max(y_new[l].abs()))
+    }
+
+    /// The number of components of chunk `c` that count.
+    #[inline(always)]
+    fn lanes(&self, c: usize) -> usize {
+        LANES.min(self.n_err - c * LANES)
+    }
+}
+
+/// Weighted RMS norm of the local error estimate of the last step of `stepper`, of size
+/// `h`, over the components of `w`.
+///
+/// Each component is summed in the same order as the formula reads, the components
+/// chunk by chunk; the squares are added in component order.
+pub(crate) fn error_norm(stepper: &Stepper, h: f64, w: &ErrorWeights) -> f64 {
+    let nc = stepper.n_chunks();
+    let k = stepper.k_chunks();
+    let (y, y_new) = (stepper.y_chunks(), stepper.y_new_chunks());
+    let n_err = w.n_err;
+    let nce = n_chunks(n_err);
+    match stepper.tab.error {
         ErrorEstimate::Single(e) => {
             let mut sum = 0.0;
-            for i in 0..n_err {
-                let mut ei = 0.0;
+            for c in 0..nce {
+                let mut ei = [0.0; LANES];
                 for (j, &ej) in e.iter().enumerate() {
                     if ej != 0.0 {
-                        ei += ej * k[j][i];
+                        let kj = &k[j * nc + c];
+                        for l in 0..LANES {
+                            ei[l] += ej * kj[l];
+                        }
                     }
                 }
-                let r = h * ei / weight(rtol, atol, i, y[i], y_new[i]);
-                sum += r * r;
+                let sk = w.chunk(c, &y[c], &y_new[c]);
+                let q: Chunk = std::array::from_fn(|l| {
+                    let r = h * ei[l] / sk[l];
+                    r * r
+                });
+                for &ql in &q[..w.lanes(c)] {
+                    sum += ql;
+                }
             }
             (sum / n_err as f64).sqrt()
         }
         ErrorEstimate::Dual { e5, e3 } => {
             let (mut s5, mut s3) = (0.0, 0.0);
-            for i in 0..n_err {
-                let (mut a5, mut a3) = (0.0, 0.0);
-                for j in 0..e5.len() {
-                    let kj = k[j][i];
-                    a5 += e5[j] * kj;
-                    a3 += e3[j] * kj;
+            for c in 0..nce {
+                let (mut a5, mut a3) = ([0.0; LANES], [0.0; LANES]);
+                for (j, (&c5, &c3)) in e5.iter().zip(e3).enumerate() {
+                    let kj = &k[j * nc + c];
+                    for l in 0..LANES {
+                        a5[l] += c5 * kj[l];
+                        a3[l] += c3 * kj[l];
+                    }
                 }
-                let sk = weight(rtol, atol, i, y[i], y_new[i]);
-                s5 += (a5 / sk).powi(2);
-                s3 += (a3 / sk).powi(2);
+                let sk = w.chunk(c, &y[c], &y_new[c]);
+                let q5: Chunk = std::array::from_fn(|l| (a5[l] / sk[l]).powi(2));
+                let q3: Chunk = std::array::from_fn(|l| (a3[l] / sk[l]).powi(2));
+                for l in 0..w.lanes(c) {
+                    s5 += q5[l];
+                    s3 += q3[l];
+                }
             }
             let mut deno = s5 + 0.01 * s3;
             if deno <= 0.0 {

@@ -21,6 +21,7 @@ pub use dop853::DOP853;
 pub use dopri5::DOPRI5;
 
 use crate::error::Error;
+use crate::stepper::Stepper;
 
 /// The embedded error estimator of a [`Tableau`].
 #[derive(Debug)]
@@ -134,22 +135,18 @@ impl DenseOutput {
         }
     }
 
-    /// Fills the continuous extension from the stages of the step `[t_old, t_old + h]`.
-    pub(crate) fn build(
-        &mut self,
-        tab: &Tableau,
-        t_old: f64,
-        h: f64,
-        y_old: &[f64],
-        y_new: &[f64],
-        k: &[Vec<f64>],
-    ) {
+    /// Fills the continuous extension from the stages of the step `[t_old, t_old + h]`
+    /// held in `stepper`.
+    pub(crate) fn build(&mut self, stepper: &Stepper, t_old: f64, h: f64) {
         let n = self.dim;
+        let tab = stepper.tab;
         self.t_old = t_old;
         self.h = h;
         self.t_end = t_old + h;
+        let y_old = &stepper.y_chunks().as_flattened()[..n];
+        let y_new = stepper.y_new();
         self.y_old.copy_from_slice(y_old);
-        let (f0, f1) = (&k[0], &k[tab.n_main]);
+        let (f0, f1) = (stepper.k(0), stepper.k(tab.n_main));
         let (c01, rest) = self.coef.split_at_mut(3 * n);
         for i in 0..n {
             let dy = y_new[i] - y_old[i];
@@ -163,7 +160,7 @@ impl DenseOutput {
             out.fill(0.0);
             for (j, &d) in row.iter().enumerate() {
                 if d != 0.0 {
-                    let kj = &k[j];
+                    let kj = stepper.k(j);
                     for i in 0..n {
                         out[i] += d * kj[i];
                     }
