@@ -24,6 +24,7 @@ pub struct CubicHermite {
 
 impl CubicHermite {
     /// The interpolant of values `ga`, `gb` and rates `ra`, `rb` on a step of length `h`.
+    #[inline]
     pub fn new(ga: f64, ra: f64, gb: f64, rb: f64, h: f64) -> Self {
         CubicHermite {
             ga,
@@ -79,6 +80,7 @@ impl CubicHermite {
     /// Whether the cubic keeps the sign of its end values with a margin of half the
     /// smaller one. The Hermite basis functions of the slopes are bounded by 4/27, so a
     /// small slope term settles it without solving for the extrema.
+    #[inline]
     pub fn keeps_sign(&self) -> bool {
         let (ga, gb) = (self.ga, self.gb);
         if ga == 0.0 || gb == 0.0 || (ga > 0.0) != (gb > 0.0) {
@@ -88,6 +90,14 @@ impl CubicHermite {
         if (4.0 / 27.0) * (self.ma.abs() + self.mb.abs()) <= margin {
             return true;
         }
+        self.extrema_keep_sign(margin)
+    }
+
+    /// The rest of [`keeps_sign`](Self::keeps_sign): whether the interior extrema keep the
+    /// sign of `ga` with the margin.
+    #[inline(never)]
+    fn extrema_keep_sign(&self, margin: f64) -> bool {
+        let ga = self.ga;
         self.interior_extrema()
             .iter()
             .filter(|s| !s.is_nan())

@@ -99,6 +99,11 @@ pub(crate) fn error_norm(stepper: &Stepper, h: f64, w: &ErrorWeights) -> f64 {
             for c in 0..nce {
                 let (mut a5, mut a3) = ([0.0; LANES], [0.0; LANES]);
                 for (j, (&c5, &c3)) in e5.iter().zip(e3).enumerate() {
+                    // A stage with no weight in either estimate adds exact zeros (a
+                    // non-finite stage reaches the weighted ones through the later stages).
+                    if c5 == 0.0 && c3 == 0.0 {
+                        continue;
+                    }
                     let kj = &k[j * nc + c];
                     for l in 0..LANES {
                         a5[l] += c5 * kj[l];

@@ -85,6 +85,18 @@ pub trait HybridSystem {
     /// step) and as the denominator of the saltation matrix.
     fn event_rates(&self, _t: f64, _x: &[f64], _dx: &[f64], _dg: &mut [f64]) {}
 
+    /// The event functions and their rates in one call: `g` as
+    /// [`events`](HybridSystem::events) writes it, `dg` as
+    /// [`event_rates`](HybridSystem::event_rates) does (on a `dg` the caller has zeroed).
+    ///
+    /// The integrator calls it at every step end. The default calls the two in turn; a
+    /// system that gets the values as a by-product of the rates (dual numbers, say) can
+    /// override it to do one pass, with `g` equal to what `events` gives.
+    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        self.events(t, x, g);
+        self.event_rates(t, x, dx, dg);
+    }
+
     /// Which crossings of event function `i` count.
     fn direction(&self, _i: usize) -> Direction {
         Direction::Either

@@ -200,6 +200,11 @@ impl<S: TangentSystem> HybridSystem for Variational<S> {
         self.inner.event_rates(t, &z[..self.n], &dz[..self.n], dg);
     }
 
+    fn events_and_rates(&self, t: f64, z: &[f64], dz: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        self.inner
+            .events_and_rates(t, &z[..self.n], &dz[..self.n], g, dg);
+    }
+
     fn switches(&self, i: usize) -> bool {
         self.inner.switches(i)
     }

@@ -213,6 +213,19 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
             .event_functions(&xd[..n], &self.modes, |i, v: Dual<f64>| dg[i] = v.du);
     }
 
+    /// One pass over the event functions in dual numbers: the values are their real
+    /// parts, the same operations as [`events`](HybridSystem::events) performs.
+    fn events_and_rates(&self, _t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        let n = self.rotor.dim();
+        let mut xd = [Dual::new(0.0, 0.0); MAX_DIM];
+        seed(x, dx, &mut xd[..n]);
+        self.rotor
+            .event_functions(&xd[..n], &self.modes, |i, v: Dual<f64>| {
+                g[i] = v.re;
+                dg[i] = v.du;
+            });
+    }
+
     fn direction(&self, i: usize) -> Direction {
         let closed = self.modes[i / 3].is_closed();
         match (i % 3, closed) {

@@ -168,6 +168,7 @@ struct Recording {
     rhs_calls: Cell<u64>,
     event_calls: Cell<u64>,
     rate_calls: Cell<u64>,
+    both_calls: Cell<u64>,
     rhs_visits: RefCell<Vec<Visit>>,
     event_visits: RefCell<Vec<Visit>>,
 }
@@ -210,6 +211,12 @@ impl HybridSystem for Recording {
         let v = self.visit(x, Some(dx));
         self.event_visits.borrow_mut().push(v);
     }
+    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        self.inner.events_and_rates(t, x, dx, g, dg);
+        self.both_calls.set(self.both_calls.get() + 1);
+        let v = self.visit(x, Some(dx));
+        self.event_visits.borrow_mut().push(v);
+    }
     fn direction(&self, i: usize) -> Direction {
         self.inner.direction(i)
     }
@@ -246,6 +253,7 @@ struct Census {
     stats: Stats,
     event_calls: u64,
     rate_calls: u64,
+    both_calls: u64,
     rhs_samples: Samples,
     event_samples: Samples,
 }
@@ -281,6 +289,7 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         rhs_calls: Cell::new(0),
         event_calls: Cell::new(0),
         rate_calls: Cell::new(0),
+        both_calls: Cell::new(0),
         rhs_visits: RefCell::new(Vec::new()),
         event_visits: RefCell::new(Vec::new()),
     };
@@ -303,6 +312,7 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         stats,
         event_calls: rec.event_calls.get(),
         rate_calls: rec.rate_calls.get(),
+        both_calls: rec.both_calls.get(),
         rhs_samples: chunks(rec.rhs_visits.into_inner(), nc),
         event_samples: chunks(rec.event_visits.into_inner(), nc),
     })
@@ -338,6 +348,7 @@ struct UnitCosts {
     rhs_ns: f64,
     events_ns: f64,
     rates_ns: f64,
+    both_ns: f64,
 }
 
 fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
@@ -378,10 +389,23 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
         );
         black_box(&g);
     });
+    let mut dg = vec![0.0; sys.n_events()];
+    let both_ns = ns_per_call(es.len(), budget, |i| {
+        set(&mut sys, i);
+        sys.events_and_rates(
+            0.0,
+            black_box(&es.x[i][..]),
+            black_box(&es.dx[i][..]),
+            &mut g,
+            &mut dg,
+        );
+        black_box((&g, &dg));
+    });
     UnitCosts {
         rhs_ns,
         events_ns,
         rates_ns,
+        both_ns,
     }
 }
 
@@ -657,7 +681,10 @@ fn main() -> Result<()> {
     let u = unit_costs(&p, &c, budget);
     let s = ours.stats;
     let rhs_cost = s.rhs_evals as f64 * u.rhs_ns * 1e-9;
-    let ev_cost = (c.event_calls as f64 * u.events_ns + c.rate_calls as f64 * u.rates_ns) * 1e-9;
+    let ev_cost = (c.event_calls as f64 * u.events_ns
+        + c.rate_calls as f64 * u.rates_ns
+        + c.both_calls as f64 * u.both_ns)
+        * 1e-9;
     let log = &ours.log;
     println!(
         "== ours: DOP853 rtol {rtol:e} atol {atol:e}, r = {R_MAIN}, tau = 0..{T_MAIN}, event log on"
@@ -684,8 +711,8 @@ fn main() -> Result<()> {
         log.count(EventKind::ForcePeak)
     );
     println!(
-        "  event-function evaluations {:>12}   (Stats.event_evals; calls: {} events + {} event_rates)",
-        s.event_evals, c.event_calls, c.rate_calls
+        "  event-function evaluations {:>12}   (Stats.event_evals; calls: {} events + {} event_rates + {} events_and_rates)",
+        s.event_evals, c.event_calls, c.rate_calls, c.both_calls
     );
     println!(
         "  ns per rhs evaluation      {:>12.1}   alone, on {} visited states with their modes",
@@ -697,9 +724,10 @@ fn main() -> Result<()> {
         mode_mix(&c.rhs_samples)
     );
     println!(
-        "  ns per events / event_rates call {:>6.1} / {:.1}   alone, on {} visited states",
+        "  ns per events / event_rates / events_and_rates call {:.1} / {:.1} / {:.1}   alone, on {} visited states",
         u.events_ns,
         u.rates_ns,
+        u.both_ns,
         c.event_samples.len()
     );
     println!(

@@ -90,6 +90,21 @@ impl Probe {
         self.evals += 1;
         self.r[i]
     }
+
+    /// The event functions (into `g`) and their rates (into `self.r`) at time `t`.
+    fn values_and_rates_at<S: HybridSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseOutput,
+        t: f64,
+        g: &mut [f64],
+    ) {
+        dense.eval_unchecked(t, &mut self.x);
+        dense.eval_derivative_unchecked(t, &mut self.dx);
+        self.r.fill(0.0);
+        sys.events_and_rates(t, &self.x, &self.dx, g, &mut self.r);
+        self.evals += 1;
+    }
 }
 
 /// Screen for an extremum of `g` inside `[a, a + h]`: whether the cubic Hermite
@@ -98,6 +113,7 @@ impl Probe {
 /// `O(h^4 max|g^(4)|)`, is far below that margin on any step the error control accepts,
 /// so such a step holds no root; near zero (grazing) the screen fails and the extremum is
 /// located.
+#[inline]
 fn hermite_keeps_sign(ga: f64, ra: f64, gb: f64, rb: f64, h: f64) -> bool {
     CubicHermite::new(ga, ra, gb, rb, h).keeps_sign()
 }
@@ -180,10 +196,10 @@ impl EventScanner {
         self.t1 = t1;
         self.g_nodes[..n_ev].copy_from_slice(g_start);
         let end = last * n_ev..(last + 1) * n_ev;
-        sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
-        self.probe.evals += 1;
-        self.g_end.copy_from_slice(&self.g_nodes[end.clone()]);
         if !hidden {
+            sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
+            self.probe.evals += 1;
+            self.g_end.copy_from_slice(&self.g_nodes[end]);
             return (0..n_ev).all(|i| !sys.direction(i).accepts(self.g_nodes[i], self.g_end[i]));
         }
         if !self.rates_valid {
@@ -194,10 +210,12 @@ impl EventScanner {
         } else {
             self.r_nodes[..n_ev].copy_from_slice(&self.r_end);
         }
+        // Values and rates at the end in one call (counted as the two it stands for).
         let r = &mut self.r_nodes[end.clone()];
         r.fill(0.0);
-        sys.event_rates(t1, x_end, f_end, r);
-        self.probe.evals += 1;
+        sys.events_and_rates(t1, x_end, f_end, &mut self.g_nodes[end.clone()], r);
+        self.probe.evals += 2;
+        self.g_end.copy_from_slice(&self.g_nodes[end.clone()]);
         self.r_end.copy_from_slice(&self.r_nodes[end]);
         self.rates_valid = true;
         (0..n_ev).all(|i| {
@@ -228,8 +246,8 @@ impl EventScanner {
                 let range = node * n_ev..(node + 1) * n_ev;
                 let t = t0 + (t1 - t0) * (node as f64 / self.n_sub as f64);
                 self.t_nodes[node] = t;
-                self.probe.rate_at(sys, dense, t, 0);
-                sys.events(t, &self.probe.x, &mut self.g_nodes[range.clone()]);
+                self.probe
+                    .values_and_rates_at(sys, dense, t, &mut self.g_nodes[range.clone()]);
                 self.r_nodes[range].copy_from_slice(&self.probe.r);
             }
             self.n_sub

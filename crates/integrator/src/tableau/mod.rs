@@ -230,38 +230,58 @@ impl DenseOutput {
     }
 
     /// State at `t` without range check (the polynomial extrapolates outside).
+    ///
+    /// Nested evaluation, term by term over blocks of components (each component sees the
+    /// same operations in the same order as the nested form reads).
     pub(crate) fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
+        const B: usize = 8;
         let n = self.dim;
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let mut v = 0.0;
+        for (b, out) in out[..n].chunks_mut(B).enumerate() {
+            let (lo, len) = (b * B, out.len());
+            let mut v = [0.0; B];
             for j in (0..self.n_terms).rev() {
-                v += self.coef[j * n + i];
-                v *= if j % 2 == 0 { s } else { s1 };
+                let f = if j % 2 == 0 { s } else { s1 };
+                let c = &self.coef[j * n + lo..j * n + lo + len];
+                for (vi, &ci) in v.iter_mut().zip(c) {
+                    *vi = (*vi + ci) * f;
+                }
             }
-            *o = self.y_old[i] + v;
+            for ((o, &vi), &y) in out.iter_mut().zip(&v).zip(&self.y_old[lo..lo + len]) {
+                *o = y + vi;
+            }
         }
     }
 
     /// Time derivative at `t` without range check.
     pub(crate) fn eval_derivative_unchecked(&self, t: f64, out: &mut [f64]) {
+        const B: usize = 8;
         let n = self.dim;
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let (mut v, mut dv) = (0.0, 0.0);
+        for (b, out) in out[..n].chunks_mut(B).enumerate() {
+            let (lo, len) = (b * B, out.len());
+            let (mut v, mut dv) = ([0.0; B], [0.0; B]);
             for j in (0..self.n_terms).rev() {
-                v += self.coef[j * n + i];
+                let c = &self.coef[j * n + lo..j * n + lo + len];
                 if j % 2 == 0 {
-                    dv = dv * s + v;
-                    v *= s;
+                    for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
+                        *vi += ci;
+                        *dvi = *dvi * s + *vi;
+                        *vi *= s;
+                    }
                 } else {
-                    dv = dv * s1 - v;
-                    v *= s1;
+                    for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
+                        *vi += ci;
+                        *dvi = *dvi * s1 - *vi;
+                        *vi *= s1;
+                    }
                 }
             }
-            *o = dv / self.h;
+            for (o, &dvi) in out.iter_mut().zip(&dv) {
+                *o = dvi / self.h;
+            }
         }
     }
 }
