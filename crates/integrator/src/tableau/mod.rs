@@ -21,6 +21,7 @@ pub use dop853::DOP853;
 pub use dopri5::DOPRI5;
 
 use crate::error::Error;
+use crate::stepper::Stepper;
 
 /// The embedded error estimator of a [`Tableau`].
 #[derive(Debug)]
@@ -134,22 +135,18 @@ impl DenseOutput {
         }
     }
 
-    /// Fills the continuous extension from the stages of the step `[t_old, t_old + h]`.
-    pub(crate) fn build(
-        &mut self,
-        tab: &Tableau,
-        t_old: f64,
-        h: f64,
-        y_old: &[f64],
-        y_new: &[f64],
-        k: &[Vec<f64>],
-    ) {
+    /// Fills the continuous extension from the stages of the step `[t_old, t_old + h]`
+    /// held in `stepper`.
+    pub(crate) fn build(&mut self, stepper: &Stepper, t_old: f64, h: f64) {
         let n = self.dim;
+        let tab = stepper.tab;
         self.t_old = t_old;
         self.h = h;
         self.t_end = t_old + h;
+        let y_old = &stepper.y_chunks().as_flattened()[..n];
+        let y_new = stepper.y_new();
         self.y_old.copy_from_slice(y_old);
-        let (f0, f1) = (&k[0], &k[tab.n_main]);
+        let (f0, f1) = (stepper.k(0), stepper.k(tab.n_main));
         let (c01, rest) = self.coef.split_at_mut(3 * n);
         for i in 0..n {
             let dy = y_new[i] - y_old[i];
@@ -163,7 +160,7 @@ impl DenseOutput {
             out.fill(0.0);
             for (j, &d) in row.iter().enumerate() {
                 if d != 0.0 {
-                    let kj = &k[j];
+                    let kj = stepper.k(j);
                     for i in 0..n {
                         out[i] += d * kj[i];
                     }
@@ -233,38 +230,58 @@ impl DenseOutput {
     }
 
     /// State at `t` without range check (the polynomial extrapolates outside).
+    ///
+    /// Nested evaluation, term by term over blocks of components (each component sees the
+    /// same operations in the same order as the nested form reads).
     pub(crate) fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
+        const B: usize = 8;
         let n = self.dim;
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let mut v = 0.0;
+        for (b, out) in out[..n].chunks_mut(B).enumerate() {
+            let (lo, len) = (b * B, out.len());
+            let mut v = [0.0; B];
             for j in (0..self.n_terms).rev() {
-                v += self.coef[j * n + i];
-                v *= if j % 2 == 0 { s } else { s1 };
+                let f = if j % 2 == 0 { s } else { s1 };
+                let c = &self.coef[j * n + lo..j * n + lo + len];
+                for (vi, &ci) in v.iter_mut().zip(c) {
+                    *vi = (*vi + ci) * f;
+                }
             }
-            *o = self.y_old[i] + v;
+            for ((o, &vi), &y) in out.iter_mut().zip(&v).zip(&self.y_old[lo..lo + len]) {
+                *o = y + vi;
+            }
         }
     }
 
     /// Time derivative at `t` without range check.
     pub(crate) fn eval_derivative_unchecked(&self, t: f64, out: &mut [f64]) {
+        const B: usize = 8;
         let n = self.dim;
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let (mut v, mut dv) = (0.0, 0.0);
+        for (b, out) in out[..n].chunks_mut(B).enumerate() {
+            let (lo, len) = (b * B, out.len());
+            let (mut v, mut dv) = ([0.0; B], [0.0; B]);
             for j in (0..self.n_terms).rev() {
-                v += self.coef[j * n + i];
+                let c = &self.coef[j * n + lo..j * n + lo + len];
                 if j % 2 == 0 {
-                    dv = dv * s + v;
-                    v *= s;
+                    for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
+                        *vi += ci;
+                        *dvi = *dvi * s + *vi;
+                        *vi *= s;
+                    }
                 } else {
-                    dv = dv * s1 - v;
-                    v *= s1;
+                    for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
+                        *vi += ci;
+                        *dvi = *dvi * s1 - *vi;
+                        *vi *= s1;
+                    }
                 }
             }
-            *o = dv / self.h;
+            for (o, &dvi) in out.iter_mut().zip(&dv) {
+                *o = dvi / self.h;
+            }
         }
     }
 }
