@@ -99,7 +99,9 @@ pub struct WindowStats {
 }
 
 impl WindowStats {
-    fn agrees(&self, o: &WindowStats, c: &SteadyCriteria) -> bool {
+    /// Whether this window (the newer) and `o` (the one before) agree by the criteria
+    /// `c` (see the module docs): the transient is over once they do.
+    pub fn agrees(&self, o: &WindowStats, c: &SteadyCriteria) -> bool {
         let speed = (self.mean_speed - o.mean_speed).abs()
             <= c.speed_tol * self.mean_speed.abs().max(o.mean_speed.abs()).max(0.1);
         let nmax = self.impacts.max(o.impacts);
