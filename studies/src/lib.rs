@@ -13,6 +13,7 @@ pub mod fig3;
 pub mod fig6;
 pub mod output;
 pub mod regime;
+pub mod regimes;
 pub mod run;
 pub mod steady;
 pub mod sweep;

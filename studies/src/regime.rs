@@ -162,6 +162,14 @@ pub fn end_of_transient(
         dense_output: false,
         ..s.integrator()
     };
+    // Under a steady transient, integrate window by window as `steady_run` does, so that
+    // with the same settings the steps, and so the state at `t_s`, are the steady run's
+    // (one integration straight to `t_s` takes other steps, and on a chaotic transient
+    // ends elsewhere).
+    let stride = match &s.transient {
+        Transient::Steady(c) => c.window,
+        Transient::Fixed(_) => f64::INFINITY,
+    };
     let (t_s, settled) = match &s.transient {
         Transient::Fixed(t) => {
             anyhow::ensure!(
@@ -176,8 +184,13 @@ pub fn end_of_transient(
         }
     };
     let mut it = rotor_integrator(p, s.method, settings).context("setting up the integrator")?;
-    if let IntegrateOutcome::Terminated { t } = it.integrate(t_s, &mut ())? {
-        anyhow::bail!("integration stopped at tau = {t} before the end of the transient {t_s}");
+    while it.t() < t_s {
+        let t_next = (it.t() + stride).min(t_s);
+        if let IntegrateOutcome::Terminated { t } = it.integrate(t_next, &mut ())? {
+            anyhow::bail!(
+                "integration stopped at tau = {t} before the end of the transient {t_s}"
+            );
+        }
     }
     Ok((it.t(), it.state().to_vec(), it.system().clone(), settled))
 }

@@ -127,6 +127,24 @@
 //! | `fig5`: `/<run>/impact_points` | f64 | `[m, 2]` | `eps` | disk centre at each contact onset of the steady part |
 //! | `fig5`: `/<run>/contacts_hit` | i64 | `[k]` | `1` | contacts touched in the steady part (pins `0..n_pins-1`, ring `-1`) |
 //! | `fig4`, `fig5`: `/bearing/curve_<j>` | f64 | `[n, 2]` | `eps` | disk-centre workspace: curve 0 the ring `\|B\| = R0`, then pin `j-1`'s contact arc `\|P - B\| = rho` |
+//! | `basins`: `/basins/<x>`, `/basins/<y>` (`x`, `y` the axes' keys, default `u0`, `v0`; group attributes `x_axis`, `y_axis`) | f64 | `[nx]`, `[ny]` | `eps` (or `eps omega`) | initial coordinates of the grid's columns and rows (cell centres) |
+//! | `basins`: `/basins/labels` | i64 | `[ny, nx]` | `1` | attractor of each initial condition (index into `/attractors`); `-1` unresolved or failed |
+//! | `basins`: `/basins/status` | i64 | `[ny, nx]` | `1` | enum `2=cycled,1=steady,0=unresolved,-1=failed`: how each run's attractor was identified |
+//! | `basins`: `/basins/{t_end,mean_speed,impacts_per_revolution}` | f64 | `[ny, nx]` | `1/omega`, `omega`, `1` | time the run stopped; mean speed and contact onsets per revolution on its attractor |
+//! | `basins`: `/basins/fractions`, `/basins/counts` | f64, i64 | `[n_attractors]` | `1` | basin fraction and cell count of each attractor |
+//! | `basins`: `/basins` attrs `entropy`, `boundary_entropy`, `unresolved_fraction`, `torque_ratio`, `box_size` | f64, i64 | | `1` | basin entropy `S_b`, boundary basin entropy `S_bb` (boxes of `box_size^2` cells), unresolved fraction, the torque of the grid |
+//! | `basins`: `/attractors/<i>/section_points` | f64 | `[m, 5]` | `eps`, `eps omega`, `eps`, `eps omega`, `omega` | the attractor on `phi = 0 mod 2 pi` (rising): `(u, u', v, v', phi')`, its cycle or the tail of its first run; group attributes `impacts_per_revolution`, `mean_speed`, `period` (0 none), `contacts`, `max_radius`, `fraction`, `label` |
+//! | `basins`: `/continued/{torque_ratio,gap}/values` (group attributes `parameter`, `grid`) | f64 | `[n]` | `Ta` or `eps` | values of the continued parameter (`torque_ratio`; `lp` or `R0`) |
+//! | `basins`: `/continued/{torque_ratio,gap}/{fractions,mean_speed,impacts_per_revolution}` | f64 | `[n, k]` | `1`, `omega`, `1` | per value, each attractor's basin fraction, mean speed and impacts per revolution (canonical order, NaN padding) |
+//! | `basins`: `/continued/{torque_ratio,gap}/{unresolved,entropy,boundary_entropy}` | f64 | `[n]` | `1` | unresolved fraction, `S_b`, `S_bb` at each value |
+//! | `basins`: root `attractor_criterion` | string attr | | | how runs stop and how attractors are matched |
+//! | `regimes`: `/regimes/torque_ratio`, `/regimes/gap` (attribute `parameter`: `lp` or `R0`) | f64 | `[nr]`, `[ng]` | `Ta`, `eps` | the map's axes |
+//! | `regimes`: `/regimes/{impacts_per_revolution,mean_speed}` | f64 | `[ng, nr]` | `1`, `omega` | impacts per revolution and mean speed of each cell's steady part |
+//! | `regimes`: `/regimes/regime` | i64 | `[ng, nr]` | `1` | enum `-1=failed,0=undetermined,1=periodic,2=quasi_periodic,3=chaotic`, as `fig3 --regimes` |
+//! | `regimes`: `/regimes/{period,status}` | i64 | `[ng, nr]` | `1` | period on the section (0 none); steady run `1=settled,0=not_settled,-1=failed` |
+//! | `regimes`: `/regimes/{largest_exponent,zero_one_k}` | f64 | `[ng, nr]` | `omega`, `1` | largest Lyapunov exponent (with saltation); 0-1 test `K` |
+//! | `regimes`: `/regimes/max_multiplier` | f64 | `[ng, nr]` | `1` | largest Floquet multiplier modulus of `P^k` (periodic(k); `k = 1` for a contact-free steady part); NaN otherwise or if the shooting failed |
+//! | `regimes`: `/regimes/{window_events,settle_time}` | f64 | `[ng, nr]` | `1`, `1/omega` | switching events in the Lyapunov window; end of the transient |
 
 use crate::error::{Result, StoreError};
 

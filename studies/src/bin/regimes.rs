@@ -1,0 +1,194 @@
+//! `regimes`: a map of the steady regimes over the torque ratio and the gap: impacts per
+//! revolution, regime (as `fig3 --regimes`), mean speed, largest Lyapunov exponent and,
+//! for periodic cells, the largest Floquet multiplier.
+//!
+//! ```text
+//! cargo run --release -p studies --bin regimes -- [--torque-range 1:30] [--n-torque 60] \
+//!     [--gap-param lp|R0] [--gap-range 1.0:2.1] [--n-gap 12] [--quick] \
+//!     [--params FILE] [--set key=value ...] [--threads N] [--out data/out/regimes.h5]
+//! ```
+//!
+//! Writes `regimes.h5` (datasets documented in `store::schema`) and `regimes.png`/`.svg`
+//! beside it. An interrupted run resumes from its journal (`regimes.h5.journal`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use plot::{Figure, LegendPosition, Panel, Scatter};
+use studies::basins::GapParam;
+use studies::cli::{CommonArgs, output_path, parse_range};
+use studies::regimes::{self, RegimeMap, RegimeMapConfig};
+use studies::run::SolverArgs;
+
+/// Regime map over T/Ta and the gap, each cell a run from rest to its steady regime.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Torque-ratio range `lo:hi`.
+    #[arg(long, default_value = "1:30")]
+    torque_range: String,
+    /// Number of torque values.
+    #[arg(long, default_value_t = 60)]
+    n_torque: usize,
+    /// The gap parameter: the pin length `lp` or the clearance `R0`.
+    #[arg(long, value_enum, default_value_t = GapParam::Lp)]
+    gap_param: GapParam,
+    /// Gap range `lo:hi` (default for lp 1.0:2.1 around the paper's 1.56; for R0
+    /// 3.9:5.0 around 4.47).
+    #[arg(long)]
+    gap_range: Option<String>,
+    /// Number of gap values.
+    #[arg(long, default_value_t = 12)]
+    n_gap: usize,
+    /// A coarse grid (6 x 2) for checks; overrides --n-torque and --n-gap.
+    #[arg(long)]
+    quick: bool,
+    /// Output file (default data/out/regimes.h5).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Discard a journal left by an interrupted run instead of resuming it.
+    #[arg(long)]
+    fresh: bool,
+    /// Do not draw the figure.
+    #[arg(long)]
+    no_plot: bool,
+    /// No progress bar.
+    #[arg(long)]
+    no_progress: bool,
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    cli.common.init_threads()?;
+    let loaded = cli.common.load_params()?;
+    let torque = parse_range(&cli.torque_range).context("--torque-range")?;
+    let gap = match (&cli.gap_range, cli.gap_param) {
+        (Some(s), _) => parse_range(s).context("--gap-range")?,
+        (None, GapParam::Lp) => (1.0, 2.1),
+        (None, GapParam::R0) => (3.9, 5.0),
+    };
+    let (nr, ng) = if cli.quick {
+        (6, 2)
+    } else {
+        (cli.n_torque, cli.n_gap)
+    };
+    let path = output_path(cli.out.as_deref(), "regimes")?;
+    let cfg = RegimeMapConfig {
+        torque,
+        n_torque: nr,
+        gap_param: cli.gap_param,
+        gap,
+        n_gap: ng,
+        method: cli.solver.method.into(),
+        settings: cli.solver.settings_or(regimes::DEFAULT_RTOL)?,
+        criteria: Default::default(),
+    };
+    let start = std::time::Instant::now();
+    let map = regimes::run(&loaded, &cfg, &path, cli.fresh, !cli.no_progress)?;
+    let wall = start.elapsed().as_secs_f64();
+    let written = regimes::write(&path, &loaded, &cfg, &map)?;
+    studies::sweep::finish(&cfg.spec(&loaded, &path, false))?;
+    if !cli.no_plot {
+        let stem = written.with_extension("");
+        draw(&map, &cfg, &stem).with_context(|| format!("drawing {}", stem.display()))?;
+    }
+    let mut counts = [0usize; 5];
+    for c in &map.cells {
+        counts[(c.regime + 1).clamp(0, 4) as usize] += 1;
+    }
+    let free_chaotic = map
+        .cells
+        .iter()
+        .filter(|c| c.regime == 3 && c.impacts_per_revolution == 0.0)
+        .count();
+    println!(
+        "regimes: {nr} x {ng} cells (T/Ta x {}) in {wall:.1} s: {} periodic, {} quasi-periodic, {} chaotic ({} of them contact-free in the steady part), {} undetermined, {} failed -> {}",
+        cli.gap_param.key(),
+        counts[2],
+        counts[3],
+        counts[4],
+        free_chaotic,
+        counts[1],
+        counts[0],
+        written.display()
+    );
+    Ok(())
+}
+
+fn draw(m: &RegimeMap, c: &RegimeMapConfig, stem: &Path) -> Result<()> {
+    let (nr, ng) = (m.torques.len(), m.gaps.len());
+    let pts: Vec<(f64, f64)> = (0..nr * ng)
+        .map(|k| (m.torques[k % nr], m.gaps[k / nr]))
+        .collect();
+    let dx = (c.torque.1 - c.torque.0) / (nr.max(2) - 1) as f64;
+    let dy = (c.gap.1 - c.gap.0) / (ng.max(2) - 1) as f64;
+    let size = (900.0 / nr as f64).min(600.0 / ng as f64) * 1.1;
+    let base = |title: &str| {
+        Panel::new()
+            .title(title.to_string())
+            .x_label("torque ratio T/Ta")
+            .y_label(c.gap_param.key())
+            .x_range(c.torque.0 - dx / 2.0, c.torque.1 + dx / 2.0)
+            .y_range(c.gap.0 - dy / 2.0, c.gap.1 + dy / 2.0)
+            .legend(LegendPosition::TopRight)
+    };
+    let regime: Vec<u16> = m
+        .cells
+        .iter()
+        .map(|c| if c.regime < 0 { 4 } else { c.regime as u16 })
+        .collect();
+    let labels: Vec<String> = studies::fig3::REGIME_LABELS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let bins = [
+        "no impacts",
+        "(0, 1] impacts/rev",
+        "(1, 2]",
+        "(2, 4]",
+        "(4, 8]",
+        "> 8",
+        "run failed",
+    ];
+    let ipr: Vec<u16> = m
+        .cells
+        .iter()
+        .map(|c| {
+            let n = c.impacts_per_revolution;
+            if !n.is_finite() {
+                6
+            } else if n == 0.0 {
+                0
+            } else if n <= 1.0 {
+                1
+            } else if n <= 2.0 {
+                2
+            } else if n <= 4.0 {
+                3
+            } else if n <= 8.0 {
+                4
+            } else {
+                5
+            }
+        })
+        .collect();
+    let mut fig = Figure::new(1400, 1500).grid(2, 1);
+    fig.push(
+        base("Regime of the steady part, each run from rest")
+            .scatter(Scatter::new(pts.clone()).categories(regime, labels).size(size)),
+    );
+    fig.push(
+        base("Impacts per revolution of the steady part").scatter(
+            Scatter::new(pts)
+                .categories(ipr, bins.iter().map(|s| s.to_string()).collect())
+                .size(size),
+        ),
+    );
+    fig.save(stem)?;
+    Ok(())
+}
