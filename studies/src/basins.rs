@@ -22,17 +22,13 @@
 //!   integration failed (label `-1`).
 //!
 //! Two runs are on the same attractor when both touch the bearing in their steady part
-//! or neither does, their mean speeds agree within `speed_tol max(|s|, 0.1)`, and their
-//! section points agree: with `d(A, B)` the mean over the points of `A` of the distance
-//! (max norm) to the nearest point of `B`,
-//!
-//! ```text
-//!     max(d(A, B), d(B, A)) <= match_tol + 2 max(spread_A, spread_B),
-//! ```
-//!
-//! the *spread* of a cycle being zero and that of a tail the mean distance of its points
-//! to their nearest other point (two samplings of one quasi-periodic or chaotic set are
-//! as far apart as the points of one of them). Attractors are collected in grid index
+//! or neither does, their mean speeds agree within `speed_tol max(|s|, 0.1)`, impacting
+//! ones have impacts per revolution within [`IMPACT_TOL`] (relative), and their section
+//! points agree: two cycles have the same period and a point within `match_tol` (max
+//! norm) of each other; otherwise (a tail: quasi-periodic, chaotic, or a slow approach
+//! not yet cycled) the centroid of each set lies in the other's bounding box widened by
+//! `match_tol` (two samplings of one set overlap, while a few dozen points of a chaotic
+//! set are too few for a point-by-point match). Attractors are collected in grid index
 //! order (each run is compared with the first run of every attractor found so far) and
 //! labelled in the order of a canonical key (mean speed, then the least section point),
 //! so labels depend on the grid, never on the thread count or completion order.
@@ -163,10 +159,7 @@ impl GridSpec {
     /// The cell centre of index `k = row * nx + col`.
     pub fn point(&self, k: usize) -> (f64, f64) {
         let (row, col) = (k / self.nx, k % self.nx);
-        (
-            centre(self.x, self.nx, col),
-            centre(self.y, self.ny, row),
-        )
+        (centre(self.x, self.nx, col), centre(self.y, self.ny, row))
     }
 
     /// The parameters of cell `k`: `p` with the two coordinates set.
@@ -272,10 +265,7 @@ impl AttractorCriteria {
             ("match_tol", self.match_tol),
             ("speed_tol", self.speed_tol),
         ] {
-            anyhow::ensure!(
-                v.is_finite() && v > 0.0,
-                "{name} must be positive, got {v}"
-            );
+            anyhow::ensure!(v.is_finite() && v > 0.0, "{name} must be positive, got {v}");
         }
         anyhow::ensure!(
             self.box_size >= 1,
@@ -335,7 +325,8 @@ pub struct Endpoint {
     pub contacts: i64,
     /// Largest `|B|` over the same part (sampled at step ends and events).
     pub max_radius: f64,
-    /// Spread of the points (see the module docs): zero for a cycle.
+    /// Spread of the points: the mean distance of each to its nearest other point (zero
+    /// for a cycle).
     pub spread: f64,
     /// The attractor's section points `(u, u', v, v', phi')` (the cycle from its least
     /// point, or the tail in time order).
@@ -530,17 +521,6 @@ fn lex(a: &[f64], b: &[f64]) -> Ordering {
     Ordering::Equal
 }
 
-/// Mean over `a` of the distance to the nearest point of `b`.
-fn mean_nearest(a: &[[f64; POINT_DIM]], b: &[[f64; POINT_DIM]]) -> f64 {
-    if a.is_empty() || b.is_empty() {
-        return f64::INFINITY;
-    }
-    a.iter()
-        .map(|p| b.iter().map(|q| dist(p, q)).fold(f64::INFINITY, f64::min))
-        .sum::<f64>()
-        / a.len() as f64
-}
-
 /// Mean distance of each point to its nearest other point (0 with fewer than 2).
 fn spread(a: &[[f64; POINT_DIM]]) -> f64 {
     if a.len() < 2 {
@@ -582,7 +562,7 @@ fn cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> Option<usize> {
 fn least_period(cyc: &[[f64; POINT_DIM]], tol: f64) -> usize {
     let k = cyc.len();
     (1..k)
-        .filter(|d| k % d == 0)
+        .filter(|&d| k.is_multiple_of(d))
         .find(|&d| (0..k).all(|j| dist(&cyc[(j + d) % k], &cyc[j]) <= tol))
         .unwrap_or(k)
 }
@@ -659,7 +639,10 @@ pub fn endpoint(
         watch.radius.retain(|(tt, _)| *tt >= keep_from);
         if t >= s.min_time {
             let from = *first_after_min.get_or_insert(
-                times.iter().position(|&tt| tt >= s.min_time).unwrap_or(times.len()),
+                times
+                    .iter()
+                    .position(|&tt| tt >= s.min_time)
+                    .unwrap_or(times.len()),
             );
             if let Some(k) = cycle(&points[from..], c) {
                 let n = points.len();
@@ -669,9 +652,7 @@ pub fn endpoint(
                 let (imp, bits, r) = watch.over(ta, tb);
                 let revs = span as f64;
                 let cyc = &points[n - k..];
-                let start = (0..k)
-                    .min_by(|&a, &b| lex(&cyc[a], &cyc[b]))
-                    .unwrap_or(0);
+                let start = (0..k).min_by(|&a, &b| lex(&cyc[a], &cyc[b])).unwrap_or(0);
                 return Ok(Endpoint {
                     status: PointStatus::Cycled,
                     t_end: t,
@@ -702,8 +683,14 @@ pub fn endpoint(
                 // The tail must confirm the windows that ended the transient: if its
                 // mean speed left theirs, the transient goes on.
                 let w = windows.last().map_or(e.mean_speed, |w| w.mean_speed);
-                let confirmed =
-                    (e.mean_speed - w).abs() <= c.speed_tol * e.mean_speed.abs().max(w.abs()).max(0.1);
+                let confirmed = (e.mean_speed - w).abs()
+                    <= c.speed_tol * e.mean_speed.abs().max(w.abs()).max(0.1);
+                if tail < 2 {
+                    return Ok(Endpoint {
+                        status: PointStatus::Unresolved,
+                        ..e
+                    });
+                }
                 if confirmed || t >= s.max_time {
                     return Ok(e);
                 }
@@ -776,14 +763,46 @@ pub fn same_attractor(a: &Endpoint, b: &Endpoint, c: &AttractorCriteria) -> bool
     if (a.mean_speed - b.mean_speed).abs() > c.speed_tol * s {
         return false;
     }
+    if a.touches() {
+        let (na, nb) = (a.impacts_per_revolution, b.impacts_per_revolution);
+        if (na - nb).abs() > IMPACT_TOL * na.max(nb) {
+            return false;
+        }
+    }
     match (a.points.is_empty(), b.points.is_empty()) {
         (true, true) => true,
-        (false, false) => {
-            let d = mean_nearest(&a.points, &b.points).max(mean_nearest(&b.points, &a.points));
-            d <= c.match_tol + 2.0 * a.spread.max(b.spread)
+        (false, false) if a.period > 0 && b.period > 0 => {
+            a.period == b.period
+                && a.points
+                    .iter()
+                    .any(|q| dist(q, &b.points[0]) <= c.match_tol)
         }
+        (false, false) => within_box(a, b, c.match_tol) && within_box(b, a, c.match_tol),
         _ => false,
     }
+}
+
+/// Relative tolerance on the impacts per revolution of two impacting attractors.
+pub const IMPACT_TOL: f64 = 0.25;
+
+/// Whether the centroid of `a`'s section points lies in the box of `b`'s, widened by
+/// `tol` on every side.
+fn within_box(a: &Endpoint, b: &Endpoint, tol: f64) -> bool {
+    let mut m = [0.0; POINT_DIM];
+    for p in &a.points {
+        for (x, v) in m.iter_mut().zip(p) {
+            *x += v / a.points.len() as f64;
+        }
+    }
+    (0..POINT_DIM).all(|i| {
+        let lo = b.points.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min);
+        let hi = b
+            .points
+            .iter()
+            .map(|p| p[i])
+            .fold(f64::NEG_INFINITY, f64::max);
+        m[i] >= lo - tol && m[i] <= hi + tol
+    })
 }
 
 /// Basins on one grid.
@@ -833,12 +852,12 @@ pub fn classify(grid: &GridSpec, endpoints: Vec<Endpoint>, c: &AttractorCriteria
     let mut order: Vec<usize> = (0..reps.len()).collect();
     order.sort_by(|&a, &b| {
         let (ea, eb) = (&endpoints[reps[a]], &endpoints[reps[b]]);
-        ea.mean_speed
-            .total_cmp(&eb.mean_speed)
-            .then_with(|| match (ea.points.first(), eb.points.first()) {
+        ea.mean_speed.total_cmp(&eb.mean_speed).then_with(|| {
+            match (ea.points.first(), eb.points.first()) {
                 (Some(p), Some(q)) => lex(p, q),
                 _ => Ordering::Equal,
-            })
+            }
+        })
     });
     let mut relabel = vec![0usize; reps.len()];
     for (new, &old) in order.iter().enumerate() {
@@ -1062,11 +1081,7 @@ impl BasinConfig {
         self.criteria.check()?;
         for c in &self.continuations {
             c.grid.check()?;
-            anyhow::ensure!(
-                c.steps >= 1,
-                "--steps must be at least 1, got {}",
-                c.steps
-            );
+            anyhow::ensure!(c.steps >= 1, "--steps must be at least 1, got {}", c.steps);
             for v in c.values() {
                 c.params_at(p, v)?;
             }
@@ -1167,7 +1182,14 @@ pub fn contacts_text(bits: i64) -> String {
     }
 }
 
-fn put(w: &mut store::FileWriter, name: &str, data: &[f64], shape: &[usize], unit: &str, desc: &str) -> Result<()> {
+fn put(
+    w: &mut store::FileWriter,
+    name: &str,
+    data: &[f64],
+    shape: &[usize],
+    unit: &str,
+    desc: &str,
+) -> Result<()> {
     w.write_f64(name, data, shape)?;
     w.set_unit(name, unit, desc)?;
     Ok(())
@@ -1176,24 +1198,74 @@ fn put(w: &mut store::FileWriter, name: &str, data: &[f64], shape: &[usize], uni
 fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {
     let (nx, ny) = (b.grid.nx, b.grid.ny);
     let (kx, ky) = (b.grid.x_axis.key(), b.grid.y_axis.key());
-    put(w, &format!("{g}/{kx}"), &b.grid.xs(), &[nx], "1", &format!("initial {kx} of the grid's columns (cell centres)"))?;
-    put(w, &format!("{g}/{ky}"), &b.grid.ys(), &[ny], "1", &format!("initial {ky} of the grid's rows (cell centres)"))?;
+    put(
+        w,
+        &format!("{g}/{kx}"),
+        &b.grid.xs(),
+        &[nx],
+        "1",
+        &format!("initial {kx} of the grid's columns (cell centres)"),
+    )?;
+    put(
+        w,
+        &format!("{g}/{ky}"),
+        &b.grid.ys(),
+        &[ny],
+        "1",
+        &format!("initial {ky} of the grid's rows (cell centres)"),
+    )?;
     w.set_attr(g, "x_axis", kx)?;
     w.set_attr(g, "y_axis", ky)?;
     w.write_i64(&format!("{g}/labels"), &b.labels, &[ny, nx])?;
     w.set_attr(&format!("{g}/labels"), "description", "attractor of each initial condition (row = y axis, column = x axis); -1 unresolved or failed")?;
     let status: Vec<i64> = b.endpoints.iter().map(|e| e.status as i64).collect();
     w.write_i64(&format!("{g}/status"), &status, &[ny, nx])?;
-    w.set_attr(&format!("{g}/status"), store::schema::ENUM_MAPPING_ATTR, STATUS_MAPPING)?;
+    w.set_attr(
+        &format!("{g}/status"),
+        store::schema::ENUM_MAPPING_ATTR,
+        STATUS_MAPPING,
+    )?;
     w.set_attr(&format!("{g}/status"), "description", "how each run ended: section points cycled, steady criterion met, neither by the time limit, integration failed")?;
     let col = |f: &dyn Fn(&Endpoint) -> f64| b.endpoints.iter().map(f).collect::<Vec<f64>>();
-    put(w, &format!("{g}/t_end"), &col(&|e| e.t_end), &[ny, nx], "1/omega", "time each run stopped (attractor identified)")?;
-    put(w, &format!("{g}/mean_speed"), &col(&|e| e.mean_speed), &[ny, nx], "omega", "mean speed of each run on its attractor")?;
-    put(w, &format!("{g}/impacts_per_revolution"), &col(&|e| e.impacts_per_revolution), &[ny, nx], "1", "contact onsets per revolution of each run on its attractor")?;
-    put(w, &format!("{g}/fractions"), &b.fractions, &[b.fractions.len()], "1", "fraction of the grid in each attractor's basin")?;
+    put(
+        w,
+        &format!("{g}/t_end"),
+        &col(&|e| e.t_end),
+        &[ny, nx],
+        "1/omega",
+        "time each run stopped (attractor identified)",
+    )?;
+    put(
+        w,
+        &format!("{g}/mean_speed"),
+        &col(&|e| e.mean_speed),
+        &[ny, nx],
+        "omega",
+        "mean speed of each run on its attractor",
+    )?;
+    put(
+        w,
+        &format!("{g}/impacts_per_revolution"),
+        &col(&|e| e.impacts_per_revolution),
+        &[ny, nx],
+        "1",
+        "contact onsets per revolution of each run on its attractor",
+    )?;
+    put(
+        w,
+        &format!("{g}/fractions"),
+        &b.fractions,
+        &[b.fractions.len()],
+        "1",
+        "fraction of the grid in each attractor's basin",
+    )?;
     let counts: Vec<i64> = b.counts.iter().map(|&c| c as i64).collect();
     w.write_i64(&format!("{g}/counts"), &counts, &[counts.len()])?;
-    w.set_attr(&format!("{g}/counts"), "description", "cells in each attractor's basin")?;
+    w.set_attr(
+        &format!("{g}/counts"),
+        "description",
+        "cells in each attractor's basin",
+    )?;
     w.set_attr(g, "entropy", b.entropy)?;
     w.set_attr(g, "boundary_entropy", b.boundary_entropy)?;
     w.set_attr(g, "unresolved_fraction", b.unresolved)?;
@@ -1201,7 +1273,12 @@ fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {
 }
 
 /// Writes the study to `path` (atomically) and returns the path written.
-pub fn write(path: &Path, loaded: &LoadedParams, cfg: &BasinConfig, s: &Study) -> Result<std::path::PathBuf> {
+pub fn write(
+    path: &Path,
+    loaded: &LoadedParams,
+    cfg: &BasinConfig,
+    s: &Study,
+) -> Result<std::path::PathBuf> {
     let mut w = crate::output::create(path, loaded, cfg.method, &cfg.settings)?;
     let b = &s.main;
     write_basins(&mut w, "/basins", b)?;
@@ -1210,7 +1287,14 @@ pub fn write(path: &Path, loaded: &LoadedParams, cfg: &BasinConfig, s: &Study) -
     for (i, a) in b.attractors.iter().enumerate() {
         let g = format!("/attractors/{i}");
         let flat: Vec<f64> = a.points.iter().flatten().copied().collect();
-        put(&mut w, &format!("{g}/section_points"), &flat, &[a.points.len(), POINT_DIM], "eps, eps omega, eps, eps omega, omega", "points (u, u', v, v', phi') of the attractor on phi = 0 mod 2 pi (rising): the cycle, or the tail of its first run")?;
+        put(
+            &mut w,
+            &format!("{g}/section_points"),
+            &flat,
+            &[a.points.len(), POINT_DIM],
+            "eps, eps omega, eps, eps omega, omega",
+            "points (u, u', v, v', phi') of the attractor on phi = 0 mod 2 pi (rising): the cycle, or the tail of its first run",
+        )?;
         w.set_attr(&g, "impacts_per_revolution", a.impacts_per_revolution)?;
         w.set_attr(&g, "mean_speed", a.mean_speed)?;
         w.set_attr(&g, "period", a.period as i64)?;
@@ -1225,27 +1309,101 @@ pub fn write(path: &Path, loaded: &LoadedParams, cfg: &BasinConfig, s: &Study) -
             Continued::Gap(_) => "/continued/gap".to_string(),
         };
         let n = c.values.len();
-        let k = c.basins.iter().map(|b| b.attractors.len()).max().unwrap_or(0).max(1);
-        put(&mut w, &format!("{g}/values"), &c.values, &[n], if c.spec.what == Continued::Torque { "Ta" } else { "eps" }, &format!("values of {} along the continuation", c.spec.key()))?;
+        let k = c
+            .basins
+            .iter()
+            .map(|b| b.attractors.len())
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        put(
+            &mut w,
+            &format!("{g}/values"),
+            &c.values,
+            &[n],
+            if c.spec.what == Continued::Torque {
+                "Ta"
+            } else {
+                "eps"
+            },
+            &format!("values of {} along the continuation", c.spec.key()),
+        )?;
         w.set_attr(&g, "parameter", c.spec.key())?;
-        w.set_attr(&g, "grid", format!("{} x {}", c.spec.grid.nx, c.spec.grid.ny))?;
+        w.set_attr(
+            &g,
+            "grid",
+            format!("{} x {}", c.spec.grid.nx, c.spec.grid.ny),
+        )?;
         let pad = |f: &dyn Fn(&Basins, usize) -> f64| -> Vec<f64> {
-            c.basins.iter().flat_map(|b| (0..k).map(move |j| if j < b.attractors.len() { f(b, j) } else { f64::NAN })).collect()
+            c.basins
+                .iter()
+                .flat_map(|b| {
+                    (0..k).map(move |j| {
+                        if j < b.attractors.len() {
+                            f(b, j)
+                        } else {
+                            f64::NAN
+                        }
+                    })
+                })
+                .collect()
         };
-        put(&mut w, &format!("{g}/fractions"), &pad(&|b, j| b.fractions[j]), &[n, k], "1", "basin fraction of each attractor at each value (attractors in canonical order; NaN padding)")?;
-        put(&mut w, &format!("{g}/mean_speed"), &pad(&|b, j| b.attractors[j].mean_speed), &[n, k], "omega", "mean speed of each attractor")?;
-        put(&mut w, &format!("{g}/impacts_per_revolution"), &pad(&|b, j| b.attractors[j].impacts_per_revolution), &[n, k], "1", "contact onsets per revolution of each attractor (0: contact-free)")?;
+        put(
+            &mut w,
+            &format!("{g}/fractions"),
+            &pad(&|b, j| b.fractions[j]),
+            &[n, k],
+            "1",
+            "basin fraction of each attractor at each value (attractors in canonical order; NaN padding)",
+        )?;
+        put(
+            &mut w,
+            &format!("{g}/mean_speed"),
+            &pad(&|b, j| b.attractors[j].mean_speed),
+            &[n, k],
+            "omega",
+            "mean speed of each attractor",
+        )?;
+        put(
+            &mut w,
+            &format!("{g}/impacts_per_revolution"),
+            &pad(&|b, j| b.attractors[j].impacts_per_revolution),
+            &[n, k],
+            "1",
+            "contact onsets per revolution of each attractor (0: contact-free)",
+        )?;
         let un: Vec<f64> = c.basins.iter().map(|b| b.unresolved).collect();
-        put(&mut w, &format!("{g}/unresolved"), &un, &[n], "1", "fraction of unresolved or failed runs")?;
+        put(
+            &mut w,
+            &format!("{g}/unresolved"),
+            &un,
+            &[n],
+            "1",
+            "fraction of unresolved or failed runs",
+        )?;
         let e: Vec<f64> = c.basins.iter().map(|b| b.entropy).collect();
-        put(&mut w, &format!("{g}/entropy"), &e, &[n], "1", "basin entropy S_b")?;
+        put(
+            &mut w,
+            &format!("{g}/entropy"),
+            &e,
+            &[n],
+            "1",
+            "basin entropy S_b",
+        )?;
         let e: Vec<f64> = c.basins.iter().map(|b| b.boundary_entropy).collect();
-        put(&mut w, &format!("{g}/boundary_entropy"), &e, &[n], "1", "boundary basin entropy S_bb")?;
+        put(
+            &mut w,
+            &format!("{g}/boundary_entropy"),
+            &e,
+            &[n],
+            "1",
+            "boundary basin entropy S_bb",
+        )?;
     }
     let c = &cfg.criteria;
     w.set_attr("/", "attractor_criterion", format!(
-        "section phi = 0 mod 2 pi (rising); cycled: the last {} periods repeat (k <= {}, relative tolerance {}) after tau >= {}; steady: two windows of {} agree (speed {}, impact count max({}, {} n), radius growth {}) after tau >= {}, then {} returns (at most {} windows) recorded; unresolved at tau = {}; same attractor: same contact/contact-free, speeds within {} relative, mean nearest section-point distance <= {} + 2 spread",
-        c.repeats, c.max_period, c.cycle_tol, c.steady.min_time, c.steady.window, c.steady.speed_tol, c.steady.count_abs, c.steady.count_tol, c.steady.radius_tol, c.steady.min_time, c.tail_returns, c.steady.record_windows, c.steady.max_time, c.speed_tol, c.match_tol
+        "section phi = 0 mod 2 pi (rising); cycled: the last {} periods repeat (k <= {}, relative tolerance {}) after tau >= {}; steady: two windows of {} agree (speed {}, impact count max({}, {} n), radius growth {}) after tau >= {}, then {} returns (at most {} windows) recorded; unresolved at tau = {}; same attractor: same contact/contact-free, speeds within {} relative, impacts per revolution within {} relative, cycles: same period and a point within {}, tails: each centroid in the other's bounding box widened by {}",
+        c.repeats, c.max_period, c.cycle_tol, c.steady.min_time, c.steady.window, c.steady.speed_tol, c.steady.count_abs, c.steady.count_tol, c.steady.radius_tol, c.steady.min_time, c.tail_returns, c.steady.record_windows, c.steady.max_time, c.speed_tol, IMPACT_TOL, c.match_tol, c.match_tol
     ))?;
     Ok(w.commit()?)
 }

@@ -4,7 +4,8 @@
 //! integrator), [`output`] (provenance and parameters in every file), [`steady`] (a run
 //! from rest to its steady regime), [`sweep`] (parallel, resumable, deterministic
 //! sweeps). Studies: [`calibrate`], [`fig3`], [`fig6`], [`ta`], [`regime`] (Lyapunov
-//! exponents, 0-1 test, period, classification of one run).
+//! exponents, 0-1 test, period, classification of one run), [`basins`] (basins of
+//! attraction over initial conditions), [`regimes`] (regime map over T/Ta and the gap).
 
 pub mod basins;
 pub mod calibrate;

@@ -187,9 +187,7 @@ pub fn end_of_transient(
     while it.t() < t_s {
         let t_next = (it.t() + stride).min(t_s);
         if let IntegrateOutcome::Terminated { t } = it.integrate(t_next, &mut ())? {
-            anyhow::bail!(
-                "integration stopped at tau = {t} before the end of the transient {t_s}"
-            );
+            anyhow::bail!("integration stopped at tau = {t} before the end of the transient {t_s}");
         }
     }
     Ok((it.t(), it.state().to_vec(), it.system().clone(), settled))

@@ -108,11 +108,7 @@ impl RegimeMapConfig {
 
     /// The journal specification writing to `out`.
     pub fn spec(&self, loaded: &LoadedParams, out: &Path, fresh: bool) -> SweepSpec {
-        let description = format!(
-            "regimes v1\n{}\nconfig={:?}",
-            loaded.params.to_toml(),
-            self
-        );
+        let description = format!("regimes v1\n{}\nconfig={:?}", loaded.params.to_toml(), self);
         SweepSpec {
             journal: SweepSpec::journal_for(out),
             fingerprint: sweep::fingerprint(&description),
@@ -265,10 +261,7 @@ pub fn cell(p: &Params, c: &RegimeMapConfig) -> Cell {
             out.settle_time = s.settle_time;
         }
         Err(e) => {
-            eprintln!(
-                "regimes: run at T/Ta = {} failed: {e:#}",
-                p.torque_ratio
-            );
+            eprintln!("regimes: run at T/Ta = {} failed: {e:#}", p.torque_ratio);
             return out;
         }
     }
@@ -343,7 +336,19 @@ pub fn run(
     let n = c.n_torque * c.n_gap;
     let payloads = sweep::run(&spec, n, |k| match c.params_at(p, k) {
         Ok(q) => cell(&q, c).encode(),
-        Err(_) => Cell::decode(&[-1.0, f64::NAN, f64::NAN, -1.0, 0.0, f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN]).encode(),
+        Err(_) => Cell::decode(&[
+            -1.0,
+            f64::NAN,
+            f64::NAN,
+            -1.0,
+            0.0,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+        ])
+        .encode(),
     })?;
     Ok(RegimeMap {
         torques: c.torques(),
@@ -361,30 +366,119 @@ pub fn write(
 ) -> Result<std::path::PathBuf> {
     let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
     let (nr, ng) = (m.torques.len(), m.gaps.len());
-    let put = |w: &mut FileWriter, name: &str, data: &[f64], shape: &[usize], unit: &str, desc: &str| -> Result<()> {
+    let put = |w: &mut FileWriter,
+               name: &str,
+               data: &[f64],
+               shape: &[usize],
+               unit: &str,
+               desc: &str|
+     -> Result<()> {
         w.write_f64(name, data, shape)?;
         w.set_unit(name, unit, desc)?;
         Ok(())
     };
-    put(&mut w, "/regimes/torque_ratio", &m.torques, &[nr], "Ta", "torque ratio of each column")?;
-    put(&mut w, "/regimes/gap", &m.gaps, &[ng], "eps", "gap parameter of each row")?;
+    put(
+        &mut w,
+        "/regimes/torque_ratio",
+        &m.torques,
+        &[nr],
+        "Ta",
+        "torque ratio of each column",
+    )?;
+    put(
+        &mut w,
+        "/regimes/gap",
+        &m.gaps,
+        &[ng],
+        "eps",
+        "gap parameter of each row",
+    )?;
     w.set_attr("/regimes/gap", "parameter", c.gap_param.key())?;
     let f = |g: &dyn Fn(&Cell) -> f64| m.cells.iter().map(g).collect::<Vec<f64>>();
     let i = |g: &dyn Fn(&Cell) -> i64| m.cells.iter().map(g).collect::<Vec<i64>>();
-    put(&mut w, "/regimes/impacts_per_revolution", &f(&|c| c.impacts_per_revolution), &[ng, nr], "1", "impacts per revolution of the steady part")?;
-    put(&mut w, "/regimes/mean_speed", &f(&|c| c.mean_speed), &[ng, nr], "omega", "mean speed of the steady part")?;
-    put(&mut w, "/regimes/largest_exponent", &f(&|c| c.largest_exponent), &[ng, nr], "omega", "largest Lyapunov exponent (QR with saltation)")?;
-    put(&mut w, "/regimes/zero_one_k", &f(&|c| c.zero_one_k), &[ng, nr], "1", "0-1 test K on the section speed")?;
-    put(&mut w, "/regimes/max_multiplier", &f(&|c| c.max_multiplier), &[ng, nr], "1", "largest Floquet multiplier modulus of the periodic orbit (P^k for periodic(k), P for a contact-free steady part; NaN: neither, or the shooting failed)")?;
-    put(&mut w, "/regimes/window_events", &f(&|c| c.window_events), &[ng, nr], "1", "switching events in the Lyapunov averaging window")?;
-    put(&mut w, "/regimes/settle_time", &f(&|c| c.settle_time), &[ng, nr], "1/omega", "end of the transient of the steady run")?;
+    put(
+        &mut w,
+        "/regimes/impacts_per_revolution",
+        &f(&|c| c.impacts_per_revolution),
+        &[ng, nr],
+        "1",
+        "impacts per revolution of the steady part",
+    )?;
+    put(
+        &mut w,
+        "/regimes/mean_speed",
+        &f(&|c| c.mean_speed),
+        &[ng, nr],
+        "omega",
+        "mean speed of the steady part",
+    )?;
+    put(
+        &mut w,
+        "/regimes/largest_exponent",
+        &f(&|c| c.largest_exponent),
+        &[ng, nr],
+        "omega",
+        "largest Lyapunov exponent (QR with saltation)",
+    )?;
+    put(
+        &mut w,
+        "/regimes/zero_one_k",
+        &f(&|c| c.zero_one_k),
+        &[ng, nr],
+        "1",
+        "0-1 test K on the section speed",
+    )?;
+    put(
+        &mut w,
+        "/regimes/max_multiplier",
+        &f(&|c| c.max_multiplier),
+        &[ng, nr],
+        "1",
+        "largest Floquet multiplier modulus of the periodic orbit (P^k for periodic(k), P for a contact-free steady part; NaN: neither, or the shooting failed)",
+    )?;
+    put(
+        &mut w,
+        "/regimes/window_events",
+        &f(&|c| c.window_events),
+        &[ng, nr],
+        "1",
+        "switching events in the Lyapunov averaging window",
+    )?;
+    put(
+        &mut w,
+        "/regimes/settle_time",
+        &f(&|c| c.settle_time),
+        &[ng, nr],
+        "1/omega",
+        "end of the transient of the steady run",
+    )?;
     w.write_i64("/regimes/regime", &i(&|c| c.regime), &[ng, nr])?;
-    w.set_attr("/regimes/regime", store::schema::ENUM_MAPPING_ATTR, crate::fig3::REGIME_MAPPING)?;
-    w.set_attr("/regimes/regime", "description", "regime of the steady part, as fig3 --regimes")?;
+    w.set_attr(
+        "/regimes/regime",
+        store::schema::ENUM_MAPPING_ATTR,
+        crate::fig3::REGIME_MAPPING,
+    )?;
+    w.set_attr(
+        "/regimes/regime",
+        "description",
+        "regime of the steady part, as fig3 --regimes",
+    )?;
     w.write_i64("/regimes/period", &i(&|c| c.period), &[ng, nr])?;
-    w.set_attr("/regimes/period", "description", "period on the rotor-angle section, 0 if none")?;
+    w.set_attr(
+        "/regimes/period",
+        "description",
+        "period on the rotor-angle section, 0 if none",
+    )?;
     w.write_i64("/regimes/status", &i(&|c| c.status), &[ng, nr])?;
-    w.set_attr("/regimes/status", store::schema::ENUM_MAPPING_ATTR, "1=settled,0=not_settled,-1=failed")?;
-    w.set_attr("/regimes/status", "description", "steady criterion of the run met, not met by the limit, run failed")?;
+    w.set_attr(
+        "/regimes/status",
+        store::schema::ENUM_MAPPING_ATTR,
+        "1=settled,0=not_settled,-1=failed",
+    )?;
+    w.set_attr(
+        "/regimes/status",
+        "description",
+        "steady criterion of the run met, not met by the limit, run failed",
+    )?;
     Ok(w.commit()?)
 }

@@ -179,8 +179,11 @@ fn draw(m: &RegimeMap, c: &RegimeMapConfig, stem: &Path) -> Result<()> {
         .collect();
     let mut fig = Figure::new(1400, 1500).grid(2, 1);
     fig.push(
-        base("Regime of the steady part, each run from rest")
-            .scatter(Scatter::new(pts.clone()).categories(regime, labels).size(size)),
+        base("Regime of the steady part, each run from rest").scatter(
+            Scatter::new(pts.clone())
+                .categories(regime, labels)
+                .size(size),
+        ),
     );
     fig.push(
         base("Impacts per revolution of the steady part").scatter(

@@ -1,0 +1,105 @@
+//! The regimes map as a user runs it: identical for any thread count, and a cell's
+//! impacts per revolution those of an independent steady run at its parameters.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use store::FileReader;
+use studies::steady::{SteadyCriteria, steady_run};
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Two torques (one of them impacting) at one pin length.
+fn tiny(out: &Path, threads: &str) {
+    let o = Command::new(env!("CARGO_BIN_EXE_regimes"))
+        .current_dir(workspace_root())
+        .args([
+            "--torque-range",
+            "6.8:30",
+            "--n-torque",
+            "2",
+            "--gap-range",
+            "1:2",
+            "--n-gap",
+            "1",
+            "--no-plot",
+            "--no-progress",
+            "--threads",
+            threads,
+            "--out",
+        ])
+        .arg(out)
+        .output()
+        .expect("regimes runs");
+    assert!(
+        o.status.success(),
+        "regimes failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("one.h5"), dir.path().join("two.h5"));
+    tiny(&a, "1");
+    tiny(&b, "2");
+    let (ra, rb) = (FileReader::open(&a).unwrap(), FileReader::open(&b).unwrap());
+    let names = ra.datasets().unwrap();
+    assert_eq!(names, rb.datasets().unwrap());
+    assert!(names.len() >= 12, "{names:?}");
+    for name in &names {
+        if let Ok(x) = ra.read_f64(name) {
+            let y = rb.read_f64(name).unwrap();
+            assert_eq!(x.shape, y.shape, "{name}");
+            assert!(
+                x.data
+                    .iter()
+                    .zip(&y.data)
+                    .all(|(p, q)| p.to_bits() == q.to_bits()),
+                "{name}: values differ"
+            );
+        } else {
+            assert_eq!(
+                ra.read_i64(name).unwrap().data,
+                rb.read_i64(name).unwrap().data,
+                "{name}"
+            );
+        }
+    }
+    // Each cell against an independent steady run at its parameters.
+    let torques = ra.read_f64("/regimes/torque_ratio").unwrap().data;
+    let gaps = ra.read_f64("/regimes/gap").unwrap().data;
+    let ipr = ra.read_f64("/regimes/impacts_per_revolution").unwrap().data;
+    let speed = ra.read_f64("/regimes/mean_speed").unwrap().data;
+    assert_eq!((torques.len(), gaps.len(), ipr.len()), (2, 1, 2));
+    // The study's default tolerances: rtol 1e-9, atol rtol / 100 (computed, as the
+    // command line does: a chaotic run follows the last bit of atol).
+    let rtol = studies::regimes::DEFAULT_RTOL;
+    let settings = integrator::Settings::with_tolerances(rtol, rtol * 1e-2);
+    for (i, r) in torques.iter().enumerate() {
+        // The parameters as a user sets them for one run.
+        let p = studies::cli::CommonArgs {
+            params: Some(workspace_root().join("data/params/calibrated.toml")),
+            set: vec![format!("torque_ratio={r}"), format!("lp={}", gaps[0])],
+            threads: None,
+        }
+        .load_params()
+        .unwrap()
+        .params;
+        let s = steady_run(
+            &p,
+            integrator::Method::Dop853,
+            &settings,
+            &SteadyCriteria::default(),
+        )
+        .unwrap();
+        let revs = s.mean_speed * s.duration / (2.0 * std::f64::consts::PI);
+        assert_eq!(ipr[i], s.impacts.len() as f64 / revs, "T/Ta = {r}");
+        assert_eq!(speed[i], s.mean_speed, "T/Ta = {r}");
+    }
+    assert!(ipr.iter().any(|&n| n > 0.0), "no impacting cell: {ipr:?}");
+}
