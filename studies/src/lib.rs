@@ -4,8 +4,10 @@
 //! integrator), [`output`] (provenance and parameters in every file), [`steady`] (a run
 //! from rest to its steady regime), [`sweep`] (parallel, resumable, deterministic
 //! sweeps). Studies: [`calibrate`], [`fig3`], [`fig6`], [`ta`], [`regime`] (Lyapunov
-//! exponents, 0-1 test, period, classification of one run).
+//! exponents, 0-1 test, period, classification of one run), [`basins`] (basins of
+//! attraction over initial conditions), [`regimes`] (regime map over T/Ta and the gap).
 
+pub mod basins;
 pub mod calibrate;
 pub mod cli;
 pub mod curves;
@@ -13,6 +15,7 @@ pub mod fig3;
 pub mod fig6;
 pub mod output;
 pub mod regime;
+pub mod regimes;
 pub mod run;
 pub mod steady;
 pub mod sweep;
