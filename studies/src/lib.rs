@@ -6,6 +6,7 @@
 //! sweeps). Studies: [`calibrate`], [`fig3`], [`fig6`], [`ta`], [`regime`] (Lyapunov
 //! exponents, 0-1 test, period, classification of one run).
 
+pub mod branches;
 pub mod calibrate;
 pub mod cli;
 pub mod fig3;

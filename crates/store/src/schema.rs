@@ -127,6 +127,17 @@
 //! | `fig5`: `/<run>/impact_points` | f64 | `[m, 2]` | `eps` | disk centre at each contact onset of the steady part |
 //! | `fig5`: `/<run>/contacts_hit` | i64 | `[k]` | `1` | contacts touched in the steady part (pins `0..n_pins-1`, ring `-1`) |
 //! | `fig4`, `fig5`: `/bearing/curve_<j>` | f64 | `[n, 2]` | `eps` | disk-centre workspace: curve 0 the ring `\|B\| = R0`, then pin `j-1`'s contact arc `\|P - B\| = rho` |
+//! | `branches`: `/seeds` | f64 | `[n_seeds]` | `1` | seed values of the continuation parameter (root attribute `continuation_parameter`: `torque_ratio`, `R0` or `lp`; `n_branches`) |
+//! | `branches`: `/branches/<i>/<parameter>` | f64 | `[n]` | `1` | continuation parameter at each point (`torque_ratio` in `Ta`; with `R0`/`lp` also `/branches/<i>/torque_ratio`, fixed); group attributes `returns` (k), `section_phase`, `seed`, `stop` |
+//! | `branches`: `/branches/<i>/state` | f64 | `[n, dim]` | `eps`, `eps omega`, `rad`, `omega` | orbit point on the section `phi = section_phase (mod 2 pi)`: `u, u', v, v', phi, phi'` |
+//! | `branches`: `/branches/<i>/period` | f64 | `[n]` | `1/omega` | time of `k` section returns |
+//! | `branches`: `/branches/<i>/multipliers` | f64 | `[n, dim-1, 2]` | `1` | Floquet multipliers `(re, im)` of `P^k` (saltation-aware), decreasing modulus |
+//! | `branches`: `/branches/<i>/stable` | i64 | `[n]` | `1` | 1 if every multiplier is inside the unit circle |
+//! | `branches`: `/branches/<i>/peak_force` | f64 | `[n, m]` | `k1 eps` | peak normal force of each contact interval of the period, in time order, NaN padding |
+//! | `branches`: `/branches/<i>/peak_contact` | i64 | `[n, m]` | `1` | contact of each interval: pins `0..n_pins-1`, ring `-1`, padding `-2` |
+//! | `branches`: `/branches/<i>/bifurcations/kind` | i64 | `[b]` | `1` | enum `0=fold,1=period_doubling,2=neimark_sacker,3=grazing` (sign changes of the test functions, located) |
+//! | `branches`: `/branches/<i>/bifurcations/{<parameter>,critical_distance}` | f64 | `[b]` | `1` | located parameter value; distance of the nearest multiplier to `+1`, `-1` or the unit circle there (large: a jump across it, not a smooth crossing) |
+//! | `branches`: `/branches/<i>/bifurcations/{multipliers,state}` | f64 | `[b, dim-1, 2]`, `[b, dim]` | `1`; as `state` | multipliers and section point at the located point |
 
 use crate::error::{Result, StoreError};
 

@@ -1,0 +1,562 @@
+//! `branches`: the rotor's periodic orbits on the rotor-angle section, continued in
+//! `T/Ta` (or the gap `R0` / `lp`), with Floquet multipliers, stability and located
+//! folds, period doublings (with a switch to the doubled branch) and Neimark-Sacker
+//! points, drawn over the dots of a Figure 3 sweep.
+//!
+//! ```text
+//! cargo run --release -p studies --bin branches -- [--fig3 FILE.h5] [--seeds 5.4,6.5] \
+//!     [--parameter torque_ratio] [--range 1:30] [--quick] [--params FILE] \
+//!     [--set key=value ...] [--out data/out/branches.h5] [--no-plot]
+//! ```
+//!
+//! Each seed value is run to its steady regime; where that regime is periodic with a
+//! contact-free section point its orbit is found by Newton and followed both ways.
+//! Writes `branches.h5` (datasets documented in `store::schema`) and `branches.png` /
+//! `branches.svg` beside it.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use continuation::BifurcationKind;
+use indicatif::{ProgressBar, ProgressStyle};
+use integrator::Method;
+use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
+use rayon::prelude::*;
+use store::FileWriter;
+use studies::branches::{
+    BranchParameter, FollowSettings, OrbitSettings, RotorBranch, RotorFamily, find_rotor_orbit,
+    follow_branch, section_phase, switch_period_doubling,
+};
+use studies::cli::{CommonArgs, output_path, parse_range};
+
+/// Periodic orbits of the rotor and their branches over the range of Figure 3.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Seed values of the parameter (comma-separated); default: an even grid over the
+    /// range (`--n-seeds` values).
+    #[arg(long, value_delimiter = ',')]
+    seeds: Vec<f64>,
+    /// Number of seeds of the default grid.
+    #[arg(long, default_value_t = 30)]
+    n_seeds: usize,
+    /// The continuation parameter: torque_ratio, R0 or lp.
+    #[arg(long, default_value = "torque_ratio")]
+    parameter: String,
+    /// Parameter range `lo:hi` of the continuation.
+    #[arg(long, default_value = "1:30")]
+    range: String,
+    /// Largest number of points per branch.
+    #[arg(long, default_value_t = 300)]
+    max_points: usize,
+    /// Largest arclength step.
+    #[arg(long, default_value_t = 0.2)]
+    h_max: f64,
+    /// Levels of period doubling followed (0: none).
+    #[arg(long, default_value_t = 2)]
+    doublings: usize,
+    /// A small run for checks: 6 seeds, 40 points per branch.
+    #[arg(long)]
+    quick: bool,
+    /// A fig3 output file whose dots are drawn under the branches.
+    #[arg(long, value_name = "FILE")]
+    fig3: Option<PathBuf>,
+    /// Output file (default data/out/branches.h5).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Do not draw the figure.
+    #[arg(long)]
+    no_plot: bool,
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    cli.common.init_threads()?;
+    let loaded = cli.common.load_params()?;
+    let parameter = BranchParameter::parse(&cli.parameter)?;
+    let (lo, hi) = parse_range(&cli.range)?;
+    anyhow::ensure!(
+        cli.h_max.is_finite() && cli.h_max > 0.0,
+        "--h-max must be positive, got {}",
+        cli.h_max
+    );
+    anyhow::ensure!(
+        cli.max_points >= 2,
+        "--max-points must be at least 2, got {}",
+        cli.max_points
+    );
+    let fam = RotorFamily::new(loaded.params.clone(), parameter)?;
+    let seeds: Vec<f64> = if !cli.seeds.is_empty() {
+        cli.seeds.clone()
+    } else {
+        let n = if cli.quick { 6 } else { cli.n_seeds };
+        anyhow::ensure!(n >= 1, "--n-seeds must be at least 1");
+        (0..n)
+            .map(|i| lo + (hi - lo) * (i as f64 + 0.5) / n as f64)
+            .collect()
+    };
+    for &s in &seeds {
+        anyhow::ensure!(
+            s.is_finite() && s >= lo && s <= hi,
+            "seed {} = {s} is outside --range {lo}:{hi}",
+            parameter.key()
+        );
+        fam.checked_params_at(s)?;
+    }
+    let max_points = if cli.quick {
+        cli.max_points.min(40)
+    } else {
+        cli.max_points
+    };
+    let oset = OrbitSettings::default();
+    let mut fset = FollowSettings::default();
+    fset.cont.p_min = lo;
+    fset.cont.p_max = hi;
+    fset.cont.h_max = cli.h_max;
+    fset.max_points = max_points;
+    let path = output_path(cli.out.as_deref(), "branches")?;
+    let dots = match &cli.fig3 {
+        Some(f) => Some(studies::fig3::read(f)?),
+        None => None,
+    };
+
+    let start = std::time::Instant::now();
+    let bar = ProgressBar::new(seeds.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("branches {bar:40} {pos}/{len} seeds {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    // Each seed: its orbit, then the branch both ways (independent per seed).
+    let found: Vec<(f64, Result<Vec<RotorBranch>>)> = seeds
+        .par_iter()
+        .map(|&s| {
+            let r = (|| -> Result<Vec<RotorBranch>> {
+                let o = find_rotor_orbit(&fam, s, &oset)?;
+                let mut out = Vec::new();
+                for dir in [-1.0, 1.0] {
+                    out.push(follow_branch(&fam, &o, dir, &fset, |_| {})?);
+                }
+                Ok(out)
+            })();
+            bar.inc(1);
+            (s, r)
+        })
+        .collect();
+    bar.finish_and_clear();
+
+    // Join the two halves of each seed, drop seeds already on an earlier branch.
+    let mut branches: Vec<(f64, RotorBranch)> = Vec::new();
+    let mut skipped = Vec::new();
+    for (s, r) in found {
+        match r {
+            Ok(mut halves) => {
+                let up = halves.pop().context("two halves")?;
+                let mut down = halves.pop().context("two halves")?;
+                down.orbits.reverse();
+                down.orbits.extend(up.orbits.into_iter().skip(1));
+                down.bifurcations.extend(up.bifurcations);
+                down.stop = format!("down: {}; up: {}", down.stop, up.stop);
+                let seed_orbit = &down.orbits[0];
+                let dup = branches.iter().any(|(_, b)| on_branch(b, seed_orbit));
+                if dup {
+                    skipped.push(format!("{s}: on an earlier branch"));
+                } else {
+                    branches.push((s, down));
+                }
+            }
+            Err(e) => skipped.push(format!("{s}: {e:#}")),
+        }
+    }
+    // Period doublings: switch to the doubled branch and follow it.
+    let mut level = 0;
+    let mut todo: Vec<usize> = (0..branches.len()).collect();
+    while level < cli.doublings && !todo.is_empty() {
+        let mut next = Vec::new();
+        for i in todo {
+            let pds: Vec<_> = branches[i]
+                .1
+                .bifurcations
+                .iter()
+                .filter(|b| b.kind == BifurcationKind::PeriodDoubling && b.critical_distance < 1e-3)
+                .cloned()
+                .collect();
+            for pd in pds {
+                match switch_period_doubling(&fam, &pd, &fset.cont.shoot) {
+                    Ok(o) => {
+                        let dir = (o.p - pd.p).signum();
+                        let mut b = follow_branch(&fam, &o, dir, &fset, |_| {})?;
+                        let mut first = pd.orbit.clone();
+                        first.k = o.k;
+                        first.contacts.peaks.extend(pd.orbit.contacts.peaks.clone());
+                        b.orbits.insert(0, first);
+                        b.stop = format!(
+                            "from the period doubling at {} = {:.6}; {}",
+                            parameter.key(),
+                            pd.p,
+                            b.stop
+                        );
+                        next.push(branches.len());
+                        branches.push((pd.p, b));
+                    }
+                    Err(e) => skipped.push(format!("period doubling at {}: {e:#}", pd.p)),
+                }
+            }
+        }
+        todo = next;
+        level += 1;
+    }
+    let wall = start.elapsed().as_secs_f64();
+
+    let written = write(&path, &loaded, &fam, &oset, &branches, &seeds)?;
+    if !cli.no_plot {
+        let stem = written.with_extension("");
+        draw(&branches, dots.as_ref(), lo, hi, parameter, &stem)
+            .with_context(|| format!("drawing {}", stem.display()))?;
+    }
+    for s in &skipped {
+        eprintln!("branches: seed {s}");
+    }
+    let nb: usize = branches.iter().map(|(_, b)| b.bifurcations.len()).sum();
+    let list: Vec<String> = branches
+        .iter()
+        .flat_map(|(_, b)| {
+            b.bifurcations
+                .iter()
+                .map(|f| format!("{}@{:.4}", kind_name(f.kind), f.p))
+        })
+        .collect();
+    println!(
+        "branches: {} seeds, {} branches, {} points, {nb} bifurcations [{}] in {wall:.1} s -> {}",
+        seeds.len(),
+        branches.len(),
+        branches.iter().map(|(_, b)| b.orbits.len()).sum::<usize>(),
+        list.join(", "),
+        written.display()
+    );
+    Ok(())
+}
+
+fn kind_name(k: BifurcationKind) -> &'static str {
+    match k {
+        BifurcationKind::Fold => "fold",
+        BifurcationKind::PeriodDoubling => "period_doubling",
+        BifurcationKind::NeimarkSacker => "neimark_sacker",
+        BifurcationKind::Grazing => "grazing",
+    }
+}
+
+fn kind_code(k: BifurcationKind) -> i64 {
+    match k {
+        BifurcationKind::Fold => 0,
+        BifurcationKind::PeriodDoubling => 1,
+        BifurcationKind::NeimarkSacker => 2,
+        BifurcationKind::Grazing => 3,
+    }
+}
+
+/// Whether an orbit lies on a branch: same period, and within 1e-4 (relative) of the
+/// branch's linear interpolation at its parameter, on the same section.
+fn on_branch(b: &RotorBranch, o: &studies::branches::RotorOrbit) -> bool {
+    if b.k != o.k || section_phase(&b.section) != section_phase(&o.section) {
+        return false;
+    }
+    b.orbits.windows(2).any(|w| {
+        let (a, c) = (&w[0], &w[1]);
+        let (pa, pc) = (a.p.min(c.p), a.p.max(c.p));
+        if o.p < pa || o.p > pc || pc == pa {
+            return false;
+        }
+        let s = (o.p - a.p) / (c.p - a.p);
+        a.x.iter()
+            .zip(&c.x)
+            .zip(&o.x)
+            .all(|((xa, xc), xo)| (xa + s * (xc - xa) - xo).abs() <= 1e-2 * (1.0 + xo.abs()))
+    })
+}
+
+fn write(
+    path: &std::path::Path,
+    loaded: &studies::cli::LoadedParams,
+    fam: &RotorFamily,
+    oset: &OrbitSettings,
+    branches: &[(f64, RotorBranch)],
+    seeds: &[f64],
+) -> Result<PathBuf> {
+    let mut w: FileWriter =
+        studies::output::create(path, loaded, Method::Dop853, &oset.shoot.integration)?;
+    let key = fam.parameter.key();
+    w.set_attr("/", "continuation_parameter", key)?;
+    w.write_f64("/seeds", seeds, &[seeds.len()])?;
+    w.set_unit("/seeds", "1", "seed values of the continuation parameter")?;
+    for (i, (seed, b)) in branches.iter().enumerate() {
+        let g = format!("/branches/{i}");
+        let n = b.orbits.len();
+        let pv: Vec<f64> = b.orbits.iter().map(|o| o.p).collect();
+        w.write_f64(&format!("{g}/{key}"), &pv, &[n])?;
+        w.set_unit(
+            &format!("{g}/{key}"),
+            "1",
+            "continuation parameter at each point",
+        )?;
+        if key != "torque_ratio" {
+            let tr = vec![fam.base.torque_ratio; n];
+            w.write_f64(&format!("{g}/torque_ratio"), &tr, &[n])?;
+            w.set_unit(&format!("{g}/torque_ratio"), "Ta", "torque ratio (fixed)")?;
+        }
+        let dim = b.orbits[0].x.len();
+        let st: Vec<f64> = b.orbits.iter().flat_map(|o| o.x.clone()).collect();
+        w.write_f64(&format!("{g}/state"), &st, &[n, dim])?;
+        w.set_unit(
+            &format!("{g}/state"),
+            "eps, eps omega, rad, omega",
+            "orbit point on the section: u, u', v, v', phi, phi'",
+        )?;
+        let per: Vec<f64> = b.orbits.iter().map(|o| o.period).collect();
+        w.write_f64(&format!("{g}/period"), &per, &[n])?;
+        w.set_unit(
+            &format!("{g}/period"),
+            "1/omega",
+            "time of k section returns",
+        )?;
+        let m = dim - 1;
+        let mu: Vec<f64> = b
+            .orbits
+            .iter()
+            .flat_map(|o| {
+                let mut v: Vec<f64> = o.multipliers.iter().flat_map(|(a, c)| [*a, *c]).collect();
+                v.resize(2 * m, f64::NAN);
+                v
+            })
+            .collect();
+        w.write_f64(&format!("{g}/multipliers"), &mu, &[n, m, 2])?;
+        w.set_unit(
+            &format!("{g}/multipliers"),
+            "1",
+            "Floquet multipliers (re, im), decreasing modulus",
+        )?;
+        let stable: Vec<i64> = b.orbits.iter().map(|o| i64::from(o.stable())).collect();
+        w.write_i64(&format!("{g}/stable"), &stable, &[n])?;
+        w.set_attr(
+            &format!("{g}/stable"),
+            "description",
+            "1 if every multiplier is inside the unit circle",
+        )?;
+        let np = b
+            .orbits
+            .iter()
+            .map(|o| o.contacts.peaks.len())
+            .max()
+            .unwrap_or(0);
+        let pf: Vec<f64> = b
+            .orbits
+            .iter()
+            .flat_map(|o| {
+                let mut v = o.peak_forces();
+                v.resize(np, f64::NAN);
+                v
+            })
+            .collect();
+        w.write_f64(&format!("{g}/peak_force"), &pf, &[n, np])?;
+        w.set_unit(
+            &format!("{g}/peak_force"),
+            "k1 eps",
+            "peak normal force of each contact interval of the period, in time order (NaN padding)",
+        )?;
+        let pc: Vec<i64> = b
+            .orbits
+            .iter()
+            .flat_map(|o| {
+                let mut v: Vec<i64> = o.contacts.peaks.iter().map(|p| p.contact).collect();
+                v.resize(np, -2);
+                v
+            })
+            .collect();
+        w.write_i64(&format!("{g}/peak_contact"), &pc, &[n, np])?;
+        w.set_attr(
+            &format!("{g}/peak_contact"),
+            "description",
+            "contact of each interval: pins 0..n_pins-1, ring -1, padding -2",
+        )?;
+        w.set_attr(&g, "returns", b.k as i64)?;
+        w.set_attr(&g, "section_phase", section_phase(&b.section))?;
+        w.set_attr(&g, "seed", *seed)?;
+        w.set_attr(&g, "stop", b.stop.as_str())?;
+        let nb = b.bifurcations.len();
+        let kinds: Vec<i64> = b.bifurcations.iter().map(|f| kind_code(f.kind)).collect();
+        w.write_i64(&format!("{g}/bifurcations/kind"), &kinds, &[nb])?;
+        w.set_attr(
+            &format!("{g}/bifurcations/kind"),
+            store::schema::ENUM_MAPPING_ATTR,
+            "0=fold,1=period_doubling,2=neimark_sacker,3=grazing",
+        )?;
+        let bp: Vec<f64> = b.bifurcations.iter().map(|f| f.p).collect();
+        w.write_f64(&format!("{g}/bifurcations/{key}"), &bp, &[nb])?;
+        w.set_unit(
+            &format!("{g}/bifurcations/{key}"),
+            "1",
+            "located parameter value",
+        )?;
+        let cd: Vec<f64> = b.bifurcations.iter().map(|f| f.critical_distance).collect();
+        w.write_f64(&format!("{g}/bifurcations/critical_distance"), &cd, &[nb])?;
+        w.set_unit(&format!("{g}/bifurcations/critical_distance"), "1", "distance of the nearest multiplier to +1, -1 or the unit circle at the located point (large: a jump across it)")?;
+        let bm: Vec<f64> = b
+            .bifurcations
+            .iter()
+            .flat_map(|f| {
+                let mut v: Vec<f64> = f
+                    .orbit
+                    .multipliers
+                    .iter()
+                    .flat_map(|(a, c)| [*a, *c])
+                    .collect();
+                v.resize(2 * m, f64::NAN);
+                v
+            })
+            .collect();
+        w.write_f64(&format!("{g}/bifurcations/multipliers"), &bm, &[nb, m, 2])?;
+        w.set_unit(
+            &format!("{g}/bifurcations/multipliers"),
+            "1",
+            "Floquet multipliers at the located point",
+        )?;
+        let bs: Vec<f64> = b
+            .bifurcations
+            .iter()
+            .flat_map(|f| f.orbit.x.clone())
+            .collect();
+        w.write_f64(&format!("{g}/bifurcations/state"), &bs, &[nb, dim])?;
+        w.set_unit(
+            &format!("{g}/bifurcations/state"),
+            "eps, eps omega, rad, omega",
+            "orbit point on the section at the located point",
+        )?;
+    }
+    w.set_attr("/", "n_branches", branches.len() as i64)?;
+    Ok(w.commit()?)
+}
+
+/// Cuts a polyline into dashes (NaN-separated) of about `frac` of the axes per dash.
+fn dashed(points: &[(f64, f64)], sx: f64, sy: f64, frac: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut acc = 0.0;
+    let mut on = true;
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = ((b.0 - a.0) / sx).hypot((b.1 - a.1) / sy);
+        let steps = ((len / (frac / 4.0)).ceil() as usize).max(1);
+        for s in 0..steps {
+            let t0 = s as f64 / steps as f64;
+            let t1 = (s + 1) as f64 / steps as f64;
+            let p0 = (a.0 + t0 * (b.0 - a.0), a.1 + t0 * (b.1 - a.1));
+            let p1 = (a.0 + t1 * (b.0 - a.0), a.1 + t1 * (b.1 - a.1));
+            if on {
+                out.push(p0);
+                out.push(p1);
+            }
+            acc += len / steps as f64;
+            if acc >= frac {
+                acc = 0.0;
+                if on {
+                    out.push((f64::NAN, f64::NAN));
+                }
+                on = !on;
+            }
+        }
+    }
+    out
+}
+
+fn draw(
+    branches: &[(f64, RotorBranch)],
+    sweep: Option<&studies::fig3::Sweep>,
+    lo: f64,
+    hi: f64,
+    parameter: BranchParameter,
+    stem: &std::path::Path,
+) -> Result<()> {
+    let mut fmax: f64 = 1.0;
+    let mut panel = Panel::new()
+        .title("Branches of periodic orbits: peak force of each contact per period (solid stable, dashed unstable)")
+        .x_label(match parameter {
+            BranchParameter::TorqueRatio => "torque ratio T/Ta",
+            BranchParameter::R0 => "clearance R0 (eps)",
+            BranchParameter::Lp => "pin length lp (eps)",
+        })
+        .y_label("peak normal force (k1 eps)")
+        .x_range(lo, hi);
+    if let Some(s) = sweep
+        && parameter == BranchParameter::TorqueRatio
+    {
+        let pts: Vec<(f64, f64)> = s.force_dots().iter().map(|d| d.0).collect();
+        fmax = pts.iter().map(|p| p.1).fold(fmax, f64::max);
+        panel = panel.scatter(
+            Scatter::new(pts)
+                .color(plot::Color::rgb(150, 150, 150))
+                .size(1.5)
+                .label("fig3 sweep (from rest)"),
+        );
+    }
+    for (_, b) in branches {
+        for o in &b.orbits {
+            fmax = o
+                .peak_forces()
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .fold(fmax, f64::max);
+        }
+    }
+    let sx = hi - lo;
+    let sy = fmax;
+    for (i, (seed, b)) in branches.iter().enumerate() {
+        let color = palette(i + 1);
+        let mut labelled = false;
+        // Pieces of constant stability and contact count.
+        let mut start = 0;
+        for j in 1..=b.orbits.len() {
+            let split = j == b.orbits.len()
+                || b.orbits[j].stable() != b.orbits[start].stable()
+                || b.orbits[j].contacts.peaks.len() != b.orbits[start].contacts.peaks.len();
+            if !split {
+                continue;
+            }
+            let end = if j < b.orbits.len() { j + 1 } else { j };
+            let piece = &b.orbits[start..end.min(b.orbits.len())];
+            let stable = b.orbits[start].stable();
+            let nc = b.orbits[start].contacts.peaks.len();
+            for c in 0..nc {
+                let pts: Vec<(f64, f64)> = piece
+                    .iter()
+                    .filter(|o| o.contacts.peaks.len() == nc)
+                    .map(|o| (o.p, o.contacts.peaks[c].force))
+                    .collect();
+                let pts = if pts.len() == 1 {
+                    vec![pts[0], pts[0]]
+                } else {
+                    pts
+                };
+                let pts = if stable {
+                    pts
+                } else {
+                    dashed(&pts, sx, sy, 0.01)
+                };
+                let mut l = Line::new(pts).color(color).width(2);
+                if !labelled {
+                    l = l.label(format!("period {} (seed {seed:.3})", b.k));
+                    labelled = true;
+                }
+                panel = panel.line(l);
+            }
+            start = j;
+        }
+    }
+    panel = panel
+        .y_range(0.0, fmax * 1.05)
+        .legend(LegendPosition::TopRight);
+    let fig = Figure::new(1600, 900).panel(panel);
+    fig.save(stem)?;
+    Ok(())
+}
