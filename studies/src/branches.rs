@@ -775,6 +775,10 @@ pub fn follow_branch(
                     let o = evaluate(fam, &section, &pt.x, pt.p, k, &shoot)?;
                     branch.orbits.push(o);
                 }
+                if let Some(why) = &b.stopped {
+                    branch.stop = why.clone();
+                    break;
+                }
                 let end = b.points.last().cloned().context("empty branch")?;
                 let prev = &b.points[b.points.len() - 2];
                 let dist = end

@@ -125,7 +125,12 @@ pub fn locate_whirl_grazing(p: &Params, s0: f64, set: &ContSettings) -> Result<B
     let fam = InTorque(p.clone());
     let orbit = find_orbit(&fam.build(r0), &ANGLE_SECTION, &x0, &set.shoot)
         .with_context(|| format!("no whirl at speed {s0} (T/Ta = {r0})"))?;
-    let br = continue_branch(&fam, &ANGLE_SECTION, &orbit.x, r0, -1.0, set)
+    // Stop where a branch going round the grazing corner comes back to the start.
+    let set = ContSettings {
+        p_max: set.p_max.min(r0),
+        ..set.clone()
+    };
+    let br = continue_branch(&fam, &ANGLE_SECTION, &orbit.x, r0, -1.0, &set)
         .context("continuing the whirl")?;
     br.bifurcations
         .into_iter()

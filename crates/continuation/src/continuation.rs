@@ -157,6 +157,12 @@ pub struct Branch {
     pub points: Vec<BranchPoint>,
     /// The located bifurcations in order.
     pub bifurcations: Vec<Bifurcation>,
+    /// Why the branch ended before its step budget or the parameter window (the
+    /// corrector failing down to the smallest step, say); `None` if it did not.
+    pub stopped: Option<String>,
+    /// Test-function sign changes or grazings that were detected but could not be
+    /// located (the branch went on).
+    pub warnings: Vec<String>,
 }
 
 struct Ctx<'a, F: Family> {
@@ -523,6 +529,10 @@ fn imminent(a: &BranchPoint, b: &BranchPoint, h: f64, ahead: f64) -> Vec<usize> 
 /// pseudo-arclength steps, initial direction of increasing (`direction = 1`) or
 /// decreasing (`-1`) parameter; locates folds, period doublings, Neimark-Sacker points
 /// and grazings on the way, and continues past grazings (see the module documentation).
+///
+/// Fails only if the first orbit cannot be found; a branch that cannot go on is returned
+/// with the reason in [`Branch::stopped`], bifurcations it could not locate in
+/// [`Branch::warnings`].
 pub fn continue_branch<F: Family>(
     fam: &F,
     section: &Section,
@@ -569,7 +579,7 @@ pub fn continue_branch<F: Family>(
     let first = ctx.point_from_orbit(&orbit.x, p0, &orbit.ret, &prev)?;
     let mut branch = Branch {
         points: vec![first],
-        bifurcations: Vec::new(),
+        ..Branch::default()
     };
     let mut h = set.h0;
     let mut steps = 0;
@@ -596,12 +606,17 @@ pub fn continue_branch<F: Family>(
                 ] {
                     let (a, b) = (cur.tests[k], pt.tests[k]);
                     if a * b < 0.0 {
-                        let loc = locate(&ctx, &cur, h, k)?;
-                        branch.bifurcations.push(Bifurcation {
-                            kind,
-                            point: loc,
-                            events: Vec::new(),
-                        });
+                        match locate(&ctx, &cur, h, k) {
+                            Ok(loc) => branch.bifurcations.push(Bifurcation {
+                                kind,
+                                point: loc,
+                                events: Vec::new(),
+                            }),
+                            Err(e) => branch.warnings.push(format!(
+                                "{kind:?} between parameter {} and {} not located: {e}",
+                                cur.p, pt.p
+                            )),
+                        }
                     }
                 }
                 let changed: Vec<usize> = (0..ctx.gaps.len())
@@ -619,7 +634,12 @@ pub fn continue_branch<F: Family>(
                                 && (b.point.p - g.p).abs() <= 1e-6 * (1.0 + g.p.abs())
                         })
                     {
-                        branch.bifurcations.push(ctx.graze_record(&g, &pt.tangent)?);
+                        match ctx.graze_record(&g, &pt.tangent) {
+                            Ok(b) => branch.bifurcations.push(b),
+                            Err(e) => branch
+                                .warnings
+                                .push(format!("grazing at parameter {} not recorded: {e}", g.p)),
+                        }
                     }
                 }
                 let stop = pt.p < set.p_min
@@ -648,7 +668,15 @@ pub fn continue_branch<F: Family>(
                     // A grazing the corrector may not cross (rigid impacts): locate it on
                     // the free-flight family and restart beyond it.
                     let pt = branch.points.last().expect("just pushed").clone();
-                    match graze_and_restart(&ctx, &cur, &pt, &soon, h, &mut branch)? {
+                    let restart = graze_and_restart(&ctx, &cur, &pt, &soon, h, &mut branch)
+                        .unwrap_or_else(|e| {
+                            branch.warnings.push(format!(
+                                "grazing ahead of parameter {} not handled: {e}",
+                                pt.p
+                            ));
+                            Restart::NotFound
+                        });
+                    match restart {
                         Restart::Continued => {
                             h = set.h0.min(h);
                             continue;
@@ -666,15 +694,16 @@ pub fn continue_branch<F: Family>(
             }
             Err(_) => {
                 h *= 0.5;
-                if h < set.h_min && graze_end {
-                    break;
-                }
                 if h < set.h_min {
-                    return Err(Error::StepTooSmall {
-                        step: h,
-                        min: set.h_min,
-                        parameter: cur.p,
-                    });
+                    if !graze_end {
+                        let e = Error::StepTooSmall {
+                            step: h,
+                            min: set.h_min,
+                            parameter: cur.p,
+                        };
+                        branch.stopped = Some(e.to_string());
+                    }
+                    break;
                 }
             }
         }
