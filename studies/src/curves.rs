@@ -169,7 +169,7 @@ pub fn grazing_curve(
             steps: 60,
             ..cont.clone()
         },
-        backoff: 0.3,
+        backoff: 0.15,
         reach: 1.0,
     };
     Ok(follow_curve(
@@ -181,4 +181,97 @@ pub fn grazing_curve(
         qs,
         &set,
     )?)
+}
+
+/// Largest step in the gap parameter between two slices of [`grazing_curve_through`].
+pub const MAX_GAP_STEP: f64 = 0.05;
+
+/// The whirl's grazing curve sampled at given gap values, with the closed form beside.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GrazingCurve {
+    /// The gap parameter's key (`lp` or `R0`).
+    pub key: String,
+    /// Gap values reached, increasing (the parameters' own value included).
+    pub gap: Vec<f64>,
+    /// `T/Ta` of the grazing located by the continuation at each gap value.
+    pub torque_ratio: Vec<f64>,
+    /// Speed `phi'` of the grazing whirl.
+    pub speed: Vec<f64>,
+    /// The closed form's `T/Ta` at each gap value.
+    pub closed_form: Vec<f64>,
+    /// Why the curve does not reach every requested gap value, if it does not.
+    pub stopped: Vec<String>,
+}
+
+/// The whirl's grazing curve through the gap values `qs` of `key` (any order; those on
+/// either side of the parameters' own value are followed outwards from it, with
+/// intermediate slices every [`MAX_GAP_STEP`] at most, all kept).
+pub fn grazing_curve_through(
+    p: &Params,
+    key: &'static str,
+    qs: &[f64],
+    cont: &ContSettings,
+) -> Result<GrazingCurve> {
+    let q0 = match key {
+        "lp" => p.lp,
+        "R0" => p.r0,
+        _ => bail!("gap parameter must be lp or R0, got {key:?}"),
+    };
+    // Outwards from q0 on each side, through every requested value, in steps of at most
+    // MAX_GAP_STEP (a slice restarts from the previous slice's whirl, which must still
+    // clear the pins).
+    let side = |target: Option<f64>| -> Vec<f64> {
+        let Some(t) = target else {
+            return Vec::new();
+        };
+        let n = ((t - q0).abs() / MAX_GAP_STEP).ceil().max(1.0) as usize;
+        let mut v: Vec<f64> = (1..=n)
+            .map(|i| q0 + (t - q0) * i as f64 / n as f64)
+            .collect();
+        v.extend(qs.iter().copied().filter(|&q| (q - q0) * (t - q0) > 0.0));
+        v.sort_by(|a, b| ((a - q0).abs()).total_cmp(&(b - q0).abs()));
+        v.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        v
+    };
+    let hi = qs
+        .iter()
+        .copied()
+        .filter(|&q| q > q0)
+        .fold(None, |m: Option<f64>, q| Some(m.map_or(q, |m| m.max(q))));
+    let lo = qs
+        .iter()
+        .copied()
+        .filter(|&q| q < q0)
+        .fold(None, |m: Option<f64>, q| Some(m.map_or(q, |m| m.min(q))));
+    let (up, down) = (side(hi), side(lo));
+    let mut pts: Vec<(f64, f64, f64)> = Vec::new();
+    let mut out = GrazingCurve {
+        key: key.to_string(),
+        ..GrazingCurve::default()
+    };
+    for side in [up, down] {
+        if side.is_empty() {
+            continue;
+        }
+        let curve = grazing_curve(p, key, &side, cont)?;
+        pts.extend(curve.points.iter().map(|c| (c.q, c.point.p, c.point.x[5])));
+        out.stopped.extend(curve.stopped);
+    }
+    if pts.is_empty() {
+        let (s_g, _) = whirl_grazing(p)?;
+        let b = locate_whirl_grazing(p, s_g + 0.2, cont)?;
+        pts.push((q0, b.point.p, b.point.x[5]));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.dedup_by(|a, b| a.0 == b.0);
+    for (q, r, s) in pts {
+        let mut pq = p.clone();
+        let _ = pq.set(key, Value::Number(q));
+        out.closed_form
+            .push(whirl_grazing(&pq).map_or(f64::NAN, |g| g.1));
+        out.gap.push(q);
+        out.torque_ratio.push(r);
+        out.speed.push(s);
+    }
+    Ok(out)
 }

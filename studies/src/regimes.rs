@@ -363,6 +363,7 @@ pub fn write(
     loaded: &LoadedParams,
     c: &RegimeMapConfig,
     m: &RegimeMap,
+    grazing: Option<&crate::curves::GrazingCurve>,
 ) -> Result<std::path::PathBuf> {
     let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
     let (nr, ng) = (m.torques.len(), m.gaps.len());
@@ -480,5 +481,47 @@ pub fn write(
         "description",
         "steady criterion of the run met, not met by the limit, run failed",
     )?;
+    if let Some(g) = grazing {
+        let n = g.gap.len();
+        let base = "/regimes/whirl_grazing";
+        put(
+            &mut w,
+            &format!("{base}/gap"),
+            &g.gap,
+            &[n],
+            "eps",
+            "gap parameter along the whirl's grazing curve",
+        )?;
+        put(
+            &mut w,
+            &format!("{base}/torque_ratio"),
+            &g.torque_ratio,
+            &[n],
+            "Ta",
+            "T/Ta where the contact-free whirl grazes the pins (continuation)",
+        )?;
+        put(
+            &mut w,
+            &format!("{base}/speed"),
+            &g.speed,
+            &[n],
+            "omega",
+            "speed of the grazing whirl",
+        )?;
+        put(
+            &mut w,
+            &format!("{base}/closed_form"),
+            &g.closed_form,
+            &[n],
+            "Ta",
+            "T/Ta of the grazing from the closed-form whirl (studies::curves)",
+        )?;
+        w.set_attr(&format!("{base}/gap"), "parameter", g.key.as_str())?;
+        w.set_attr(
+            &format!("{base}/torque_ratio"),
+            "stopped",
+            g.stopped.join("; ").as_str(),
+        )?;
+    }
     Ok(w.commit()?)
 }

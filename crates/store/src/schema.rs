@@ -145,6 +145,7 @@
 //! | `regimes`: `/regimes/{largest_exponent,zero_one_k}` | f64 | `[ng, nr]` | `omega`, `1` | largest Lyapunov exponent (with saltation); 0-1 test `K` |
 //! | `regimes`: `/regimes/max_multiplier` | f64 | `[ng, nr]` | `1` | largest Floquet multiplier modulus of `P^k` (periodic(k); `k = 1` for a contact-free steady part); NaN otherwise or if the shooting failed |
 //! | `regimes`: `/regimes/{window_events,settle_time}` | f64 | `[ng, nr]` | `1`, `1/omega` | switching events in the Lyapunov window; end of the transient |
+//! | `regimes`: `/regimes/whirl_grazing/{gap,torque_ratio,speed,closed_form}` (attribute `parameter` on `gap`, `stopped` on `torque_ratio`) | f64 | `[m]` | `eps`, `Ta`, `omega`, `Ta` | the contact-free whirl's grazing of the pins, continued through the map's gap values: located `T/Ta` and speed, and the closed form's `T/Ta` (`studies::curves`); absent with `--quick` or `--no-grazing-curve` |
 //! | `branches`: `/seeds` | f64 | `[n_seeds]` | `1` | seed values of the continuation parameter (root attribute `continuation_parameter`: `torque_ratio`, `R0` or `lp`; `n_branches`) |
 //! | `branches`: `/branches/<i>/<parameter>` | f64 | `[n]` | `1` | continuation parameter at each point (`torque_ratio` in `Ta`; with `R0`/`lp` also `/branches/<i>/torque_ratio`, fixed); group attributes `returns` (k), `section_phase`, `seed`, `stop` |
 //! | `branches`: `/branches/<i>/state` | f64 | `[n, dim]` | `eps`, `eps omega`, `rad`, `omega` | orbit point on the section `phi = section_phase (mod 2 pi)`: `u, u', v, v', phi, phi'` |

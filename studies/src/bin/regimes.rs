@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use plot::{Figure, LegendPosition, Panel, Scatter};
+use plot::{Figure, LegendPosition, Line, Panel, Scatter};
 use studies::basins::GapParam;
 use studies::cli::{CommonArgs, output_path, parse_range};
 use studies::regimes::{self, RegimeMap, RegimeMapConfig};
@@ -45,7 +45,8 @@ struct Cli {
     /// Number of gap values.
     #[arg(long, default_value_t = 12)]
     n_gap: usize,
-    /// A coarse grid (6 x 2) for checks; overrides --n-torque and --n-gap.
+    /// A coarse grid (6 x 2) for checks, without the grazing curve; overrides --n-torque
+    /// and --n-gap.
     #[arg(long)]
     quick: bool,
     /// Output file (default data/out/regimes.h5).
@@ -60,6 +61,11 @@ struct Cli {
     /// No progress bar.
     #[arg(long)]
     no_progress: bool,
+    /// Skip the whirl's grazing curve (continuation of the grazing of the pins through
+    /// the map's gap values, drawn over the map; one to three minutes). `--quick` skips
+    /// it too.
+    #[arg(long)]
+    no_grazing_curve: bool,
 }
 
 fn main() -> Result<()> {
@@ -91,11 +97,33 @@ fn main() -> Result<()> {
     let start = std::time::Instant::now();
     let map = regimes::run(&loaded, &cfg, &path, cli.fresh, !cli.no_progress)?;
     let wall = start.elapsed().as_secs_f64();
-    let written = regimes::write(&path, &loaded, &cfg, &map)?;
+    let grazing = if cli.no_grazing_curve || cli.quick {
+        None
+    } else {
+        let t = std::time::Instant::now();
+        let p = &loaded.params;
+        let set = studies::curves::rotor_cont_settings(p, 1e-11);
+        match studies::curves::grazing_curve_through(p, cli.gap_param.key(), &map.gaps, &set) {
+            Ok(g) => {
+                eprintln!(
+                    "regimes: whirl grazing curve at {} gap values in {:.1} s",
+                    g.gap.len(),
+                    t.elapsed().as_secs_f64()
+                );
+                Some(g)
+            }
+            Err(e) => {
+                eprintln!("regimes: no whirl grazing curve: {e:#}");
+                None
+            }
+        }
+    };
+    let written = regimes::write(&path, &loaded, &cfg, &map, grazing.as_ref())?;
     studies::sweep::finish(&cfg.spec(&loaded, &path, false))?;
     if !cli.no_plot {
         let stem = written.with_extension("");
-        draw(&map, &cfg, &stem).with_context(|| format!("drawing {}", stem.display()))?;
+        draw(&map, &cfg, grazing.as_ref(), &stem)
+            .with_context(|| format!("drawing {}", stem.display()))?;
     }
     let mut counts = [0usize; 5];
     for c in &map.cells {
@@ -120,7 +148,12 @@ fn main() -> Result<()> {
     Ok(())
 }
 
-fn draw(m: &RegimeMap, c: &RegimeMapConfig, stem: &Path) -> Result<()> {
+fn draw(
+    m: &RegimeMap,
+    c: &RegimeMapConfig,
+    grazing: Option<&studies::curves::GrazingCurve>,
+    stem: &Path,
+) -> Result<()> {
     let (nr, ng) = (m.torques.len(), m.gaps.len());
     let pts: Vec<(f64, f64)> = (0..nr * ng)
         .map(|k| (m.torques[k % nr], m.gaps[k / nr]))
@@ -177,21 +210,30 @@ fn draw(m: &RegimeMap, c: &RegimeMapConfig, stem: &Path) -> Result<()> {
             }
         })
         .collect();
+    let curve = |panel: Panel| match grazing {
+        Some(g) if !g.gap.is_empty() => panel.line(
+            Line::from_xy(&g.torque_ratio, &g.gap)
+                .color(plot::Color::BLACK)
+                .width(3)
+                .label("whirl grazes the pins"),
+        ),
+        _ => panel,
+    };
     let mut fig = Figure::new(1400, 1500).grid(2, 1);
-    fig.push(
+    fig.push(curve(
         base("Regime of the steady part, each run from rest").scatter(
             Scatter::new(pts.clone())
                 .categories(regime, labels)
                 .size(size),
         ),
-    );
-    fig.push(
+    ));
+    fig.push(curve(
         base("Impacts per revolution of the steady part").scatter(
             Scatter::new(pts)
                 .categories(ipr, bins.iter().map(|s| s.to_string()).collect())
                 .size(size),
         ),
-    );
+    ));
     fig.save(stem)?;
     Ok(())
 }
