@@ -275,3 +275,32 @@ pub fn grazing_curve_through(
     }
     Ok(out)
 }
+
+/// The supercritical whirl sustained by `T/Ta = r` when it clears every pin: its section
+/// state (by bisection on the speed of [`whirl`], whose torque grows with the speed past
+/// the critical one), or `None`.
+pub fn whirl_at(p: &Params, r: f64) -> Option<[f64; 6]> {
+    if p.drive != model::params::DriveKind::QuadraticDrag || !r.is_finite() {
+        return None;
+    }
+    let (mut a, mut b) = (1.0 + 1e-9, 1.0);
+    while whirl(p, b).1 < r {
+        b *= 2.0;
+        if b > 1e3 {
+            return None;
+        }
+    }
+    if whirl(p, a).1 > r {
+        return None;
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if whirl(p, m).1 < r {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    let (x, _) = whirl(p, 0.5 * (a + b));
+    (x[0].hypot(x[2]) < p.pin_gap()).then_some(x)
+}

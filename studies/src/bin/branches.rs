@@ -10,7 +10,10 @@
 //! ```
 //!
 //! Each seed value is run to its steady regime; where that regime is periodic with a
-//! contact-free section point its orbit is found by Newton and followed both ways.
+//! contact-free section point its orbit is found by Newton and followed both ways. A
+//! torque seed whose steady run shows no period starts instead from the closed-form
+//! contact-free whirl (`studies::curves::whirl_at`) where one clears the pins. Grazings
+//! of the contacts are located and continued past.
 //! Writes `branches.h5` (datasets documented in `store::schema`) and `branches.png` /
 //! `branches.svg` beside it.
 
@@ -116,6 +119,9 @@ fn main() -> Result<()> {
     fset.cont.p_min = lo;
     fset.cont.p_max = hi;
     fset.cont.h_max = cli.h_max;
+    // Watch the contacts' gap events: grazings are located and continued past.
+    fset.cont.gap_events = Some(studies::curves::gap_events(&loaded.params));
+    fset.cont.grazing = true;
     fset.max_points = max_points;
     let path = output_path(cli.out.as_deref(), "branches")?;
     let dots = match &cli.fig3 {
@@ -134,7 +140,23 @@ fn main() -> Result<()> {
         .par_iter()
         .map(|&s| {
             let r = (|| -> Result<Vec<RotorBranch>> {
-                let o = find_rotor_orbit(&fam, s, &oset)?;
+                let o = match find_rotor_orbit(&fam, s, &oset) {
+                    Ok(o) => o,
+                    // The steady run found no period: if a contact-free whirl exists
+                    // at this torque, seed from its closed form (studies::curves).
+                    Err(e) => match (parameter, studies::curves::whirl_at(&fam.params_at(s), s)) {
+                        (BranchParameter::TorqueRatio, Some(x)) => studies::branches::evaluate(
+                            &fam,
+                            &studies::curves::ANGLE_SECTION,
+                            &x,
+                            s,
+                            1,
+                            &oset.shoot,
+                        )
+                        .with_context(|| format!("{e:#}; the closed-form whirl failed too"))?,
+                        _ => return Err(e),
+                    },
+                };
                 let mut out = Vec::new();
                 for dir in [-1.0, 1.0] {
                     out.push(follow_branch(&fam, &o, dir, &fset, |_| {})?);
