@@ -607,6 +607,20 @@ pub fn continue_branch<F: Family>(
                     let (a, b) = (cur.tests[k], pt.tests[k]);
                     if a * b < 0.0 {
                         match locate(&ctx, &cur, h, k) {
+                            // The NS test also vanishes where two real multipliers have
+                            // product 1 (a neutral saddle): keep only a complex pair on
+                            // the unit circle.
+                            Ok(loc)
+                                if kind == BifurcationKind::NeimarkSacker
+                                    && !loc.multipliers.iter().any(|m| {
+                                        m.1.abs() > 1e-9 && (m.0.hypot(m.1) - 1.0).abs() < 1e-6
+                                    }) =>
+                            {
+                                branch.warnings.push(format!(
+                                    "neutral saddle (real multipliers with product 1) at parameter {}, not a Neimark-Sacker point",
+                                    loc.p
+                                ))
+                            }
                             Ok(loc) => branch.bifurcations.push(Bifurcation {
                                 kind,
                                 point: loc,

@@ -521,16 +521,24 @@ fn draw(
                 .label("fig3 sweep (from rest)"),
         );
     }
+    let mut bmax: f64 = 0.0;
+    let (mut pmin, mut pmax) = (f64::INFINITY, f64::NEG_INFINITY);
     for (_, b) in branches {
         for o in &b.orbits {
-            fmax = o
+            let f = o
                 .peak_forces()
                 .iter()
                 .copied()
                 .filter(|v| v.is_finite())
-                .fold(fmax, f64::max);
+                .fold(0.0, f64::max);
+            if f > 0.0 {
+                pmin = pmin.min(o.p);
+                pmax = pmax.max(o.p);
+            }
+            bmax = bmax.max(f);
         }
     }
+    fmax = fmax.max(bmax);
     let sx = hi - lo;
     let sy = fmax;
     for (i, (seed, b)) in branches.iter().enumerate() {
@@ -575,10 +583,25 @@ fn draw(
             start = j;
         }
     }
-    panel = panel
+    let full = panel
+        .clone()
         .y_range(0.0, fmax * 1.05)
         .legend(LegendPosition::TopRight);
-    let fig = Figure::new(1600, 900).panel(panel);
+    // The branches' forces are often far below the sweep's: an enlargement to them.
+    let fig = if bmax > 0.0 && bmax < 0.3 * fmax {
+        let pad = 0.05 * (pmax - pmin).max(0.2 * (hi - lo) / 10.0);
+        let zoom = panel
+            .title(format!(
+                "Enlarged to the branches with contacts: T/Ta {:.3} to {:.3}, peak forces up to {:.3}",
+                pmin, pmax, bmax
+            ))
+            .x_range((pmin - pad).max(lo), (pmax + pad).min(hi))
+            .y_range(0.0, bmax * 1.2)
+            .legend(LegendPosition::TopRight);
+        Figure::new(1600, 1500).grid(2, 1).panel(full).panel(zoom)
+    } else {
+        Figure::new(1600, 900).panel(full)
+    };
     fig.save(stem)?;
     Ok(())
 }
