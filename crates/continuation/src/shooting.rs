@@ -179,45 +179,7 @@ pub fn find_orbit<S: TangentSystem + Clone>(
     x0: &[f64],
     set: &ShootSettings,
 ) -> Result<PeriodicOrbit, Error> {
-    let n = system.dim();
-    let mut x = x0.to_vec();
-    section.project(&mut x);
-    let mut last = f64::INFINITY;
-    for iter in 0..=set.max_iter {
-        let ret = section_map(system, section, &x, set)?;
-        let r = residual(section, &x, &ret, set.returns);
-        let norm = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if !norm.is_finite() {
-            return Err(Error::NonFinite {
-                name: "shooting residual",
-                value: norm,
-            });
-        }
-        last = norm;
-        if norm <= set.tol {
-            return Ok(PeriodicOrbit {
-                period: ret.t,
-                x,
-                ret,
-                iterations: iter,
-                residual: norm,
-            });
-        }
-        let mut a = ret.dp.clone();
-        for i in 0..n {
-            a[i * n + i] -= 1.0;
-        }
-        let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
-        let dx = linalg::solve(&a, &rhs)?;
-        for (xi, d) in x.iter_mut().zip(&dx) {
-            *xi += d;
-        }
-        section.project(&mut x);
-    }
-    Err(Error::NewtonFailed {
-        iterations: set.max_iter,
-        residual: last,
-    })
+    newton(system, section, x0, set, false)
 }
 
 /// Newton's method with backtracking: a step is halved (up to 30 times) until the
@@ -231,12 +193,23 @@ pub fn find_orbit_damped<S: TangentSystem + Clone>(
     x0: &[f64],
     set: &ShootSettings,
 ) -> Result<PeriodicOrbit, Error> {
+    newton(system, section, x0, set, true)
+}
+
+/// Newton on `(DP - I) dx = -r`, full steps or (`damped`) halved until `|r|_inf` falls.
+fn newton<S: TangentSystem + Clone>(
+    system: &S,
+    section: &Section,
+    x0: &[f64],
+    set: &ShootSettings,
+    damped: bool,
+) -> Result<PeriodicOrbit, Error> {
     let n = system.dim();
+    let inf = |r: &[f64]| r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let mut x = x0.to_vec();
     section.project(&mut x);
     let mut ret = section_map(system, section, &x, set)?;
     let mut r = residual(section, &x, &ret, set.returns);
-    let inf = |r: &[f64]| r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let mut norm = inf(&r);
     for iter in 0..=set.max_iter {
         if !norm.is_finite() {
@@ -254,6 +227,9 @@ pub fn find_orbit_damped<S: TangentSystem + Clone>(
                 residual: norm,
             });
         }
+        if iter == set.max_iter {
+            break;
+        }
         let mut a = ret.dp.clone();
         for i in 0..n {
             a[i * n + i] -= 1.0;
@@ -261,23 +237,27 @@ pub fn find_orbit_damped<S: TangentSystem + Clone>(
         let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
         let dx = linalg::solve(&a, &rhs)?;
         let mut lambda = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
+        let mut next = None;
+        for _ in 0..if damped { 30 } else { 1 } {
             let mut y: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + lambda * d).collect();
             section.project(&mut y);
-            if let Ok(rt) = section_map(system, section, &y, set) {
-                let ry = residual(section, &y, &rt, set.returns);
-                let ny = inf(&ry);
-                if ny < norm {
-                    (x, ret, r, norm) = (y, rt, ry, ny);
-                    accepted = true;
-                    break;
+            match section_map(system, section, &y, set) {
+                Ok(rt) => {
+                    let ry = residual(section, &y, &rt, set.returns);
+                    let ny = inf(&ry);
+                    if !damped || ny < norm {
+                        next = Some((y, rt, ry, ny));
+                        break;
+                    }
                 }
+                Err(e) if !damped => return Err(e),
+                Err(_) => {}
             }
             lambda *= 0.5;
         }
-        if !accepted {
-            break;
+        match next {
+            Some(v) => (x, ret, r, norm) = v,
+            None => break,
         }
     }
     Err(Error::NewtonFailed {
