@@ -599,61 +599,14 @@ pub fn continue_branch<F: Family>(
             .collect();
         match ctx.correct(&ypred, &cur.tangent) {
             Ok((pt, iters)) => {
-                for (k, kind) in [
-                    (0, BifurcationKind::Fold),
-                    (1, BifurcationKind::PeriodDoubling),
-                    (2, BifurcationKind::NeimarkSacker),
-                ] {
-                    let (a, b) = (cur.tests[k], pt.tests[k]);
-                    if a * b < 0.0 {
-                        match locate(&ctx, &cur, h, k) {
-                            // The NS test also vanishes where two real multipliers have
-                            // product 1 (a neutral saddle): keep only a complex pair on
-                            // the unit circle.
-                            Ok(loc)
-                                if kind == BifurcationKind::NeimarkSacker
-                                    && !loc.multipliers.iter().any(|m| {
-                                        m.1.abs() > 1e-9 && (m.0.hypot(m.1) - 1.0).abs() < 1e-6
-                                    }) =>
-                            {
-                                branch.warnings.push(format!(
-                                    "neutral saddle (real multipliers with product 1) at parameter {}, not a Neimark-Sacker point",
-                                    loc.p
-                                ))
-                            }
-                            Ok(loc) => branch.bifurcations.push(Bifurcation {
-                                kind,
-                                point: loc,
-                                events: Vec::new(),
-                            }),
-                            Err(e) => branch.warnings.push(format!(
-                                "{kind:?} between parameter {} and {} not located: {e}",
-                                cur.p, pt.p
-                            )),
-                        }
-                    }
-                }
+                record_test_crossings(&ctx, &cur, &pt, h, &mut branch);
                 let changed: Vec<usize> = (0..ctx.gaps.len())
                     .filter(|&k| (cur.gaps[k].fired > 0) != (pt.gaps[k].fired > 0))
                     .collect();
                 if !changed.is_empty() {
                     graze_end = false;
-                }
-                if set.grazing && !changed.is_empty() {
-                    // The corrector crossed a grazing: locate it, carry on from `pt`.
-                    let which = widen(&cur, &pt, &changed);
-                    if let Ok(g) = ctx.locate_graze((&cur.x, cur.p), (&pt.x, pt.p), &which)
-                        && !branch.bifurcations.iter().any(|b| {
-                            b.kind == BifurcationKind::Grazing
-                                && (b.point.p - g.p).abs() <= 1e-6 * (1.0 + g.p.abs())
-                        })
-                    {
-                        match ctx.graze_record(&g, &pt.tangent) {
-                            Ok(b) => branch.bifurcations.push(b),
-                            Err(e) => branch
-                                .warnings
-                                .push(format!("grazing at parameter {} not recorded: {e}", g.p)),
-                        }
+                    if set.grazing {
+                        record_crossed_grazing(&ctx, &cur, &pt, &changed, &mut branch);
                     }
                 }
                 let stop = pt.p < set.p_min
@@ -723,6 +676,82 @@ pub fn continue_branch<F: Family>(
         }
     }
     Ok(branch)
+}
+
+/// Locates and records the fold, period-doubling and Neimark-Sacker test sign changes
+/// between `cur` and `pt` (`h` apart in arclength).
+fn record_test_crossings<F: Family>(
+    ctx: &Ctx<F>,
+    cur: &BranchPoint,
+    pt: &BranchPoint,
+    h: f64,
+    branch: &mut Branch,
+) {
+    for (k, kind) in [
+        (0, BifurcationKind::Fold),
+        (1, BifurcationKind::PeriodDoubling),
+        (2, BifurcationKind::NeimarkSacker),
+    ] {
+        if cur.tests[k] * pt.tests[k] >= 0.0 {
+            continue;
+        }
+        match locate(ctx, cur, h, k) {
+            // The NS test also vanishes where two real multipliers have product 1 (a
+            // neutral saddle): keep only a complex pair on the unit circle.
+            Ok(loc)
+                if kind == BifurcationKind::NeimarkSacker
+                    && !loc
+                        .multipliers
+                        .iter()
+                        .any(|m| m.1.abs() > 1e-9 && (m.0.hypot(m.1) - 1.0).abs() < 1e-6) =>
+            {
+                branch.warnings.push(format!(
+                    "neutral saddle (real multipliers with product 1) at parameter {}, not a Neimark-Sacker point",
+                    loc.p
+                ))
+            }
+            Ok(loc) => branch.bifurcations.push(Bifurcation {
+                kind,
+                point: loc,
+                events: Vec::new(),
+            }),
+            Err(e) => branch.warnings.push(format!(
+                "{kind:?} between parameter {} and {} not located: {e}",
+                cur.p, pt.p
+            )),
+        }
+    }
+}
+
+/// The corrector crossed a grazing of the gap events `changed` between `cur` and `pt`:
+/// locates and records it (once), the branch carrying on from `pt`.
+fn record_crossed_grazing<F: Family>(
+    ctx: &Ctx<F>,
+    cur: &BranchPoint,
+    pt: &BranchPoint,
+    changed: &[usize],
+    branch: &mut Branch,
+) {
+    let which = widen(cur, pt, changed);
+    let Ok(g) = ctx.locate_graze((&cur.x, cur.p), (&pt.x, pt.p), &which) else {
+        branch.warnings.push(format!(
+            "grazing between parameter {} and {} not located",
+            cur.p, pt.p
+        ));
+        return;
+    };
+    let known = branch.bifurcations.iter().any(|b| {
+        b.kind == BifurcationKind::Grazing && (b.point.p - g.p).abs() <= 1e-6 * (1.0 + g.p.abs())
+    });
+    if known {
+        return;
+    }
+    match ctx.graze_record(&g, &pt.tangent) {
+        Ok(b) => branch.bifurcations.push(b),
+        Err(e) => branch
+            .warnings
+            .push(format!("grazing at parameter {} not recorded: {e}", g.p)),
+    }
 }
 
 /// What [`graze_and_restart`] did.
