@@ -2,15 +2,11 @@
 //! finite-difference monodromy of the stroboscopic map.
 
 use continuation::problems::ShawHolmes;
-use continuation::section::Section;
 use continuation::shooting::{ShootSettings, find_orbit, multipliers, section_map};
 
 #[test]
 fn multipliers_match_finite_differences() {
-    let sec = Section::Angle {
-        index: 2,
-        phase: 0.0,
-    };
+    let sec = ShawHolmes::section();
     let set = ShootSettings::default();
     for &(d, w) in &[(0.0, 2.0), (0.0, 2.7), (0.5, 1.6)] {
         let sys = ShawHolmes::new(0.05, w, 0.8, d);

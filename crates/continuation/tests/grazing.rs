@@ -8,34 +8,24 @@
 //! ```
 
 use continuation::continuation::continue_branch;
-use continuation::problems::ShawHolmes;
-use continuation::{BifurcationKind, Branch, ContSettings, Family, Section};
+use continuation::problems::{InOmega, ShawHolmes};
+use continuation::{BifurcationKind, Branch, ContSettings};
 
 const ZETA: f64 = 0.05;
 const E: f64 = 0.8;
 
 /// The oscillator with its stop at `d`, in the forcing frequency.
-struct InOmega(f64);
-
-impl Family for InOmega {
-    type System = ShawHolmes;
-    fn build(&self, p: f64) -> ShawHolmes {
-        ShawHolmes::new(ZETA, p, E, self.0)
-    }
-}
-
-fn section() -> Section {
-    Section::Angle {
-        index: 2,
-        phase: 0.0,
+fn in_omega(d: f64) -> InOmega {
+    InOmega {
+        zeta: ZETA,
+        restitution: E,
+        d,
     }
 }
 
 /// The free-flight (non-impacting) period-one orbit at phase 0 and its least gap.
-fn free_orbit(w: f64, d: f64) -> ([f64; 2], f64) {
-    let den = (1.0 - w * w).powi(2) + (2.0 * ZETA * w).powi(2);
-    let (a, b) = ((1.0 - w * w) / den, 2.0 * ZETA * w / den);
-    ([a, w * b], d - a.hypot(b))
+fn free_orbit(w: f64, d: f64) -> ([f64; 3], f64) {
+    ShawHolmes::new(ZETA, w, E, d).free_flight()
 }
 
 fn grazings(br: &Branch) -> Vec<f64> {
@@ -79,7 +69,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
         p_max: 2.1,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InOmega(d), &section(), &x0, w0, 1.0, &set).unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
     let g = grazings(&br);
     println!(
         "grazings located at {g:?}; closed form {w_graze:.12}; bifurcations {:?}",
@@ -123,15 +113,7 @@ fn free_flight_branch_grazes_and_continues_on_impacting_orbits() {
         p_max: 2.7,
         ..ContSettings::default()
     };
-    let br = continue_branch(
-        &InOmega(d),
-        &section(),
-        &[xf[0], xf[1], 0.0],
-        w0,
-        -1.0,
-        &set,
-    )
-    .unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
     let g = grazings(&br);
     println!(
         "bifurcations {:?}; grazing closed form {w_graze:.12}",
@@ -189,15 +171,7 @@ fn grazing_into_a_nonsmooth_fold_ends_the_branch_there() {
         p_min: 1.5,
         ..ContSettings::default()
     };
-    let br = continue_branch(
-        &InOmega(d),
-        &section(),
-        &[xf[0], xf[1], 0.0],
-        w0,
-        -1.0,
-        &set,
-    )
-    .unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
     let g = grazings(&br);
     assert_eq!(g.len(), 1);
     println!(

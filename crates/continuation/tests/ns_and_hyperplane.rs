@@ -100,17 +100,9 @@ impl Family for InZeta {
 
 #[test]
 fn neimark_sacker_at_zero_damping() {
-    let section = Section::Angle {
-        index: 2,
-        phase: 0.0,
-    };
+    let section = ShawHolmes::section();
     let z0 = 0.05;
-    let den = (1.0 - OMEGA * OMEGA).powi(2) + (2.0 * z0 * OMEGA).powi(2);
-    let x0 = [
-        (1.0 - OMEGA * OMEGA) / den,
-        OMEGA * 2.0 * z0 * OMEGA / den,
-        0.0,
-    ];
+    let (x0, _) = InZeta.build(z0).free_flight();
     let set = ContSettings {
         h0: 0.01,
         h_max: 0.02,

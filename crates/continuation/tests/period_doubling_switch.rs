@@ -3,35 +3,26 @@
 //! simulation at a parameter of the doubled branch is that branch's orbit.
 
 use continuation::continuation::continue_branch;
-use continuation::problems::ShawHolmes;
+use continuation::problems::{InOmega, ShawHolmes};
 use continuation::section::Shot;
 use continuation::switching::continue_doubled;
-use continuation::{BifurcationKind, ContSettings, Family, Section};
+use continuation::{BifurcationKind, ContSettings};
 use integrator::{Integrator, Method, Settings};
 
 const ZETA: f64 = 0.05;
 const E: f64 = 0.8;
 
-struct InOmega;
-
-impl Family for InOmega {
-    type System = ShawHolmes;
-    fn build(&self, p: f64) -> ShawHolmes {
-        ShawHolmes::new(ZETA, p, E, 0.0)
-    }
-}
-
-fn section() -> Section {
-    Section::Angle {
-        index: 2,
-        phase: 0.0,
-    }
-}
+/// The oscillator with its stop at the equilibrium, in the forcing frequency.
+const IN_OMEGA: InOmega = InOmega {
+    zeta: ZETA,
+    restitution: E,
+    d: 0.0,
+};
 
 /// The last `keep` stroboscopic points of a simulation over `returns` forcing periods.
 fn simulate(w: f64, x0: &[f64], returns: usize, keep: usize) -> Vec<Vec<f64>> {
     let sys = ShawHolmes::new(ZETA, w, E, 0.0);
-    let mut shot = Shot::new(sys, section(), x0, returns);
+    let mut shot = Shot::new(sys, ShawHolmes::section(), x0, returns);
     shot.record = true;
     let mut it = Integrator::new(
         shot,
@@ -60,7 +51,7 @@ fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
         p_max: 2.8,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InOmega, &section(), &x0, w0, 1.0, &set).unwrap();
+    let br = continue_branch(&IN_OMEGA, &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
     let pd = br
         .bifurcations
         .iter()
@@ -74,7 +65,8 @@ fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
         p_max: pd.point.p + 0.05,
         ..ContSettings::default()
     };
-    let (start, doubled) = continue_doubled(&InOmega, &section(), pd, 1e-3, &dset).unwrap();
+    let (start, doubled) =
+        continue_doubled(&IN_OMEGA, &ShawHolmes::section(), pd, 1e-3, &dset).unwrap();
     println!(
         "PD at {:.10}; doubled start at p = {:.10} (split {:.2e}, {} returns)",
         pd.point.p, start.p, start.split, start.returns

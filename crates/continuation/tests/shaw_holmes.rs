@@ -2,41 +2,21 @@
 //! and grazing against the closed form.
 
 use continuation::continuation::continue_branch;
-use continuation::problems::ShawHolmes;
-use continuation::{
-    BifurcationKind, ContSettings, Family, Section, ShootSettings, find_orbit, multipliers,
-};
+use continuation::problems::{InOmega, ShawHolmes};
+use continuation::{BifurcationKind, ContSettings, ShootSettings, find_orbit, multipliers};
+
+mod common;
+use common::bisect;
 
 const ZETA: f64 = 0.05;
 const E: f64 = 0.8;
 
-struct InOmega {
-    d: f64,
-}
-
-impl Family for InOmega {
-    type System = ShawHolmes;
-    fn build(&self, p: f64) -> ShawHolmes {
-        ShawHolmes::new(ZETA, p, E, self.d)
+fn in_omega(d: f64) -> InOmega {
+    InOmega {
+        zeta: ZETA,
+        restitution: E,
+        d,
     }
-}
-
-fn section() -> Section {
-    Section::Angle {
-        index: 2,
-        phase: 0.0,
-    }
-}
-
-/// Bisection on a closed-form scalar function.
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let fa = f(a);
-    assert!(fa * f(b) < 0.0, "no bracket");
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if f(m) * fa > 0.0 { a = m } else { b = m }
-    }
-    0.5 * (a + b)
 }
 
 #[test]
@@ -55,10 +35,10 @@ fn orbit_and_multipliers_match_closed_form() {
         let mut guess = exact.state_at_zero_phase;
         guess[0] += 1e-3;
         guess[1] -= 1e-3;
-        let orbit = find_orbit(&sys, &section(), &guess, &set).unwrap();
+        let orbit = find_orbit(&sys, &ShawHolmes::section(), &guess, &set).unwrap();
         let ex = (orbit.x[0] - exact.state_at_zero_phase[0]).abs();
         let ev = (orbit.x[1] - exact.state_at_zero_phase[1]).abs();
-        let mu = multipliers(&section(), &orbit.ret.dp, 3).unwrap();
+        let mu = multipliers(&ShawHolmes::section(), &orbit.ret.dp, 3).unwrap();
         let emu = (0..2)
             .map(|i| (mu[i].0 - exact.multipliers[i].0).hypot(mu[i].1 - exact.multipliers[i].1))
             .fold(0.0f64, f64::max);
@@ -93,7 +73,7 @@ fn period_doubling_matches_closed_form() {
         p_max: 2.8,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
     let b = br
         .bifurcations
         .iter()
@@ -129,7 +109,7 @@ fn fold_matches_closed_form() {
         grazing: false,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InOmega { d }, &section(), &x0, w0, 1.0, &set).unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
     let fold = br
         .bifurcations
         .iter()

@@ -4,9 +4,12 @@
 //! `det(J + I) = 0` of the closed-form impact map.
 
 use continuation::continuation::continue_branch;
-use continuation::problems::ShawHolmes;
+use continuation::problems::{InOmega, ShawHolmes};
 use continuation::two_param::{CurveSettings, Family2, follow_curve};
-use continuation::{BifurcationKind, ContSettings, Family, Section};
+use continuation::{BifurcationKind, ContSettings};
+
+mod common;
+use common::bisect;
 
 const ZETA: f64 = 0.05;
 const E: f64 = 0.8;
@@ -21,30 +24,13 @@ impl Family2 for Plane {
     }
 }
 
-struct AtD(f64);
-
-impl Family for AtD {
-    type System = ShawHolmes;
-    fn build(&self, p: f64) -> ShawHolmes {
-        ShawHolmes::new(ZETA, p, E, self.0)
+/// The slice `d = const` in the forcing frequency.
+fn at_d(d: f64) -> InOmega {
+    InOmega {
+        zeta: ZETA,
+        restitution: E,
+        d,
     }
-}
-
-fn section() -> Section {
-    Section::Angle {
-        index: 2,
-        phase: 0.0,
-    }
-}
-
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let fa = f(a);
-    assert!(fa * f(b) < 0.0, "no bracket");
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if f(m) * fa > 0.0 { a = m } else { b = m }
-    }
-    0.5 * (a + b)
 }
 
 #[test]
@@ -52,8 +38,7 @@ fn grazing_curve_matches_closed_form() {
     // Free-flight orbits approaching the stop from above in omega; d from 0.2 to 0.3.
     let d0 = 0.2;
     let w0: f64 = 2.6;
-    let den = (1.0 - w0 * w0).powi(2) + (2.0 * ZETA * w0).powi(2);
-    let x0 = [(1.0 - w0 * w0) / den, w0 * 2.0 * ZETA * w0 / den, 0.0];
+    let (x0, _) = ShawHolmes::new(ZETA, w0, E, d0).free_flight();
     let cont = ContSettings {
         h0: 0.01,
         h_max: 0.01,
@@ -62,7 +47,7 @@ fn grazing_curve_matches_closed_form() {
         p_max: 2.7,
         ..ContSettings::default()
     };
-    let br = continue_branch(&AtD(d0), &section(), &x0, w0, -1.0, &cont).unwrap();
+    let br = continue_branch(&at_d(d0), &ShawHolmes::section(), &x0, w0, -1.0, &cont).unwrap();
     let start = br
         .bifurcations
         .iter()
@@ -79,7 +64,7 @@ fn grazing_curve_matches_closed_form() {
         backoff: 0.03,
         reach: 0.3,
     };
-    let curve = follow_curve(&Plane, &section(), start, d0, -1.0, &qs, &set).unwrap();
+    let curve = follow_curve(&Plane, &ShawHolmes::section(), start, d0, -1.0, &qs, &set).unwrap();
     assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
     assert_eq!(curve.points.len(), qs.len() + 1);
     let mut worst = 0.0f64;
@@ -119,7 +104,7 @@ fn period_doubling_curve_matches_closed_form() {
         p_max: 2.8,
         ..ContSettings::default()
     };
-    let br = continue_branch(&AtD(d0), &section(), &x0, w0, 1.0, &cont).unwrap();
+    let br = continue_branch(&at_d(d0), &ShawHolmes::section(), &x0, w0, 1.0, &cont).unwrap();
     let start = br
         .bifurcations
         .iter()
@@ -136,7 +121,7 @@ fn period_doubling_curve_matches_closed_form() {
         backoff: 0.1,
         reach: 0.3,
     };
-    let curve = follow_curve(&Plane, &section(), start, d0, 1.0, &qs, &set).unwrap();
+    let curve = follow_curve(&Plane, &ShawHolmes::section(), start, d0, 1.0, &qs, &set).unwrap();
     assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
     let mut worst = 0.0f64;
     let mut prev = start.point.p;

@@ -4,4 +4,4 @@ pub mod duffing;
 pub mod shaw_holmes;
 
 pub use duffing::Duffing;
-pub use shaw_holmes::{ShawHolmes, ShawHolmesOrbit};
+pub use shaw_holmes::{InOmega, ShawHolmes, ShawHolmesOrbit};

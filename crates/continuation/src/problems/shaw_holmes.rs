@@ -18,6 +18,9 @@ use std::f64::consts::PI;
 
 use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
 
+use crate::continuation::Family;
+use crate::section::Section;
+
 /// The impact oscillator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShawHolmes {
@@ -95,6 +98,22 @@ impl ShawHolmes {
         }
         let s = (-b + disc.sqrt()) / 2.0;
         (s > 0.0).then(|| s.sqrt())
+    }
+
+    /// The stroboscopic section: forcing phase `theta = 0 mod 2 pi` (state index 2).
+    pub fn section() -> Section {
+        Section::Angle {
+            index: 2,
+            phase: 0.0,
+        }
+    }
+
+    /// The free-flight (non-impacting) period-one orbit, the particular solution
+    /// `x = a cos(theta) + b sin(theta)`: its state at phase 0 and its least gap to the
+    /// stop, `d - sqrt(a^2 + b^2)` (negative: the orbit is virtual, it would cross the stop).
+    pub fn free_flight(&self) -> ([f64; 3], f64) {
+        let (a, b) = self.particular();
+        ([a, self.omega * b, 0.0], self.d - a.hypot(b))
     }
 
     /// `d K1 / (R sqrt(K1^2 + omega^2 K2^2))`: the closed form's cosine (orbits exist
@@ -229,5 +248,23 @@ impl TangentSystem for ShawHolmes {
         jac[4] = -self.restitution;
         jac[8] = 1.0;
         true
+    }
+}
+
+/// The oscillator as a family in the forcing frequency `omega`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InOmega {
+    /// Damping ratio.
+    pub zeta: f64,
+    /// Restitution coefficient.
+    pub restitution: f64,
+    /// Stop position.
+    pub d: f64,
+}
+
+impl Family for InOmega {
+    type System = ShawHolmes;
+    fn build(&self, p: f64) -> ShawHolmes {
+        ShawHolmes::new(self.zeta, p, self.restitution, self.d)
     }
 }
