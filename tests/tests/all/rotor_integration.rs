@@ -237,3 +237,41 @@ fn saltation_across_friction_reversal_matches_finite_differences() {
         }
     }
 }
+
+/// The event log of r = 14.45 from rest over tau = 300: each contact interval (onset to
+/// release of one contact) holds exactly one force-peak event, with a positive force.
+#[test]
+fn one_force_peak_per_contact_interval() {
+    let p = params(&["torque_ratio=14.45"]);
+    let mut it =
+        rotor_integrator(&p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
+    let mut log = ContactLog::default();
+    it.integrate(300.0, &mut log).unwrap();
+    let (onset, release, peak) = (
+        EventKind::Onset.code(),
+        EventKind::Release.code(),
+        EventKind::ForcePeak.code(),
+    );
+    let mut open: std::collections::HashMap<i64, (usize, f64)> = Default::default();
+    let mut intervals = 0;
+    for k in 0..log.time.len() {
+        let c = log.contact[k];
+        if log.kind[k] == onset {
+            open.insert(c, (0, f64::NAN));
+        } else if log.kind[k] == peak {
+            let e = open.get_mut(&c).expect("a peak inside a contact interval");
+            e.0 += 1;
+            e.1 = log.normal_force[k];
+        } else if log.kind[k] == release {
+            let (n, f) = open.remove(&c).expect("a release after an onset");
+            assert_eq!(
+                n, 1,
+                "contact {c}: {n} force peaks in the interval ending at {}",
+                log.time[k]
+            );
+            assert!(f > 0.0);
+            intervals += 1;
+        }
+    }
+    assert!(intervals > 100, "{intervals} contact intervals");
+}

@@ -194,6 +194,8 @@ impl EventScanner {
         let last = self.n_sub;
         self.t0 = t0;
         self.t1 = t1;
+        // Only a scan of this step may hand over observed events: a cleared step has none.
+        self.observed.clear();
         self.g_nodes[..n_ev].copy_from_slice(g_start);
         let end = last * n_ev..(last + 1) * n_ev;
         if !hidden {
