@@ -678,6 +678,10 @@ pub fn continue_branch<F: Family>(
     Ok(branch)
 }
 
+/// Largest distance of a located fold's multiplier from +1: a turning point without one
+/// is a corner of the branch, not a smooth fold.
+pub const FOLD_MULTIPLIER_TOL: f64 = 1e-3;
+
 /// Locates and records the fold, period-doubling and Neimark-Sacker test sign changes
 /// between `cur` and `pt` (`h` apart in arclength).
 fn record_test_crossings<F: Family>(
@@ -707,6 +711,20 @@ fn record_test_crossings<F: Family>(
             {
                 branch.warnings.push(format!(
                     "neutral saddle (real multipliers with product 1) at parameter {}, not a Neimark-Sacker point",
+                    loc.p
+                ))
+            }
+            // The parameter also turns back at a corner of the branch (a non-smooth fold
+            // where an impact grazes): a smooth fold has a multiplier at +1.
+            Ok(loc)
+                if kind == BifurcationKind::Fold
+                    && !loc
+                        .multipliers
+                        .iter()
+                        .any(|m| m.1.abs() < 1e-6 && (m.0 - 1.0).abs() < FOLD_MULTIPLIER_TOL) =>
+            {
+                branch.warnings.push(format!(
+                    "the branch turns back at parameter {} without a multiplier at +1 (a corner, e.g. at a grazing), not a smooth fold",
                     loc.p
                 ))
             }
