@@ -14,7 +14,9 @@ use studies::curves::{ANGLE_SECTION, InTorque, rotor_cont_settings, whirl, whirl
 fn impact_orbit_multipliers_match_finite_differences() {
     let p = model::Params::from_toml_file(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../data/params/calibrated.toml"
+        // The first calibration (zeta = 0.01), where the whirl continued past its grazing
+        // turns onto the impacting whirl (tests/curves.rs).
+        "/../data/params/calibrated-zeta0.01.toml"
     )))
     .unwrap();
     let (s_g, _) = whirl_grazing(&p).unwrap();

@@ -253,7 +253,15 @@ fn main() -> Result<()> {
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     if !cli.no_write_params {
-        let text = calibrated_toml(&best_params, &best_eval, &result, &cal, cli.seed, cli.quick);
+        let text = calibrated_toml(
+            &best_params,
+            &best_eval,
+            &result,
+            &cal,
+            cli.seed,
+            cli.quick,
+            &cli.common.set,
+        );
         // Check it reads back to the same parameters before publishing it.
         let back = Params::from_toml_str(&text, "calibrated.toml")?;
         anyhow::ensure!(
@@ -507,8 +515,14 @@ fn calibrated_toml(
     cal: &Calibration,
     seed: u64,
     quick: bool,
+    overrides: &[String],
 ) -> String {
     let o = &cal.options;
+    // Keys set on the command line (`--set key=value`), in the order given.
+    let set_keys: Vec<&str> = overrides
+        .iter()
+        .filter_map(|kv| kv.split_once('=').map(|(k, _)| k.trim()))
+        .collect();
     let status = |s: i64| {
         if s == Bracket::Found as i64 {
             "bracketed and bisected"
@@ -560,10 +574,22 @@ fn calibrated_toml(
         cal.settings.rtol
     ));
     s.push_str("# Every evaluation: data/out/calibrate.h5. Method and sensitivity: paper/calibration.md.\n");
-    s.push_str("# Values not listed in `free` are those of the start file (baseline.toml).\n\n");
+    if set_keys.is_empty() {
+        s.push_str(
+            "# Values not listed in `free` are those of the start file (baseline.toml).\n\n",
+        );
+    } else {
+        s.push_str(&format!(
+            "# Values not listed in `free` are those of the start file (baseline.toml), except\n\
+             # those set on the command line ({}).\n\n",
+            overrides.join(", ")
+        ));
+    }
     let fitted = |k: &str| {
         if cal.free.iter().any(|f| f.key == k) {
             "  # fitted"
+        } else if set_keys.contains(&k) {
+            "  # set (--set)"
         } else {
             ""
         }
@@ -586,7 +612,7 @@ fn calibrated_toml(
         p.motor_slope
     ));
     for k in ["R0", "lp"] {
-        s.push_str(&format!("{k} = {:?}\n", num(k)));
+        s.push_str(&format!("{k} = {:?}{}\n", num(k), fitted(k)));
     }
     match &p.pin_angles {
         Some(a) => s.push_str(&format!("pin_angles = {a:?}\n")),
