@@ -48,7 +48,9 @@ use std::cmp::Ordering;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use integrator::{Direction, IntegrateOutcome, Integrator, Method, Observer, Settings};
+use integrator::{
+    Direction, HybridSystem, IntegrateOutcome, Integrator, Method, Observer, Settings,
+};
 use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::{EventKind, Params, RotorSystem};
 use poincare::{PeriodSettings, Section, Sectioned};
@@ -452,9 +454,15 @@ impl Observer<Sectioned<RotorSystem>> for Watch {
         t: f64,
         _x_before: &[f64],
         _x_after: &[f64],
-        _fired: &[usize],
+        fired: &[usize],
         system: &Sectioned<RotorSystem>,
     ) {
+        // The rotor's transitions are fresh only when one of its own events fired (a
+        // section crossing alone leaves those of its last contact event in place).
+        let m = system.inner().n_events();
+        if !fired.iter().any(|&i| i < m) {
+            return;
+        }
         for tr in system.inner().last_transitions() {
             if tr.kind == EventKind::Onset {
                 let bit = if tr.contact < 0 {
@@ -567,12 +575,51 @@ fn least_period(cyc: &[[f64; POINT_DIM]], tol: f64) -> usize {
         .unwrap_or(k)
 }
 
-/// Whether a tail of section points is still converging onto a cycle: cut into blocks
-/// of `k_max` returns, with `A_b = max_{p in block b} |p - mean_b|` (max norm) the
-/// block's amplitude, the last block's amplitude is below `0.8` times the first's
-/// (at least three blocks): an approach that is still shrinking, not the steady scatter
-/// of a chaotic or quasi-periodic tail.
+/// Whether a tail of section points is still converging onto a cycle. Cut into blocks
+/// of `b = k_max` returns, either
+///
+/// * onto a fixed point: with `A_b = max_{p in block b} |p - mean_b|` (max norm) the
+///   block's amplitude, the last block's is below `0.8` times the first's (at least
+///   three blocks); or
+/// * onto a `k`-cycle (`k <= k_max`): with `E_b(k) = max_{p_i in block b} |p_i - p_{i-k}|`
+///   the block's defect, the last block's is below `0.8` times the first's and below
+///   `0.05` times the amplitude of the whole tail (nearly closed already; at least two
+///   blocks after the first `k_max` returns);
+///
+/// an approach that is still shrinking, not the steady scatter of a chaotic or
+/// quasi-periodic tail (whose defects are of the size of the set for every `k`).
 fn converging(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
+    converging_to_point(points, c) || converging_to_cycle(points, c)
+}
+
+fn converging_to_cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
+    let b = c.max_period.max(2);
+    let n = points.len();
+    // Blocks after the first `k_max` points (each point needs its predecessor k back).
+    let nb = n.saturating_sub(b) / b;
+    if nb < 2 {
+        return false;
+    }
+    let mut mean = [0.0; POINT_DIM];
+    for p in points {
+        for (a, v) in mean.iter_mut().zip(p) {
+            *a += v / n as f64;
+        }
+    }
+    let size = points.iter().map(|p| dist(p, &mean)).fold(0.0f64, f64::max);
+    let defect = |k: usize, from: usize| {
+        (from..from + b)
+            .map(|i| dist(&points[i], &points[i - k]))
+            .fold(0.0f64, f64::max)
+    };
+    (1..=c.max_period).any(|k| {
+        let first = defect(k, n - nb * b);
+        let last = defect(k, n - b);
+        last < 0.8 * first && last < 0.05 * size
+    })
+}
+
+fn converging_to_point(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
     let b = c.max_period.max(2);
     let nb = points.len() / b;
     if nb < 3 {
@@ -1406,4 +1453,41 @@ pub fn write(
         c.repeats, c.max_period, c.cycle_tol, c.steady.min_time, c.steady.window, c.steady.speed_tol, c.steady.count_abs, c.steady.count_tol, c.steady.radius_tol, c.steady.min_time, c.tail_returns, c.steady.record_windows, c.steady.max_time, c.speed_tol, IMPACT_TOL, c.match_tol, c.match_tol
     ))?;
     Ok(w.commit()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A period-2 cycle `a, b, a, b, ...` with a perturbation `eps q^m`.
+    fn approach(eps: f64, q: f64, n: usize) -> Vec<[f64; POINT_DIM]> {
+        (0..n)
+            .map(|m| {
+                let base = if m % 2 == 0 { 1.0 } else { -1.0 };
+                let e = eps * q.powi(m as i32);
+                [base + e, 0.5 * base - e, 0.0, 0.2, 2.4]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_approach_to_a_two_cycle_is_converging_a_closed_cycle_or_chaos_is_not() {
+        let c = AttractorCriteria::default();
+        // Contracting by 0.9 per return: still shrinking after 24 returns.
+        assert!(converging(&approach(0.01, 0.9, 24), &c));
+        // Closed: nothing left to wait for.
+        assert!(!converging(&approach(0.0, 0.9, 24), &c));
+        // Not contracting (a neutral, quasi-periodic-like drift of constant size).
+        assert!(!converging(&approach(0.01, 1.0, 24), &c));
+        // The logistic map at r = 4 (chaotic), embedded in the first coordinate: its
+        // defects are of the size of the set for every k.
+        let mut x = 0.3;
+        let chaos: Vec<[f64; POINT_DIM]> = (0..24)
+            .map(|_| {
+                x = 4.0 * x * (1.0 - x);
+                [x, 0.0, 0.0, 0.0, 2.4]
+            })
+            .collect();
+        assert!(!converging(&chaos, &c));
+    }
 }
