@@ -698,6 +698,7 @@ impl Default for FollowSettings {
                 // (`curves::gap_events`); off by default here.
                 gap_events: Some(Vec::new()),
                 grazing: false,
+                stop_at: None,
             },
             max_points: 400,
             chunk: 10,

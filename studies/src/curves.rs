@@ -107,7 +107,9 @@ pub fn rotor_cont_settings(p: &Params, rtol: f64) -> ContSettings {
     ContSettings {
         shoot: ShootSettings {
             integration: Settings::with_tolerances(rtol, rtol * 0.1),
-            t_max: 500.0,
+            // A revolution of the rotor here takes 2 pi / phi' < 10: an iterate that has
+            // not come round by 50 is lost, not slow.
+            t_max: 50.0,
             ..ShootSettings::default()
         },
         h0: 0.05,
@@ -128,6 +130,7 @@ pub fn locate_whirl_grazing(p: &Params, s0: f64, set: &ContSettings) -> Result<B
     // Stop where a branch going round the grazing corner comes back to the start.
     let set = ContSettings {
         p_max: set.p_max.min(r0),
+        stop_at: Some(BifurcationKind::Grazing),
         ..set.clone()
     };
     let br = continue_branch(&fam, &ANGLE_SECTION, &orbit.x, r0, -1.0, &set)

@@ -19,7 +19,7 @@ fn params() -> Params {
 /// `zeta = 0.01`: there the whirl continued below its grazing turns onto an impacting
 /// whirl above it. (At the calibrated `zeta = 0.05` the grazing is located as well, to
 /// 4e-13, but the branch does not turn onto an impacting whirl, and the continuation of
-/// the grazing along `lp` loses the section at `lp = 1.6`: an open problem.)
+/// the grazing toward longer pins loses the section at `lp = 1.6`: an open problem.)
 fn params_light_damping() -> Params {
     let mut p = params();
     p.apply_overrides(&["zeta=0.01"]).unwrap();
@@ -91,6 +91,26 @@ fn grazing_curve_along_the_pin_length_matches_closed_form() {
         worst = worst.max((cp.point.p - r_g).abs());
     }
     assert_eq!(curve.points.len(), qs.len() + 1);
+    assert!(worst < 1e-8, "{worst:e}");
+}
+
+/// At the calibrated damping, toward shorter pins (the side the `regimes` map covers).
+#[test]
+fn grazing_curve_toward_shorter_pins_matches_closed_form_at_the_calibrated_damping() {
+    let p = params();
+    let qs = [1.5, 1.4, 1.3, 1.2, 1.1, 1.0];
+    let set = rotor_cont_settings(&p, 1e-11);
+    let curve = grazing_curve(&p, "lp", &qs, &set).unwrap();
+    assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
+    assert_eq!(curve.points.len(), qs.len() + 1);
+    let mut worst = 0.0f64;
+    for cp in &curve.points {
+        let mut q = p.clone();
+        q.lp = cp.q;
+        let (_, r_g) = whirl_grazing(&q).unwrap();
+        worst = worst.max((cp.point.p - r_g).abs());
+    }
+    println!("zeta = {}: worst |T/Ta - closed form| {worst:.1e}", p.zeta);
     assert!(worst < 1e-8, "{worst:e}");
 }
 

@@ -16,10 +16,6 @@ fn tiny(out: &Path, threads: &str) {
     let o = Command::new(env!("CARGO_BIN_EXE_regimes"))
         .current_dir(workspace_root())
         .args([
-            // The first calibration (zeta = 0.01): there the whirl's grazing curve over
-            // the map's gaps takes seconds; at the calibrated zeta = 0.05 it takes minutes.
-            "--params",
-            "data/params/calibrated-zeta0.01.toml",
             "--torque-range",
             "6.8:30",
             "--n-torque",
@@ -87,7 +83,7 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
     for (i, r) in torques.iter().enumerate() {
         // The parameters as a user sets them for one run.
         let p = studies::cli::CommonArgs {
-            params: Some(workspace_root().join("data/params/calibrated-zeta0.01.toml")),
+            params: Some(workspace_root().join("data/params/calibrated.toml")),
             set: vec![format!("torque_ratio={r}"), format!("lp={}", gaps[0])],
             threads: None,
         }

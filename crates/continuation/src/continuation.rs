@@ -75,6 +75,9 @@ pub struct ContSettings {
     pub gap_events: Option<Vec<usize>>,
     /// Locate grazings and continue past them (see the module documentation).
     pub grazing: bool,
+    /// End the branch at the first located bifurcation of this kind (`None`: go on);
+    /// a two-parameter curve needs only that point of each slice.
+    pub stop_at: Option<BifurcationKind>,
 }
 
 impl Default for ContSettings {
@@ -92,6 +95,7 @@ impl Default for ContSettings {
             graze_stop: 0.0,
             gap_events: None,
             grazing: true,
+            stop_at: None,
         }
     }
 }
@@ -628,7 +632,7 @@ pub fn continue_branch<F: Family>(
                 branch.points.push(pt);
                 steps += 1;
                 last_h = h;
-                if stop {
+                if stop || reached(set, &branch) {
                     break;
                 }
                 if !soon.is_empty() && !graze_end {
@@ -654,6 +658,9 @@ pub fn continue_branch<F: Family>(
                         Restart::Ended => graze_end = true,
                         Restart::NotFound => {}
                     }
+                    if reached(set, &branch) {
+                        break;
+                    }
                 }
                 if iters <= 3 {
                     h = (h * 1.5).min(set.h_max);
@@ -676,6 +683,12 @@ pub fn continue_branch<F: Family>(
         }
     }
     Ok(branch)
+}
+
+/// Whether the branch holds the bifurcation it was asked to stop at.
+fn reached(set: &ContSettings, branch: &Branch) -> bool {
+    set.stop_at
+        .is_some_and(|k| branch.bifurcations.iter().any(|b| b.kind == k))
 }
 
 /// Largest distance of a located fold's multiplier from +1: a turning point without one
@@ -813,6 +826,9 @@ fn graze_and_restart<F: Family>(
     }
     let record = ctx.graze_record(&g, &pt.tangent)?;
     branch.bifurcations.push(record);
+    if ctx.set.stop_at == Some(BifurcationKind::Grazing) {
+        return Ok(Restart::Ended);
+    }
     let before = pt.signature();
     let dir = (pt.p - cur.p).signum();
     let delta = 0.5 * h.min((pt.p - cur.p).abs().max(ctx.set.h_min));

@@ -120,6 +120,8 @@ pub fn follow_curve<F: Family2>(
         if kind == BifurcationKind::Grazing {
             cont.grazing = true;
         }
+        // Only the slice's point is wanted: nothing past it.
+        cont.stop_at = Some(kind);
         // The guess: the previous slice's orbit at the back-off point (on the side the
         // point was approached from, so clear of whatever happens at the point itself).
         let q_prev = curve.points.last().map_or(q0, |c| c.q);

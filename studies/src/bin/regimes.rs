@@ -62,7 +62,7 @@ struct Cli {
     #[arg(long)]
     no_progress: bool,
     /// Skip the whirl's grazing curve (continuation of the grazing of the pins through
-    /// the map's gap values, drawn over the map; one to three minutes). `--quick` skips
+    /// the map's gap values, drawn over the map; a few seconds). `--quick` skips
     /// it too.
     #[arg(long)]
     no_grazing_curve: bool,
