@@ -60,32 +60,21 @@ impl ErrorWeights {
 }
 
 /// Weighted RMS norm of the local error estimate of the last step of `stepper`, of size
-/// `h`, over the components of `w`.
+/// `h`, over the components of `w`, from the error combinations the stepper summed.
 ///
-/// Each component is summed in the same order as the formula reads, the components
-/// chunk by chunk; the squares are added in component order.
+/// The components are weighted chunk by chunk; the squares are added in component order.
 pub(crate) fn error_norm(stepper: &Stepper, h: f64, w: &ErrorWeights) -> f64 {
-    let nc = stepper.n_chunks();
-    let k = stepper.k_chunks();
     let (y, y_new) = (stepper.y_chunks(), stepper.y_new_chunks());
     let n_err = w.n_err;
     let nce = n_chunks(n_err);
     match stepper.tab.error {
-        ErrorEstimate::Single(e) => {
+        ErrorEstimate::Single(_) => {
+            let e = stepper.err_chunks(0);
             let mut sum = 0.0;
             for c in 0..nce {
-                let mut ei = [0.0; LANES];
-                for (j, &ej) in e.iter().enumerate() {
-                    if ej != 0.0 {
-                        let kj = &k[j * nc + c];
-                        for l in 0..LANES {
-                            ei[l] += ej * kj[l];
-                        }
-                    }
-                }
                 let sk = w.chunk(c, &y[c], &y_new[c]);
                 let q: Chunk = std::array::from_fn(|l| {
-                    let r = h * ei[l] / sk[l];
+                    let r = h * e[c][l] / sk[l];
                     r * r
                 });
                 for &ql in &q[..w.lanes(c)] {
@@ -94,25 +83,13 @@ pub(crate) fn error_norm(stepper: &Stepper, h: f64, w: &ErrorWeights) -> f64 {
             }
             (sum / n_err as f64).sqrt()
         }
-        ErrorEstimate::Dual { e5, e3 } => {
+        ErrorEstimate::Dual { .. } => {
+            let (e5, e3) = (stepper.err_chunks(0), stepper.err_chunks(1));
             let (mut s5, mut s3) = (0.0, 0.0);
             for c in 0..nce {
-                let (mut a5, mut a3) = ([0.0; LANES], [0.0; LANES]);
-                for (j, (&c5, &c3)) in e5.iter().zip(e3).enumerate() {
-                    // A stage with no weight in either estimate adds exact zeros (a
-                    // non-finite stage reaches the weighted ones through the later stages).
-                    if c5 == 0.0 && c3 == 0.0 {
-                        continue;
-                    }
-                    let kj = &k[j * nc + c];
-                    for l in 0..LANES {
-                        a5[l] += c5 * kj[l];
-                        a3[l] += c3 * kj[l];
-                    }
-                }
                 let sk = w.chunk(c, &y[c], &y_new[c]);
-                let q5: Chunk = std::array::from_fn(|l| (a5[l] / sk[l]).powi(2));
-                let q3: Chunk = std::array::from_fn(|l| (a3[l] / sk[l]).powi(2));
+                let q5: Chunk = std::array::from_fn(|l| (e5[c][l] / sk[l]).powi(2));
+                let q3: Chunk = std::array::from_fn(|l| (e3[c][l] / sk[l]).powi(2));
                 for l in 0..w.lanes(c) {
                     s5 += q5[l];
                     s3 += q3[l];
