@@ -93,6 +93,22 @@ impl CubicHermite {
         self.extrema_keep_sign(margin)
     }
 
+    /// The sufficient part of [`keeps_sign`](Self::keeps_sign) alone, without branches:
+    /// both end values nonzero and of one sign, and
+    ///
+    /// ```text
+    ///     (4/27) (|ma| + |mb|) <= margin = 1/2 min(|ga|, |gb|).
+    /// ```
+    ///
+    /// `true` implies `keeps_sign()`; `false` leaves it open.
+    #[inline]
+    pub fn clearly_keeps_sign(&self) -> bool {
+        let (ga, gb) = (self.ga, self.gb);
+        let same_sign = (ga > 0.0) & (gb > 0.0) | (ga < 0.0) & (gb < 0.0);
+        let margin = 0.5 * ga.abs().min(gb.abs());
+        same_sign & ((4.0 / 27.0) * (self.ma.abs() + self.mb.abs()) <= margin)
+    }
+
     /// The rest of [`keeps_sign`](Self::keeps_sign): whether the interior extrema keep the
     /// sign of `ga` with the margin.
     #[inline(never)]

@@ -564,6 +564,7 @@ impl<S: HybridSystem> Integrator<S> {
             self.scanner.scan(
                 &self.system,
                 &self.dense,
+                &self.g,
                 self.settings.hidden_crossings,
                 self.settings.event_time_tol,
             )

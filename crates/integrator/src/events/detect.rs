@@ -19,6 +19,13 @@
 //! The first bracket found for each event is shrunk by [`locate`](super::locate) and the
 //! earliest root wins; every event whose root lies within the event tolerance of it fires
 //! with it. One extremum per sub-interval is resolved: more sub-intervals resolve more.
+//!
+//! Before any of this, the step is screened from the end values and end rates alone
+//! (the rates come from the FSAL stages): the cubic Hermite interpolant `p` of
+//! `(g_0, r_0, g_N, r_N)` clears event `i` when it keeps the sign of its ends with the
+//! margin `min(|g_0|, |g_N|)/2` ([`CubicHermite::keeps_sign`]). A step whose events are
+//! all cleared needs no dense output and no scan; in a scanned step, the cleared events
+//! are not searched.
 
 use super::locate::{Bracket, locate};
 use crate::hermite::CubicHermite;
@@ -35,7 +42,9 @@ pub(crate) struct EventScanner {
     r_nodes: Vec<f64>,
     probe: Probe,
     root_t: Vec<f64>,
-    /// Rates at the end of the last scanned step, valid as the next step's start rates
+    /// Rates at the start of the screened step.
+    r_start: Vec<f64>,
+    /// Rates at the end of the last screened step, valid as the next step's start rates
     /// while `rates_valid` (no event, restart or mode change in between).
     r_end: Vec<f64>,
     rates_valid: bool,
@@ -47,7 +56,7 @@ pub(crate) struct EventScanner {
     /// Observed (non-switching) events of the last scan before its switching time (or in
     /// the whole step), `(time, index)` in time order.
     pub(crate) observed: Vec<(f64, usize)>,
-    /// Event functions at the end of the step (valid after a scan).
+    /// Event functions at the end of the step (valid after a screen).
     pub(crate) g_end: Vec<f64>,
 }
 
@@ -150,6 +159,7 @@ impl EventScanner {
                 evals: 0,
             },
             root_t: vec![f64::INFINITY; n_ev],
+            r_start: vec![0.0; n_ev],
             r_end: vec![0.0; n_ev],
             rates_valid: false,
             t0: 0.0,
@@ -177,6 +187,9 @@ impl EventScanner {
     /// when no event can lie in the step: every event function keeps its sign and, with
     /// hidden crossings on, its cubic Hermite interpolant stays clear of zero. Then the
     /// step needs no dense output for events and [`scan`](Self::scan) is not called.
+    ///
+    /// The bound of [`CubicHermite::clearly_keeps_sign`] is tried on every event first
+    /// (branch-free); the extrema are solved for only when it fails.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn screen<S: HybridSystem + ?Sized>(
         &mut self,
@@ -191,55 +204,57 @@ impl EventScanner {
         hidden: bool,
     ) -> bool {
         let n_ev = self.n_ev;
-        let last = self.n_sub;
         self.t0 = t0;
         self.t1 = t1;
-        self.g_nodes[..n_ev].copy_from_slice(g_start);
-        let end = last * n_ev..(last + 1) * n_ev;
         if !hidden {
-            sys.events(t1, x_end, &mut self.g_nodes[end.clone()]);
+            sys.events(t1, x_end, &mut self.g_end);
             self.probe.evals += 1;
-            self.g_end.copy_from_slice(&self.g_nodes[end]);
-            return (0..n_ev).all(|i| !sys.direction(i).accepts(self.g_nodes[i], self.g_end[i]));
+            return (0..n_ev).all(|i| !sys.direction(i).accepts(g_start[i], self.g_end[i]));
         }
-        if !self.rates_valid {
-            let r = &mut self.r_nodes[..n_ev];
-            r.fill(0.0);
-            sys.event_rates(t0, x0, f0, r);
-            self.probe.evals += 1;
+        if self.rates_valid {
+            // The last step's end rates are this step's start rates.
+            std::mem::swap(&mut self.r_start, &mut self.r_end);
         } else {
-            self.r_nodes[..n_ev].copy_from_slice(&self.r_end);
+            self.r_start.fill(0.0);
+            sys.event_rates(t0, x0, f0, &mut self.r_start);
+            self.probe.evals += 1;
         }
         // Values and rates at the end in one call (counted as the two it stands for).
-        let r = &mut self.r_nodes[end.clone()];
-        r.fill(0.0);
-        sys.events_and_rates(t1, x_end, f_end, &mut self.g_nodes[end.clone()], r);
+        self.r_end.fill(0.0);
+        sys.events_and_rates(t1, x_end, f_end, &mut self.g_end, &mut self.r_end);
         self.probe.evals += 2;
-        self.g_end.copy_from_slice(&self.g_nodes[end.clone()]);
-        self.r_end.copy_from_slice(&self.r_nodes[end]);
         self.rates_valid = true;
-        (0..n_ev).all(|i| {
-            let (ga, gb) = (self.g_nodes[i], self.g_end[i]);
-            let (ra, rb) = (self.r_nodes[i], self.r_end[i]);
-            hermite_keeps_sign(ga, ra, gb, rb, t1 - t0)
-        })
+        let h = t1 - t0;
+        let cubic = |i: usize| {
+            CubicHermite::new(g_start[i], self.r_start[i], self.g_end[i], self.r_end[i], h)
+        };
+        (0..n_ev).fold(true, |all, i| all & cubic(i).clearly_keeps_sign())
+            || (0..n_ev).all(|i| cubic(i).keeps_sign())
     }
 
     /// Second phase, for a step the [`screen`](Self::screen) did not clear: samples the
     /// interior nodes on `dense` (which covers the screened step) and locates the earliest
-    /// root. Returns the event time (the far end of the located bracket) and fills
-    /// `fired`, or `None`.
+    /// root. Events the screen cleared on their own are not searched: the screen's
+    /// argument (no root where the end values and rates keep the sign) holds for each
+    /// event function separately. Returns the event time (the far end of the located
+    /// bracket) and fills `fired`, or `None`.
     pub(crate) fn scan<S: HybridSystem + ?Sized>(
         &mut self,
         sys: &S,
         dense: &DenseOutput,
+        g_start: &[f64],
         hidden: bool,
         tol_rel: f64,
     ) -> Option<f64> {
         let n_ev = self.n_ev;
         let (t0, t1) = (self.t0, self.t1);
         let tol = tol_rel * t0.abs().max(t1.abs()).max(1.0);
+        self.g_nodes[..n_ev].copy_from_slice(g_start);
         let n_sub = if hidden {
+            let last = self.n_sub;
+            self.g_nodes[last * n_ev..(last + 1) * n_ev].copy_from_slice(&self.g_end);
+            self.r_nodes[..n_ev].copy_from_slice(&self.r_start);
+            self.r_nodes[last * n_ev..(last + 1) * n_ev].copy_from_slice(&self.r_end);
             self.t_nodes[0] = t0;
             self.t_nodes[self.n_sub] = t1;
             for node in 1..self.n_sub {
@@ -252,10 +267,8 @@ impl EventScanner {
             }
             self.n_sub
         } else {
-            // A single sub-interval: move the end values next to the start.
-            let last = self.n_sub;
-            self.g_nodes
-                .copy_within(last * n_ev..(last + 1) * n_ev, n_ev);
+            // A single sub-interval.
+            self.g_nodes[n_ev..2 * n_ev].copy_from_slice(&self.g_end);
             self.t_nodes[0] = t0;
             self.t_nodes[1] = t1;
             1
@@ -267,6 +280,7 @@ impl EventScanner {
         for i in 0..n_ev {
             self.root_t[i] = f64::INFINITY;
             if sys.switches(i)
+                && !(hidden && self.cleared_alone(g_start, i))
                 && let Some(t) = self.first_root(sys, dense, i, n_sub, hidden, tol, f64::INFINITY)
             {
                 self.root_t[i] = t;
@@ -285,8 +299,10 @@ impl EventScanner {
         }
         self.observed.clear();
         for i in 0..n_ev {
-            if !sys.switches(i)
-                && let Some(t) = self.first_root(sys, dense, i, n_sub, hidden, tol, t_event)
+            if sys.switches(i) || (hidden && self.cleared_alone(g_start, i)) {
+                continue;
+            }
+            if let Some(t) = self.first_root(sys, dense, i, n_sub, hidden, tol, t_event)
                 && t <= t_event
             {
                 self.observed.push((t, i));
@@ -295,6 +311,12 @@ impl EventScanner {
         self.observed
             .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         (t_min < f64::INFINITY).then_some(t_event)
+    }
+
+    /// Whether the screen's test clears event `i` over the whole step on its own.
+    fn cleared_alone(&self, g_start: &[f64], i: usize) -> bool {
+        let h = self.t1 - self.t0;
+        hermite_keeps_sign(g_start[i], self.r_start[i], self.g_end[i], self.r_end[i], h)
     }
 
     /// The first root of event `i` in the scanned step, looking only at sub-intervals
