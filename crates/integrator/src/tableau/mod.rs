@@ -115,17 +115,24 @@ impl Method {
     }
 }
 
+/// Components per block of the dense output's evaluation.
+const BLOCK: usize = 8;
+
 /// The continuous extension of one accepted step, valid on `[t_start, t_end]`.
 ///
 /// `t_end` is the end of the step, or the event time when an event cut the step short.
+/// Each term is stored over a whole number of blocks of [`BLOCK`] components (the
+/// padding held at zero), so that evaluation runs over fixed-size blocks.
 #[derive(Clone, Debug)]
 pub struct DenseOutput {
     dim: usize,
+    /// Components stored per term: `dim` rounded up to whole blocks.
+    stride: usize,
     t_old: f64,
     h: f64,
     t_end: f64,
     y_old: Vec<f64>,
-    /// Terms `F_j`, `coef[j * dim + i]`.
+    /// Terms `F_j`, `coef[j * stride + i]`.
     coef: Vec<f64>,
     n_terms: usize,
     ready: bool,
@@ -133,13 +140,15 @@ pub struct DenseOutput {
 
 impl DenseOutput {
     pub(crate) fn new(dim: usize, n_terms: usize) -> Self {
+        let stride = dim.div_ceil(BLOCK) * BLOCK;
         DenseOutput {
             dim,
+            stride,
             t_old: 0.0,
             h: 0.0,
             t_end: 0.0,
-            y_old: vec![0.0; dim],
-            coef: vec![0.0; dim * n_terms],
+            y_old: vec![0.0; stride],
+            coef: vec![0.0; stride * n_terms],
             n_terms,
             ready: false,
         }
@@ -148,31 +157,32 @@ impl DenseOutput {
     /// Fills the continuous extension from the stages of the step `[t_old, t_old + h]`
     /// held in `stepper`.
     pub(crate) fn build(&mut self, stepper: &Stepper, t_old: f64, h: f64) {
-        let n = self.dim;
+        let (n, st) = (self.dim, self.stride);
         let tab = stepper.tab;
         self.t_old = t_old;
         self.h = h;
         self.t_end = t_old + h;
         let y_old = &stepper.y_chunks().as_flattened()[..n];
         let y_new = stepper.y_new();
-        self.y_old.copy_from_slice(y_old);
+        self.y_old[..n].copy_from_slice(y_old);
         let (f0, f1) = (stepper.k(0), stepper.k(tab.n_main));
-        let (c01, rest) = self.coef.split_at_mut(3 * n);
+        let (c01, rest) = self.coef.split_at_mut(3 * st);
+        let (c0, c12) = c01.split_at_mut(st);
+        let (c1, c2) = c12.split_at_mut(st);
         for i in 0..n {
             let dy = y_new[i] - y_old[i];
             let bspl = h * f0[i] - dy;
-            c01[i] = dy;
-            c01[n + i] = bspl;
-            c01[2 * n + i] = dy - h * f1[i] - bspl;
+            c0[i] = dy;
+            c1[i] = bspl;
+            c2[i] = dy - h * f1[i] - bspl;
         }
         for (r, row) in tab.dense_rows.iter().enumerate() {
-            let out = &mut rest[r * n..(r + 1) * n];
+            let out = &mut rest[r * st..r * st + n];
             out.fill(0.0);
             for (j, &d) in row.iter().enumerate() {
                 if d != 0.0 {
-                    let kj = stepper.k(j);
-                    for i in 0..n {
-                        out[i] += d * kj[i];
+                    for (o, &kj) in out.iter_mut().zip(stepper.k(j)) {
+                        *o += d * kj;
                     }
                 }
             }
@@ -244,37 +254,39 @@ impl DenseOutput {
     /// Nested evaluation, term by term over blocks of components (each component sees the
     /// same operations in the same order as the nested form reads).
     pub(crate) fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
-        const B: usize = 8;
-        let n = self.dim;
+        let (n, st) = (self.dim, self.stride);
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (b, out) in out[..n].chunks_mut(B).enumerate() {
-            let (lo, len) = (b * B, out.len());
-            let mut v = [0.0; B];
+        for (b, out) in out[..n].chunks_mut(BLOCK).enumerate() {
+            let lo = b * BLOCK;
+            let mut v = [0.0; BLOCK];
             for j in (0..self.n_terms).rev() {
                 let f = if j % 2 == 0 { s } else { s1 };
-                let c = &self.coef[j * n + lo..j * n + lo + len];
+                let c: &[f64; BLOCK] = self.coef[j * st + lo..][..BLOCK]
+                    .try_into()
+                    .expect("whole blocks");
                 for (vi, &ci) in v.iter_mut().zip(c) {
                     *vi = (*vi + ci) * f;
                 }
             }
-            for ((o, &vi), &y) in out.iter_mut().zip(&v).zip(&self.y_old[lo..lo + len]) {
-                *o = y + vi;
-            }
+            let y: &[f64; BLOCK] = self.y_old[lo..][..BLOCK].try_into().expect("whole blocks");
+            let full: [f64; BLOCK] = std::array::from_fn(|i| y[i] + v[i]);
+            out.copy_from_slice(&full[..out.len()]);
         }
     }
 
     /// Time derivative at `t` without range check.
     pub(crate) fn eval_derivative_unchecked(&self, t: f64, out: &mut [f64]) {
-        const B: usize = 8;
-        let n = self.dim;
+        let (n, st) = (self.dim, self.stride);
         let s = (t - self.t_old) / self.h;
         let s1 = 1.0 - s;
-        for (b, out) in out[..n].chunks_mut(B).enumerate() {
-            let (lo, len) = (b * B, out.len());
-            let (mut v, mut dv) = ([0.0; B], [0.0; B]);
+        for (b, out) in out[..n].chunks_mut(BLOCK).enumerate() {
+            let lo = b * BLOCK;
+            let (mut v, mut dv) = ([0.0; BLOCK], [0.0; BLOCK]);
             for j in (0..self.n_terms).rev() {
-                let c = &self.coef[j * n + lo..j * n + lo + len];
+                let c: &[f64; BLOCK] = self.coef[j * st + lo..][..BLOCK]
+                    .try_into()
+                    .expect("whole blocks");
                 if j % 2 == 0 {
                     for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
                         *vi += ci;
@@ -289,9 +301,8 @@ impl DenseOutput {
                     }
                 }
             }
-            for (o, &dvi) in out.iter_mut().zip(&dv) {
-                *o = dvi / self.h;
-            }
+            let full: [f64; BLOCK] = std::array::from_fn(|i| dv[i] / self.h);
+            out.copy_from_slice(&full[..out.len()]);
         }
     }
 }
