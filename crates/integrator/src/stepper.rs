@@ -10,16 +10,17 @@
 //!
 //! Every vector is stored in chunks of [`LANES`] components, the last one padded with
 //! zeros, so that the stage combinations run over whole fixed-size chunks the compiler
-//! keeps in vector registers. For states of up to `MAX_FIXED_CHUNKS LANES` components
-//! the number of chunks is a compile-time constant of the whole step ([`Stepper::step`]
-//! dispatches once per step), so every sum is held in registers and the loops over the
-//! components are unrolled. When the error estimate uses only the main stages (DOP853)
-//! its combinations are summed in the same pass over the stages as `x_new`. Each
-//! component is summed in the tableau's order, so the result does not depend on the
-//! layout.
+//! keeps in vector registers. For the methods on offer ([`ConstTableau`]) and states of
+//! up to `MAX_FIXED_CHUNKS LANES` components, both the coefficients and the number of
+//! chunks are compile-time constants of the whole step ([`Stepper::step`] dispatches once
+//! per step): the sums are unrolled, the zero coefficients dropped, and every
+//! combination held in registers. When the error estimate uses only the main stages
+//! (DOP853) its combinations are summed in the same pass over the stages as `x_new`.
+//! Each component is summed in the tableau's order, skipping zero coefficients, on every
+//! path, so the result does not depend on the path or the layout.
 
 use crate::system::HybridSystem;
-use crate::tableau::{ErrorEstimate, Tableau};
+use crate::tableau::{ErrorEstimate, Tableau, dop853, dopri5};
 
 /// Components per chunk (one SSE2 register of `f64`).
 pub(crate) const LANES: usize = 2;
@@ -35,6 +36,35 @@ pub(crate) fn n_chunks(dim: usize) -> usize {
     dim.div_ceil(LANES)
 }
 
+/// A tableau known at compile time, for the specialised step.
+pub(crate) trait ConstTableau {
+    /// The coefficients.
+    const TAB: Tableau;
+}
+
+/// DOP853 at compile time.
+pub(crate) struct Dop853;
+
+impl ConstTableau for Dop853 {
+    const TAB: Tableau = dop853::TABLEAU;
+}
+
+/// DOPRI5 at compile time.
+pub(crate) struct Dopri5;
+
+impl ConstTableau for Dopri5 {
+    const TAB: Tableau = dopri5::TABLEAU;
+}
+
+/// Which specialised step a stepper takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Dop853,
+    Dopri5,
+    /// Coefficients read at run time.
+    General,
+}
+
 /// `acc += ha * kj` over `C` chunks.
 #[inline(always)]
 fn axpy<const C: usize>(acc: &mut [Chunk; C], ha: f64, kj: &[Chunk; C]) {
@@ -45,22 +75,45 @@ fn axpy<const C: usize>(acc: &mut [Chunk; C], ha: f64, kj: &[Chunk; C]) {
     }
 }
 
-/// `y + sum_{(j, a) in row} (h a) k_j`, summed in the order of `row`, over `C` chunks.
+/// Stage `STAGE` of `T` over `C` chunks: `k_s = f(t + c_s h, y + h sum_j a_sj k_j)`, the
+/// nonzero terms summed in the order of `j`.
 #[inline(always)]
-fn combine_fixed<const C: usize>(
-    row: &[(usize, f64)],
-    k: &[[Chunk; C]],
+fn const_stage<S: HybridSystem + ?Sized, T: ConstTableau, const C: usize, const STAGE: usize>(
+    sys: &S,
+    k: &mut [[Chunk; C]],
     y: &[Chunk; C],
+    t: f64,
     h: f64,
-) -> [Chunk; C] {
+    dim: usize,
+) {
+    let row = T::TAB.a[STAGE];
+    let (before, rest) = k.split_at_mut(STAGE);
     let mut acc = *y;
-    for &(j, a) in row {
-        axpy(&mut acc, h * a, &k[j]);
+    for (j, &a) in row.iter().enumerate() {
+        if a != 0.0 {
+            axpy(&mut acc, h * a, &before[j]);
+        }
     }
-    acc
+    sys.rhs(
+        t + T::TAB.c[STAGE] * h,
+        &acc.as_flattened()[..dim],
+        &mut rest[0].as_flattened_mut()[..dim],
+    );
 }
 
-/// The same for any number of chunks `nc`, one chunk at a time.
+/// Calls `const_stage::<S, T, C, s>` for every literal `s` with `lo <= s < hi`.
+macro_rules! const_stages {
+    ($sys:expr, $k:expr, $y:expr, $t:expr, $h:expr, $dim:expr, $lo:expr, $hi:expr; $($s:literal)*) => {
+        $(
+            if $lo <= $s && $s < $hi {
+                const_stage::<S, T, C, $s>($sys, $k, $y, $t, $h, $dim);
+            }
+        )*
+    };
+}
+
+/// `out = y + sum_{(j, a) in row} (h a) k_j` for any number of chunks `nc`, one chunk at
+/// a time.
 fn combine_any(
     row: &[(usize, f64)],
     nc: usize,
@@ -82,58 +135,35 @@ fn combine_any(
     }
 }
 
-/// `out = y + h sum_{(j, a) in row} a k_j` over `nc` chunks.
-#[cfg(test)]
-fn combine(row: &[(usize, f64)], nc: usize, k: &[Chunk], y: &[Chunk], h: f64, out: &mut [Chunk]) {
-    fn fixed<const C: usize>(
-        row: &[(usize, f64)],
-        k: &[Chunk],
-        y: &[Chunk],
-        h: f64,
-        out: &mut [Chunk],
-    ) {
-        let out: &mut [Chunk; C] = out.try_into().expect("C chunks");
-        *out = combine_fixed::<C>(row, k.as_chunks().0, y.try_into().expect("C chunks"), h);
+/// `out = sum_j w_j k_j` over the nonzero weights, from zero, one chunk at a time.
+fn weigh_any(w: &[f64], nc: usize, k: &[Chunk], out: &mut [Chunk]) {
+    for c in 0..nc {
+        let mut acc = [0.0; LANES];
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                let kj = &k[j * nc + c];
+                for l in 0..LANES {
+                    acc[l] += wj * kj[l];
+                }
+            }
+        }
+        out[c] = acc;
     }
-    match nc {
-        1 => fixed::<1>(row, k, y, h, out),
-        2 => fixed::<2>(row, k, y, h, out),
-        3 => fixed::<3>(row, k, y, h, out),
-        4 => fixed::<4>(row, k, y, h, out),
-        _ => combine_any(row, nc, k, y, h, out),
-    }
-}
-
-/// One term of the last row: stage `j` with weight `b` in `x_new` and weights `w[r]` in
-/// the error combinations (`use_b`, `use_w` say which are summed).
-#[derive(Clone, Copy, Debug)]
-struct LastTerm {
-    j: usize,
-    b: f64,
-    w: [f64; 2],
-    use_b: bool,
-    use_w: bool,
 }
 
 /// Stage buffers of one method for one state dimension.
 #[derive(Clone, Debug)]
 pub(crate) struct Stepper {
     pub(crate) tab: &'static Tableau,
+    kind: Kind,
     dim: usize,
     nc: usize,
     /// Stage derivatives, stage `j` in chunks `j nc .. (j + 1) nc`.
     k: Vec<Chunk>,
     /// The nonzero coefficients `(j, a_sj)` of every row `s` of the tableau, in order;
-    /// row `s` is `coef[row_start[s]..row_start[s + 1]]`.
+    /// row `s` is `coef[row_start[s]..row_start[s + 1]]` (for the general path).
     coef: Vec<(usize, f64)>,
     row_start: Vec<usize>,
-    /// The weights `b` of `x_new` and of the error combinations, when these use only the
-    /// main stages and are summed with `x_new`.
-    last: Vec<LastTerm>,
-    /// The error weights over all stages (FSAL included), when summed after the step.
-    err_after: Vec<(usize, f64)>,
-    /// Number of error combinations (1 or 2).
-    n_err_rows: usize,
     /// The start state of the step.
     y: Vec<Chunk>,
     y_stage: Vec<Chunk>,
@@ -160,67 +190,27 @@ impl Stepper {
             );
             row_start.push(coef.len());
         }
-        let m = tab.n_main;
-        let b = tab.a[m];
-        let (mut last, mut err_after, n_err_rows) = (Vec::new(), Vec::new(), tab.error.rows());
-        match tab.error {
-            ErrorEstimate::Single(e) => {
-                last.extend(
-                    b.iter()
-                        .enumerate()
-                        .filter(|(_, b)| **b != 0.0)
-                        .map(|(j, &b)| LastTerm {
-                            j,
-                            b,
-                            w: [0.0; 2],
-                            use_b: true,
-                            use_w: false,
-                        }),
-                );
-                err_after.extend(
-                    e.iter()
-                        .enumerate()
-                        .filter(|(_, e)| **e != 0.0)
-                        .map(|(j, &e)| (j, e)),
-                );
-            }
-            ErrorEstimate::Dual { e5, e3 } => {
-                assert!(
-                    e5.len() <= m && e3.len() <= m,
-                    "DOP853's estimate uses the main stages"
-                );
-                for j in 0..m {
-                    let bj = b.get(j).copied().unwrap_or(0.0);
-                    let w = [
-                        e5.get(j).copied().unwrap_or(0.0),
-                        e3.get(j).copied().unwrap_or(0.0),
-                    ];
-                    let term = LastTerm {
-                        j,
-                        b: bj,
-                        w,
-                        use_b: bj != 0.0,
-                        // A stage with no weight in either estimate adds exact zeros (a
-                        // non-finite stage reaches the weighted ones through the later
-                        // stages).
-                        use_w: w != [0.0; 2],
-                    };
-                    if term.use_b || term.use_w {
-                        last.push(term);
-                    }
-                }
-            }
+        if let ErrorEstimate::Dual { e5, e3 } = tab.error {
+            assert!(
+                e5.len() <= tab.n_main && e3.len() <= tab.n_main,
+                "a dual estimate uses the main stages only"
+            );
         }
+        let kind = if std::ptr::eq(tab, &crate::tableau::DOP853) {
+            Kind::Dop853
+        } else if std::ptr::eq(tab, &crate::tableau::DOPRI5) {
+            Kind::Dopri5
+        } else {
+            Kind::General
+        };
         Stepper {
             tab,
+            kind,
             dim,
             nc,
             k: vec![[0.0; LANES]; nc * tab.n_stages()],
             coef,
             row_start,
-            last,
-            err_after,
-            n_err_rows,
             y: vec![[0.0; LANES]; nc],
             y_stage: vec![[0.0; LANES]; nc],
             y_new: vec![[0.0; LANES]; nc],
@@ -257,7 +247,6 @@ impl Stepper {
     /// Error combination `r` of the last attempted step in chunks (`r < 2` for the dual
     /// estimate, `r = 0` otherwise).
     pub(crate) fn err_chunks(&self, r: usize) -> &[Chunk] {
-        debug_assert!(r < self.n_err_rows);
         &self.err[r * self.nc..(r + 1) * self.nc]
     }
 
@@ -273,102 +262,90 @@ impl Stepper {
     pub(crate) fn step<S: HybridSystem + ?Sized>(&mut self, sys: &S, t: f64, y: &[f64], h: f64) {
         let dim = self.dim;
         self.y.as_flattened_mut()[..dim].copy_from_slice(y);
-        match self.nc {
-            1 => self.step_fixed::<S, 1>(sys, t, h),
-            2 => self.step_fixed::<S, 2>(sys, t, h),
-            3 => self.step_fixed::<S, 3>(sys, t, h),
-            4 => self.step_fixed::<S, 4>(sys, t, h),
-            5 => self.step_fixed::<S, 5>(sys, t, h),
-            6 => self.step_fixed::<S, 6>(sys, t, h),
-            7 => self.step_fixed::<S, 7>(sys, t, h),
-            MAX_FIXED_CHUNKS => self.step_fixed::<S, MAX_FIXED_CHUNKS>(sys, t, h),
-            _ => self.step_any(sys, t, h),
-        }
-        let nc = self.nc;
-        if !self.err_after.is_empty() {
-            // The estimate uses the FSAL stage: summed now, from zero, in stage order.
-            for c in 0..nc {
-                let mut e = [0.0; LANES];
-                for &(j, w) in &self.err_after {
-                    let kj = &self.k[j * nc + c];
-                    for l in 0..LANES {
-                        e[l] += w * kj[l];
-                    }
+        macro_rules! by_chunks {
+            ($T:ty) => {
+                match self.nc {
+                    1 => self.step_const::<S, $T, 1>(sys, t, h),
+                    2 => self.step_const::<S, $T, 2>(sys, t, h),
+                    3 => self.step_const::<S, $T, 3>(sys, t, h),
+                    4 => self.step_const::<S, $T, 4>(sys, t, h),
+                    5 => self.step_const::<S, $T, 5>(sys, t, h),
+                    6 => self.step_const::<S, $T, 6>(sys, t, h),
+                    7 => self.step_const::<S, $T, 7>(sys, t, h),
+                    MAX_FIXED_CHUNKS => self.step_const::<S, $T, MAX_FIXED_CHUNKS>(sys, t, h),
+                    _ => self.step_any(sys, t, h),
                 }
-                self.err[c] = e;
-            }
+            };
+        }
+        match self.kind {
+            Kind::Dop853 => by_chunks!(Dop853),
+            Kind::Dopri5 => by_chunks!(Dopri5),
+            Kind::General => self.step_any(sys, t, h),
         }
         self.rhs_evals += self.tab.n_main as u64;
     }
 
-    /// [`step`](Self::step) for `C` chunks, after `y` is set.
+    /// [`step`](Self::step) for the tableau `T` and `C` chunks, after `y` is set.
     #[inline(always)]
-    fn step_fixed<S: HybridSystem + ?Sized, const C: usize>(&mut self, sys: &S, t: f64, h: f64) {
+    fn step_const<S: HybridSystem + ?Sized, T: ConstTableau, const C: usize>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        h: f64,
+    ) {
         let dim = self.dim;
-        let tab = self.tab;
-        let m = tab.n_main;
+        let m = T::TAB.n_main;
         let y: &[Chunk; C] = self.y[..].try_into().expect("C chunks");
         let k = self.k.as_chunks_mut::<C>().0;
-        let y_stage: &mut [Chunk; C] = (&mut self.y_stage[..]).try_into().expect("C chunks");
-        for s in 1..m {
-            let row = &self.coef[self.row_start[s]..self.row_start[s + 1]];
-            let (before, rest) = k.split_at_mut(s);
-            *y_stage = combine_fixed::<C>(row, before, y, h);
-            sys.rhs(
-                t + tab.c[s] * h,
-                &y_stage.as_flattened()[..dim],
-                &mut rest[0].as_flattened_mut()[..dim],
-            );
-        }
-        // x_new and the error combinations in one pass over the stages.
+        const_stages!(sys, k, y, t, h, dim, 1, m; 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
+        // x_new and, for a dual estimate, the error combinations in one pass.
+        let b = T::TAB.a[m];
         let mut acc = *y;
         let mut e = [[[0.0; LANES]; C]; 2];
-        for term in &self.last {
-            let kj = &k[term.j];
-            if term.use_b {
-                axpy(&mut acc, h * term.b, kj);
+        for (j, &bj) in b.iter().enumerate() {
+            if bj != 0.0 {
+                axpy(&mut acc, h * bj, &k[j]);
             }
-            if term.use_w {
-                axpy(&mut e[0], term.w[0], kj);
-                axpy(&mut e[1], term.w[1], kj);
+            if let ErrorEstimate::Dual { e5, e3 } = T::TAB.error {
+                let w = [e5.get(j), e3.get(j)].map(|w| w.copied().unwrap_or(0.0));
+                if w != [0.0; 2] {
+                    axpy(&mut e[0], w[0], &k[j]);
+                    axpy(&mut e[1], w[1], &k[j]);
+                }
             }
         }
         let y_new: &mut [Chunk; C] = (&mut self.y_new[..]).try_into().expect("C chunks");
         *y_new = acc;
-        self.err[..C].copy_from_slice(&e[0]);
-        self.err[C..2 * C].copy_from_slice(&e[1]);
         sys.rhs(
             t + h,
             &y_new.as_flattened()[..dim],
             &mut k[m].as_flattened_mut()[..dim],
         );
+        if let ErrorEstimate::Single(w) = T::TAB.error {
+            // The estimate uses the FSAL stage.
+            for (j, &wj) in w.iter().enumerate() {
+                if wj != 0.0 {
+                    axpy(&mut e[0], wj, &k[j]);
+                }
+            }
+        }
+        self.err[..C].copy_from_slice(&e[0]);
+        self.err[C..2 * C].copy_from_slice(&e[1]);
     }
 
-    /// [`step`](Self::step) for any number of chunks, after `y` is set.
+    /// [`step`](Self::step) with the coefficients read at run time, after `y` is set.
     fn step_any<S: HybridSystem + ?Sized>(&mut self, sys: &S, t: f64, h: f64) {
         let (nc, dim) = (self.nc, self.dim);
         let m = self.tab.n_main;
         for s in 1..m {
             self.stage(sys, s, t, h);
         }
-        for c in 0..nc {
-            let mut acc = self.y[c];
-            let mut e = [[0.0; LANES]; 2];
-            for term in &self.last {
-                let kj = &self.k[term.j * nc + c];
-                for l in 0..LANES {
-                    if term.use_b {
-                        acc[l] += (h * term.b) * kj[l];
-                    }
-                    if term.use_w {
-                        e[0][l] += term.w[0] * kj[l];
-                        e[1][l] += term.w[1] * kj[l];
-                    }
-                }
-            }
-            self.y_new[c] = acc;
-            self.err[c] = e[0];
-            self.err[nc + c] = e[1];
+        let row = &self.coef[self.row_start[m]..self.row_start[m + 1]];
+        combine_any(row, nc, &self.k, &self.y, h, &mut self.y_new);
+        let (err0, err1) = self.err.split_at_mut(nc);
+        if let ErrorEstimate::Dual { e5, e3 } = self.tab.error {
+            weigh_any(e5, nc, &self.k, err0);
+            weigh_any(e3, nc, &self.k, err1);
         }
         let (_, rest) = self.k.split_at_mut(m * nc);
         sys.rhs(
@@ -376,6 +353,9 @@ impl Stepper {
             &self.y_new.as_flattened()[..dim],
             &mut rest[..nc].as_flattened_mut()[..dim],
         );
+        if let ErrorEstimate::Single(w) = self.tab.error {
+            weigh_any(w, nc, &self.k, err0);
+        }
     }
 
     /// Stage `s` from the stages before it: `k_s = f(t + c_s h, y + h sum_j a_sj k_j)`.
@@ -394,53 +374,93 @@ impl Stepper {
     /// The extra stages needed by the dense output (none for DOPRI5), after
     /// [`step`](Self::step) from the same start.
     pub(crate) fn extra_stages<S: HybridSystem + ?Sized>(&mut self, sys: &S, t: f64, h: f64) {
-        for s in self.tab.n_main + 1..self.tab.n_dense_stages() {
-            self.stage(sys, s, t, h);
-            self.rhs_evals += 1;
+        let (lo, hi) = (self.tab.n_main + 1, self.tab.n_dense_stages());
+        macro_rules! by_chunks {
+            ($T:ty) => {
+                match self.nc {
+                    1 => self.extra_const::<S, $T, 1>(sys, t, h, lo, hi),
+                    2 => self.extra_const::<S, $T, 2>(sys, t, h, lo, hi),
+                    3 => self.extra_const::<S, $T, 3>(sys, t, h, lo, hi),
+                    4 => self.extra_const::<S, $T, 4>(sys, t, h, lo, hi),
+                    _ => (lo..hi).for_each(|s| self.stage(sys, s, t, h)),
+                }
+            };
         }
+        match self.kind {
+            Kind::Dop853 => by_chunks!(Dop853),
+            _ => (lo..hi).for_each(|s| self.stage(sys, s, t, h)),
+        }
+        self.rhs_evals += hi.saturating_sub(lo) as u64;
+    }
+
+    /// The stages `lo <= s < hi` of `T` over `C` chunks.
+    fn extra_const<S: HybridSystem + ?Sized, T: ConstTableau, const C: usize>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        h: f64,
+        lo: usize,
+        hi: usize,
+    ) {
+        let dim = self.dim;
+        let y: &[Chunk; C] = self.y[..].try_into().expect("C chunks");
+        let k = self.k.as_chunks_mut::<C>().0;
+        const_stages!(sys, k, y, t, h, dim, lo, hi; 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::system::EventAction;
 
-    /// The fixed-size kernels and the general one agree bit for bit with the plain sum.
+    /// The specialised steps and the general one agree bit for bit, for every method and
+    /// every number of chunks up to the general path's.
     #[test]
-    fn kernels_agree_with_the_plain_sum() {
-        for dim in 1..=21 {
-            let nc = n_chunks(dim);
-            let n_stages = 5;
-            let mut k = vec![[0.0; LANES]; nc * n_stages];
-            let mut y = vec![[0.0; LANES]; nc];
-            for i in 0..dim {
-                y[i / LANES][i % LANES] = (i as f64 * 0.37).sin();
-                for j in 0..n_stages {
-                    k[j * nc + i / LANES][i % LANES] = ((i * 7 + j * 3) as f64 * 0.11).cos();
+    fn specialised_and_general_steps_agree() {
+        for tab in [&crate::tableau::DOP853, &crate::tableau::DOPRI5] {
+            for dim in [1, 2, 3, 6, 7, 16, 17, 21] {
+                let sys = Linear(dim);
+                let mut fast = Stepper::new(tab, dim);
+                let mut slow = Stepper::new(tab, dim);
+                slow.kind = Kind::General;
+                let y: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.37).sin()).collect();
+                for st in [&mut fast, &mut slow] {
+                    sys.rhs(0.3, &y, st.k_mut(0));
+                    st.step(&sys, 0.3, &y, 0.0123);
+                    st.extra_stages(&sys, 0.3, 0.0123);
                 }
-            }
-            let row = [(0, 0.3), (2, -1.7), (3, 1e-3), (4, 2.5)];
-            let h = 0.0123;
-            let mut out = vec![[0.0; LANES]; nc];
-            combine(&row, nc, &k, &y, h, &mut out);
-            let mut any = vec![[0.0; LANES]; nc];
-            combine_any(&row, nc, &k, &y, h, &mut any);
-            for i in 0..dim {
-                let mut v = y[i / LANES][i % LANES];
-                for &(j, a) in &row {
-                    v += (h * a) * k[j * nc + i / LANES][i % LANES];
-                }
+                assert_eq!(fast.rhs_evals, slow.rhs_evals);
+                let bits = |v: &[Chunk]| -> Vec<u64> {
+                    v.as_flattened().iter().map(|x| x.to_bits()).collect()
+                };
                 assert_eq!(
-                    out[i / LANES][i % LANES].to_bits(),
-                    v.to_bits(),
-                    "dim {dim}"
+                    bits(&fast.y_new),
+                    bits(&slow.y_new),
+                    "{} dim {dim}",
+                    tab.name
                 );
-                assert_eq!(
-                    any[i / LANES][i % LANES].to_bits(),
-                    v.to_bits(),
-                    "dim {dim}"
-                );
+                assert_eq!(bits(&fast.k), bits(&slow.k), "{} dim {dim}", tab.name);
+                assert_eq!(bits(&fast.err), bits(&slow.err), "{} dim {dim}", tab.name);
             }
+        }
+    }
+
+    /// `x_i' = cos(t + i x_{i+1}) - 0.3 x_i`: a field that mixes components and time.
+    struct Linear(usize);
+
+    impl HybridSystem for Linear {
+        fn dim(&self) -> usize {
+            self.0
+        }
+        fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+            let n = self.0;
+            for i in 0..n {
+                dx[i] = (t + i as f64 * x[(i + 1) % n]).cos() - 0.3 * x[i];
+            }
+        }
+        fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
+            EventAction::Continue
         }
     }
 }

@@ -309,7 +309,10 @@ const D: [&[f64]; 4] = [
 ];
 
 /// The DOP853 tableau.
-pub static DOP853: Tableau = Tableau {
+pub static DOP853: Tableau = TABLEAU;
+
+/// The same as a constant, for code specialised to it at compile time.
+pub(crate) const TABLEAU: Tableau = Tableau {
     name: "DOP853",
     order: 8,
     error_order: 8,

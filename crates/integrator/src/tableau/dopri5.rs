@@ -71,7 +71,10 @@ const D: [&[f64]; 1] = [&[
 ]];
 
 /// The Dormand–Prince 5(4) tableau.
-pub static DOPRI5: Tableau = Tableau {
+pub static DOPRI5: Tableau = TABLEAU;
+
+/// The same as a constant, for code specialised to it at compile time.
+pub(crate) const TABLEAU: Tableau = Tableau {
     name: "DOPRI5",
     order: 5,
     error_order: 5,

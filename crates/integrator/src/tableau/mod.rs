@@ -14,8 +14,8 @@
 //!     x(s) = x_old + s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + ...)))).
 //! ```
 
-mod dop853;
-mod dopri5;
+pub(crate) mod dop853;
+pub(crate) mod dopri5;
 
 pub use dop853::DOP853;
 pub use dopri5::DOPRI5;
