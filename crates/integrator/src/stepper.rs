@@ -393,6 +393,72 @@ impl Stepper {
         self.rhs_evals += hi.saturating_sub(lo) as u64;
     }
 
+    /// The dense-output terms `F_{3+r} = h sum_i d_ri k_i` of the last step, term `r`
+    /// into `out[r stride..][..dim]` (summed from zero in stage order, then scaled by `h`).
+    pub(crate) fn dense_terms(&self, h: f64, out: &mut [f64], stride: usize) {
+        macro_rules! by_chunks {
+            ($T:ty) => {
+                match self.nc {
+                    1 => self.dense_terms_const::<$T, 1>(h, out, stride),
+                    2 => self.dense_terms_const::<$T, 2>(h, out, stride),
+                    3 => self.dense_terms_const::<$T, 3>(h, out, stride),
+                    4 => self.dense_terms_const::<$T, 4>(h, out, stride),
+                    _ => self.dense_terms_any(h, out, stride),
+                }
+            };
+        }
+        match self.kind {
+            Kind::Dop853 => by_chunks!(Dop853),
+            Kind::Dopri5 => by_chunks!(Dopri5),
+            Kind::General => self.dense_terms_any(h, out, stride),
+        }
+    }
+
+    /// [`dense_terms`](Self::dense_terms) for the tableau `T` and `C` chunks.
+    fn dense_terms_const<T: ConstTableau, const C: usize>(
+        &self,
+        h: f64,
+        out: &mut [f64],
+        stride: usize,
+    ) {
+        let dim = self.dim;
+        let k = self.k.as_chunks::<C>().0;
+        for (r, row) in T::TAB.dense_rows.iter().enumerate() {
+            let mut acc = [[0.0; LANES]; C];
+            for (j, &d) in row.iter().enumerate() {
+                if d != 0.0 {
+                    axpy(&mut acc, d, &k[j]);
+                }
+            }
+            let o = &mut out[r * stride..][..dim];
+            for (o, &a) in o.iter_mut().zip(acc.as_flattened()) {
+                *o = a * h;
+            }
+        }
+    }
+
+    /// [`dense_terms`](Self::dense_terms) with the coefficients read at run time.
+    fn dense_terms_any(&self, h: f64, out: &mut [f64], stride: usize) {
+        let (nc, dim) = (self.nc, self.dim);
+        for (r, row) in self.tab.dense_rows.iter().enumerate() {
+            let o = &mut out[r * stride..][..dim];
+            for (c, o) in o.chunks_mut(LANES).enumerate() {
+                let mut acc = [0.0; LANES];
+                for (j, &d) in row.iter().enumerate() {
+                    if d != 0.0 {
+                        let kj = &self.k[j * nc + c];
+                        for l in 0..LANES {
+                            acc[l] += d * kj[l];
+                        }
+                    }
+                }
+                for (o, &a) in o.iter_mut().zip(&acc) {
+                    *o = a * h;
+                }
+            }
+        }
+    }
+
     /// The stages `lo <= s < hi` of `T` over `C` chunks.
     fn extra_const<S: HybridSystem + ?Sized, T: ConstTableau, const C: usize>(
         &mut self,
@@ -431,9 +497,8 @@ mod tests {
                     st.extra_stages(&sys, 0.3, 0.0123);
                 }
                 assert_eq!(fast.rhs_evals, slow.rhs_evals);
-                let bits = |v: &[Chunk]| -> Vec<u64> {
-                    v.as_flattened().iter().map(|x| x.to_bits()).collect()
-                };
+                let bits_of = |v: &[f64]| -> Vec<u64> { v.iter().map(|x| x.to_bits()).collect() };
+                let bits = |v: &[Chunk]| bits_of(v.as_flattened());
                 assert_eq!(
                     bits(&fast.y_new),
                     bits(&slow.y_new),
@@ -442,6 +507,11 @@ mod tests {
                 );
                 assert_eq!(bits(&fast.k), bits(&slow.k), "{} dim {dim}", tab.name);
                 assert_eq!(bits(&fast.err), bits(&slow.err), "{} dim {dim}", tab.name);
+                let n_terms = tab.dense_rows.len();
+                let (mut d_fast, mut d_slow) = (vec![0.0; dim * n_terms], vec![0.0; dim * n_terms]);
+                fast.dense_terms(0.0123, &mut d_fast, dim);
+                slow.dense_terms(0.0123, &mut d_slow, dim);
+                assert_eq!(bits_of(&d_fast), bits_of(&d_slow), "{} dim {dim}", tab.name);
             }
         }
     }

@@ -176,20 +176,7 @@ impl DenseOutput {
             c1[i] = bspl;
             c2[i] = dy - h * f1[i] - bspl;
         }
-        for (r, row) in tab.dense_rows.iter().enumerate() {
-            let out = &mut rest[r * st..r * st + n];
-            out.fill(0.0);
-            for (j, &d) in row.iter().enumerate() {
-                if d != 0.0 {
-                    for (o, &kj) in out.iter_mut().zip(stepper.k(j)) {
-                        *o += d * kj;
-                    }
-                }
-            }
-            for o in out.iter_mut() {
-                *o *= h;
-            }
-        }
+        stepper.dense_terms(h, rest, st);
         self.ready = true;
     }
 
