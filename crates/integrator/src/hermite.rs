@@ -109,6 +109,19 @@ impl CubicHermite {
         same_sign & ((4.0 / 27.0) * (self.ma.abs() + self.mb.abs()) <= margin)
     }
 
+    /// [`clearly_keeps_sign`](Self::clearly_keeps_sign) for every interpolant of the
+    /// values `ga[i]`, `gb[i]` and rates `ra[i]`, `rb[i]` on one step of length `h`, in
+    /// one pass without branches.
+    #[inline]
+    pub fn all_clearly_keep_sign(ga: &[f64], ra: &[f64], gb: &[f64], rb: &[f64], h: f64) -> bool {
+        ga.iter()
+            .zip(ra)
+            .zip(gb.iter().zip(rb))
+            .fold(true, |all, ((&ga, &ra), (&gb, &rb))| {
+                all & CubicHermite::new(ga, ra, gb, rb, h).clearly_keeps_sign()
+            })
+    }
+
     /// The rest of [`keeps_sign`](Self::keeps_sign): whether the interior extrema keep the
     /// sign of `ga` with the margin.
     #[inline(never)]

@@ -225,11 +225,9 @@ impl EventScanner {
         self.probe.evals += 2;
         self.rates_valid = true;
         let h = t1 - t0;
-        let cubic = |i: usize| {
-            CubicHermite::new(g_start[i], self.r_start[i], self.g_end[i], self.r_end[i], h)
-        };
-        (0..n_ev).fold(true, |all, i| all & cubic(i).clearly_keeps_sign())
-            || (0..n_ev).all(|i| cubic(i).keeps_sign())
+        let (ra, gb, rb) = (&self.r_start, &self.g_end, &self.r_end);
+        CubicHermite::all_clearly_keep_sign(g_start, ra, gb, rb, h)
+            || (0..n_ev).all(|i| CubicHermite::new(g_start[i], ra[i], gb[i], rb[i], h).keeps_sign())
     }
 
     /// Second phase, for a step the [`screen`](Self::screen) did not clear: samples the
