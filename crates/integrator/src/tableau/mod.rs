@@ -37,16 +37,6 @@ pub enum ErrorEstimate {
     },
 }
 
-impl ErrorEstimate {
-    /// Number of stage combinations the estimate needs (1 or 2).
-    pub fn rows(&self) -> usize {
-        match self {
-            ErrorEstimate::Single(_) => 1,
-            ErrorEstimate::Dual { .. } => 2,
-        }
-    }
-}
-
 /// Coefficients of an explicit embedded pair with dense output.
 ///
 /// Stage `n_main` is the FSAL stage `f(t + h, x_new)` and row `a[n_main]` holds the
