@@ -93,6 +93,35 @@ impl CubicHermite {
         self.extrema_keep_sign(margin)
     }
 
+    /// The sufficient part of [`keeps_sign`](Self::keeps_sign) alone, without branches:
+    /// both end values nonzero and of one sign, and
+    ///
+    /// ```text
+    ///     (4/27) (|ma| + |mb|) <= margin = 1/2 min(|ga|, |gb|).
+    /// ```
+    ///
+    /// `true` implies `keeps_sign()`; `false` leaves it open.
+    #[inline]
+    pub fn clearly_keeps_sign(&self) -> bool {
+        let (ga, gb) = (self.ga, self.gb);
+        let same_sign = (ga > 0.0) & (gb > 0.0) | (ga < 0.0) & (gb < 0.0);
+        let margin = 0.5 * ga.abs().min(gb.abs());
+        same_sign & ((4.0 / 27.0) * (self.ma.abs() + self.mb.abs()) <= margin)
+    }
+
+    /// [`clearly_keeps_sign`](Self::clearly_keeps_sign) for every interpolant of the
+    /// values `ga[i]`, `gb[i]` and rates `ra[i]`, `rb[i]` on one step of length `h`, in
+    /// one pass without branches.
+    #[inline]
+    pub fn all_clearly_keep_sign(ga: &[f64], ra: &[f64], gb: &[f64], rb: &[f64], h: f64) -> bool {
+        ga.iter()
+            .zip(ra)
+            .zip(gb.iter().zip(rb))
+            .fold(true, |all, ((&ga, &ra), (&gb, &rb))| {
+                all & CubicHermite::new(ga, ra, gb, rb, h).clearly_keeps_sign()
+            })
+    }
+
     /// The rest of [`keeps_sign`](Self::keeps_sign): whether the interior extrema keep the
     /// sign of `ga` with the margin.
     #[inline(never)]
