@@ -680,8 +680,10 @@ pub fn endpoint(
             points.push(point_of(&cr.x));
         }
         let t = it.t();
-        // Keep the watch short: drop what no window or tail can need.
-        let keep_from = settled.map_or(prev_win.0, |(ts, _, _)| ts);
+        // Keep the watch short: drop what no window, tail or cycle can need (a cycle
+        // found just after the settle time reaches back before it: keep the window
+        // before too).
+        let keep_from = prev_win.0;
         watch.onsets.retain(|(tt, _)| *tt >= keep_from);
         watch.radius.retain(|(tt, _)| *tt >= keep_from);
         if t >= s.min_time {

@@ -142,3 +142,33 @@ fn basin_entropy_of_known_grids() {
     let (s, sb) = basin_entropy(&four, 4, 4, 4);
     assert!((s - 4f64.ln()).abs() < 1e-15 && (sb - 4f64.ln()).abs() < 1e-15);
 }
+
+/// Runs from the grid cells of T/Ta = 14.45 (calibrated) that end on the two-revolution
+/// lemon orbit soon after their transient: the orbit hits one pin per half revolution
+/// (four contact intervals per period of two revolutions, as its branch shows), so the
+/// endpoint counts exactly 2 impacts per revolution, however early in the record the
+/// cycle is found.
+#[test]
+fn a_cycle_found_right_after_the_transient_counts_all_its_impacts() {
+    let mut p =
+        model::Params::from_toml_file(&workspace_root().join("data/params/calibrated.toml"))
+            .unwrap();
+    p.torque_ratio = 14.45;
+    let settings =
+        integrator::Settings::with_tolerances(basins::DEFAULT_RTOL, basins::DEFAULT_RTOL * 1e-2);
+    let c = basins::AttractorCriteria::default();
+    // Cells (row, column) of the default 80 x 80 grid whose cycle was found at tau = 410
+    // or 510, one window after the settle time.
+    let grid = basins::GridSpec::clearance_square(&p, 80);
+    for (row, col) in [(29, 9), (34, 13), (35, 52)] {
+        let q = grid.params_at(&p, row * grid.nx + col);
+        let (u0, v0) = grid.point(row * grid.nx + col);
+        let e = basins::endpoint(&q, integrator::Method::Dop853, &settings, &c).unwrap();
+        assert_eq!(e.period, 2, "({u0}, {v0})");
+        assert_eq!(
+            e.impacts_per_revolution, 2.0,
+            "({u0}, {v0}): t_end {}",
+            e.t_end
+        );
+    }
+}
