@@ -18,8 +18,7 @@ fn params() -> Params {
 /// The calibrated rotor with the light shaft damping of the first calibration,
 /// `zeta = 0.01`: there the whirl continued below its grazing turns onto an impacting
 /// whirl above it. (At the calibrated `zeta = 0.05` the grazing is located as well, to
-/// 4e-13, but the branch does not turn onto an impacting whirl, and the continuation of
-/// the grazing toward longer pins loses the section at `lp = 1.6`: an open problem.)
+/// 4e-13, but the branch does not turn onto an impacting whirl.)
 fn params_light_damping() -> Params {
     let mut p = params();
     p.apply_overrides(&["zeta=0.01"]).unwrap();
@@ -72,7 +71,7 @@ fn whirl_grazing_matches_closed_form() {
 
 #[test]
 fn grazing_curve_along_the_pin_length_matches_closed_form() {
-    let p = params_light_damping();
+    let p = params();
     let qs = [1.6, 1.7, 1.8];
     let set = rotor_cont_settings(&p, 1e-11);
     let curve = grazing_curve(&p, "lp", &qs, &set).unwrap();

@@ -133,7 +133,10 @@ pub fn follow_curve<F: Family2>(
             &cont.shoot,
         ) {
             Ok(o) => o.x,
-            Err(_) => last.x.clone(),
+            // Newton straight from the point may not reach the back-off (from a grazing
+            // state an iterate can hit the obstacle): walk back along the previous slice.
+            Err(_) => back_off(&prev_slice, section, last, p_start, &cont)
+                .unwrap_or_else(|| last.x.clone()),
         };
         let slice = Slice { fam, q };
         let found = continue_branch(&slice, section, &guess, p_start, dir, &cont).map(|br| {
@@ -161,4 +164,32 @@ pub fn follow_curve<F: Family2>(
         }
     }
     Ok(curve)
+}
+
+/// The orbit of `slice` at `p_start`, reached by continuing from the curve point `last`
+/// (an orbit of `slice`) toward `p_start` without bifurcation handling; `None` if the
+/// continuation does not get there.
+fn back_off<F: Family>(
+    slice: &F,
+    section: &Section,
+    last: &BranchPoint,
+    p_start: f64,
+    cont: &ContSettings,
+) -> Option<Vec<f64>> {
+    let dir = (p_start - last.p).signum();
+    let walk = ContSettings {
+        p_min: last.p.min(p_start) - cont.h_max,
+        p_max: last.p.max(p_start) + cont.h_max,
+        grazing: false,
+        stop_at: None,
+        ..cont.clone()
+    };
+    let br = continue_branch(slice, section, &last.x, last.p, dir, &walk).ok()?;
+    let near = br
+        .points
+        .iter()
+        .min_by(|a, b| (a.p - p_start).abs().total_cmp(&(b.p - p_start).abs()))?;
+    crate::shooting::find_orbit(&slice.build(p_start), section, &near.x, &cont.shoot)
+        .ok()
+        .map(|o| o.x)
 }

@@ -110,6 +110,9 @@ fn main() -> Result<()> {
                     g.gap.len(),
                     t.elapsed().as_secs_f64()
                 );
+                for why in &g.stopped {
+                    eprintln!("regimes: warning: the grazing curve stopped short: {why}");
+                }
                 Some(g)
             }
             Err(e) => {
