@@ -281,10 +281,23 @@ fn kind_code(k: BifurcationKind) -> i64 {
 
 /// Whether an orbit lies on a branch: same period, and within 1e-4 (relative) of the
 /// branch's linear interpolation at its parameter, on the same section.
+/// Whether the orbit `o` lies on the branch `b`: between two consecutive points of the
+/// branch, the linear interpolation matches `o` within 1e-2 (relative). On the same
+/// section the states are compared; on another section (a seed picks its own phase) the
+/// phase-free features are: the period, and the peak forces of the period, sorted.
 fn on_branch(b: &RotorBranch, o: &studies::branches::RotorOrbit) -> bool {
-    if b.k != o.k || section_phase(&b.section) != section_phase(&o.section) {
+    if b.k != o.k {
         return false;
     }
+    let same_section = section_phase(&b.section) == section_phase(&o.section);
+    let close =
+        |a: f64, c: f64, s: f64, v: f64| (a + s * (c - a) - v).abs() <= 1e-2 * (1.0 + v.abs());
+    let sorted = |x: &studies::branches::RotorOrbit| {
+        let mut f = x.peak_forces();
+        f.sort_by(f64::total_cmp);
+        f
+    };
+    let fo = sorted(o);
     b.orbits.windows(2).any(|w| {
         let (a, c) = (&w[0], &w[1]);
         let (pa, pc) = (a.p.min(c.p), a.p.max(c.p));
@@ -292,10 +305,23 @@ fn on_branch(b: &RotorBranch, o: &studies::branches::RotorOrbit) -> bool {
             return false;
         }
         let s = (o.p - a.p) / (c.p - a.p);
-        a.x.iter()
-            .zip(&c.x)
-            .zip(&o.x)
-            .all(|((xa, xc), xo)| (xa + s * (xc - xa) - xo).abs() <= 1e-2 * (1.0 + xo.abs()))
+        if same_section {
+            return a
+                .x
+                .iter()
+                .zip(&c.x)
+                .zip(&o.x)
+                .all(|((xa, xc), xo)| close(*xa, *xc, s, *xo));
+        }
+        let (fa, fc) = (sorted(a), sorted(c));
+        close(a.period, c.period, s, o.period)
+            && fa.len() == fo.len()
+            && fc.len() == fo.len()
+            && fa
+                .iter()
+                .zip(&fc)
+                .zip(&fo)
+                .all(|((x, y), z)| close(*x, *y, s, *z))
     })
 }
 
