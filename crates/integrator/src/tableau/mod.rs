@@ -111,7 +111,7 @@ const BLOCK: usize = 8;
 /// The continuous extension of one accepted step, valid on `[t_start, t_end]`.
 ///
 /// `t_end` is the end of the step, or the event time when an event cut the step short.
-/// Each term is stored over a whole number of blocks of [`BLOCK`] components (the
+/// Each term is stored over a whole number of blocks of `BLOCK` (8) components (the
 /// padding held at zero), so that evaluation runs over fixed-size blocks.
 #[derive(Clone, Debug)]
 pub struct DenseOutput {
