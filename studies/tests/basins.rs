@@ -157,8 +157,8 @@ fn a_cycle_found_right_after_the_transient_counts_all_its_impacts() {
     let settings =
         integrator::Settings::with_tolerances(basins::DEFAULT_RTOL, basins::DEFAULT_RTOL * 1e-2);
     let c = basins::AttractorCriteria::default();
-    // Cells (row, column) of an 80 x 80 grid over the clearance square whose cycle was found at tau = 410
-    // or 510, one window after the settle time.
+    // Cells (row, column) of an 80 x 80 grid over the clearance square whose cycle was
+    // found at tau = 410 or 510, one window after the settle time.
     let grid = basins::GridSpec::clearance_square(&p, 80);
     for (row, col) in [(29, 9), (34, 13), (35, 52)] {
         let q = grid.params_at(&p, row * grid.nx + col);
