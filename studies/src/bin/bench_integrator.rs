@@ -10,7 +10,11 @@
 //!    rest to `tau = 2000`, every contact transition logged ([`ContactLog`]). Median wall
 //!    time of several repetitions, the work counters, the cost of one right-hand-side
 //!    evaluation measured alone on the states the run visited (with their contact modes),
-//!    and the overhead ratio `wall / (rhs_evals x ns_per_eval)`.
+//!    and the overhead ratio `wall / (rhs_evals x ns_per_eval)`. The cost alone is
+//!    measured twice: on independent states, where consecutive evaluations overlap in the
+//!    processor, and with each input waiting on the last output component by component,
+//!    as a Runge-Kutta stage `y + h sum a_j k_j` waits on the stage before it; the ratio
+//!    is printed against both.
 //! 2. **SciPy peer** (`studies/bench/peers/scipy_rotor.py`): `solve_ivp` DOP853 with a numba
 //!    right-hand side, `sgn(vt)` friction, no events, `rtol 1e-9`, at `r = 5` to `tau = 100`
 //!    (before the first stick phase) and to `tau = 150` (stopped after a time limit, the
@@ -346,6 +350,9 @@ fn ns_per_call(samples: usize, budget: Duration, mut f: impl FnMut(usize)) -> f6
 /// The cost of one field evaluation, one `events` call and one `event_rates` call alone.
 struct UnitCosts {
     rhs_ns: f64,
+    /// One field evaluation whose input waits on the previous output, component by
+    /// component, as a Runge-Kutta stage waits on the stage before it.
+    rhs_dependent_ns: f64,
     events_ns: f64,
     rates_ns: f64,
     both_ns: f64,
@@ -363,6 +370,17 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
             &mut dx[..dim],
         );
         black_box(&dx);
+    });
+    // `x_j + 0 dx_j`: the same state, but component j cannot be formed before the last
+    // evaluation's component j exists (a Runge-Kutta stage `y + h sum a k` has the same
+    // dependency), so consecutive evaluations overlap no more than in a run.
+    let zero = black_box(0.0f64);
+    let mut xin = [0.0; MAX_DIM];
+    let rhs_dependent_ns = ns_per_call(rs.len(), budget, |i| {
+        for j in 0..dim {
+            xin[j] = rs.x[i][j] + zero * dx[j];
+        }
+        rotor.field(&xin[..dim], black_box(rs.modes(i)), &mut dx[..dim]);
     });
     // The event functions go through the system (one, as in the run), its modes switched
     // when the sample's differ.
@@ -403,6 +421,7 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
     });
     UnitCosts {
         rhs_ns,
+        rhs_dependent_ns,
         events_ns,
         rates_ns,
         both_ns,
@@ -731,12 +750,20 @@ fn main() -> Result<()> {
         c.event_samples.len()
     );
     println!(
+        "  ns per rhs evaluation      {:>12.1}   alone, each input waiting on the last output (as a stage waits on the one before)",
+        u.rhs_dependent_ns
+    );
+    println!(
         "  ns per rhs evaluation, in the run {:>9.1}   (wall / rhs evaluations)",
         ours.wall * 1e9 / s.rhs_evals as f64
     );
     println!(
         "  RATIO wall / (rhs evals x ns per eval) {:>6.2}   target <= 1.5",
         ours.wall / rhs_cost
+    );
+    println!(
+        "    against the dependent cost           {:>6.2}",
+        ours.wall / (s.rhs_evals as f64 * u.rhs_dependent_ns * 1e-9)
     );
     println!(
         "    wall split: rhs {:.1}%, event functions {:.1}%, rest {:.1}% (stepping, dense output, root finding, switching)",
