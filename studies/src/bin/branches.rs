@@ -158,8 +158,10 @@ fn main() -> Result<()> {
                     },
                 };
                 let mut out = Vec::new();
-                for dir in [-1.0, 1.0] {
-                    out.push(follow_branch(&fam, &o, dir, &fset, |_| {})?);
+                for (dir, way) in [(-1.0, "down"), (1.0, "up")] {
+                    out.push(follow_branch(&fam, &o, dir, &fset, |p| {
+                        bar.set_message(format!("seed {s} {way}: {} = {p:.4}", parameter.key()));
+                    })?);
                 }
                 Ok(out)
             })();
