@@ -7,8 +7,11 @@
 //! ```
 //!
 //! 1. **Our run**: DOP853 at `rtol 1e-10`, `atol 1e-12`, baseline rotor at `r = 14.45` from
-//!    rest to `tau = 2000`, every contact transition logged ([`ContactLog`]). Median wall
-//!    time of several repetitions, the work counters, the cost of one right-hand-side
+//!    rest to `tau = 2000`, every contact transition logged ([`ContactLog`]). The run and
+//!    the costs of its parts alone are measured in turn over several rounds and the
+//!    fastest of each is compared (noise only adds time, and a shared machine's speed drifts
+//!    over seconds, so costs measured at different moments do not compare). Printed: the
+//!    wall time, the work counters, the cost of one right-hand-side
 //!    evaluation measured alone on the states the run visited (with their contact modes),
 //!    and the overhead ratio `wall / (rhs_evals x ns_per_eval)`. The cost alone is
 //!    measured twice: on independent states, where consecutive evaluations overlap in the
@@ -48,7 +51,7 @@ struct Cli {
     /// Fewer repetitions and a 60 s limit on the SciPy peer (about a minute in all).
     #[arg(long)]
     quick: bool,
-    /// Repetitions of each timed run (default 7, or 3 with --quick); the median counts.
+    /// Repetitions of each peer-comparison run (default 7, or 3 with --quick); the median counts.
     #[arg(long, value_name = "N")]
     reps: Option<usize>,
     /// Python interpreter for the SciPy peer.
@@ -322,7 +325,8 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
     })
 }
 
-/// Median over batches of the time per item of `f` applied to every sample in turn.
+/// The fastest batch's time per item of `f` applied to every sample in turn. Noise on a
+/// shared machine only adds time, so the fastest batch is the least disturbed one.
 fn ns_per_call(samples: usize, budget: Duration, mut f: impl FnMut(usize)) -> f64 {
     // Warm up and size a batch to about 10 ms.
     let start = Instant::now();
@@ -344,10 +348,11 @@ fn ns_per_call(samples: usize, budget: Duration, mut f: impl FnMut(usize)) -> f6
         }
         times.push(t0.elapsed().as_secs_f64() * 1e9 / (passes * samples) as f64);
     }
-    median(&mut times)
+    times.into_iter().fold(f64::INFINITY, f64::min)
 }
 
 /// The cost of one field evaluation, one `events` call and one `event_rates` call alone.
+#[derive(Clone, Copy)]
 struct UnitCosts {
     rhs_ns: f64,
     /// One field evaluation whose input waits on the previous output, component by
@@ -356,6 +361,19 @@ struct UnitCosts {
     events_ns: f64,
     rates_ns: f64,
     both_ns: f64,
+}
+
+impl UnitCosts {
+    /// The smaller of each cost.
+    fn min(self, o: UnitCosts) -> UnitCosts {
+        UnitCosts {
+            rhs_ns: self.rhs_ns.min(o.rhs_ns),
+            rhs_dependent_ns: self.rhs_dependent_ns.min(o.rhs_dependent_ns),
+            events_ns: self.events_ns.min(o.events_ns),
+            rates_ns: self.rates_ns.min(o.rates_ns),
+            both_ns: self.both_ns.min(o.both_ns),
+        }
+    }
 }
 
 fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
@@ -682,22 +700,39 @@ fn main() -> Result<()> {
         return emit_check();
     }
     let reps = cli.reps.unwrap_or(if cli.quick { 3 } else { 7 }).max(1);
-    let budget = Duration::from_millis(if cli.quick { 200 } else { 1000 });
+    let rounds = if cli.quick { 8 } else { 24 };
+    let budget = Duration::from_millis(if cli.quick { 25 } else { 40 });
     let (rtol, atol) = (1e-10, 1e-12);
     let p = baseline(R_MAIN)?;
 
     println!("bench_integrator: baseline rotor (MODEL.md §4), from rest, exact Coulomb friction");
-    println!("  {reps} repetitions per timed run, median wall time");
+    println!(
+        "  main run: {rounds} rounds of the run followed by its unit costs, the fastest of each compared"
+    );
+    println!(
+        "  (a shared machine's speed can drift 2x over seconds); peers: median of {reps} runs"
+    );
     println!();
 
-    // 1. Our run.
-    let ours = time_ours(&p, rtol, atol, T_MAIN, reps)?;
+    // 1. Our run, and the cost of its parts alone, measured in turn.
     let c = census(&p, rtol, atol, T_MAIN)?;
+    let mut ours = run_ours(&p, rtol, atol, T_MAIN)?;
+    let mut walls = Vec::with_capacity(rounds);
+    let mut u: Option<UnitCosts> = None;
+    for _ in 0..rounds {
+        let run = run_ours(&p, rtol, atol, T_MAIN)?;
+        anyhow::ensure!(run.stats == ours.stats, "runs differ between repetitions");
+        walls.push(run.wall);
+        let round = unit_costs(&p, &c, budget);
+        u = Some(u.map_or(round, |m| m.min(round)));
+    }
+    let u = u.context("no rounds")?;
     anyhow::ensure!(
         c.stats == ours.stats,
         "the instrumented run differs from the timed one"
     );
-    let u = unit_costs(&p, &c, budget);
+    let wall_median = median(&mut walls.clone());
+    ours.wall = walls.iter().copied().fold(f64::INFINITY, f64::min);
     let s = ours.stats;
     let rhs_cost = s.rhs_evals as f64 * u.rhs_ns * 1e-9;
     let ev_cost = (c.event_calls as f64 * u.events_ns
@@ -708,7 +743,10 @@ fn main() -> Result<()> {
     println!(
         "== ours: DOP853 rtol {rtol:e} atol {atol:e}, r = {R_MAIN}, tau = 0..{T_MAIN}, event log on"
     );
-    println!("  wall time                  {:>12.4} s", ours.wall);
+    println!(
+        "  wall time                  {:>12.4} s   fastest round (median {wall_median:.4} s)",
+        ours.wall
+    );
     println!("  rhs evaluations            {:>12}", s.rhs_evals);
     println!(
         "  steps                      {:>12}   accepted, + {} rejected",
