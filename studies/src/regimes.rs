@@ -230,7 +230,14 @@ pub fn max_multiplier(
     };
     let set = ShootSettings {
         returns: k,
-        integration: Settings::with_tolerances(1e-11, 1e-13),
+        // A revolution takes 2 pi / phi' < 10 here, and one of an impacting orbit a few
+        // thousand steps: a Newton iterate that has not come round k times by 50 k, or
+        // needs more than 200,000 steps, is lost (stalled in contact), not slow.
+        integration: Settings {
+            max_steps: 200_000,
+            ..Settings::with_tolerances(1e-11, 1e-13)
+        },
+        t_max: 50.0 * k as f64,
         tol: 1e-8,
         ..ShootSettings::default()
     };
