@@ -339,6 +339,22 @@ impl Default for OrbitSettings {
     }
 }
 
+/// The longest a shooting iterate may take per section return: a revolution takes
+/// `2 pi / phi' < 10` here, so an iterate that has not come round `k` times by `50 k` is
+/// lost (a Newton or predictor step gone astray, the rotor stalled in contact), not slow.
+const RETURN_TIME_LIMIT: f64 = 50.0;
+
+/// `base` for the `k`-th return map, its `t_max` cut to [`RETURN_TIME_LIMIT`]` k`. The
+/// iterates that converge are untouched; a lost one fails after `50 k` time units
+/// instead of running to the step limit.
+fn for_returns(base: &ShootSettings, k: usize) -> ShootSettings {
+    ShootSettings {
+        returns: k,
+        t_max: base.t_max.min(RETURN_TIME_LIMIT * k as f64),
+        ..base.clone()
+    }
+}
+
 /// A periodic orbit of the rotor at one parameter value.
 #[derive(Clone, Debug)]
 pub struct RotorOrbit {
@@ -454,10 +470,7 @@ pub fn evaluate(
     k: usize,
     shoot: &ShootSettings,
 ) -> Result<RotorOrbit> {
-    let set = ShootSettings {
-        returns: k,
-        ..shoot.clone()
-    };
+    let set = for_returns(shoot, k);
     let sys = fam.system(p);
     let ret = section_map(&sys, section, x, &set)?;
     orbit_from_return(fam, section, x, p, k, &set, ret, "single shooting")
@@ -593,10 +606,7 @@ pub fn orbit_from_guess(
     set: &OrbitSettings,
 ) -> Result<RotorOrbit> {
     let k = g.k;
-    let shoot = ShootSettings {
-        returns: k,
-        ..set.shoot.clone()
-    };
+    let shoot = for_returns(&set.shoot, k);
     let sys = fam.system(p);
     let x0 = g
         .points
@@ -734,10 +744,7 @@ pub fn follow_branch(
 ) -> Result<RotorBranch> {
     let k = start.k;
     let section = start.section.clone();
-    let shoot = ShootSettings {
-        returns: k,
-        ..set.cont.shoot.clone()
-    };
+    let shoot = for_returns(&set.cont.shoot, k);
     let mut branch = RotorBranch {
         k,
         section: section.clone(),
@@ -867,10 +874,7 @@ pub fn switch_period_doubling(
     let n = o.x.len();
     let v = critical_direction(&o.section, &o.monodromy, n, -1.0)?;
     let k2 = 2 * o.k;
-    let set = ShootSettings {
-        returns: k2,
-        ..shoot.clone()
-    };
+    let set = for_returns(shoot, k2);
     let scale = 1.0 + bif.p.abs();
     let mut last_err = None;
     for dp in [1e-4, 3e-4, 1e-3, 3e-3, 1e-2] {
@@ -882,10 +886,7 @@ pub fn switch_period_doubling(
                 match continuation::find_orbit(&sys, &o.section, &x0, &set) {
                     Ok(orb) => {
                         // Distinct from the period-k orbit: P^k(x) != x + s.
-                        let half = ShootSettings {
-                            returns: o.k,
-                            ..shoot.clone()
-                        };
+                        let half = for_returns(shoot, o.k);
                         let r1 = section_map(&sys, &o.section, &orb.x, &half)?;
                         let d = residual(&o.section, &orb.x, &r1, o.k)
                             .iter()
