@@ -342,12 +342,12 @@ impl Default for OrbitSettings {
 /// The longest a shooting iterate may take per section return: a revolution takes
 /// `2 pi / phi' < 10` here, so an iterate that has not come round `k` times by `50 k` is
 /// lost (a Newton or predictor step gone astray, the rotor stalled in contact), not slow.
-const RETURN_TIME_LIMIT: f64 = 50.0;
+pub const RETURN_TIME_LIMIT: f64 = 50.0;
 
 /// `base` for the `k`-th return map, its `t_max` cut to [`RETURN_TIME_LIMIT`]` k`. The
 /// iterates that converge are untouched; a lost one fails after `50 k` time units
 /// instead of running to the step limit.
-fn for_returns(base: &ShootSettings, k: usize) -> ShootSettings {
+pub fn for_returns(base: &ShootSettings, k: usize) -> ShootSettings {
     ShootSettings {
         returns: k,
         t_max: base.t_max.min(RETURN_TIME_LIMIT * k as f64),

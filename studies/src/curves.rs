@@ -107,9 +107,8 @@ pub fn rotor_cont_settings(p: &Params, rtol: f64) -> ContSettings {
     ContSettings {
         shoot: ShootSettings {
             integration: Settings::with_tolerances(rtol, rtol * 0.1),
-            // A revolution of the rotor here takes 2 pi / phi' < 10: an iterate that has
-            // not come round by 50 is lost, not slow.
-            t_max: 50.0,
+            // One return of the whirl (k = 1): a lost iterate fails after 50 time units.
+            t_max: crate::branches::RETURN_TIME_LIMIT,
             ..ShootSettings::default()
         },
         h0: 0.05,

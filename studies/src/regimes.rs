@@ -228,19 +228,17 @@ pub fn max_multiplier(
         index: PHI,
         phase: 0.0,
     };
-    let set = ShootSettings {
-        returns: k,
-        // A revolution takes 2 pi / phi' < 10 here, and one of an impacting orbit a few
-        // thousand steps: a Newton iterate that has not come round k times by 50 k, or
-        // needs more than 200,000 steps, is lost (stalled in contact), not slow.
+    // A revolution of an impacting orbit takes a few thousand steps: an iterate that
+    // needs more than 200,000, or has not come round k times in time, is lost, not slow.
+    let base = ShootSettings {
         integration: Settings {
             max_steps: 200_000,
             ..Settings::with_tolerances(1e-11, 1e-13)
         },
-        t_max: 50.0 * k as f64,
         tol: 1e-8,
         ..ShootSettings::default()
     };
+    let set = crate::branches::for_returns(&base, k);
     let orbit = find_orbit(&sys, &sec, &first.x, &set).context("shooting")?;
     let mu = multipliers(&sec, &orbit.ret.dp, first.x.len())?;
     Ok(mu.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max))
