@@ -731,8 +731,8 @@ fn main() -> Result<()> {
         c.stats == ours.stats,
         "the instrumented run differs from the timed one"
     );
-    let wall_median = median(&mut walls.clone());
     ours.wall = walls.iter().copied().fold(f64::INFINITY, f64::min);
+    let wall_median = median(&mut walls);
     let s = ours.stats;
     let rhs_cost = s.rhs_evals as f64 * u.rhs_ns * 1e-9;
     let ev_cost = (c.event_calls as f64 * u.events_ns
