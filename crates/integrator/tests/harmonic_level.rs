@@ -5,7 +5,13 @@
 //!   event tolerance `1e-12 max(1, |t|)` (near side at `t - tol`, far side at `t`);
 //! * accuracy: the event times agree with the analytic crossing times to within the
 //!   global integration error, which for `rtol = atol = 1e-10` is the limiting factor
-//!   (about `1e-11` after 1000 crossings in `t ~ 3`, growing linearly with time);
+//!   (about `1e-11` after 1000 crossings in `t ~ 3`, growing linearly with time). The
+//!   peer is SciPy's DOP853 on the same problem at the same tolerances
+//!   (`studies/bench/peers/scipy_harmonic.py`): its worst errors, `5.12e-8` at
+//!   `omega = 1` and `3.46e-11` at `omega = 1000` (`4.2e-11` and `1.1e-11` relative to
+//!   `max(1, t)`), bound ours from above (ours: `1.49e-8` and `1.57e-11`, or `6.1e-12`
+//!   and `5.2e-12` relative). Neither reaches `1e-12 max(1, t)` against the analytic
+//!   times at this tolerance: the phase error `rtol 1e-10` admits is the larger term;
 //! * location against the closed form without that error: each event time against the
 //!   analytic crossing of the exact flow from the state at the start of its step.
 
@@ -68,8 +74,33 @@ fn run(method: Method, omega: f64, n: usize, tol: f64) -> f64 {
         .zip(&exact)
         .map(|(t, e)| (t - e).abs())
         .fold(0.0, f64::max);
-    eprintln!("{method:?} omega={omega} tol={tol:e}: worst |t - t_exact| = {worst:e}");
+    let worst_scaled = obs
+        .times
+        .iter()
+        .zip(&exact)
+        .map(|(t, e)| (t - e).abs() / e.abs().max(1.0))
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{method:?} omega={omega} tol={tol:e}: worst |t - t_exact| = {worst:e}, \
+         / max(1, t) = {worst_scaled:e}"
+    );
     worst
+}
+
+/// SciPy's `solve_ivp` DOP853 at `rtol = atol = 1e-10`, worst `|t - t_exact|` over the
+/// first 1000 crossings, at `omega = 1` and `omega = 1000`
+/// (`studies/bench/peers/scipy_harmonic.py`).
+const SCIPY_DOP853_WORST: [(f64, f64); 2] = [(1.0, 5.117e-8), (1000.0, 3.461e-11)];
+
+#[test]
+fn dop853_no_less_accurate_than_scipy_dop853() {
+    for (omega, scipy) in SCIPY_DOP853_WORST {
+        let worst = run(Method::Dop853, omega, 1000, 1e-10);
+        assert!(
+            worst <= scipy,
+            "omega = {omega}: worst {worst:e} above SciPy's {scipy:e}"
+        );
+    }
 }
 
 #[test]
