@@ -38,26 +38,6 @@ fn quick(out: &Path, threads: &str) {
     assert!(o.status.success(), "basins failed: {}", text(&o));
 }
 
-fn same(a: &FileReader, b: &FileReader, name: &str) {
-    if let Ok(x) = a.read_f64(name) {
-        let y = b.read_f64(name).unwrap();
-        assert_eq!(x.shape, y.shape, "{name}: shapes differ");
-        assert!(
-            x.data
-                .iter()
-                .zip(&y.data)
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "{name}: values differ"
-        );
-    } else {
-        assert_eq!(
-            a.read_i64(name).unwrap().data,
-            b.read_i64(name).unwrap().data,
-            "{name}: values differ"
-        );
-    }
-}
-
 #[test]
 fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced() {
     let dir = tempfile::tempdir().unwrap();
@@ -65,11 +45,7 @@ fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced(
     quick(&a, "1");
     quick(&b, "2");
     let (ra, rb) = (FileReader::open(&a).unwrap(), FileReader::open(&b).unwrap());
-    let names = ra.datasets().unwrap();
-    assert_eq!(names, rb.datasets().unwrap());
-    for name in &names {
-        same(&ra, &rb, name);
-    }
+    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
     for attr in ["entropy", "boundary_entropy"] {
         assert_eq!(
             ra.attr_f64("/basins", attr).unwrap().to_bits(),

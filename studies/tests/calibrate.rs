@@ -133,23 +133,5 @@ fn same_seed_same_file_and_parameters() {
     let (da, db) = (ra.datasets().unwrap(), rb.datasets().unwrap());
     assert_eq!(da, db);
     assert!(da.iter().any(|d| d == "/evaluations/objective"), "{da:?}");
-    for name in &da {
-        if let Ok(x) = ra.read_f64(name) {
-            let y = rb.read_f64(name).unwrap();
-            assert_eq!(x.shape, y.shape, "{name}");
-            assert!(
-                x.data
-                    .iter()
-                    .zip(&y.data)
-                    .all(|(p, q)| p.to_bits() == q.to_bits()),
-                "{name}: values differ"
-            );
-        } else {
-            assert_eq!(
-                ra.read_i64(name).unwrap().data,
-                rb.read_i64(name).unwrap().data,
-                "{name}"
-            );
-        }
-    }
+    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
 }

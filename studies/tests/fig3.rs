@@ -34,27 +34,8 @@ fn run_ok(cmd: &mut Command) -> Output {
 /// Every dataset of two files, bit for bit.
 fn assert_same_datasets(a: &Path, b: &Path) {
     let (ra, rb) = (FileReader::open(a).unwrap(), FileReader::open(b).unwrap());
-    let (da, db) = (ra.datasets().unwrap(), rb.datasets().unwrap());
-    assert_eq!(da, db, "the files hold different datasets");
-    assert!(da.len() > 5, "too few datasets: {da:?}");
-    for name in &da {
-        if let Ok(x) = ra.read_f64(name) {
-            let y = rb.read_f64(name).unwrap();
-            assert_eq!(x.shape, y.shape, "{name}: shapes differ");
-            let same = x
-                .data
-                .iter()
-                .zip(&y.data)
-                .all(|(p, q)| p.to_bits() == q.to_bits());
-            assert!(same, "{name}: values differ");
-        } else {
-            assert_eq!(
-                ra.read_i64(name).unwrap().data,
-                rb.read_i64(name).unwrap().data,
-                "{name}: values differ"
-            );
-        }
-    }
+    assert!(ra.datasets().unwrap().len() > 5, "too few datasets");
+    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
 }
 
 /// Six torque values, with impacts in the transient and a mix of steady regimes.

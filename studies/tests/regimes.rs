@@ -51,25 +51,7 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
     let names = ra.datasets().unwrap();
     assert_eq!(names, rb.datasets().unwrap());
     assert!(names.len() >= 12, "{names:?}");
-    for name in &names {
-        if let Ok(x) = ra.read_f64(name) {
-            let y = rb.read_f64(name).unwrap();
-            assert_eq!(x.shape, y.shape, "{name}");
-            assert!(
-                x.data
-                    .iter()
-                    .zip(&y.data)
-                    .all(|(p, q)| p.to_bits() == q.to_bits()),
-                "{name}: values differ"
-            );
-        } else {
-            assert_eq!(
-                ra.read_i64(name).unwrap().data,
-                rb.read_i64(name).unwrap().data,
-                "{name}"
-            );
-        }
-    }
+    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
     // Each cell against an independent steady run at its parameters.
     let torques = ra.read_f64("/regimes/torque_ratio").unwrap().data;
     let gaps = ra.read_f64("/regimes/gap").unwrap().data;

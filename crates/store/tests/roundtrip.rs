@@ -144,3 +144,42 @@ fn file_paths_of_the_writer() {
     assert!(w.temp_path().to_string_lossy().ends_with("a.h5.tmp"));
     assert_eq!(w.temp_path().parent(), w.final_path().parent());
 }
+
+/// `dataset_difference`: `None` for the same datasets written twice (attributes aside),
+/// and the first differing value, shape or path otherwise; a float that differs in the
+/// last bit only, and a NaN against itself, are told apart correctly.
+#[test]
+fn dataset_difference_compares_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, x: f64, shape: &[usize], extra: bool, stamp: &str| {
+        let path = dir.path().join(name);
+        let mut w = FileWriter::create(&path).unwrap();
+        w.write_f64("/g/x", &[1.0, x, f64::NAN, 4.0], shape)
+            .unwrap();
+        w.write_i64("/g/k", &[3, 1, 4], &[3]).unwrap();
+        if extra {
+            w.write_i64("/g/extra", &[0], &[1]).unwrap();
+        }
+        w.set_attr("/", "stamp", stamp).unwrap();
+        w.commit().unwrap();
+        FileReader::open(&path).unwrap()
+    };
+    let a = write("a.h5", 0.1, &[4], false, "first");
+    let same = write("same.h5", 0.1, &[4], false, "second");
+    assert_eq!(a.dataset_difference(&same).unwrap(), None);
+    let bit = write(
+        "bit.h5",
+        f64::from_bits(0.1f64.to_bits() + 1),
+        &[4],
+        false,
+        "x",
+    );
+    let d = a.dataset_difference(&bit).unwrap().expect("a difference");
+    assert!(d.starts_with("/g/x[1]"), "{d}");
+    let shape = write("shape.h5", 0.1, &[2, 2], false, "x");
+    let d = a.dataset_difference(&shape).unwrap().expect("a difference");
+    assert!(d.starts_with("/g/x") && d.contains("[2, 2]"), "{d}");
+    let extra = write("extra.h5", 0.1, &[4], true, "x");
+    let d = a.dataset_difference(&extra).unwrap().expect("a difference");
+    assert!(d.contains("/g/extra"), "{d}");
+}

@@ -28,8 +28,8 @@ use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
 use rayon::prelude::*;
 use store::FileWriter;
 use studies::branches::{
-    BranchParameter, FollowSettings, OrbitSettings, RotorBranch, RotorFamily, find_rotor_orbit,
-    follow_branch, section_phase, switch_period_doubling,
+    BranchParameter, FollowSettings, OrbitSettings, RotorBifurcation, RotorBranch, RotorFamily,
+    find_rotor_orbit, follow_branch, section_phase, switch_period_doubling,
 };
 use studies::cli::{CommonArgs, output_path, parse_range};
 
@@ -139,6 +139,7 @@ fn main() -> Result<()> {
     let found: Vec<(f64, Result<Vec<RotorBranch>>)> = seeds
         .par_iter()
         .map(|&s| {
+            let t_seed = std::time::Instant::now();
             let r = (|| -> Result<Vec<RotorBranch>> {
                 let o = match find_rotor_orbit(&fam, s, &oset) {
                     Ok(o) => o,
@@ -165,6 +166,25 @@ fn main() -> Result<()> {
                 }
                 Ok(out)
             })();
+            let what = match &r {
+                Ok(halves) => format!(
+                    "{} points",
+                    halves
+                        .iter()
+                        .map(|h| h.orbits.len())
+                        .sum::<usize>()
+                        .saturating_sub(1)
+                ),
+                Err(_) => "failed".to_string(),
+            };
+            say(
+                &bar,
+                format!(
+                    "seed {} = {s}: {what} in {:.1} s",
+                    parameter.key(),
+                    t_seed.elapsed().as_secs_f64()
+                ),
+            );
             bar.inc(1);
             (s, r)
         })
@@ -194,39 +214,59 @@ fn main() -> Result<()> {
             Err(e) => skipped.push(format!("{s}: {e:#}")),
         }
     }
-    // Period doublings: switch to the doubled branch and follow it.
+    // Period doublings: switch to the doubled branch and follow it. The doublings of one
+    // level are independent: they run in parallel and are kept in their serial order.
     let mut level = 0;
     let mut todo: Vec<usize> = (0..branches.len()).collect();
     while level < cli.doublings && !todo.is_empty() {
+        let jobs: Vec<RotorBifurcation> = todo
+            .iter()
+            .flat_map(|&i| {
+                branches[i].1.bifurcations.iter().filter(|b| {
+                    b.kind == BifurcationKind::PeriodDoubling && b.critical_distance < 1e-3
+                })
+            })
+            .cloned()
+            .collect();
+        let bar = ProgressBar::new(jobs.len() as u64);
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "period doublings, level {} {{bar:40}} {{pos}}/{{len}} [{{elapsed}}]",
+                level + 1
+            ))
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        let doubled: Vec<(f64, Result<RotorBranch>)> = jobs
+            .par_iter()
+            .map(|pd| {
+                let t_pd = std::time::Instant::now();
+                let r = follow_doubling(&fam, pd, &fset);
+                let what = match &r {
+                    Ok(b) => format!("{} points", b.orbits.len()),
+                    Err(_) => "failed".to_string(),
+                };
+                say(
+                    &bar,
+                    format!(
+                        "period doubling at {} = {:.6}: {what} in {:.1} s",
+                        parameter.key(),
+                        pd.p,
+                        t_pd.elapsed().as_secs_f64()
+                    ),
+                );
+                bar.inc(1);
+                (pd.p, r)
+            })
+            .collect();
+        bar.finish_and_clear();
         let mut next = Vec::new();
-        for i in todo {
-            let pds: Vec<_> = branches[i]
-                .1
-                .bifurcations
-                .iter()
-                .filter(|b| b.kind == BifurcationKind::PeriodDoubling && b.critical_distance < 1e-3)
-                .cloned()
-                .collect();
-            for pd in pds {
-                match switch_period_doubling(&fam, &pd, &fset.cont.shoot) {
-                    Ok(o) => {
-                        let dir = (o.p - pd.p).signum();
-                        let mut b = follow_branch(&fam, &o, dir, &fset, |_| {})?;
-                        let mut first = pd.orbit.clone();
-                        first.k = o.k;
-                        first.contacts.peaks.extend(pd.orbit.contacts.peaks.clone());
-                        b.orbits.insert(0, first);
-                        b.stop = format!(
-                            "from the period doubling at {} = {:.6}; {}",
-                            parameter.key(),
-                            pd.p,
-                            b.stop
-                        );
-                        next.push(branches.len());
-                        branches.push((pd.p, b));
-                    }
-                    Err(e) => skipped.push(format!("period doubling at {}: {e:#}", pd.p)),
+        for (p, r) in doubled {
+            match r {
+                Ok(b) => {
+                    next.push(branches.len());
+                    branches.push((p, b));
                 }
+                Err(e) => skipped.push(format!("period doubling at {p}: {e:#}")),
             }
         }
         todo = next;
@@ -281,8 +321,38 @@ fn kind_code(k: BifurcationKind) -> i64 {
     }
 }
 
-/// Whether an orbit lies on a branch: same period, and within 1e-4 (relative) of the
-/// branch's linear interpolation at its parameter, on the same section.
+/// The branch of doubled period born at the period doubling `pd`, followed away from it;
+/// its first point is the period doubling's orbit, counted twice round.
+fn follow_doubling(
+    fam: &RotorFamily,
+    pd: &RotorBifurcation,
+    fset: &FollowSettings,
+) -> Result<RotorBranch> {
+    let o = switch_period_doubling(fam, pd, &fset.cont.shoot)?;
+    let dir = (o.p - pd.p).signum();
+    let mut b = follow_branch(fam, &o, dir, fset, |_| {})?;
+    let mut first = pd.orbit.clone();
+    first.k = o.k;
+    first.contacts.peaks.extend(pd.orbit.contacts.peaks.clone());
+    b.orbits.insert(0, first);
+    b.stop = format!(
+        "from the period doubling at {} = {:.6}; {}",
+        fam.parameter.key(),
+        pd.p,
+        b.stop
+    );
+    Ok(b)
+}
+
+/// A line above the progress bar, or on stderr when the bar is hidden (not a terminal).
+fn say(bar: &ProgressBar, line: String) {
+    if bar.is_hidden() {
+        eprintln!("branches: {line}");
+    } else {
+        bar.println(line);
+    }
+}
+
 /// Whether the orbit `o` lies on the branch `b`: between two consecutive points of the
 /// branch, the linear interpolation matches `o` within 1e-2 (relative). On the same
 /// section the states are compared; on another section (a seed picks its own phase) the
