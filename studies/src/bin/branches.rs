@@ -206,12 +206,12 @@ fn main() -> Result<()> {
                 let seed_orbit = &down.orbits[0];
                 let dup = branches.iter().any(|(_, b)| on_branch(b, seed_orbit));
                 if dup {
-                    skipped.push(format!("{s}: on an earlier branch"));
+                    skipped.push(format!("seed {s}: on an earlier branch"));
                 } else {
                     branches.push((s, down));
                 }
             }
-            Err(e) => skipped.push(format!("{s}: {e:#}")),
+            Err(e) => skipped.push(format!("seed {s}: {e:#}")),
         }
     }
     // Period doublings: switch to the doubled branch and follow it. The doublings of one
@@ -281,22 +281,28 @@ fn main() -> Result<()> {
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     for s in &skipped {
-        eprintln!("branches: seed {s}");
+        eprintln!("branches: {s}");
     }
     let nb: usize = branches.iter().map(|(_, b)| b.bifurcations.len()).sum();
-    let list: Vec<String> = branches
+    // Each bifurcation once, by parameter: a branch's symmetric copies and the doubled
+    // branches through their parent's period doublings meet the same points again.
+    let mut found: Vec<(f64, &'static str)> = branches
         .iter()
-        .flat_map(|(_, b)| {
-            b.bifurcations
-                .iter()
-                .map(|f| format!("{}@{:.4}", kind_name(f.kind), f.p))
-        })
+        .flat_map(|(_, b)| b.bifurcations.iter().map(|f| (f.p, kind_name(f.kind))))
         .collect();
+    found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(b.1)));
+    let mut list: Vec<String> = found
+        .iter()
+        .map(|(p, kind)| format!("{kind}@{p:.4}"))
+        .collect();
+    list.dedup();
     println!(
-        "branches: {} seeds, {} branches, {} points, {nb} bifurcations [{}] in {wall:.1} s -> {}",
+        "branches: {} seeds, {} branches, {} points, {nb} bifurcations ({} distinct to 4 \
+         decimals: {}) in {wall:.1} s -> {}",
         seeds.len(),
         branches.len(),
         branches.iter().map(|(_, b)| b.orbits.len()).sum::<usize>(),
+        list.len(),
         list.join(", "),
         written.display()
     );
