@@ -344,13 +344,26 @@ impl Default for OrbitSettings {
 /// lost (a Newton or predictor step gone astray, the rotor stalled in contact), not slow.
 pub const RETURN_TIME_LIMIT: f64 = 50.0;
 
-/// `base` for the `k`-th return map, its `t_max` cut to [`RETURN_TIME_LIMIT`]` k`. The
-/// iterates that converge are untouched; a lost one fails after `50 k` time units
-/// instead of running to the step limit.
+/// The most integration steps a shooting iterate may take per section return. A return
+/// takes 60 to 80 steps at the shooting tolerance (`rtol 1e-12`: 11 to 30 steps per unit
+/// time from `T/Ta = 1.2` to 22, a revolution 2 to 7 time units), and 1,500 at most over
+/// [`RETURN_TIME_LIMIT`]; an iterate that needs more than 5,000 crawls (steps collapsing
+/// in a chattering or grazing contact) and is lost as surely as a late one.
+pub const RETURN_STEP_LIMIT: usize = 5_000;
+
+/// `base` for the `k`-th return map, its `t_max` cut to [`RETURN_TIME_LIMIT`]` k` and its
+/// step limit to [`RETURN_STEP_LIMIT`]` k`. The iterates that converge are untouched; a
+/// lost one fails after `50 k` time units or `5,000 k` steps instead of running to the
+/// base limits.
 pub fn for_returns(base: &ShootSettings, k: usize) -> ShootSettings {
+    let mut integration = base.integration.clone();
+    integration.max_steps = integration
+        .max_steps
+        .min(RETURN_STEP_LIMIT.saturating_mul(k));
     ShootSettings {
         returns: k,
         t_max: base.t_max.min(RETURN_TIME_LIMIT * k as f64),
+        integration,
         ..base.clone()
     }
 }
