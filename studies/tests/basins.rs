@@ -2,40 +2,29 @@
 //! attractor reproduced by an independent long run, the entropy on grids whose value is
 //! known.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use std::path::Path;
 
 use store::FileReader;
 use studies::basins::{self, basin_entropy};
 use studies::steady::{SteadyCriteria, steady_run};
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
+use common::workspace_root;
 
 fn quick(out: &Path, threads: &str) {
-    let o = Command::new(env!("CARGO_BIN_EXE_basins"))
-        .current_dir(workspace_root())
-        .args([
-            "--quick",
-            "--no-plot",
-            "--no-progress",
-            "--threads",
-            threads,
-            "--out",
-        ])
-        .arg(out)
-        .output()
-        .expect("basins runs");
-    assert!(o.status.success(), "basins failed: {}", text(&o));
+    common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_basins"))
+            .args([
+                "--quick",
+                "--no-plot",
+                "--no-progress",
+                "--threads",
+                threads,
+                "--out",
+            ])
+            .arg(out),
+    );
 }
 
 #[test]

@@ -9,40 +9,30 @@
 //! per doubled branch, twice the parent's section returns, a start at its period
 //! doubling, and a parent multiplier within `1e-6` of `-1` there.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use std::path::Path;
 
 use store::FileReader;
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
 fn bubble(out: &Path, threads: &str) {
-    let o = Command::new(env!("CARGO_BIN_EXE_branches"))
-        .current_dir(workspace_root())
-        .args([
-            "--seeds",
-            "5",
-            "--range",
-            "4.9:6.8",
-            "--doublings",
-            "1",
-            "--max-points",
-            "18",
-            "--no-plot",
-            "--threads",
-            threads,
-            "--out",
-        ])
-        .arg(out)
-        .output()
-        .expect("branches runs");
-    assert!(
-        o.status.success(),
-        "branches failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
+    common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_branches"))
+            .args([
+                "--seeds",
+                "5",
+                "--range",
+                "4.9:6.8",
+                "--doublings",
+                "1",
+                "--max-points",
+                "18",
+                "--no-plot",
+                "--threads",
+                threads,
+                "--out",
+            ])
+            .arg(out),
     );
 }
 

@@ -1,8 +1,9 @@
 //! The calibration: thresholds at the baseline, penalties instead of crashes, and the
 //! same seed giving the same result file and the same calibrated parameters.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use integrator::{Method, Settings};
 use model::Params;
@@ -10,10 +11,6 @@ use store::FileReader;
 use studies::calibrate::{
     self, Bracket, Calibration, FreeParam, Outcome, ThresholdOptions, TouchOptions,
 };
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 fn settings() -> Settings {
     Settings::with_tolerances(calibrate::DEFAULT_RTOL, calibrate::DEFAULT_RTOL * 1e-2)
@@ -103,20 +100,13 @@ fn bad_candidates_are_penalised_with_a_reason() {
 fn run_quick(dir: &Path, tag: &str, threads: &str) -> (PathBuf, String) {
     let out = dir.join(format!("{tag}.h5"));
     let toml = dir.join(format!("{tag}.toml"));
-    let o = Command::new(env!("CARGO_BIN_EXE_calibrate"))
-        .current_dir(workspace_root())
-        .args(["--quick", "--seed", "7", "--no-plot", "--threads", threads])
-        .arg("--out")
-        .arg(&out)
-        .arg("--write-params")
-        .arg(&toml)
-        .output()
-        .expect("calibrate runs");
-    assert!(
-        o.status.success(),
-        "calibrate failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
+    common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_calibrate"))
+            .args(["--quick", "--seed", "7", "--no-plot", "--threads", threads])
+            .arg("--out")
+            .arg(&out)
+            .arg("--write-params")
+            .arg(&toml),
     );
     let text = std::fs::read_to_string(&toml).unwrap();
     (out, text)

@@ -1,34 +1,18 @@
 //! The fig3 sweep as a user runs it: deterministic for any thread count, resumable after
 //! an interruption, reproducing the committed quick reference, refusing bad parameters.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use std::path::Path;
+use std::process::Command;
 
 use store::FileReader;
 use studies::fig3;
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use common::{run_ok, text, workspace_root};
 
 fn fig3_bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_fig3"));
-    c.current_dir(workspace_root());
-    c
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
-
-fn run_ok(cmd: &mut Command) -> Output {
-    let out = cmd.output().expect("fig3 runs");
-    assert!(out.status.success(), "fig3 failed: {}", text(&out));
-    out
+    common::study(env!("CARGO_BIN_EXE_fig3"))
 }
 
 /// Every dataset of two files, bit for bit.

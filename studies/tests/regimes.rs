@@ -1,43 +1,35 @@
 //! The regimes map as a user runs it: identical for any thread count, and a cell's
 //! impacts per revolution those of an independent steady run at its parameters.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use std::path::Path;
 
 use store::FileReader;
 use studies::steady::{SteadyCriteria, steady_run};
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use common::workspace_root;
 
 /// Two torques (one of them impacting) at one pin length.
 fn tiny(out: &Path, threads: &str) {
-    let o = Command::new(env!("CARGO_BIN_EXE_regimes"))
-        .current_dir(workspace_root())
-        .args([
-            "--torque-range",
-            "6.8:30",
-            "--n-torque",
-            "2",
-            "--gap-range",
-            "1:2",
-            "--n-gap",
-            "1",
-            "--no-plot",
-            "--no-progress",
-            "--threads",
-            threads,
-            "--out",
-        ])
-        .arg(out)
-        .output()
-        .expect("regimes runs");
-    assert!(
-        o.status.success(),
-        "regimes failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
+    common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_regimes"))
+            .args([
+                "--torque-range",
+                "6.8:30",
+                "--n-torque",
+                "2",
+                "--gap-range",
+                "1:2",
+                "--n-gap",
+                "1",
+                "--no-plot",
+                "--no-progress",
+                "--threads",
+                threads,
+                "--out",
+            ])
+            .arg(out),
     );
 }
 
