@@ -130,10 +130,9 @@ fn main() -> Result<()> {
     };
 
     let start = std::time::Instant::now();
-    let bar = ProgressBar::new(seeds.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("branches {bar:40} {pos}/{len} seeds {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = progress(
+        seeds.len(),
+        "branches {bar:40} {pos}/{len} seeds {msg} [{elapsed}]",
     );
     // Each seed: its orbit, then the branch both ways (independent per seed).
     let found: Vec<(f64, Result<Vec<RotorBranch>>)> = seeds
@@ -228,13 +227,12 @@ fn main() -> Result<()> {
             })
             .cloned()
             .collect();
-        let bar = ProgressBar::new(jobs.len() as u64);
-        bar.set_style(
-            ProgressStyle::with_template(&format!(
+        let bar = progress(
+            jobs.len(),
+            &format!(
                 "period doublings, level {} {{bar:40}} {{pos}}/{{len}} [{{elapsed}}]",
                 level + 1
-            ))
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ),
         );
         let doubled: Vec<(f64, Result<RotorBranch>)> = jobs
             .par_iter()
@@ -348,6 +346,15 @@ fn follow_doubling(
         b.stop
     );
     Ok(b)
+}
+
+/// A progress bar over `len` items drawn with `template` (indicatif's syntax).
+fn progress(len: usize, template: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len as u64);
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 /// A line above the progress bar, or on stderr when the bar is hidden (not a terminal).
