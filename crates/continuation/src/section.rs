@@ -273,6 +273,34 @@ impl<S: HybridSystem> HybridSystem for Shot<S> {
         }
         dg[self.m] = self.section_rate(dx);
     }
+    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        self.inner
+            .events_and_rates(t, x, dx, &mut g[..self.m], &mut dg[..self.m]);
+        for &i in &self.masked {
+            g[i] = 1.0;
+            dg[i] = 0.0;
+        }
+        g[self.m] = self.section_value(x);
+        dg[self.m] = self.section_rate(dx);
+    }
+    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+        if i == self.m {
+            self.section_value(x)
+        } else if self.masked.contains(&i) {
+            1.0
+        } else {
+            self.inner.event(i, t, x, &mut scratch[..self.m])
+        }
+    }
+    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
+        if i == self.m {
+            self.section_rate(dx)
+        } else if self.masked.contains(&i) {
+            0.0
+        } else {
+            self.inner.event_rate(i, t, x, dx, &mut scratch[..self.m])
+        }
+    }
     fn direction(&self, i: usize) -> Direction {
         if i < self.m {
             self.inner.direction(i)

@@ -56,8 +56,8 @@ pub mod variational;
 
 pub use error::Error;
 pub use integrator::{IntegrateOutcome, Integrator, Observer, Stats, StepOutcome};
-pub use observers::{EventLog, EventRecord, Sampler};
+pub use observers::{EventConsistency, EventLog, EventRecord, Sampler};
 pub use settings::{Settings, Tolerance};
-pub use system::{Direction, EventAction, HybridSystem, TangentSystem};
+pub use system::{Direction, EventAction, HybridSystem, TangentSystem, check_event_consistency};
 pub use tableau::{DenseOutput, Method};
 pub use variational::Variational;

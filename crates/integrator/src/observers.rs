@@ -1,4 +1,5 @@
-//! Ready-made observers: an event log and a sampler of the dense output.
+//! Ready-made observers: an event log, a sampler of the dense output, and a conformance
+//! check of a system's event shortcuts along a run ([`EventConsistency`]).
 //!
 //! ```text
 //!     EventLog:  [(t_k, fired_k, x(t_k-), x(t_k+))],       Sampler:  [(s_j, x(s_j))],
@@ -9,6 +10,7 @@
 //! they grow); the integrator itself stores nothing.
 
 use crate::integrator::Observer;
+use crate::system::{HybridSystem, check_event_consistency};
 use crate::tableau::DenseOutput;
 
 /// One switching time as seen by [`EventLog`].
@@ -98,6 +100,26 @@ impl<S: ?Sized> Observer<S> for Sampler {
                 self.samples.push((t, x));
             }
             self.next += 1;
+        }
+    }
+}
+
+/// Runs [`check_event_consistency`] at the end of every accepted step and keeps the
+/// first mismatch: a conformance test for a system (or a wrapper around one) through
+/// every mode a run visits. It allocates at each check: for tests, not production runs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EventConsistency {
+    /// Steps checked.
+    pub checked: usize,
+    /// The first mismatch found, with its step time.
+    pub failure: Option<String>,
+}
+
+impl<S: HybridSystem> Observer<S> for EventConsistency {
+    fn on_accepted(&mut self, _t0: f64, _x0: &[f64], t1: f64, x1: &[f64], system: &S) {
+        self.checked += 1;
+        if self.failure.is_none() {
+            self.failure = check_event_consistency(system, t1, x1).err();
         }
     }
 }

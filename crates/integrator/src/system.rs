@@ -97,6 +97,30 @@ pub trait HybridSystem {
         self.event_rates(t, x, dx, dg);
     }
 
+    /// Event function `i` alone, `g_i(t, x)`: bit for bit the `g[i]` that
+    /// [`events`](HybridSystem::events) writes. Root location calls it at every iterate
+    /// of the one function being located.
+    ///
+    /// `scratch` holds [`n_events`](HybridSystem::n_events) values. The default evaluates
+    /// every event function into it and returns entry `i`; a system whose event functions
+    /// are cheap apart can override it to compute only the one asked for.
+    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+        self.events(t, x, scratch);
+        scratch[i]
+    }
+
+    /// The rate of event function `i` alone: bit for bit the `dg[i]` that
+    /// [`event_rates`](HybridSystem::event_rates) writes. Used to locate the extremum of
+    /// one event function inside a step.
+    ///
+    /// `scratch` holds [`n_events`](HybridSystem::n_events) values. The default zeroes it,
+    /// evaluates every rate into it and returns entry `i`.
+    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
+        scratch.fill(0.0);
+        self.event_rates(t, x, dx, scratch);
+        scratch[i]
+    }
+
     /// Which crossings of event function `i` count.
     fn direction(&self, _i: usize) -> Direction {
         Direction::Either
@@ -151,4 +175,45 @@ pub trait TangentSystem: HybridSystem {
     ) -> bool {
         false
     }
+}
+
+/// Checks at `(t, x)` that a system's shortcuts agree bit for bit with its full passes:
+/// [`HybridSystem::event`] and [`HybridSystem::event_rate`] with each entry of
+/// [`HybridSystem::events`] and [`HybridSystem::event_rates`], and
+/// [`HybridSystem::events_and_rates`] with both. The integrator mixes them (full passes at
+/// step ends, single functions during root location), so a system or wrapper that
+/// overrides one must keep them consistent; a conformance test calls this on states in
+/// every mode. Returns the first mismatch, named.
+pub fn check_event_consistency<S: HybridSystem + ?Sized>(
+    sys: &S,
+    t: f64,
+    x: &[f64],
+) -> Result<(), String> {
+    let n = sys.n_events();
+    let mut dx = vec![0.0; sys.dim()];
+    sys.rhs(t, x, &mut dx);
+    let (mut g, mut dg) = (vec![0.0; n], vec![0.0; n]);
+    sys.events(t, x, &mut g);
+    sys.event_rates(t, x, &dx, &mut dg);
+    let (mut g2, mut dg2, mut scratch) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    sys.events_and_rates(t, x, &dx, &mut g2, &mut dg2);
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+    for i in 0..n {
+        let one = sys.event(i, t, x, &mut scratch);
+        let rate = sys.event_rate(i, t, x, &dx, &mut scratch);
+        let mismatch = [
+            ("event", one, "events", g[i]),
+            ("event_rate", rate, "event_rates", dg[i]),
+            ("events_and_rates value", g2[i], "events", g[i]),
+            ("events_and_rates rate", dg2[i], "event_rates", dg[i]),
+        ]
+        .into_iter()
+        .find(|&(_, a, _, b)| !same(a, b));
+        if let Some((name_a, a, name_b, b)) = mismatch {
+            return Err(format!(
+                "event function {i} at t = {t:e}: {name_a} gives {a:e}, {name_b} gives {b:e}"
+            ));
+        }
+    }
+    Ok(())
 }

@@ -205,6 +205,15 @@ impl<S: TangentSystem> HybridSystem for Variational<S> {
             .events_and_rates(t, &z[..self.n], &dz[..self.n], g, dg);
     }
 
+    fn event(&self, i: usize, t: f64, z: &[f64], scratch: &mut [f64]) -> f64 {
+        self.inner.event(i, t, &z[..self.n], scratch)
+    }
+
+    fn event_rate(&self, i: usize, t: f64, z: &[f64], dz: &[f64], scratch: &mut [f64]) -> f64 {
+        self.inner
+            .event_rate(i, t, &z[..self.n], &dz[..self.n], scratch)
+    }
+
     fn switches(&self, i: usize) -> bool {
         self.inner.switches(i)
     }

@@ -4,7 +4,9 @@ use integrator::problems::{
     BallMode, BouncingBall, CubicLevel, ExpSin, FrictionMode, FrictionOscillator, HarmonicLevel,
     Lorenz, ParabolaLevel, SineLevel,
 };
-use integrator::{HybridSystem, Integrator, Method, Observer, Settings};
+use integrator::{
+    EventConsistency, HybridSystem, Integrator, Method, Observer, Settings, Variational,
+};
 
 /// Event times and the states before the resets.
 #[derive(Default)]
@@ -201,4 +203,36 @@ fn fixed_step_mode_runs_every_problem_with_events() {
         assert_times(method, "fixed-step harmonic", &log.times, &exact, 1e-7);
         assert_eq!(it.stats().rejected_steps, 0);
     }
+}
+
+fn assert_consistent<S: HybridSystem>(what: &str, sys: S, x0: &[f64], t_end: f64) {
+    let mut it = Integrator::new(sys, Method::Dop853, Settings::default(), 0.0, x0).unwrap();
+    let mut c = EventConsistency::default();
+    it.integrate(t_end, &mut c).unwrap();
+    assert!(c.checked >= 10, "{what}: only {} steps checked", c.checked);
+    if let Some(e) = c.failure {
+        panic!("{what}: {e}");
+    }
+}
+
+/// The event shortcuts (one function alone, values and rates in one pass) agree with the
+/// full passes bit for bit on every canonical problem with events, through its modes, and
+/// through the variational wrapper.
+#[test]
+fn event_shortcuts_agree_with_full_passes() {
+    let ball = BouncingBall::new(9.81, 0.6, 1e-2);
+    let t_ball = ball.accumulation_time(2.0) + 0.5;
+    assert_consistent("ball", ball.clone(), &[2.0, 0.0], t_ball);
+    assert_consistent("harmonic", HarmonicLevel::new(2.0, -0.4), &[0.5, 1.0], 20.0);
+    assert_consistent("sine", SineLevel::new(0.9), &[0.0, 1.0], 20.0);
+    assert_consistent("parabola", ParabolaLevel::new(3.0, 0.25), &[0.0], 6.0);
+    assert_consistent("cubic", CubicLevel::new([1.0, 2.0, 3.5]), &[0.0], 5.0);
+    let friction = FrictionOscillator::new(0.3, 0.5);
+    assert_consistent("friction", friction.clone(), &[2.0, 0.5], 30.0);
+    let v = Variational::new(ball);
+    let z0 = v.initial_state(&[2.0, 0.0]).unwrap();
+    assert_consistent("variational ball", v, &z0, 2.0);
+    let v = Variational::new(friction);
+    let z0 = v.initial_state(&[2.0, 0.5]).unwrap();
+    assert_consistent("variational friction", v, &z0, 30.0);
 }

@@ -226,6 +226,19 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
             });
     }
 
+    /// Only the one function: a gap, a slip velocity or a penetration rate costs one
+    /// contact's kinematics instead of every contact's forces.
+    fn event(&self, i: usize, _t: f64, x: &[f64], _scratch: &mut [f64]) -> f64 {
+        self.rotor.event_function(i, x, &self.modes)
+    }
+
+    fn event_rate(&self, i: usize, _t: f64, x: &[f64], dx: &[f64], _scratch: &mut [f64]) -> f64 {
+        let n = self.rotor.dim();
+        let mut xd = [Dual::new(0.0, 0.0); MAX_DIM];
+        seed(x, dx, &mut xd[..n]);
+        self.rotor.event_function(i, &xd[..n], &self.modes).du
+    }
+
     fn direction(&self, i: usize) -> Direction {
         let closed = self.modes[i / 3].is_closed();
         match (i % 3, closed) {

@@ -463,4 +463,30 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             sink(3 * j + 1, slip);
         });
     }
+
+    /// Event function `i` of [`event_functions`](Self::event_functions) alone: the same
+    /// operations on the same inputs, so the same value bit for bit. A sticking contact's
+    /// friction margin needs the tangential forces of every sticking contact; that one is
+    /// taken from the full pass.
+    pub fn event_function<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
+        let j = i / 3;
+        match (i % 3, modes[j], self.friction) {
+            (0, _, _) => self.contacts.event_gap(j, x),
+            (_, ContactMode::Open, _) => R::cst(1.0),
+            (2, _, _) => self.contacts.kinematics(j, x).penetration_rate,
+            (_, ContactMode::Slip(dir), FrictionLaw::Coulomb) => {
+                self.contacts.kinematics(j, x).slip * dir.sign()
+            }
+            (_, ContactMode::Slip(_), _) => R::cst(1.0),
+            (_, ContactMode::Stick, _) => {
+                let mut value = R::cst(1.0);
+                self.event_functions(x, modes, |k, v| {
+                    if k == i {
+                        value = v;
+                    }
+                });
+                value
+            }
+        }
+    }
 }

@@ -404,6 +404,30 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
         }
     }
 
+    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        let (gi, gs) = g.split_at_mut(self.m);
+        let (ri, rs) = dg.split_at_mut(self.m);
+        self.inner.events_and_rates(t, x, dx, gi, ri);
+        for ((&slot, g), r) in self.slots.iter().zip(gs).zip(rs) {
+            *g = self.slot_value(slot, x);
+            *r = self.slot_rate(slot, dx);
+        }
+    }
+
+    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+        match i.checked_sub(self.m) {
+            Some(k) => self.slot_value(self.slots[k], x),
+            None => self.inner.event(i, t, x, &mut scratch[..self.m]),
+        }
+    }
+
+    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
+        match i.checked_sub(self.m) {
+            Some(k) => self.slot_rate(self.slots[k], dx),
+            None => self.inner.event_rate(i, t, x, dx, &mut scratch[..self.m]),
+        }
+    }
+
     fn mode_key(&self) -> u64 {
         self.inner.mode_key()
     }

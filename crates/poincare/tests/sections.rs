@@ -276,3 +276,30 @@ fn angle_section_both_directions() {
     .unwrap();
     assert_eq!(map.count(), exact_up.len() + exact_down.len());
 }
+
+/// The section wrapper keeps its event shortcuts (one function alone, values and rates in
+/// one pass) equal to its full passes bit for bit, for the inner impact event, an angle
+/// section's two slots and a hyperplane's one, through the ball's impacts.
+#[test]
+fn sectioned_event_shortcuts_agree_with_full_passes() {
+    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let orbit = ball.period_one_orbit(true).unwrap();
+    let sections = vec![
+        Section::angle(2, 0.0, Direction::Rising).unwrap(),
+        Section::hyperplane(vec![1.0, 0.0, 0.0], 0.1, Direction::Either).unwrap(),
+    ];
+    let wrapped = Sectioned::new(ball, sections, &orbit.state).unwrap();
+    let mut it = Integrator::new(
+        wrapped,
+        Method::Dop853,
+        Settings::default(),
+        0.0,
+        &orbit.state,
+    )
+    .unwrap();
+    let mut check = integrator::EventConsistency::default();
+    it.integrate(20.0 * orbit.period, &mut check).unwrap();
+    assert!(check.checked >= 20, "{} steps", check.checked);
+    assert_eq!(check.failure, None);
+    assert!(!it.system().crossings().is_empty());
+}

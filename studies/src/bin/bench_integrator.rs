@@ -167,6 +167,8 @@ struct Visit {
     x: [f64; ROTOR_DIM],
     dx: [f64; ROTOR_DIM],
     modes: Vec<ContactMode>,
+    /// For a call of one event function: its index, and whether its rate was asked for.
+    which: (usize, bool),
 }
 
 /// The rotor system with call counters and a record of the states of every call.
@@ -176,8 +178,10 @@ struct Recording {
     event_calls: Cell<u64>,
     rate_calls: Cell<u64>,
     both_calls: Cell<u64>,
+    single_calls: Cell<u64>,
     rhs_visits: RefCell<Vec<Visit>>,
     event_visits: RefCell<Vec<Visit>>,
+    single_visits: RefCell<Vec<Visit>>,
 }
 
 impl Recording {
@@ -186,6 +190,7 @@ impl Recording {
             x: [0.0; ROTOR_DIM],
             dx: [0.0; ROTOR_DIM],
             modes: self.inner.modes().to_vec(),
+            which: (0, false),
         };
         v.x.copy_from_slice(&x[..ROTOR_DIM]);
         if let Some(dx) = dx {
@@ -224,6 +229,20 @@ impl HybridSystem for Recording {
         let v = self.visit(x, Some(dx));
         self.event_visits.borrow_mut().push(v);
     }
+    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+        self.single_calls.set(self.single_calls.get() + 1);
+        let mut v = self.visit(x, None);
+        v.which = (i, false);
+        self.single_visits.borrow_mut().push(v);
+        self.inner.event(i, t, x, scratch)
+    }
+    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
+        self.single_calls.set(self.single_calls.get() + 1);
+        let mut v = self.visit(x, Some(dx));
+        v.which = (i, true);
+        self.single_visits.borrow_mut().push(v);
+        self.inner.event_rate(i, t, x, dx, scratch)
+    }
     fn direction(&self, i: usize) -> Direction {
         self.inner.direction(i)
     }
@@ -243,6 +262,7 @@ struct Samples {
     x: Vec<[f64; ROTOR_DIM]>,
     dx: Vec<[f64; ROTOR_DIM]>,
     modes: Vec<ContactMode>,
+    which: Vec<(usize, bool)>,
     n_contacts: usize,
 }
 
@@ -261,8 +281,10 @@ struct Census {
     event_calls: u64,
     rate_calls: u64,
     both_calls: u64,
+    single_calls: u64,
     rhs_samples: Samples,
     event_samples: Samples,
+    single_samples: Samples,
 }
 
 /// `N_CHUNKS` runs of consecutive visits, evenly spread over the run, `N_SAMPLES` visits
@@ -274,6 +296,7 @@ fn chunks(v: Vec<Visit>, n_contacts: usize) -> Samples {
         x: Vec::with_capacity(N_SAMPLES),
         dx: Vec::with_capacity(N_SAMPLES),
         modes: Vec::with_capacity(N_SAMPLES * n_contacts),
+        which: Vec::with_capacity(N_SAMPLES),
         n_contacts,
     };
     let span = v.len().saturating_sub(len);
@@ -283,6 +306,7 @@ fn chunks(v: Vec<Visit>, n_contacts: usize) -> Samples {
             out.x.push(s.x);
             out.dx.push(s.dx);
             out.modes.extend_from_slice(&s.modes);
+            out.which.push(s.which);
         }
     }
     out
@@ -297,8 +321,10 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         event_calls: Cell::new(0),
         rate_calls: Cell::new(0),
         both_calls: Cell::new(0),
+        single_calls: Cell::new(0),
         rhs_visits: RefCell::new(Vec::new()),
         event_visits: RefCell::new(Vec::new()),
+        single_visits: RefCell::new(Vec::new()),
     };
     let settings = Settings {
         dense_output: false,
@@ -320,14 +346,19 @@ fn census(p: &Params, rtol: f64, atol: f64, t_end: f64) -> Result<Census> {
         event_calls: rec.event_calls.get(),
         rate_calls: rec.rate_calls.get(),
         both_calls: rec.both_calls.get(),
+        single_calls: rec.single_calls.get(),
         rhs_samples: chunks(rec.rhs_visits.into_inner(), nc),
         event_samples: chunks(rec.event_visits.into_inner(), nc),
+        single_samples: chunks(rec.single_visits.into_inner(), nc),
     })
 }
 
 /// The fastest batch's time per item of `f` applied to every sample in turn. Noise on a
 /// shared machine only adds time, so the fastest batch is the least disturbed one.
 fn ns_per_call(samples: usize, budget: Duration, mut f: impl FnMut(usize)) -> f64 {
+    if samples == 0 {
+        return 0.0;
+    }
     // Warm up and size a batch to about 10 ms.
     let start = Instant::now();
     let mut passes = 0usize;
@@ -361,6 +392,8 @@ struct UnitCosts {
     events_ns: f64,
     rates_ns: f64,
     both_ns: f64,
+    /// One event function or its rate alone, as root location asks for them.
+    single_ns: f64,
 }
 
 impl UnitCosts {
@@ -372,6 +405,7 @@ impl UnitCosts {
             events_ns: self.events_ns.min(o.events_ns),
             rates_ns: self.rates_ns.min(o.rates_ns),
             both_ns: self.both_ns.min(o.both_ns),
+            single_ns: self.single_ns.min(o.single_ns),
         }
     }
 }
@@ -437,12 +471,26 @@ fn unit_costs(p: &Params, c: &Census, budget: Duration) -> UnitCosts {
         );
         black_box((&g, &dg));
     });
+    let ss = &c.single_samples;
+    let single_ns = ns_per_call(ss.len(), budget, |i| {
+        if sys.modes() != ss.modes(i) {
+            sys.set_modes(ss.modes(i));
+        }
+        let (k, rate) = ss.which[i];
+        let x = black_box(&ss.x[i][..]);
+        black_box(if rate {
+            sys.event_rate(k, 0.0, x, black_box(&ss.dx[i][..]), &mut g)
+        } else {
+            sys.event(k, 0.0, x, &mut g)
+        });
+    });
     UnitCosts {
         rhs_ns,
         rhs_dependent_ns,
         events_ns,
         rates_ns,
         both_ns,
+        single_ns,
     }
 }
 
@@ -737,7 +785,8 @@ fn main() -> Result<()> {
     let rhs_cost = s.rhs_evals as f64 * u.rhs_ns * 1e-9;
     let ev_cost = (c.event_calls as f64 * u.events_ns
         + c.rate_calls as f64 * u.rates_ns
-        + c.both_calls as f64 * u.both_ns)
+        + c.both_calls as f64 * u.both_ns
+        + c.single_calls as f64 * u.single_ns)
         * 1e-9;
     let log = &ours.log;
     println!(
@@ -768,8 +817,8 @@ fn main() -> Result<()> {
         log.count(EventKind::ForcePeak)
     );
     println!(
-        "  event-function evaluations {:>12}   (Stats.event_evals; calls: {} events + {} event_rates + {} events_and_rates)",
-        s.event_evals, c.event_calls, c.rate_calls, c.both_calls
+        "  event-function evaluations {:>12}   (Stats.event_evals; calls: {} events + {} event_rates + {} events_and_rates + {} of one function)",
+        s.event_evals, c.event_calls, c.rate_calls, c.both_calls, c.single_calls
     );
     println!(
         "  ns per rhs evaluation      {:>12.1}   alone, on {} visited states with their modes",
@@ -781,10 +830,11 @@ fn main() -> Result<()> {
         mode_mix(&c.rhs_samples)
     );
     println!(
-        "  ns per events / event_rates / events_and_rates call {:.1} / {:.1} / {:.1}   alone, on {} visited states",
+        "  ns per events / event_rates / events_and_rates / one-function call {:.1} / {:.1} / {:.1} / {:.1}   alone, on {} visited states",
         u.events_ns,
         u.rates_ns,
         u.both_ns,
+        u.single_ns,
         c.event_samples.len()
     );
     println!(

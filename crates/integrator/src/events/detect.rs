@@ -80,9 +80,8 @@ impl Probe {
         i: usize,
     ) -> f64 {
         dense.eval_unchecked(t, &mut self.x);
-        sys.events(t, &self.x, &mut self.g);
         self.evals += 1;
-        self.g[i]
+        sys.event(i, t, &self.x, &mut self.g)
     }
 
     fn rate_at<S: HybridSystem + ?Sized>(
@@ -94,10 +93,8 @@ impl Probe {
     ) -> f64 {
         dense.eval_unchecked(t, &mut self.x);
         dense.eval_derivative_unchecked(t, &mut self.dx);
-        self.r.fill(0.0);
-        sys.event_rates(t, &self.x, &self.dx, &mut self.r);
         self.evals += 1;
-        self.r[i]
+        sys.event_rate(i, t, &self.x, &self.dx, &mut self.r)
     }
 
     /// The event functions (into `g`) and their rates (into `self.r`) at time `t`.

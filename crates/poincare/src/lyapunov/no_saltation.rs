@@ -32,8 +32,23 @@ impl<S: HybridSystem> HybridSystem for NoSaltation<S> {
     fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
         self.0.event_rates(t, x, dx, dg);
     }
+    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
+        self.0.events_and_rates(t, x, dx, g, dg);
+    }
+    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+        self.0.event(i, t, x, scratch)
+    }
+    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
+        self.0.event_rate(i, t, x, dx, scratch)
+    }
     fn direction(&self, i: usize) -> Direction {
         self.0.direction(i)
+    }
+    fn switches(&self, i: usize) -> bool {
+        self.0.switches(i)
+    }
+    fn mode_key(&self) -> u64 {
+        self.0.mode_key()
     }
     fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
         self.0.on_events(t, x, fired)
