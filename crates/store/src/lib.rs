@@ -39,6 +39,7 @@
 //! ```
 
 pub mod append;
+pub mod compare;
 mod engine;
 mod error;
 mod params;
@@ -49,6 +50,7 @@ mod tree;
 mod value;
 mod writer;
 
+pub use compare::{Agreement, DatasetComparison, Difference, ValueDifference};
 pub use engine::Engine;
 pub use error::{Result, StoreError};
 pub use params::Parameter;

@@ -7,7 +7,7 @@ use crate::error::{Result, StoreError};
 use crate::params::Parameter;
 use crate::schema::{self, EnumMapping};
 use crate::tree::{join_path, split_path};
-use crate::value::{Array, AttrValue, DType, DatasetInfo};
+use crate::value::{Array, AttrValue, DatasetInfo};
 
 /// A file opened for reading.
 pub struct FileReader {
@@ -171,57 +171,6 @@ impl FileReader {
     pub fn read_enum(&self, path: &str) -> Result<(Array<i64>, EnumMapping)> {
         let text = self.attr_str(path, schema::ENUM_MAPPING_ATTR)?;
         Ok((self.read_i64(path)?, EnumMapping::parse(&text)?))
-    }
-
-    /// The first way the datasets of `other` differ from this file's, or `None` when the
-    /// two files hold the same datasets (same paths, shapes and values, floats bit for
-    /// bit, NaNs included). Attributes are not compared: provenance (time, command line)
-    /// differs between any two runs. This is the check behind "the same inputs give the
-    /// same datasets".
-    pub fn dataset_difference(&self, other: &FileReader) -> Result<Option<String>> {
-        let (mine, theirs) = (self.datasets()?, other.datasets()?);
-        if mine != theirs {
-            let only = |a: &[String], b: &[String]| -> Vec<String> {
-                a.iter().filter(|n| !b.contains(n)).cloned().collect()
-            };
-            return Ok(Some(format!(
-                "different datasets: only in {}: {:?}; only in {}: {:?}",
-                self.path.display(),
-                only(&mine, &theirs),
-                other.path.display(),
-                only(&theirs, &mine)
-            )));
-        }
-        for name in &mine {
-            let (a, b) = (self.info(name)?, other.info(name)?);
-            if a.dtype != b.dtype || a.shape != b.shape {
-                return Ok(Some(format!(
-                    "{name}: {:?} {:?} and {:?} {:?}",
-                    a.dtype, a.shape, b.dtype, b.shape
-                )));
-            }
-            let first = match a.dtype {
-                DType::Float => {
-                    let (x, y) = (self.read_f64(name)?.data, other.read_f64(name)?.data);
-                    (x.iter().zip(&y))
-                        .position(|(p, q)| p.to_bits() != q.to_bits())
-                        .map(|i| format!("{name}[{i}]: {:e} and {:e}", x[i], y[i]))
-                }
-                DType::Integer => {
-                    let (x, y) = (self.read_i64(name)?.data, other.read_i64(name)?.data);
-                    (x.iter().zip(&y))
-                        .position(|(p, q)| p != q)
-                        .map(|i| format!("{name}[{i}]: {} and {}", x[i], y[i]))
-                }
-                DType::String | DType::Other(_) => {
-                    Some(format!("{name}: {:?} datasets are not compared", a.dtype))
-                }
-            };
-            if first.is_some() {
-                return Ok(first);
-            }
-        }
-        Ok(None)
     }
 
     /// Read back the parameters written by
