@@ -20,6 +20,7 @@ pub mod output;
 pub mod regime;
 pub mod regimes;
 pub mod run;
+pub mod runup;
 pub mod steady;
 pub mod sweep;
 pub mod ta;

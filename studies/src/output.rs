@@ -106,3 +106,21 @@ pub fn create(
     )?;
     Ok(w)
 }
+
+/// Writes state samples as the `[n, 1 + dim]` dataset `name`: each row the time `tau`
+/// and the state at it (`rows` flat, row-major), with its `columns`, unit and description.
+pub fn write_samples(w: &mut FileWriter, name: &str, rows: &[f64], dim: usize) -> Result<()> {
+    let n = rows.len() / (1 + dim);
+    w.write_f64(name, rows, &[n, 1 + dim])?;
+    w.set_attr(
+        name,
+        "columns",
+        format!("tau,{}", model::state::NAMES.join(",")),
+    )?;
+    w.set_unit(
+        name,
+        "1/omega, eps, eps omega, rad, omega",
+        "evenly spaced samples of the dense output",
+    )?;
+    Ok(())
+}

@@ -89,6 +89,9 @@
 //! | `fig6`: `/{pinned,ring_only,free}/mean_speed` | f64 | `[n]` | `omega` | final mean speed with pins, ring only, no bearing |
 //! | `fig6`: `/{pinned,ring_only,free}/{status,impact_count,touched}` | i64 | `[n]` | `1` | as in `fig3` |
 //! | `fig6`: `/pinned_matches_free` | i64 | `[n]` | `1` | 1 where the pinned rotor ends impactless at the free rotor's speed |
+//! | `fig9`: `/{pinned,ring_only,free}/{time,radius,speed}` | f64 | `[n]` | `1/omega`, `eps`, `omega` | run-up from rest: sample times, lateral displacement `\|B\|`, rotor speed `phi'`; group attributes `impacts`, `final_speed`, `late_mean_speed` (last quarter), `passage_time` (first sample past the critical speed, NaN if none) |
+//! | `fig9`: `/{pinned,ring_only,free}/samples` | f64 | `[n, 7]` | `1/omega`, state units | `tau` and the state at each sample (`columns` attribute) |
+//! | `fig9`: `/{pinned,ring_only,free}/onsets`, `/{...}/final_state` | f64 | `[m]`, `[6]` | `1/omega`, state units | contact onset times; the state at `t_end` |
 //! | `ta`: `/kappa_sweep/kappa` | f64 | `[n_kappa]` | `1` | eccentricity ratios of the undamped sweep |
 //! | `ta`: `/kappa_sweep/{coefficient,coefficient_lo,coefficient_hi}` | f64 | `[n_kappa]` | `1` | `T_min / kappa^(4/3)`: bracket midpoint and ends (captured, passed) |
 //! | `ta`: `/kappa_sweep/{ratio,zeta,peak_radius,t_pass,n_runs}` | f64 | `[n_kappa]` | `1`, `1`, `eps`, `1/omega`, `1` | `T_min/Ta`, damping, peak whirl radius and passage time of the passing run, runs made |

@@ -121,17 +121,7 @@ fn main() -> Result<()> {
             .iter()
             .flat_map(|(t, x)| std::iter::once(*t).chain(x.iter().copied()))
             .collect();
-        w.write_f64("/samples", &rows, &[rec.1.samples.len(), 1 + dim])?;
-        w.set_attr(
-            "/samples",
-            "columns",
-            format!("tau,{}", model::state::NAMES.join(",")),
-        )?;
-        w.set_unit(
-            "/samples",
-            "1/omega, eps, eps omega, rad, omega",
-            "evenly spaced samples of the dense output",
-        )?;
+        studies::output::write_samples(&mut w, "/samples", &rows, dim)?;
     }
     let stats = it.stats();
     w.set_attr("/", "rhs_evals", stats.rhs_evals as i64)?;

@@ -1,0 +1,174 @@
+//! `fig9`: run-ups from rest through the critical speed at one torque, with the pins, with
+//! the ring alone and with no bearing: time histories of the lateral displacement and
+//! the rotor speed (the simulated counterpart of the paper's experimental Figure 9).
+//!
+//! ```text
+//! cargo run --release -p studies --bin fig9 -- [--params FILE] [--set key=value ...] \
+//!     [--torque-ratio 2.4] [--t-end 2000] [--samples 4000] [--out data/out/fig9.h5] [--no-plot]
+//! ```
+//!
+//! Writes `/pinned`, `/ring_only`, `/free`, each with `time`, `radius`, `speed`,
+//! `samples`, `onsets`, `final_state` and the attributes `impacts`, `final_speed`,
+//! `late_mean_speed`, `passage_time` ([`studies::runup::write`]); `torque_ratio` and
+//! `t_end` on the root. PNG and SVG beside the file.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use model::params::Value;
+use plot::{Figure, LegendPosition, Line, Panel, palette};
+use studies::cli::{CommonArgs, output_path};
+use studies::fig6::Bearing;
+use studies::run::SolverArgs;
+use studies::runup::{self, RunUp, RunUpConfig};
+
+/// Run-ups from rest with the pins, with the ring alone and with no bearing.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    solver: SolverArgs,
+    /// Torque ratio T/Ta of the three runs (default 2.4: at the calibrated damping the
+    /// contacts carry the rotor past the critical speed there, the free rotor stays below).
+    #[arg(long, value_name = "R", default_value_t = 2.4)]
+    torque_ratio: f64,
+    /// End time of each run (unit 1/omega).
+    #[arg(long, value_name = "T", default_value_t = 2000.0)]
+    t_end: f64,
+    /// Samples per run (evenly spaced, plus the start).
+    #[arg(long, value_name = "N", default_value_t = 4000)]
+    samples: usize,
+    /// Output file (default data/out/fig9.h5).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write the data only, no figure.
+    #[arg(long)]
+    no_plot: bool,
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    anyhow::ensure!(
+        cli.t_end.is_finite() && cli.t_end > 0.0,
+        "--t-end must be a positive number, got {}",
+        cli.t_end
+    );
+    anyhow::ensure!(
+        cli.samples >= 1,
+        "--samples must be at least 1, got {}",
+        cli.samples
+    );
+    cli.common.init_threads()?;
+    let mut loaded = cli.common.load_params()?;
+    loaded
+        .params
+        .set("torque_ratio", Value::Number(cli.torque_ratio))?;
+    loaded.params.validate()?;
+    let path = output_path(cli.out.as_deref(), "fig9")?;
+    let method = cli.solver.method.into();
+    let settings = cli.solver.settings()?;
+    let config = RunUpConfig {
+        t_end: cli.t_end,
+        samples: cli.samples,
+        method,
+        settings: settings.clone(),
+    };
+    let start = std::time::Instant::now();
+    let runs = runup::run_all(&loaded.params, &config)?;
+    let wall = start.elapsed().as_secs_f64();
+
+    let mut w = studies::output::create(&path, &loaded, method, &settings)?;
+    w.set_attr("/", "torque_ratio", cli.torque_ratio)?;
+    w.set_attr("/", "t_end", cli.t_end)?;
+    runup::write(&mut w, &runs)?;
+    let written = w.commit()?;
+    if !cli.no_plot {
+        let stem = written.with_extension("");
+        draw(&runs, cli.torque_ratio, cli.t_end)
+            .save(&stem)
+            .with_context(|| format!("drawing {}", stem.display()))?;
+    }
+    for r in &runs {
+        let passage = match r.passage_time() {
+            Some(t) => format!("first past the critical speed at tau = {t:.0}"),
+            None => "never past the critical speed".to_string(),
+        };
+        let late = r.late_mean_speed();
+        println!(
+            "fig9 {:<9} {:>5} impacts, {passage}, mean speed over the last quarter {late:.4} ({})",
+            r.bearing.name(),
+            r.onsets.len(),
+            if late > 1.0 {
+                "supercritical"
+            } else {
+                "subcritical"
+            }
+        );
+    }
+    let plot = if cli.no_plot { "" } else { " (+ .png, .svg)" };
+    println!(
+        "fig9: T/Ta = {}, three run-ups to tau = {} in {wall:.1} s -> {}{plot}",
+        cli.torque_ratio,
+        cli.t_end,
+        written.display()
+    );
+    Ok(())
+}
+
+/// Two rows (lateral displacement, speed) by one column per bearing, on shared axes.
+fn draw(runs: &[RunUp], torque_ratio: f64, t_end: f64) -> Figure {
+    let r_max = runs
+        .iter()
+        .flat_map(|r| r.radius())
+        .fold(0.0f64, f64::max)
+        .max(1e-9);
+    let s_max = runs.iter().flat_map(|r| r.speed()).fold(1.0f64, f64::max);
+    let title = |b: Bearing| match b {
+        Bearing::Pinned => "with pins",
+        Bearing::RingOnly => "ring only (pins removed)",
+        Bearing::Free => "no bearing",
+    };
+    let mut fig = Figure::new(1500, 800)
+        .title(format!("Run-up from rest at T/Ta = {torque_ratio}"))
+        .grid(2, runs.len());
+    for (k, r) in runs.iter().enumerate() {
+        fig.push(
+            Panel::new()
+                .title(format!("{}: {} impacts", title(r.bearing), r.onsets.len()))
+                .x_label("tau")
+                .y_label("|B| (eps)")
+                .x_range(0.0, t_end)
+                .y_range(0.0, 1.05 * r_max)
+                .line(
+                    Line::from_xy(&r.time, &r.radius())
+                        .color(palette(k))
+                        .width(1),
+                ),
+        );
+    }
+    for (k, r) in runs.iter().enumerate() {
+        fig.push(
+            Panel::new()
+                .x_label("tau")
+                .y_label("phi' (omega)")
+                .x_range(0.0, t_end)
+                .y_range(0.0, 1.05 * s_max)
+                .line(
+                    Line::new(vec![(0.0, 1.0), (t_end, 1.0)])
+                        .color(palette(7))
+                        .width(1)
+                        .label("critical speed"),
+                )
+                .line(
+                    Line::from_xy(&r.time, &r.speed())
+                        .color(palette(k))
+                        .width(2),
+                )
+                .legend(LegendPosition::BottomRight),
+        );
+    }
+    fig
+}
