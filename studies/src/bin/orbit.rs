@@ -2,8 +2,11 @@
 //!
 //! ```text
 //! cargo run --release -p studies --bin orbit -- [--params FILE] [--set key=value ...] \
-//!     --t-end T --out FILE.h5 [--samples N]
+//!     --t-end T --out FILE.h5 [--samples N] [--no-plot]
 //! ```
+//!
+//! With `--samples`, a figure beside the file (PNG and SVG): the disk centre's path in
+//! the bearing with the contact onsets, and `|B|` and `phi'` against time.
 
 use std::path::PathBuf;
 
@@ -12,7 +15,9 @@ use clap::Parser;
 use integrator::observers::Sampler;
 use integrator::{IntegrateOutcome, Method};
 use model::EventKind;
+use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
 use studies::cli::{CommonArgs, output_path};
+use studies::regime::bearing_outline;
 use studies::run::{ContactLog, SolverArgs, rotor_integrator};
 
 /// One trajectory of the rotor (from rest unless u0, v0, phi0 ... are set), with every
@@ -30,9 +35,12 @@ struct Cli {
     /// Output file (default data/out/orbit.h5).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Also store N + 1 evenly spaced samples of the state in /samples.
+    /// Also store N + 1 evenly spaced samples of the state in /samples (and draw them).
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
+    /// No figure, even with --samples.
+    #[arg(long)]
+    no_plot: bool,
 }
 
 fn main() -> Result<()> {
@@ -129,8 +137,16 @@ fn main() -> Result<()> {
     w.set_attr("/", "accepted_steps", stats.accepted_steps as i64)?;
     w.set_attr("/", "rejected_steps", stats.rejected_steps as i64)?;
     let written = w.commit()?;
+    let mut drawn = "";
+    if cli.samples.is_some() && !cli.no_plot {
+        let stem = written.with_extension("");
+        draw(&loaded.params, &rec.1.samples, ev)
+            .save(&stem)
+            .with_context(|| format!("drawing {}", stem.display()))?;
+        drawn = " (+ .png, .svg)";
+    }
     println!(
-        "orbit: tau = {t_final} in {wall:.3} s, {} steps, {} rhs evals, {} impacts, {} stick phases, {} slip reversals, final speed {:.6} -> {}",
+        "orbit: tau = {t_final} in {wall:.3} s, {} steps, {} rhs evals, {} impacts, {} stick phases, {} slip reversals, final speed {:.6} -> {}{drawn}",
         stats.accepted_steps,
         stats.rhs_evals,
         ev.count(EventKind::Onset),
@@ -140,4 +156,67 @@ fn main() -> Result<()> {
         written.display()
     );
     Ok(())
+}
+
+/// The path of the disk centre in the bearing with the contact onsets, and `|B|` and
+/// `phi'` against time.
+fn draw(p: &model::Params, samples: &[(f64, Vec<f64>)], ev: &ContactLog) -> Figure {
+    use model::state::{DPHI, U, V};
+    let mut path = Panel::new()
+        .title("disk centre")
+        .x_label("u = x/eps")
+        .y_label("v = y/eps");
+    for c in bearing_outline(p) {
+        path = path.line(Line::new(c).color(palette(7)).width(1));
+    }
+    path = path.line(
+        Line::new(samples.iter().map(|(_, x)| (x[U], x[V])).collect())
+            .color(palette(0))
+            .width(1),
+    );
+    let onsets: Vec<(f64, f64)> = ev
+        .kind
+        .iter()
+        .zip(ev.state.chunks(ev.dim.max(1)))
+        .filter(|&(&k, _)| k == EventKind::Onset.code())
+        .map(|(_, x)| (x[U], x[V]))
+        .collect();
+    if !onsets.is_empty() {
+        path = path.scatter(
+            Scatter::new(onsets)
+                .color(palette(3))
+                .size(4.0)
+                .label("onsets"),
+        );
+    }
+    let series = |f: &dyn Fn(&[f64]) -> f64| -> Vec<(f64, f64)> {
+        samples.iter().map(|(t, x)| (*t, f(x))).collect()
+    };
+    let t_end = samples.last().map_or(1.0, |(t, _)| *t);
+    let radius = Panel::new()
+        .title("lateral displacement")
+        .x_label("tau")
+        .y_label("|B| (eps)")
+        .line(
+            Line::new(series(&|x| x[U].hypot(x[V])))
+                .color(palette(0))
+                .width(1),
+        );
+    let speed = Panel::new()
+        .title("rotor speed")
+        .x_label("tau")
+        .y_label("phi' (omega)")
+        .line(
+            Line::new(vec![(0.0, 1.0), (t_end, 1.0)])
+                .color(palette(7))
+                .width(1)
+                .label("critical speed"),
+        )
+        .line(Line::new(series(&|x| x[DPHI])).color(palette(1)).width(2))
+        .legend(LegendPosition::BottomRight);
+    Figure::new(1800, 600)
+        .grid(1, 3)
+        .panel(path)
+        .panel(radius)
+        .panel(speed)
 }

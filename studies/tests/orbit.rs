@@ -1,0 +1,66 @@
+//! `orbit` as a user runs it: its one-line summary, the figure drawn beside the file when
+//! samples are asked for (and not with `--no-plot`), and a bad value refused with nothing
+//! written.
+
+mod common;
+
+use common::{run_ok, study, text};
+
+#[test]
+fn orbit_draws_its_samples_unless_told_not_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let (drawn, plain) = (dir.path().join("drawn.h5"), dir.path().join("plain.h5"));
+    let orbit = || study(env!("CARGO_BIN_EXE_orbit"));
+    let out = run_ok(
+        orbit()
+            .args([
+                "--set",
+                "torque_ratio=14.45",
+                "--t-end",
+                "50",
+                "--samples",
+                "500",
+                "--out",
+            ])
+            .arg(&drawn),
+    );
+    let line = text(&out);
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).lines().count(),
+        1,
+        "{line}"
+    );
+    assert!(
+        line.starts_with("orbit: tau = 50 in ") && line.contains(" impacts, "),
+        "{line}"
+    );
+    assert!(line.contains("(+ .png, .svg)"), "{line}");
+    for ext in ["png", "svg"] {
+        let f = drawn.with_extension(ext);
+        assert!(
+            f.metadata().is_ok_and(|m| m.len() > 1000),
+            "{} missing",
+            f.display()
+        );
+    }
+    run_ok(
+        orbit()
+            .args(["--t-end", "50", "--samples", "500", "--no-plot", "--out"])
+            .arg(&plain),
+    );
+    assert!(plain.exists() && !plain.with_extension("png").exists());
+
+    let never = dir.path().join("never.h5");
+    let bad = orbit()
+        .args(["--t-end=-1", "--out"])
+        .arg(&never)
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(
+        text(&bad).contains("--t-end must be a positive number"),
+        "{}",
+        text(&bad)
+    );
+    assert!(!never.exists());
+}
