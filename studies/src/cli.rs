@@ -2,7 +2,8 @@
 //!
 //! Every study takes `--params FILE` (default: `data/params/calibrated.toml` if it exists,
 //! else `data/params/baseline.toml`, else the built-in baseline), any number of
-//! `--set key=value` overrides (keys of MODEL.md §4), and `--out FILE`.
+//! `--set key=value` overrides (keys of MODEL.md §4), `--threads N`, `--no-progress`, and
+//! `--out FILE`.
 
 use std::path::{Path, PathBuf};
 
@@ -25,6 +26,10 @@ pub struct CommonArgs {
     /// Number of worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+
+    /// No progress bars (they also hide themselves when stderr is not a terminal).
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 /// Where the parameters came from.
@@ -54,6 +59,11 @@ impl CommonArgs {
         };
         params.apply_overrides(&self.set)?;
         Ok(LoadedParams { params, source })
+    }
+
+    /// Whether to show progress bars (`--no-progress` not given).
+    pub fn progress(&self) -> bool {
+        !self.no_progress
     }
 
     /// Configure the global thread pool (call once, before any parallel work).
@@ -101,4 +111,19 @@ pub fn parse_range(s: &str) -> Result<(f64, f64)> {
         "--range must have lo < hi, got {lo}:{hi}"
     );
     Ok((lo, hi))
+}
+
+/// A progress bar over `len` items drawn with `template` (indicatif's syntax), or a hidden
+/// one when `show` is false.
+pub fn progress_bar(len: u64, template: &str, show: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressStyle};
+    let bar = if show {
+        ProgressBar::new(len)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }

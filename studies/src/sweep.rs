@@ -22,7 +22,6 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use store::FileReader;
 use store::append::RowLog;
@@ -148,16 +147,10 @@ where
         log
     };
     let pending: Vec<usize> = (0..n).filter(|&i| done[i].is_none()).collect();
-    let bar = if spec.progress {
-        ProgressBar::new(n as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} ({eta} left)",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = crate::cli::progress_bar(
+        n as u64,
+        "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} ({eta} left)",
+        spec.progress,
     );
     bar.set_prefix(spec.label.clone());
     bar.set_position(resumed as u64);
@@ -271,6 +264,8 @@ pub struct TorqueSweep {
     pub settings: Settings,
     /// Transient criterion and steady recording.
     pub criteria: SteadyCriteria,
+    /// Show a progress bar (not part of the sweep's fingerprint).
+    pub progress: bool,
 }
 
 impl TorqueSweep {
@@ -311,7 +306,7 @@ impl TorqueSweep {
             label: label.into(),
             fresh,
             stop_after,
-            progress: true,
+            progress: self.progress,
         }
     }
 }

@@ -60,6 +60,7 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
             params: Some(workspace_root().join("data/params/calibrated.toml")),
             set: vec![format!("torque_ratio={r}"), format!("lp={}", gaps[0])],
             threads: None,
+            no_progress: true,
         }
         .load_params()
         .unwrap()

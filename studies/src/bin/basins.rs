@@ -77,9 +77,6 @@ struct Cli {
     /// Do not draw the figure.
     #[arg(long)]
     no_plot: bool,
-    /// No progress bar.
-    #[arg(long)]
-    no_progress: bool,
     /// Stop after this many new points (simulates an interruption, for tests).
     #[arg(long, hide = true)]
     stop_after: Option<usize>,
@@ -157,7 +154,7 @@ fn main() -> Result<()> {
         &path,
         cli.fresh,
         cli.stop_after,
-        !cli.no_progress,
+        cli.common.progress(),
     )?;
     let wall = start.elapsed().as_secs_f64();
     let written = basins::write(&path, &loaded, &cfg, &study)?;

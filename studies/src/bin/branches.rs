@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Parser;
 use continuation::BifurcationKind;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use integrator::Method;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
 use rayon::prelude::*;
@@ -31,7 +31,7 @@ use studies::branches::{
     BranchParameter, FollowSettings, OrbitSettings, RotorBifurcation, RotorBranch, RotorFamily,
     find_rotor_orbit, follow_branch, section_phase, switch_period_doubling,
 };
-use studies::cli::{CommonArgs, output_path, parse_range};
+use studies::cli::{CommonArgs, output_path, parse_range, progress_bar};
 
 /// Periodic orbits of the rotor and their branches over the range of Figure 3.
 #[derive(Parser, Debug)]
@@ -130,9 +130,11 @@ fn main() -> Result<()> {
     };
 
     let start = std::time::Instant::now();
-    let bar = progress(
-        seeds.len(),
+    let show = cli.common.progress();
+    let bar = progress_bar(
+        seeds.len() as u64,
         "branches {bar:40} {pos}/{len} seeds {msg} [{elapsed}]",
+        show,
     );
     // Each seed: its orbit, then the branch both ways (independent per seed).
     let found: Vec<(f64, Result<Vec<RotorBranch>>)> = seeds
@@ -227,12 +229,13 @@ fn main() -> Result<()> {
             })
             .cloned()
             .collect();
-        let bar = progress(
-            jobs.len(),
+        let bar = progress_bar(
+            jobs.len() as u64,
             &format!(
                 "period doublings, level {} {{bar:40}} {{pos}}/{{len}} [{{elapsed}}]",
                 level + 1
             ),
+            show,
         );
         let doubled: Vec<(f64, Result<RotorBranch>)> = jobs
             .par_iter()
@@ -346,15 +349,6 @@ fn follow_doubling(
         b.stop
     );
     Ok(b)
-}
-
-/// A progress bar over `len` items drawn with `template` (indicatif's syntax).
-fn progress(len: usize, template: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len as u64);
-    bar.set_style(
-        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar
 }
 
 /// A line above the progress bar, or on stderr when the bar is hidden (not a terminal).

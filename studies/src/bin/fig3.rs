@@ -92,6 +92,7 @@ fn main() -> Result<()> {
         method,
         settings,
         criteria: Default::default(),
+        progress: cli.common.progress(),
     };
 
     let start = std::time::Instant::now();

@@ -92,6 +92,7 @@ fn quick_points(
         method: cli.solver.method.into(),
         settings: cli.solver.settings_or(fig3::DEFAULT_RTOL)?,
         criteria: Default::default(),
+        progress: cli.common.progress(),
     };
     let journal = out.with_extension("quick_sweep.h5");
     let sweep = fig3::run(loaded, &config, &journal, true, None, false)?;

@@ -60,6 +60,7 @@ fn main() -> Result<()> {
         method,
         settings,
         criteria: Default::default(),
+        progress: cli.common.progress(),
     };
     let start = std::time::Instant::now();
     let f = fig6::run(&loaded, &config, &path, cli.fresh)?;

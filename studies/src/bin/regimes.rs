@@ -58,9 +58,6 @@ struct Cli {
     /// Do not draw the figure.
     #[arg(long)]
     no_plot: bool,
-    /// No progress bar.
-    #[arg(long)]
-    no_progress: bool,
     /// Skip the whirl's grazing curve (continuation of the grazing of the pins through
     /// the map's gap values, drawn over the map; a few seconds). `--quick` skips
     /// it too.
@@ -95,7 +92,7 @@ fn main() -> Result<()> {
         criteria: Default::default(),
     };
     let start = std::time::Instant::now();
-    let map = regimes::run(&loaded, &cfg, &path, cli.fresh, !cli.no_progress)?;
+    let map = regimes::run(&loaded, &cfg, &path, cli.fresh, cli.common.progress())?;
     let wall = start.elapsed().as_secs_f64();
     let grazing = if cli.no_grazing_curve || cli.quick {
         None

@@ -24,7 +24,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use indicatif::{ProgressBar, ProgressStyle};
 use integrator::Method;
 use model::Params;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
@@ -113,16 +112,6 @@ fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
     }
     let p = studies::ta::contact_free_params(p.kappa, p.zeta, 1.0)?;
     Ok(LoadedParams { params: p, source })
-}
-
-fn progress(n: u64) -> ProgressBar {
-    let pb = ProgressBar::new(n);
-    if let Ok(style) =
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cases {msg}")
-    {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
 }
 
 fn guess_for(kappa: f64, zeta: f64) -> Result<f64> {
@@ -357,7 +346,11 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
         .context("reduced system")?;
 
     let start = std::time::Instant::now();
-    let pb = progress(cases.len() as u64);
+    let pb = studies::cli::progress_bar(
+        cases.len() as u64,
+        "{elapsed_precise} [{bar:40}] {pos}/{len} cases {msg}",
+        cli.common.progress(),
+    );
     let results: Vec<Result<Threshold>> = cases
         .par_iter()
         .map(|&(k, z)| {
