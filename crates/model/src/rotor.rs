@@ -146,12 +146,15 @@ pub struct Energy<R> {
     pub shaft: R,
     /// Elastic energy of the closed contacts.
     pub contact: R,
+    /// Energy of the contact laws' own states ([`ContactLaw::extra_energy`]; zero for
+    /// rigid obstacles).
+    pub bearing: R,
 }
 
 impl<R: Real> Energy<R> {
     /// The sum.
     pub fn total(&self) -> R {
-        self.kinetic + self.shaft + self.contact
+        self.kinetic + self.shaft + self.contact + self.bearing
     }
 }
 
@@ -219,10 +222,11 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         dx[DPHI] = phidd;
     }
 
-    /// The change of the rates caused by a unit tangential force at a contact (the
-    /// linear part of [`Rotor::accelerate`] in the wrench).
+    /// The change of the rates caused by a unit tangential force at contact `j` (the
+    /// linear part of [`Rotor::accelerate`] in the wrench, and the reaction on the contact
+    /// law's own states).
     #[inline]
-    fn unit_response<R: Real>(&self, (s, c): (R, R), kin: &Kinematics<R>, dx: &mut [R]) {
+    fn unit_response<R: Real>(&self, j: usize, (s, c): (R, R), kin: &Kinematics<R>, dx: &mut [R]) {
         let (tx, ty) = (kin.tangent[0], kin.tangent[1]);
         let phidd = (kin.lever + s * tx - c * ty) * self.k;
         for d in dx.iter_mut() {
@@ -231,6 +235,10 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         dx[DU] = phidd * s + tx;
         dx[DV] = -(phidd * c) + ty;
         dx[DPHI] = phidd;
+        if self.contacts.extra_dim() > 0 {
+            self.contacts
+                .add_reaction(ROTOR_DIM, j, kin, R::zero(), R::cst(1.0), dx);
+        }
     }
 
     /// Directional derivative of contact `j`'s slip velocity: `grad(vt_j) . w`.
@@ -322,7 +330,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         let mut resp = [R::zero(); MAX_DIM];
         for s in 0..m {
             let kin = stick.kin[s].as_ref().expect("filled");
-            self.unit_response(trig, kin, &mut resp[..n]);
+            self.unit_response(stick.index[s], trig, kin, &mut resp[..n]);
             for i in 0..m {
                 a[i][s] = self.slip_rate(stick.index[i], x, &resp[..n]);
             }
@@ -417,6 +425,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             kinetic,
             shaft,
             contact,
+            bearing: self.contacts.extra_energy(ROTOR_DIM, x),
         }
     }
 

@@ -86,7 +86,9 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
     fn extra_rhs<R: Real>(&self, _offset: usize, _x: &[R], _dx: &mut [R]) {}
 
     /// Add to the rates of the law's own states the reaction of contact `j`, whose force
-    /// on the disk is `-normal_force n + tangential t`.
+    /// on the disk is `-normal_force n + tangential t`. It must be linear in the two
+    /// forces (a reaction is): the stick solve calls it with a unit tangential force
+    /// alone to find how the law's states answer a sticking contact's friction.
     fn add_reaction<R: Real>(
         &self,
         _offset: usize,
@@ -96,6 +98,13 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
         _tangential: R,
         _dx: &mut [R],
     ) {
+    }
+
+    /// Energy held by the law's own states (stored from `offset` in `x`), in the units of
+    /// [`Energy`](crate::rotor::Energy): a spinning race's kinetic energy, say. Zero for
+    /// rigid obstacles.
+    fn extra_energy<R: Real>(&self, _offset: usize, _x: &[R]) -> R {
+        R::zero()
     }
 }
 
@@ -191,6 +200,9 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
             self.1
                 .add_reaction(offset + self.0.extra_dim(), j - na, kin, f, t, dx)
         }
+    }
+    fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
+        self.0.extra_energy(offset, x) + self.1.extra_energy(offset + self.0.extra_dim(), x)
     }
 }
 
