@@ -127,3 +127,23 @@ pub fn progress_bar(len: u64, template: &str, show: bool) -> indicatif::Progress
     );
     bar
 }
+
+/// Makes a closed standard output (`study | head`) end the program quietly with the
+/// status a shell reports for a broken pipe (141), instead of a panic message: `println!`
+/// panics when the reader has gone. Call first in `main`; any other panic is reported as
+/// before.
+pub fn exit_quietly_on_closed_pipe() {
+    let report = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        report(info);
+    }));
+}

@@ -72,3 +72,24 @@ fn compare_tells_same_runs_from_changed_ones() {
     assert_eq!(neg.status.code(), Some(2));
     assert!(text(&neg).contains("--rtol must be a non-negative number, got -1"));
 }
+
+/// A reader that goes away (`compare ... | head`) ends the program quietly with the
+/// shell's broken-pipe status, not a panic message.
+#[test]
+fn closed_stdout_ends_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.h5");
+    orbit(&a, "14.45", "5");
+    // A pipe whose reading end is closed before the program starts.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = study(env!("CARGO_BIN_EXE_compare"))
+        .arg(&a)
+        .arg(&a)
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -83,6 +83,7 @@ struct Cli {
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let mut loaded = cli.common.load_params()?;

@@ -743,6 +743,7 @@ fn emit_check() -> Result<()> {
 // ---------------------------------------------------------------------------------------
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     if cli.emit_check {
         return emit_check();

@@ -100,6 +100,7 @@ fn load(cli: &Cli) -> Result<LoadedParams> {
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = load(&cli)?;

@@ -38,6 +38,7 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
+    studies::cli::exit_quietly_on_closed_pipe();
     match run(&Cli::parse()) {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),

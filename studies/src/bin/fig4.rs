@@ -109,6 +109,7 @@ fn quick_points(
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     cli.common.init_threads()?;
     anyhow::ensure!(

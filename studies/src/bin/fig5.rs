@@ -47,6 +47,7 @@ struct Cli {
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     anyhow::ensure!(
         cli.duration.is_finite() && cli.duration > 0.0,

@@ -50,6 +50,7 @@ struct Cli {
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     anyhow::ensure!(
         cli.t_end.is_finite() && cli.t_end > 0.0,

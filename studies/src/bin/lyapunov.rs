@@ -56,6 +56,7 @@ struct Cli {
 }
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     for (name, v) in [
         ("--transient", cli.transient),

@@ -65,6 +65,7 @@ const ZETA_HAT_MAX: f64 = 1.5;
 const REDUCED_TOL: f64 = 1e-6;
 
 fn main() -> Result<()> {
+    studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     cli.common.init_threads()?;
     anyhow::ensure!(
