@@ -267,7 +267,7 @@ impl AttractorCriteria {
             ("match_tol", self.match_tol),
             ("speed_tol", self.speed_tol),
         ] {
-            anyhow::ensure!(v.is_finite() && v > 0.0, "{name} must be positive, got {v}");
+            crate::cli::ensure_positive(name, v)?;
         }
         anyhow::ensure!(
             self.box_size >= 1,

@@ -79,6 +79,15 @@ impl CommonArgs {
     }
 }
 
+/// Fails, naming `name` and the value, unless `value` is a finite positive number.
+pub fn ensure_positive(name: &str, value: f64) -> Result<()> {
+    anyhow::ensure!(
+        value.is_finite() && value > 0.0,
+        "{name} must be a positive number, got {value}"
+    );
+    Ok(())
+}
+
 /// The output path: `--out` if given, else `data/out/<name>.h5`; its directory is created.
 pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
     let path = out

@@ -87,11 +87,7 @@ fn main() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let mut loaded = cli.common.load_params()?;
-    anyhow::ensure!(
-        cli.torque_ratio.is_finite() && cli.torque_ratio > 0.0,
-        "--torque-ratio must be positive, got {}",
-        cli.torque_ratio
-    );
+    studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     loaded
         .params
         .set("torque_ratio", Value::Number(cli.torque_ratio))?;

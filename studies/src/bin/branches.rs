@@ -82,11 +82,7 @@ fn main() -> Result<()> {
     let loaded = cli.common.load_params()?;
     let parameter = BranchParameter::parse(&cli.parameter)?;
     let (lo, hi) = parse_range(&cli.range)?;
-    anyhow::ensure!(
-        cli.h_max.is_finite() && cli.h_max > 0.0,
-        "--h-max must be positive, got {}",
-        cli.h_max
-    );
+    studies::cli::ensure_positive("--h-max", cli.h_max)?;
     anyhow::ensure!(
         cli.max_points >= 2,
         "--max-points must be at least 2, got {}",

@@ -119,14 +119,8 @@ fn main() -> Result<()> {
     anyhow::ensure!(!free.is_empty(), "--free: no free parameters");
     let n_land = cli.landscape.unwrap_or(if cli.quick { 3 } else { 24 });
     let max_iters = cli.max_iters.unwrap_or(if cli.quick { 4 } else { 100 });
-    anyhow::ensure!(
-        cli.sd_tol.is_finite() && cli.sd_tol > 0.0,
-        "--sd-tol must be positive"
-    );
-    anyhow::ensure!(
-        cli.step.is_finite() && cli.step > 0.0,
-        "--step must be positive"
-    );
+    studies::cli::ensure_positive("--sd-tol", cli.sd_tol)?;
+    studies::cli::ensure_positive("--step", cli.step)?;
     let path = output_path(cli.out.as_deref(), "calibrate")?;
     let cal = Calibration::new(loaded.params.clone(), free, method, settings, options);
     let start_time = std::time::Instant::now();

@@ -112,11 +112,7 @@ fn main() -> Result<()> {
     studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     cli.common.init_threads()?;
-    anyhow::ensure!(
-        cli.duration.is_finite() && cli.duration > 0.0,
-        "--duration must be positive, got {}",
-        cli.duration
-    );
+    studies::cli::ensure_positive("--duration", cli.duration)?;
     let loaded = cli.common.load_params()?;
     let path = output_path(cli.out.as_deref(), "fig4")?;
     let (points, contact) = if cli.quick {

@@ -49,11 +49,7 @@ struct Cli {
 fn main() -> Result<()> {
     studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
-    anyhow::ensure!(
-        cli.duration.is_finite() && cli.duration > 0.0,
-        "--duration must be positive, got {}",
-        cli.duration
-    );
+    studies::cli::ensure_positive("--duration", cli.duration)?;
     anyhow::ensure!(cli.u0.is_finite(), "--u0 must be finite");
     let mut loaded = cli.common.load_params()?;
     loaded

@@ -52,11 +52,7 @@ struct Cli {
 fn main() -> Result<()> {
     studies::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
-    anyhow::ensure!(
-        cli.t_end.is_finite() && cli.t_end > 0.0,
-        "--t-end must be a positive number, got {}",
-        cli.t_end
-    );
+    studies::cli::ensure_positive("--t-end", cli.t_end)?;
     anyhow::ensure!(
         cli.samples >= 1,
         "--samples must be at least 1, got {}",
