@@ -113,11 +113,10 @@ pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Re
             touched: p[3] != 0.0,
         });
     }
-    sweep::finish(&spec)?;
     Ok(Fig6 { r, speeds })
 }
 
-/// Write the sweep to `path` (atomically).
+/// Write the sweep to `path` (atomically), then remove the sweep's journal.
 pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Result<PathBuf> {
     let mut w = crate::output::create(path, loaded, c.method, &c.settings)?;
     let n = f.r.len();
@@ -180,5 +179,7 @@ pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Re
         "description",
         "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)",
     )?;
-    Ok(w.commit()?)
+    let written = w.commit()?;
+    sweep::finish(&c.spec("fig6", WIDTH, loaded, path, false, None))?;
+    Ok(written)
 }
