@@ -317,7 +317,7 @@ fn refusal_message(path: &Path, r: &Refusal) -> String {
             "journal {p} is corrupt ({why}): delete it, or pass --fresh to start the sweep over"
         ),
         Refusal::NotAJournal => format!(
-            "{p} is not a sweep journal of this program (perhaps one written by an earlier version): delete it, or pass --fresh to start the sweep over"
+            "journal {p} is corrupt or not a journal of this program (no journal signature; perhaps one written by an earlier version): delete it, or pass --fresh to start the sweep over"
         ),
         Refusal::Version(v) => format!(
             "journal {p} is in format version {v}, this program reads version {VERSION}: delete it, or pass --fresh to start the sweep over"
@@ -357,17 +357,16 @@ impl Journal {
             bail!("cannot read journal {p}: {e}");
         }
         let expected = header.to_bytes();
-        let (done, keep, torn_bytes) = if bytes.is_empty()
-            || (bytes.len() < HEADER_LEN && expected.starts_with(&bytes))
-        {
-            // New, discarded, or torn while its header was written: start afresh.
-            (vec![None; n], 0, bytes.len() as u64)
-        } else {
-            match read(&bytes, &header) {
-                Ok((done, whole)) => (done, whole, (bytes.len() - whole) as u64),
-                Err(r) => bail!("{}", refusal_message(path, &r)),
-            }
-        };
+        let (done, keep, torn_bytes) =
+            if bytes.is_empty() || (bytes.len() < HEADER_LEN && expected.starts_with(&bytes)) {
+                // New, discarded, or torn while its header was written: start afresh.
+                (vec![None; n], 0, bytes.len() as u64)
+            } else {
+                match read(&bytes, &header) {
+                    Ok((done, whole)) => (done, whole, (bytes.len() - whole) as u64),
+                    Err(r) => bail!("{}", refusal_message(path, &r)),
+                }
+            };
         let io = |what: &str, e: std::io::Error| anyhow::anyhow!("cannot {what} journal {p}: {e}");
         if keep == 0 {
             file.set_len(0).map_err(|e| io("reset", e))?;
