@@ -20,7 +20,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use store::FileReader;
-use studies::sweep::journal::{self, Header, Journal};
+use studies::sweep::journal::{self, Header, Journal, Payloads};
 
 use common::{run_ok, text};
 
@@ -250,7 +250,7 @@ fn assert_refused(s: &Study, o: &Output, out: &Path, damaged: &[u8], what: &str)
         !o.status.success(),
         "{} {what}: accepted: {}",
         s.name,
-        text(&o)
+        text(o)
     );
     assert_eq!(lines.len(), 1, "{} {what}: not one line: {err}", s.name);
     let line = lines[0];
@@ -574,13 +574,13 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
 /// A journal of four points with payloads of several sizes (no rows, NaNs with
 /// payloads, infinities, signed zeros), written through [`Journal`]; returns the
 /// header, the payloads by index and the byte ranges of the records.
-fn small_journal(path: &Path) -> (Header, Vec<Option<Vec<f64>>>, Vec<(usize, usize)>) {
+fn small_journal(path: &Path) -> (Header, Payloads, Vec<(usize, usize)>) {
     let header = Header {
         fingerprint: 0x0123_4567_89ab_cdef,
         n: 6,
         row_width: 3,
     };
-    let mut done: Vec<Option<Vec<f64>>> = vec![None; 6];
+    let mut done: Payloads = vec![None; 6];
     done[3] = Some(vec![1.5, -0.0, f64::INFINITY, 2.0, 3.0, 4.0]);
     done[0] = Some(vec![]);
     done[5] = Some(vec![f64::from_bits(0x7ff8_0000_dead_beef), 1e-300, -7.25]);
@@ -601,8 +601,8 @@ fn small_journal(path: &Path) -> (Header, Vec<Option<Vec<f64>>>, Vec<(usize, usi
     (header, done, ranges)
 }
 
-fn same_bits(a: &[Option<Vec<f64>>], b: &[Option<Vec<f64>>]) -> bool {
-    let bits = |v: &[Option<Vec<f64>>]| -> Vec<Option<Vec<u64>>> {
+fn same_bits(a: &Payloads, b: &Payloads) -> bool {
+    let bits = |v: &Payloads| -> Vec<Option<Vec<u64>>> {
         v.iter()
             .map(|p| p.as_ref().map(|p| p.iter().map(|x| x.to_bits()).collect()))
             .collect()
@@ -670,7 +670,7 @@ fn every_truncation_keeps_the_records_before_the_cut() {
     for len in 0..=bytes.len() {
         std::fs::write(&path, &bytes[..len]).unwrap();
         let opened = Journal::open(&path, header, false).unwrap();
-        let mut expected: Vec<Option<Vec<f64>>> = vec![None; 6];
+        let mut expected: Payloads = vec![None; 6];
         let mut keep = journal::HEADER_LEN;
         for (r, &(_, end)) in ranges.iter().enumerate() {
             if end <= len {

@@ -239,18 +239,18 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
     })
 }
 
+/// The payload of every point of a sweep, by index (`None` where not yet computed).
+pub type Payloads = Vec<Option<Vec<f64>>>;
+
 /// The payloads a journal's bytes hold for the sweep `expected`, by index, and the
 /// length of their whole part; or why they cannot be used.
-pub fn read(
-    bytes: &[u8],
-    expected: &Header,
-) -> std::result::Result<(Vec<Option<Vec<f64>>>, usize), Refusal> {
+pub fn read(bytes: &[u8], expected: &Header) -> std::result::Result<(Payloads, usize), Refusal> {
     let s = scan(bytes)?;
     if s.header != *expected {
         return Err(Refusal::DifferentSweep);
     }
     let n = usize::try_from(expected.n).map_err(|_| Refusal::DifferentSweep)?;
-    let mut done: Vec<Option<Vec<f64>>> = vec![None; n];
+    let mut done: Payloads = vec![None; n];
     for (record, f) in s.frames.iter().enumerate() {
         let slot = &mut done[f.index as usize];
         if slot.is_some() {
@@ -302,7 +302,7 @@ pub struct Opened {
     /// The journal, ready for new records.
     pub journal: Journal,
     /// The payloads already there, by index.
-    pub done: Vec<Option<Vec<f64>>>,
+    pub done: Payloads,
     /// Bytes of a torn tail dropped from the end of the file (0 if none).
     pub torn_bytes: u64,
 }
@@ -399,7 +399,7 @@ impl Journal {
     pub fn append(&mut self, index: usize, payload: &[f64]) -> Result<()> {
         let w = self.header.row_width as usize;
         anyhow::ensure!(
-            (index as u64) < self.header.n && w > 0 && payload.len() % w == 0,
+            (index as u64) < self.header.n && w > 0 && payload.len().is_multiple_of(w),
             "point {index}: payload of {} values is not whole rows of {w}",
             payload.len()
         );
