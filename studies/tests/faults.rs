@@ -701,6 +701,33 @@ fn every_truncation_keeps_the_records_before_the_cut() {
     }
 }
 
+/// Zeros from the last whole record on (what a machine crash can leave of unflushed
+/// appends) are a torn tail; zeros followed by records are corruption.
+#[test]
+fn a_zero_filled_tail_is_dropped_and_zeros_inside_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, done, ranges) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    for zeros in [1, 8, journal::RECORD_HEAD_LEN, 4096] {
+        let mut b = bytes.clone();
+        b.resize(bytes.len() + zeros, 0);
+        std::fs::write(&path, &b).unwrap();
+        let opened = Journal::open(&path, header, false).unwrap();
+        assert!(same_bits(&opened.done, &done), "{zeros} zeros");
+        assert_eq!(opened.torn_bytes as usize, zeros);
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+    }
+    // A zeroed record before the last one.
+    let (a, b) = ranges[1];
+    let mut z = bytes.clone();
+    z[a..b].fill(0);
+    std::fs::write(&path, &z).unwrap();
+    let e = Journal::open(&path, header, false).unwrap_err().to_string();
+    assert!(e.contains("corrupt") && e.contains("record 1"), "{e}");
+    assert_eq!(std::fs::read(&path).unwrap(), z);
+}
+
 #[test]
 fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
     let dir = tempfile::tempdir().unwrap();

@@ -21,8 +21,9 @@
 //! sweep ends. On opening:
 //!
 //! - a torn tail (the file ends inside a record, or inside the header while it was being
-//!   created) is dropped: the file is cut back to its last whole record and that point is
-//!   computed again;
+//!   created, or in zeros from its last whole record on, as a crash of the machine can
+//!   leave the unflushed end of a file) is dropped: the file is cut back to its last
+//!   whole record and the points after it are computed again;
 //! - a whole record or header whose checksum fails, a record head without its marker, an
 //!   index out of range, a point recorded twice, an unknown format version or a file
 //!   that is not a journal is corruption: the sweep refuses to run, naming the journal
@@ -184,8 +185,10 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
     let mut pos = HEADER_LEN;
     loop {
         let left = bytes.len() - pos;
-        if left < RECORD_HEAD_LEN {
-            break; // nothing more, or a torn record head
+        if left < RECORD_HEAD_LEN || bytes[pos..].iter().all(|b| *b == 0) {
+            // Nothing more, a torn record head, or a tail the file system extended
+            // without writing it (a crash before the data reached the disk).
+            break;
         }
         let head = &bytes[pos..pos + RECORD_HEAD_LEN];
         let record = frames.len();
