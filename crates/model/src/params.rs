@@ -220,7 +220,7 @@ pub enum ParamError {
     #[error("override `{0}` is not of the form key=value")]
     BadOverride(String),
     /// One or more values failed validation.
-    #[error("invalid parameters:\n  {}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  "))]
+    #[error("invalid parameters: {}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))]
     Invalid(Vec<Problem>),
     /// The parameters file could not be read.
     #[error("cannot read parameters file {path}: {source}")]
@@ -230,13 +230,56 @@ pub enum ParamError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The parameters file is not valid TOML.
-    #[error("parameters file {path} is not valid TOML: {message}")]
+    /// The parameters file is not valid TOML (or not UTF-8 text).
+    #[error("parameters file {path} is not valid TOML: line {line}, column {column}: {message}")]
     Toml {
         /// The file.
         path: String,
+        /// Line of the error (from 1).
+        line: usize,
+        /// Column of the error (from 1, in characters).
+        column: usize,
         /// The parser's message.
         message: String,
+    },
+    /// A key given twice in one file, in two tables (tables are flattened, so both
+    /// would set the same parameter).
+    #[error(
+        "parameters file {path}: `{key}` is given twice, as `{first}` on line {first_line} and as `{second}` on line {second_line}"
+    )]
+    Duplicate {
+        /// The file.
+        path: String,
+        /// The parameter key.
+        key: String,
+        /// The first occurrence, with its tables (`a.kappa`).
+        first: String,
+        /// Line of the first occurrence.
+        first_line: usize,
+        /// The second occurrence, with its tables.
+        second: String,
+        /// Line of the second occurrence.
+        second_line: usize,
+    },
+    /// A bad key or value at a place in a parameters file.
+    #[error("parameters file {path}, line {line} (`{dotted}`): {problem}")]
+    InFile {
+        /// The file.
+        path: String,
+        /// Line of the key (from 1).
+        line: usize,
+        /// The key with its tables (`bearing.kp`).
+        dotted: String,
+        /// What is wrong there.
+        problem: Box<ParamError>,
+    },
+    /// The values of a parameters file failed validation.
+    #[error("parameters file {path}: {problem}")]
+    File {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        problem: Box<ParamError>,
     },
 }
 
@@ -374,6 +417,47 @@ fn known_keys() -> String {
         .join(", ")
 }
 
+/// Where a key sits in a parameters file.
+#[derive(Clone, Debug)]
+struct KeyPlace {
+    /// The key itself (what [`Params::set`] sees).
+    leaf: String,
+    /// The key with its tables, `a.b.kappa`.
+    dotted: String,
+    /// Line of the key (from 1).
+    line: usize,
+}
+
+/// Every non-table key of `table` with its place, in the order of the file.
+fn key_places(table: &toml::de::DeTable<'_>, prefix: &str, text: &str, out: &mut Vec<KeyPlace>) {
+    let mut here = Vec::new();
+    for (key, value) in table {
+        let dotted = format!("{prefix}{}", key.get_ref());
+        match value.get_ref() {
+            toml::de::DeValue::Table(t) => key_places(t, &format!("{dotted}."), text, out),
+            _ => here.push(KeyPlace {
+                leaf: key.get_ref().to_string(),
+                dotted,
+                line: line_column(text, key.span().start).0,
+            }),
+        }
+    }
+    out.extend(here);
+    out.sort_by_key(|p| p.line);
+}
+
+/// Line and column (both from 1, the column in characters) of byte `at` of `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let at = (0..=at.min(text.len()))
+        .rev()
+        .find(|&i| text.is_char_boundary(i))
+        .unwrap_or(0);
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
 impl Params {
     /// The baseline parameters (MODEL.md §4).
     pub fn baseline() -> Self {
@@ -382,32 +466,79 @@ impl Params {
 
     /// Read a TOML parameters file on top of the baseline and validate it.
     ///
-    /// Every top-level key (tables are flattened: `[bearing] kp = 1` is `kp`) goes
-    /// through [`Params::set`].
+    /// Every key (tables are flattened: `[bearing] kp = 1` is `kp`) goes through
+    /// [`Params::set`]. Errors name the file and, where there is one, the line: a file that
+    /// is not UTF-8 TOML, an unknown key or a value of the wrong type (with its tables,
+    /// `bearing.kp`), a key given in two tables, values that fail validation.
     pub fn from_toml_file(path: &Path) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io {
-            path: path.display().to_string(),
+        let origin = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|source| ParamError::Io {
+            path: origin.clone(),
             source,
         })?;
-        Self::from_toml_str(&text, &path.display().to_string())
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) => {
+                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+                let (line, column) = line_column(&String::from_utf8_lossy(good), good.len());
+                return Err(ParamError::Toml {
+                    path: origin,
+                    line,
+                    column,
+                    message: "the file is not UTF-8 text".into(),
+                });
+            }
+        };
+        Self::from_toml_str(&text, &origin)
     }
 
     /// Read TOML text (see [`Params::from_toml_file`]); `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, ParamError> {
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ParamError::Toml {
+        let syntax = |e: toml::de::Error| {
+            let at = e.span().map_or(0, |s| s.start);
+            let (line, column) = line_column(text, at);
+            ParamError::Toml {
                 path: origin.to_string(),
-                message: e.to_string(),
-            })?;
+                line,
+                column,
+                message: e.message().trim().replace('\n', "; "),
+            }
+        };
+        let spanned = toml::de::DeTable::parse(text).map_err(syntax)?;
+        let table: toml::Table = text.parse().map_err(syntax)?;
+        let mut places = Vec::new();
+        key_places(spanned.get_ref(), "", text, &mut places);
+        // Tables are flattened: the same key in two tables would silently set one value.
+        for (i, a) in places.iter().enumerate() {
+            if let Some(b) = places[..i].iter().find(|b| b.leaf == a.leaf) {
+                return Err(ParamError::Duplicate {
+                    path: origin.to_string(),
+                    key: a.leaf.clone(),
+                    first: b.dotted.clone(),
+                    first_line: b.line,
+                    second: a.dotted.clone(),
+                    second_line: a.line,
+                });
+            }
+        }
         let mut p = Self::baseline();
-        p.apply_table(&table)?;
-        p.validate()?;
+        p.apply_table(&table, "", &places, origin)?;
+        p.validate().map_err(|e| ParamError::File {
+            path: origin.to_string(),
+            problem: Box::new(e),
+        })?;
         Ok(p)
     }
 
-    fn apply_table(&mut self, table: &toml::Table) -> Result<(), ParamError> {
+    fn apply_table(
+        &mut self,
+        table: &toml::Table,
+        prefix: &str,
+        places: &[KeyPlace],
+        origin: &str,
+    ) -> Result<(), ParamError> {
         for (key, value) in table {
+            let dotted = format!("{prefix}{key}");
             let v = match value {
                 toml::Value::Float(x) => Value::Number(*x),
                 toml::Value::Integer(i) => Value::Number(*i as f64),
@@ -424,12 +555,20 @@ impl Params {
                     }
                 }
                 toml::Value::Table(t) => {
-                    self.apply_table(t)?;
+                    self.apply_table(t, &format!("{dotted}."), places, origin)?;
                     continue;
                 }
                 other => Value::Text(other.to_string()),
             };
-            self.set(key, v)?;
+            self.set(key, v).map_err(|e| ParamError::InFile {
+                path: origin.to_string(),
+                line: places
+                    .iter()
+                    .find(|p| p.dotted == dotted)
+                    .map_or(0, |p| p.line),
+                dotted: dotted.clone(),
+                problem: Box::new(e),
+            })?;
         }
         Ok(())
     }
