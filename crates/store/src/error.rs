@@ -107,6 +107,15 @@ pub enum StoreError {
         #[source]
         source: std::io::Error,
     },
+    /// A file could not be read as HDF5: not an HDF5 file, truncated or damaged. The
+    /// message names the file, the object being read and what the engine found.
+    #[error("`{file}` is not a readable HDF5 file (corrupt, truncated or another format): {what}")]
+    Corrupt {
+        /// The file.
+        file: PathBuf,
+        /// What failed, and where in the file.
+        what: String,
+    },
     /// The HDF5 engine reported a failure.
     #[error("HDF5 engine {engine} failed on `{path}`: {message}")]
     Engine {

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::engine::{Engine, ReadBackend};
+use crate::engine::{Engine, ReadBackend, guard};
 use crate::error::{Result, StoreError};
 use crate::params::Parameter;
 use crate::schema::{self, EnumMapping};
@@ -44,7 +44,7 @@ impl FileReader {
                 source: std::io::Error::from(std::io::ErrorKind::NotFound),
             });
         }
-        let inner = engine.open(&path)?;
+        let inner = guard::contain(&path, "/", || engine.open(&path))?;
         Ok(FileReader {
             path,
             engine,
@@ -64,11 +64,18 @@ impl FileReader {
 
     /// Child group and dataset names of the group at `path`.
     pub fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
-        self.inner.children(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.children(&path))
+    }
+
+    /// Runs one engine call on `object`, a panic or engine failure turned into
+    /// [`StoreError::Corrupt`] naming the file.
+    fn guarded<T>(&self, object: &str, f: impl FnOnce(&dyn ReadBackend) -> Result<T>) -> Result<T> {
+        guard::contain(&self.path, object, || f(self.inner.as_ref()))
     }
 
     fn walk(&self, path: &str, groups: &mut Vec<String>, datasets: &mut Vec<String>) -> Result<()> {
-        let (gs, ds) = self.inner.children(path)?;
+        let (gs, ds) = self.guarded(path, |r| r.children(path))?;
         let prefix = if path == "/" { "" } else { path };
         for d in ds {
             datasets.push(format!("{prefix}/{d}"));
@@ -99,19 +106,19 @@ impl FileReader {
 
     /// Whether an object (group or dataset) exists at `path`.
     pub fn exists(&self, path: &str) -> bool {
-        canon(path).is_ok_and(|p| self.inner.kind(&p).is_some())
+        canon(path).is_ok_and(|p| matches!(self.guarded(&p, |r| Ok(r.kind(&p))), Ok(Some(_))))
     }
 
     /// All attributes of a group or dataset, sorted by name.
     pub fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>> {
-        self.inner.attrs(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.attrs(&path))
     }
 
     /// One attribute of a group or dataset.
     pub fn attr(&self, path: &str, name: &str) -> Result<AttrValue> {
         let path = canon(path)?;
-        self.inner
-            .attrs(&path)?
+        self.guarded(&path, |r| r.attrs(&path))?
             .into_iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v)
@@ -148,22 +155,25 @@ impl FileReader {
 
     /// Element type and shape of a dataset.
     pub fn info(&self, path: &str) -> Result<DatasetInfo> {
-        self.inner.info(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.info(&path))
     }
 
     /// Read a float dataset with its shape.
     pub fn read_f64(&self, path: &str) -> Result<Array<f64>> {
         let path = canon(path)?;
-        let shape = self.inner.info(&path)?.shape;
-        let data = self.inner.read_f64(&path)?;
+        let (shape, data) =
+            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_f64(&path)?)))?;
+        check_len(&self.path, &path, &shape, data.len())?;
         Ok(Array { shape, data })
     }
 
     /// Read an integer dataset with its shape.
     pub fn read_i64(&self, path: &str) -> Result<Array<i64>> {
         let path = canon(path)?;
-        let shape = self.inner.info(&path)?.shape;
-        let data = self.inner.read_i64(&path)?;
+        let (shape, data) =
+            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_i64(&path)?)))?;
+        check_len(&self.path, &path, &shape, data.len())?;
         Ok(Array { shape, data })
     }
 
@@ -201,6 +211,19 @@ impl FileReader {
             });
         }
         Ok(out)
+    }
+}
+
+/// A dataset read from a damaged file may hold fewer or more values than its shape says.
+fn check_len(file: &Path, object: &str, shape: &[usize], len: usize) -> Result<()> {
+    let expected = shape.iter().try_fold(1usize, |a, &n| a.checked_mul(n));
+    if expected == Some(len) {
+        Ok(())
+    } else {
+        Err(StoreError::Corrupt {
+            file: file.to_path_buf(),
+            what: format!("dataset `{object}` has shape {shape:?} but {len} values were read"),
+        })
     }
 }
 

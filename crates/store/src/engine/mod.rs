@@ -26,6 +26,7 @@ pub(crate) fn expect_dtype(
     }
 }
 
+pub(crate) mod guard;
 pub(crate) mod pure;
 
 #[cfg(feature = "libhdf5")]

@@ -1,0 +1,165 @@
+//! Reading damaged files: arbitrary bytes, and valid files with bytes flipped, cut or
+//! inserted. Whatever the bytes, the reader never panics (nor prints a panic message), and
+//! every failure is an error naming the file and what is wrong.
+
+mod common;
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use store::{DType, Engine, FileReader, StoreError};
+
+/// Everything a study reads: every group's and dataset's attributes, every dataset's
+/// values, the parameters. Returns the first error.
+fn read_everything(path: &Path) -> store::Result<usize> {
+    let r = FileReader::open_with(path, Engine::Pure)?;
+    let mut values = 0;
+    let groups = r.groups()?;
+    for g in std::iter::once("/".to_string()).chain(groups) {
+        r.attrs(&g)?;
+        r.parameters(&g)?;
+        r.exists(&g);
+    }
+    for d in r.datasets()? {
+        r.attrs(&d)?;
+        values += match r.info(&d)?.dtype {
+            DType::Float => r.read_f64(&d)?.data.len(),
+            DType::Integer => r.read_i64(&d)?.data.len(),
+            _ => 0,
+        };
+    }
+    Ok(values)
+}
+
+/// The failure of reading `bytes`, written to a file, if any: it must name the file and say
+/// what is wrong, in one line.
+fn check(bytes: &[u8]) -> Result<(), TestCaseError> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("damaged.h5");
+    std::fs::write(&path, bytes).unwrap();
+    if let Err(e) = read_everything(&path) {
+        let text = e.to_string();
+        prop_assert!(!text.contains('\n'), "more than one line: {text}");
+        // Errors about one object of a file that opened (a name or type that no longer
+        // matches) name the object; the caller names the file. Every other one names
+        // the file itself.
+        match &e {
+            StoreError::Corrupt { file, what } => {
+                prop_assert_eq!(file, &path);
+                prop_assert!(text.contains(&path.display().to_string()), "{}", text);
+                prop_assert!(!what.is_empty());
+            }
+            StoreError::NotFound { path: p }
+            | StoreError::WrongKind { path: p, .. }
+            | StoreError::TypeMismatch { path: p, .. } => {
+                prop_assert!(p.starts_with('/'), "{}", text);
+            }
+            StoreError::AttrNotFound { path: p, name } => {
+                prop_assert!(p.starts_with('/') && !name.is_empty(), "{}", text);
+            }
+            other => prop_assert!(false, "unexpected error kind: {other:?}"),
+        }
+    }
+    Ok(())
+}
+
+fn sample() -> Vec<u8> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = common::write_sample(&dir.path().join("sample.h5"), Engine::Pure);
+    std::fs::read(path).unwrap()
+}
+
+#[test]
+fn the_sample_reads_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("whole.h5");
+    std::fs::write(&path, sample()).unwrap();
+    // 7 + 7 + 6 + 24 + the empty and one-element datasets of the fixture.
+    assert_eq!(read_everything(&path).unwrap(), 7 + 7 + 6 + 24 + 1);
+}
+
+#[test]
+fn not_hdf5_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bytes) in [
+        ("empty.h5", &b""[..]),
+        ("text.h5", &b"kappa = 0.035\n"[..]),
+        ("head.h5", &sample()[..64]),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let e = read_everything(&path).unwrap_err();
+        assert!(
+            matches!(&e, StoreError::Corrupt { file, .. } if file == &path),
+            "{name}: {e:?}"
+        );
+        assert!(e.to_string().contains(name), "{e}");
+    }
+}
+
+/// One edit of a valid file.
+#[derive(Clone, Debug)]
+enum Edit {
+    /// Set byte `at` (modulo the length) to `to`.
+    Set { at: usize, to: u8 },
+    /// Cut the file to `keep` bytes (modulo the length).
+    Truncate { keep: usize },
+    /// Insert `n` zero bytes at `at`.
+    Insert { at: usize, n: usize },
+    /// Remove `n` bytes at `at`.
+    Remove { at: usize, n: usize },
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        6 => (any::<usize>(), any::<u8>()).prop_map(|(at, to)| Edit::Set { at, to }),
+        1 => any::<usize>().prop_map(|keep| Edit::Truncate { keep }),
+        1 => (any::<usize>(), 1..16usize).prop_map(|(at, n)| Edit::Insert { at, n }),
+        1 => (any::<usize>(), 1..16usize).prop_map(|(at, n)| Edit::Remove { at, n }),
+    ]
+}
+
+fn apply(bytes: &mut Vec<u8>, e: &Edit) {
+    if bytes.is_empty() {
+        return;
+    }
+    let len = bytes.len();
+    match *e {
+        Edit::Set { at, to } => bytes[at % len] = to,
+        Edit::Truncate { keep } => bytes.truncate(keep % len),
+        Edit::Insert { at, n } => {
+            let at = at % len;
+            bytes.splice(at..at, std::iter::repeat_n(0, n));
+        }
+        Edit::Remove { at, n } => {
+            let at = at % len;
+            bytes.drain(at..(at + n).min(len));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..2048)) {
+        check(&bytes)?;
+    }
+
+    #[test]
+    fn arbitrary_bytes_behind_a_signature(tail in proptest::collection::vec(any::<u8>(), 0..2048)) {
+        // The HDF5 signature and a superblock version, then anything.
+        let mut bytes = b"\x89HDF\r\n\x1a\n".to_vec();
+        bytes.extend(tail);
+        check(&bytes)?;
+    }
+
+    #[test]
+    fn edited_valid_file(edits in proptest::collection::vec(edit(), 1..6)) {
+        let mut bytes = sample();
+        for e in &edits {
+            apply(&mut bytes, e);
+        }
+        check(&bytes)?;
+    }
+}
