@@ -71,7 +71,33 @@ impl FileReader {
     /// Runs one engine call on `object`, a panic or engine failure turned into
     /// [`StoreError::Corrupt`] naming the file.
     fn guarded<T>(&self, object: &str, f: impl FnOnce(&dyn ReadBackend) -> Result<T>) -> Result<T> {
-        guard::contain(&self.path, object, || f(self.inner.as_ref()))
+        match guard::contain(&self.path, object, || f(self.inner.as_ref())) {
+            Err(e @ StoreError::NotFound { .. }) => Err(self.explain_missing(object, e)),
+            other => other,
+        }
+    }
+
+    /// An object the engine cannot find may be one a damaged file lost: when its group
+    /// cannot be read, or lists it, the file is corrupt rather than the object missing.
+    fn explain_missing(&self, object: &str, missing: StoreError) -> StoreError {
+        let Some((parent, name)) = object.rsplit_once('/') else {
+            return missing;
+        };
+        if name.is_empty() {
+            return missing;
+        }
+        let parent = if parent.is_empty() { "/" } else { parent };
+        match self.guarded(parent, |r| r.children(parent)) {
+            Err(StoreError::NotFound { .. }) => missing,
+            Err(corrupt) => corrupt,
+            Ok((groups, datasets)) if groups.iter().chain(&datasets).any(|c| c == name) => {
+                StoreError::Corrupt {
+                    file: self.path.clone(),
+                    what: format!("`{object}` is listed in `{parent}` but cannot be read"),
+                }
+            }
+            Ok(_) => missing,
+        }
     }
 
     fn walk(&self, path: &str, groups: &mut Vec<String>, datasets: &mut Vec<String>) -> Result<()> {

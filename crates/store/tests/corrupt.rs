@@ -97,6 +97,44 @@ fn not_hdf5_names_the_file() {
     }
 }
 
+#[test]
+fn a_cut_file_is_corrupt_not_missing_its_objects() {
+    let bytes = sample();
+    let whole = tempfile::tempdir().unwrap();
+    let whole = {
+        let p = whole.path().join("whole.h5");
+        std::fs::write(&p, &bytes).unwrap();
+        FileReader::open(&p).unwrap()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cut.h5");
+    let mut corrupt = 0;
+    for keep in (0..bytes.len()).step_by(bytes.len() / 97 + 1) {
+        std::fs::write(&path, &bytes[..keep]).unwrap();
+        let Ok(r) = FileReader::open(&path) else {
+            continue;
+        };
+        for d in common::SAMPLE_DATASETS {
+            let (got, want) = match whole.info(d).unwrap().dtype {
+                DType::Float => (
+                    r.read_f64(d).map(|a| format!("{:?}", a.data)),
+                    format!("{:?}", whole.read_f64(d).unwrap().data),
+                ),
+                _ => (
+                    r.read_i64(d).map(|a| format!("{:?}", a.data)),
+                    format!("{:?}", whole.read_i64(d).unwrap().data),
+                ),
+            };
+            match got {
+                Ok(v) => assert_eq!(v, want, "{d} of the file cut to {keep} bytes"),
+                Err(StoreError::Corrupt { file, .. }) if file == path => corrupt += 1,
+                Err(e) => panic!("{d} of the file cut to {keep} bytes: {e:?}"),
+            }
+        }
+    }
+    assert!(corrupt > 0, "no cut was found corrupt");
+}
+
 /// One edit of a valid file.
 #[derive(Clone, Debug)]
 enum Edit {
