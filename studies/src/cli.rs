@@ -4,8 +4,14 @@
 //! else `data/params/baseline.toml`, else the built-in baseline), any number of
 //! `--set key=value` overrides (keys of MODEL.md §4), `--threads N`, `--no-progress`, and
 //! `--out FILE`.
+//!
+//! Every binary's `main` is `studies::cli::main(run)`: an error ends the program with one
+//! line on standard error, `error: ` and the chain of causes, and a non-zero status; never
+//! a backtrace, whatever `RUST_BACKTRACE` says. Options are checked before anything is
+//! written, each error naming the option, the value and why it is refused.
 
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -31,6 +37,10 @@ pub struct CommonArgs {
     #[arg(long)]
     pub no_progress: bool,
 }
+
+/// The largest `--threads` accepted: each thread reserves a stack, and far more threads
+/// than cores only slow a study down.
+pub const MAX_THREADS: usize = 1024;
 
 /// Where the parameters came from.
 #[derive(Clone, Debug)]
@@ -70,6 +80,10 @@ impl CommonArgs {
     pub fn init_threads(&self) -> Result<()> {
         if let Some(n) = self.threads {
             anyhow::ensure!(n >= 1, "--threads must be at least 1, got {n}");
+            anyhow::ensure!(
+                n <= MAX_THREADS,
+                "--threads {n} is more than {MAX_THREADS}, the most this program starts"
+            );
             rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build_global()
@@ -79,20 +93,176 @@ impl CommonArgs {
     }
 }
 
+/// The entry point of every study: runs `run` and returns status 0, or prints its error
+/// as one line (`error: ` and the causes joined by `: `) and returns status 1. A closed
+/// standard output ends the program quietly ([`exit_quietly_on_closed_pipe`]).
+pub fn main(run: impl FnOnce() -> Result<()>) -> ExitCode {
+    main_with_status(|| run().map(|()| ExitCode::SUCCESS), 1)
+}
+
+/// [`main`] for a program with statuses of its own: `run` returns the status, and an
+/// error prints one line and returns `failure`.
+pub fn main_with_status(run: impl FnOnce() -> Result<ExitCode>, failure: u8) -> ExitCode {
+    exit_quietly_on_closed_pipe();
+    match run() {
+        Ok(code) => code,
+        Err(e) => {
+            // A closed standard error cannot be reported on; the status still tells.
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "error: {}", one_line(&e));
+            ExitCode::from(failure)
+        }
+    }
+}
+
+/// An error and its causes on one line, joined by `: ` as `{e:#}` does, with line breaks
+/// inside a message replaced by `; ` and a cause left out when the message before it
+/// already ends with it (an error that prints its source, and also returns it as its
+/// source, would otherwise say it twice).
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause
+            .to_string()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
+        if text.is_empty() || out.ends_with(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
+/// A number as a user would write it: `1000`, `0.5`, or `1e-300` rather than 300 digits.
+pub fn show(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() > 16 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
+}
+
 /// Fails, naming `name` and the value, unless `value` is a finite positive number.
 pub fn ensure_positive(name: &str, value: f64) -> Result<()> {
     anyhow::ensure!(
         value.is_finite() && value > 0.0,
-        "{name} must be a positive number, got {value}"
+        "{name} must be a positive number, got {}",
+        show(value)
     );
     Ok(())
 }
 
+/// Fails, naming `name` and the value, unless `value` is a finite number `>= 0`.
+pub fn ensure_non_negative(name: &str, value: f64) -> Result<()> {
+    anyhow::ensure!(
+        value.is_finite() && value >= 0.0,
+        "{name} must be a finite number >= 0, got {}",
+        show(value)
+    );
+    Ok(())
+}
+
+/// Fails, naming `name` and the value, unless `value` is a finite number.
+pub fn ensure_finite(name: &str, value: f64) -> Result<()> {
+    anyhow::ensure!(
+        value.is_finite(),
+        "{name} must be a finite number, got {value}"
+    );
+    Ok(())
+}
+
+/// Fails, naming `name` and the value, unless `value >= min`.
+pub fn ensure_at_least(name: &str, value: usize, min: usize) -> Result<()> {
+    anyhow::ensure!(value >= min, "{name} must be at least {min}, got {value}");
+    Ok(())
+}
+
+/// The machine's physical memory in bytes (`MemTotal` of `/proc/meminfo`), or 16 GiB
+/// where it cannot be read.
+pub fn memory_bytes() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            let line = t.lines().find(|l| l.starts_with("MemTotal:"))?;
+            let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kib * 1024.0)
+        })
+        .unwrap_or(16.0 * 1024.0 * 1024.0 * 1024.0)
+}
+
+fn human_bytes(b: f64) -> String {
+    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let mut x = b;
+    let mut i = 0;
+    while x >= 1024.0 && i + 1 < units.len() {
+        x /= 1024.0;
+        i += 1;
+    }
+    if i + 1 == units.len() && x >= 1024.0 {
+        return format!("{b:.1e} B");
+    }
+    format!("{x:.1} {}", units[i])
+}
+
+/// Refuses a run whose results cannot fit in memory: `count` items (grid points,
+/// samples, rows) of at least `bytes_each` bytes each, against the machine's physical
+/// memory. `what` names the options and their values (`--n 1e9`).
+pub fn ensure_fits(what: &str, count: f64, bytes_each: f64) -> Result<()> {
+    let need = count * bytes_each;
+    let have = memory_bytes();
+    anyhow::ensure!(
+        need.is_finite() && need <= have,
+        "{what}: {count:.3e} items of at least {bytes_each} bytes need {} of memory, more than this machine's {}",
+        human_bytes(need),
+        human_bytes(have)
+    );
+    Ok(())
+}
+
+/// Cost of integrating the rotor over one time unit `1/omega` on one core, with impacts
+/// (measured: `orbit --set torque_ratio=14.45 --t-end 2000` in 0.20 s).
+pub const SECONDS_PER_TIME_UNIT: f64 = 1e-4;
+
+/// Warns on standard error, before the work starts, when it will take more than an hour:
+/// `core_seconds` of work on one core (a count times a measured cost), spread over the
+/// global thread pool when `parallel`. Returns the warning.
+pub fn warn_if_long(what: &str, core_seconds: f64, parallel: bool) -> Option<String> {
+    let threads = if parallel {
+        rayon::current_num_threads().max(1)
+    } else {
+        1
+    };
+    let seconds = core_seconds / threads as f64;
+    (seconds > 3600.0).then(|| {
+        let msg = format!(
+            "warning: {what} will take about {:.3} h on {threads} thread{} (estimated from the measured cost of a run); interrupt with Ctrl-C if that is not what you meant",
+            seconds / 3600.0,
+            if threads == 1 { "" } else { "s" }
+        );
+        eprintln!("{msg}");
+        msg
+    })
+}
+
 /// The output path: `--out` if given, else `data/out/<name>.h5`; its directory is created.
+/// An existing directory of that name is refused.
 pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
     let path = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("data/out").join(format!("{name}.h5")));
+    anyhow::ensure!(
+        !path.is_dir() && path.file_name().is_some(),
+        "--out {} is a directory, not a file name",
+        path.display()
+    );
     if let Some(dir) = path.parent()
         && !dir.as_os_str().is_empty()
     {
@@ -102,23 +272,60 @@ pub fn output_path(out: Option<&Path>, name: &str) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// Parse a range `lo:hi` with `lo < hi`.
+/// Writes `bytes` to `path` through a temporary file beside it (`<name>.tmp`), renamed
+/// into place once complete: a failed write (a full disk) leaves the previous file, or
+/// nothing, under the final name, and removes the temporary file. The directory is
+/// created if missing.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file name", path.display()))?;
+    let mut tmp_name = name.to_os_string();
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("creating directory {}", dir.display()))?;
+    }
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("writing {}", tmp.display()));
+    }
+    Ok(())
+}
+
+/// Parse the range `lo:hi` of `--range`, with finite `lo < hi`.
 pub fn parse_range(s: &str) -> Result<(f64, f64)> {
+    parse_range_named("--range", s)
+}
+
+/// Parse a range `lo:hi` with finite `lo < hi` given to option `name`; the error names the
+/// option and the value.
+pub fn parse_range_named(name: &str, s: &str) -> Result<(f64, f64)> {
     let (a, b) = s
         .split_once(':')
-        .with_context(|| format!("--range must be lo:hi, got {s:?}"))?;
-    let lo: f64 = a
-        .trim()
-        .parse()
-        .with_context(|| format!("--range: bad lower bound {a:?}"))?;
-    let hi: f64 = b
-        .trim()
-        .parse()
-        .with_context(|| format!("--range: bad upper bound {b:?}"))?;
-    anyhow::ensure!(
-        lo.is_finite() && hi.is_finite() && lo < hi,
-        "--range must have lo < hi, got {lo}:{hi}"
-    );
+        .with_context(|| format!("{name} must be lo:hi, got {s:?}"))?;
+    let bound = |x: &str, which: &str| -> Result<f64> {
+        let v: f64 = x.trim().parse().map_err(|_| {
+            anyhow::anyhow!("{name} {s:?}: the {which} bound {x:?} is not a number")
+        })?;
+        anyhow::ensure!(
+            v.is_finite(),
+            "{name} {s:?}: the {which} bound must be finite, got {v}"
+        );
+        Ok(v)
+    };
+    let (lo, hi) = (bound(a, "lower")?, bound(b, "upper")?);
+    anyhow::ensure!(lo < hi, "{name} {s:?}: lo must be less than hi");
     Ok((lo, hi))
 }
 

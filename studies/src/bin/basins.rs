@@ -20,8 +20,14 @@ use plot::{Figure, LegendPosition, Panel, Scatter, palette};
 use studies::basins::{
     self, Axis, BasinConfig, Continuation, Continued, GapParam, GridSpec, Study,
 };
-use studies::cli::{CommonArgs, output_path, parse_range};
+use studies::cli::{CommonArgs, output_path};
 use studies::run::SolverArgs;
+
+/// A lower bound on the memory one cell's result takes (attractor label, time, state).
+const BYTES_PER_CELL: f64 = 32.0;
+/// One cell, a run until its attractor is identified, on one core (measured: `basins
+/// --quick --threads 1 --no-plot`, 100 cells in 2.6 s).
+const SECONDS_PER_CELL: f64 = 0.026;
 
 /// Basins of attraction of the rotor's steady regimes over initial conditions.
 #[derive(Parser, Debug)]
@@ -82,12 +88,18 @@ struct Cli {
     stop_after: Option<usize>,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
-    let mut loaded = cli.common.load_params()?;
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
+    if let Some(k) = cli.stop_after {
+        studies::cli::ensure_at_least("--stop-after", k, 1)?;
+    }
+    let mut loaded = cli.common.load_params()?;
     loaded
         .params
         .set("torque_ratio", Value::Number(cli.torque_ratio))?;
@@ -97,12 +109,23 @@ fn main() -> Result<()> {
     } else {
         (cli.n, cli.steps, cli.coarse)
     };
-    anyhow::ensure!(n >= 1, "--n must be at least 1, got {n}");
-    anyhow::ensure!(coarse >= 1, "--coarse must be at least 1, got {coarse}");
+    studies::cli::ensure_at_least("--n", n, 1)?;
+    studies::cli::ensure_at_least("--coarse", coarse, 1)?;
+    let n_continued =
+        usize::from(cli.torque_range.is_some()) + usize::from(cli.gap_range.is_some());
+    if n_continued > 0 {
+        studies::cli::ensure_at_least("--steps", steps, 1)?;
+    }
+    let cells = (n as f64).powi(2) + (n_continued * steps) as f64 * (coarse as f64).powi(2);
+    studies::cli::ensure_fits(
+        &format!("--n {n}, --steps {steps}, --coarse {coarse}"),
+        cells,
+        BYTES_PER_CELL,
+    )?;
     let g = loaded.params.pin_gap();
     let range = |s: &Option<String>, name: &str| -> Result<(f64, f64)> {
         match s {
-            Some(s) => parse_range(s).with_context(|| format!("--{name}")),
+            Some(s) => studies::cli::parse_range_named(&format!("--{name}"), s),
             None => Ok((-g, g)),
         }
     };
@@ -123,7 +146,7 @@ fn main() -> Result<()> {
     if let Some(s) = &cli.torque_range {
         continuations.push(Continuation {
             what: Continued::Torque,
-            range: parse_range(s).context("--torque-range")?,
+            range: studies::cli::parse_range_named("--torque-range", s)?,
             steps,
             grid: coarse_grid.clone(),
         });
@@ -131,12 +154,11 @@ fn main() -> Result<()> {
     if let Some(s) = &cli.gap_range {
         continuations.push(Continuation {
             what: Continued::Gap(cli.gap_param),
-            range: parse_range(s).context("--gap-range")?,
+            range: studies::cli::parse_range_named("--gap-range", s)?,
             steps,
             grid: coarse_grid.clone(),
         });
     }
-    let path = output_path(cli.out.as_deref(), "basins")?;
     let cfg = BasinConfig {
         grid,
         continuations,
@@ -144,6 +166,9 @@ fn main() -> Result<()> {
         settings: cli.solver.settings_or(basins::DEFAULT_RTOL)?,
         criteria: Default::default(),
     };
+    cfg.check(&loaded.params)?;
+    studies::cli::warn_if_long(&format!("basins --n {n}"), cells * SECONDS_PER_CELL, true);
+    let path = output_path(cli.out.as_deref(), "basins")?;
     let start = std::time::Instant::now();
     let study = basins::run(
         &loaded,

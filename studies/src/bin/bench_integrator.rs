@@ -742,13 +742,20 @@ fn emit_check() -> Result<()> {
 
 // ---------------------------------------------------------------------------------------
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     if cli.emit_check {
         return emit_check();
     }
-    let reps = cli.reps.unwrap_or(if cli.quick { 3 } else { 7 }).max(1);
+    let reps = cli.reps.unwrap_or(if cli.quick { 3 } else { 7 });
+    studies::cli::ensure_at_least("--reps", reps, 1)?;
+    if let Some(t) = cli.scipy_timeout {
+        studies::cli::ensure_positive("--scipy-timeout", t)?;
+    }
     let rounds = if cli.quick { 8 } else { 24 };
     let budget = Duration::from_millis(if cli.quick { 25 } else { 40 });
     let (rtol, atol) = (1e-10, 1e-12);

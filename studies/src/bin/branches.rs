@@ -31,7 +31,12 @@ use studies::branches::{
     BranchParameter, FollowSettings, OrbitSettings, RotorBifurcation, RotorBranch, RotorFamily,
     find_rotor_orbit, follow_branch, section_phase, switch_period_doubling,
 };
-use studies::cli::{CommonArgs, output_path, parse_range, progress_bar};
+use studies::cli::{CommonArgs, output_path, progress_bar};
+
+/// The most levels of period doubling followed.
+const MAX_DOUBLINGS: usize = 12;
+/// A lower bound on the memory one branch point takes (state, parameter, multipliers).
+const BYTES_PER_POINT: f64 = 128.0;
 
 /// Periodic orbits of the rotor and their branches over the range of Figure 3.
 #[derive(Parser, Debug)]
@@ -75,25 +80,41 @@ struct Cli {
     no_plot: bool,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
     let parameter = BranchParameter::parse(&cli.parameter)?;
-    let (lo, hi) = parse_range(&cli.range)?;
+    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
     studies::cli::ensure_positive("--h-max", cli.h_max)?;
+    studies::cli::ensure_at_least("--max-points", cli.max_points, 2)?;
     anyhow::ensure!(
-        cli.max_points >= 2,
-        "--max-points must be at least 2, got {}",
-        cli.max_points
+        cli.doublings <= MAX_DOUBLINGS,
+        "--doublings {} is more than {MAX_DOUBLINGS}: each level doubles the period, and an orbit of 2^{MAX_DOUBLINGS} revolutions is beyond the shooting",
+        cli.doublings
     );
+    let n_branches = if cli.seeds.is_empty() {
+        if cli.quick { 6 } else { cli.n_seeds }
+    } else {
+        cli.seeds.len()
+    } as f64;
+    // Each seed: a branch both ways, and one more per doubling level, each point a state,
+    // the parameter and its Floquet multipliers.
+    studies::cli::ensure_fits(
+        &format!("--n-seeds {} --max-points {}", n_branches, cli.max_points),
+        n_branches * 2.0 * (cli.doublings as f64 + 1.0) * cli.max_points as f64,
+        BYTES_PER_POINT,
+    )?;
     let fam = RotorFamily::new(loaded.params.clone(), parameter)?;
     let seeds: Vec<f64> = if !cli.seeds.is_empty() {
         cli.seeds.clone()
     } else {
         let n = if cli.quick { 6 } else { cli.n_seeds };
-        anyhow::ensure!(n >= 1, "--n-seeds must be at least 1");
+        studies::cli::ensure_at_least("--n-seeds", n, 1)?;
         (0..n)
             .map(|i| lo + (hi - lo) * (i as f64 + 0.5) / n as f64)
             .collect()
@@ -120,11 +141,11 @@ fn main() -> Result<()> {
     fset.cont.gap_events = Some(studies::curves::gap_events(&loaded.params));
     fset.cont.grazing = true;
     fset.max_points = max_points;
-    let path = output_path(cli.out.as_deref(), "branches")?;
     let dots = match &cli.fig3 {
-        Some(f) => Some(studies::fig3::read(f)?),
+        Some(f) => Some(studies::fig3::read(f).with_context(|| format!("--fig3 {}", f.display()))?),
         None => None,
     };
+    let path = output_path(cli.out.as_deref(), "branches")?;
 
     let start = std::time::Instant::now();
     let show = cli.common.progress();

@@ -31,6 +31,12 @@ use studies::calibrate::{
 use studies::cli::{CommonArgs, LoadedParams, output_path};
 use studies::run::SolverArgs;
 
+/// A lower bound on the memory one evaluation's record takes (values, thresholds).
+const BYTES_PER_EVALUATION: f64 = 64.0;
+/// One evaluation on one core: about 60 runs from rest (the scans and bisections of both
+/// thresholds) at fig3's measured cost per run (0.026 s).
+const SECONDS_PER_EVALUATION: f64 = 1.6;
+
 /// Fit kappa, cq_hat (and optionally kp, mu, zeta) to the paper's two thresholds.
 #[derive(Parser, Debug)]
 #[command(version, about)]
@@ -99,8 +105,11 @@ fn load(cli: &Cli) -> Result<LoadedParams> {
     common.load_params()
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = load(&cli)?;
@@ -121,6 +130,29 @@ fn main() -> Result<()> {
     let max_iters = cli.max_iters.unwrap_or(if cli.quick { 4 } else { 100 });
     studies::cli::ensure_positive("--sd-tol", cli.sd_tol)?;
     studies::cli::ensure_positive("--step", cli.step)?;
+    anyhow::ensure!(
+        n_land != 1,
+        "--landscape 1: a landscape needs at least 2 points per axis (0 skips it)"
+    );
+    studies::cli::ensure_at_least("--max-iters", max_iters as usize, 1)?;
+    let evaluations = (n_land as f64).powi(2) + max_iters as f64 * (free.len() as f64 + 1.0);
+    studies::cli::ensure_fits(
+        &format!("--landscape {n_land}"),
+        (n_land as f64).powi(2),
+        BYTES_PER_EVALUATION,
+    )?;
+    studies::cli::warn_if_long(
+        &format!("calibrate --landscape {n_land} --max-iters {max_iters}"),
+        evaluations * SECONDS_PER_EVALUATION,
+        true,
+    );
+    if !cli.no_write_params {
+        anyhow::ensure!(
+            !cli.write_params.is_dir(),
+            "--write-params {} is a directory, not a file name",
+            cli.write_params.display()
+        );
+    }
     let path = output_path(cli.out.as_deref(), "calibrate")?;
     let cal = Calibration::new(loaded.params.clone(), free, method, settings, options);
     let start_time = std::time::Instant::now();
@@ -263,13 +295,8 @@ fn main() -> Result<()> {
             back == best_params,
             "calibrated.toml does not read back to the fitted parameters"
         );
-        if let Some(d) = cli.write_params.parent()
-            && !d.as_os_str().is_empty()
-        {
-            std::fs::create_dir_all(d)?;
-        }
-        std::fs::write(&cli.write_params, text)
-            .with_context(|| format!("writing {}", cli.write_params.display()))?;
+        studies::cli::write_atomically(&cli.write_params, text.as_bytes())
+            .with_context(|| format!("writing --write-params {}", cli.write_params.display()))?;
     }
     println!(
         "calibrate: {} evaluations in {wall:.1} s; best {}: upper {:.4} ({:+.2} %), lower {:.4} ({:+.2} %), objective {:.3e}; {} -> {}",

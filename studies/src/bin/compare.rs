@@ -38,15 +38,16 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
-    studies::cli::exit_quietly_on_closed_pipe();
-    match run(&Cli::parse()) {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::from(1),
-        Err(e) => {
-            eprintln!("compare: {e:#}");
-            ExitCode::from(2)
-        }
-    }
+    studies::cli::main_with_status(
+        || {
+            Ok(if run(&Cli::parse())? {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        },
+        2,
+    )
 }
 
 /// Whether the datasets agree.

@@ -19,6 +19,14 @@ use studies::cli::{CommonArgs, output_path};
 use studies::fig3::{self, DotClass, Fig3Config, Zoom};
 use studies::run::SolverArgs;
 
+/// A lower bound on the memory one run's results take (torque, impacts, contact, state).
+const BYTES_PER_RUN: f64 = 128.0;
+/// One run from rest to its steady regime on one core (measured: `fig3 --quick
+/// --threads 1 --no-plot`, 80 runs in 2.0 s).
+const SECONDS_PER_RUN: f64 = 0.026;
+/// The same with `--regimes` (measured likewise: 80 runs in 56 s).
+const SECONDS_PER_RUN_WITH_REGIMES: f64 = 0.7;
+
 /// Peak impact force against T/Ta, each run from rest to its steady regime.
 #[derive(Parser, Debug)]
 #[command(version, about)]
@@ -70,22 +78,46 @@ enum Colour {
     Regime,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let (lo, hi) = studies::cli::parse_range(&cli.range)?;
+    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
     let n = if cli.quick { 80 } else { cli.n };
-    anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
+    studies::cli::ensure_at_least("--n", n, 2)?;
+    studies::cli::ensure_fits(&format!("--n {n}"), n as f64, BYTES_PER_RUN)?;
     let zoom = Zoom::parse(&cli.zoom)?;
+    for &(a, b) in &zoom.regions {
+        anyhow::ensure!(
+            a.is_finite() && b.is_finite(),
+            "--zoom {}: the region {a}:{b} must have finite bounds",
+            cli.zoom
+        );
+    }
     anyhow::ensure!(
         cli.colour == Colour::Contact || cli.regimes,
         "--colour regime needs --regimes"
     );
-    let path = output_path(cli.out.as_deref(), "fig3")?;
+    if let Some(k) = cli.stop_after {
+        studies::cli::ensure_at_least("--stop-after", k, 1)?;
+    }
     let method: Method = cli.solver.method.into();
     let settings = cli.solver.settings_or(fig3::DEFAULT_RTOL)?;
+    studies::cli::warn_if_long(
+        &format!("fig3 --n {n}"),
+        n as f64
+            * if cli.regimes {
+                SECONDS_PER_RUN_WITH_REGIMES
+            } else {
+                SECONDS_PER_RUN
+            },
+        true,
+    );
+    let path = output_path(cli.out.as_deref(), "fig3")?;
     let config = Fig3Config {
         lo,
         hi,

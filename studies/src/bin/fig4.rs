@@ -108,20 +108,43 @@ fn quick_points(
     Ok((pts, contact))
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     studies::cli::ensure_positive("--duration", cli.duration)?;
-    let loaded = cli.common.load_params()?;
-    let path = output_path(cli.out.as_deref(), "fig4")?;
-    let (points, contact) = if cli.quick {
-        quick_points(&loaded, &cli, &path)?
-    } else {
-        read_points(&cli.from)?
-    };
+    for &r in &cli.orbits {
+        studies::cli::ensure_positive("--orbits: a torque ratio", r)?;
+    }
+    anyhow::ensure!(!cli.orbits.is_empty(), "--orbits: no torque ratios given");
+    let n_orbits = cli.orbits.len() as f64;
+    // Each orbit keeps 20 samples per time unit, a time and six state components each.
+    studies::cli::ensure_fits(
+        &format!("--duration {}", studies::cli::show(cli.duration)),
+        n_orbits * (cli.duration * 20.0).ceil(),
+        56.0,
+    )?;
+    studies::cli::warn_if_long(
+        &format!("fig4 --duration {}", studies::cli::show(cli.duration)),
+        n_orbits * cli.duration * studies::cli::SECONDS_PER_TIME_UNIT,
+        false,
+    );
     let method = cli.solver.method.into();
     let settings = cli.solver.settings()?;
+    let loaded = cli.common.load_params()?;
+    let read = if cli.quick {
+        None
+    } else {
+        Some(read_points(&cli.from).with_context(|| format!("--from {}", cli.from.display()))?)
+    };
+    let path = output_path(cli.out.as_deref(), "fig4")?;
+    let (points, contact) = match read {
+        Some(r) => r,
+        None => quick_points(&loaded, &cli, &path)?,
+    };
     let rtol = settings.rtol.get(0);
     let transient = Transient::Steady(SteadyCriteria::default());
     let samples = (cli.duration * 20.0).ceil() as usize;

@@ -46,11 +46,27 @@ struct Cli {
     out: Option<PathBuf>,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.init_threads()?;
+    studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
+    studies::cli::ensure_finite("--u0", cli.u0)?;
     studies::cli::ensure_positive("--duration", cli.duration)?;
-    anyhow::ensure!(cli.u0.is_finite(), "--u0 must be finite");
+    // Two runs of 20 samples per time unit, a time and six state components each.
+    studies::cli::ensure_fits(
+        &format!("--duration {}", studies::cli::show(cli.duration)),
+        2.0 * (cli.duration * 20.0).ceil(),
+        56.0,
+    )?;
+    studies::cli::warn_if_long(
+        &format!("fig5 --duration {}", studies::cli::show(cli.duration)),
+        2.0 * cli.duration * studies::cli::SECONDS_PER_TIME_UNIT,
+        false,
+    );
     let mut loaded = cli.common.load_params()?;
     loaded
         .params
@@ -58,10 +74,12 @@ fn main() -> Result<()> {
     loaded.params.validate()?;
     let mut displaced = loaded.params.clone();
     displaced.set("u0", Value::Number(cli.u0))?;
-    displaced.validate()?;
-    let path = output_path(cli.out.as_deref(), "fig5")?;
+    displaced
+        .validate()
+        .with_context(|| format!("--u0 {}", studies::cli::show(cli.u0)))?;
     let method = cli.solver.method.into();
     let settings = cli.solver.settings()?;
+    let path = output_path(cli.out.as_deref(), "fig5")?;
     let rtol = settings.rtol.get(0);
     let transient = Transient::Steady(SteadyCriteria::default());
     let samples = (cli.duration * 20.0).ceil() as usize;

@@ -15,6 +15,12 @@ use studies::cli::{CommonArgs, output_path};
 use studies::fig6::{self, Bearing, Fig6Config};
 use studies::run::SolverArgs;
 
+/// A lower bound on the memory one run's results take (speed, impacts, state).
+const BYTES_PER_RUN: f64 = 64.0;
+/// One run from rest on one core (measured: `fig6 --quick --threads 1 --no-plot`, 120 runs
+/// in 2.0 s).
+const SECONDS_PER_RUN: f64 = 0.016;
+
 /// Final mean speed with pins, with the ring only, and without any bearing.
 #[derive(Parser, Debug)]
 #[command(version, about)]
@@ -43,17 +49,26 @@ struct Cli {
     no_plot: bool,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let (lo, hi) = studies::cli::parse_range(&cli.range)?;
+    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
     let n = if cli.quick { 40 } else { cli.n };
-    anyhow::ensure!(n >= 2, "--n must be at least 2, got {n}");
-    let path = output_path(cli.out.as_deref(), "fig6")?;
+    studies::cli::ensure_at_least("--n", n, 2)?;
+    studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;
     let method: Method = cli.solver.method.into();
     let settings = cli.solver.settings_or(studies::fig3::DEFAULT_RTOL)?;
+    studies::cli::warn_if_long(
+        &format!("fig6 --n {n} (3 bearings each)"),
+        3.0 * n as f64 * SECONDS_PER_RUN,
+        true,
+    );
+    let path = output_path(cli.out.as_deref(), "fig6")?;
     let config = Fig6Config {
         lo,
         hi,

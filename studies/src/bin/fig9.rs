@@ -49,16 +49,27 @@ struct Cli {
     no_plot: bool,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
+    studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
-    anyhow::ensure!(
-        cli.samples >= 1,
-        "--samples must be at least 1, got {}",
-        cli.samples
-    );
+    studies::cli::ensure_at_least("--samples", cli.samples, 1)?;
+    // Three runs, each sample a time and the six state components.
+    studies::cli::ensure_fits(
+        &format!("--samples {}", cli.samples),
+        3.0 * (cli.samples as f64 + 1.0),
+        56.0,
+    )?;
     cli.common.init_threads()?;
+    studies::cli::warn_if_long(
+        &format!("fig9 --t-end {}", studies::cli::show(cli.t_end)),
+        3.0 * cli.t_end * studies::cli::SECONDS_PER_TIME_UNIT,
+        true,
+    );
     let mut loaded = cli.common.load_params()?;
     loaded
         .params

@@ -55,32 +55,53 @@ struct Cli {
     out: Option<PathBuf>,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
-    for (name, v) in [
-        ("--transient", cli.transient),
-        ("--t-total", cli.t_total),
-        ("--t-renorm", cli.t_renorm),
-        ("--t-align", cli.t_align),
-        ("--clone-d0", cli.clone_d0),
-    ] {
-        anyhow::ensure!(
-            v.is_finite() && v >= 0.0,
-            "{name} must be non-negative, got {v}"
-        );
-    }
+    cli.common.init_threads()?;
+    studies::cli::ensure_non_negative("--transient", cli.transient)?;
+    studies::cli::ensure_positive("--t-total", cli.t_total)?;
+    studies::cli::ensure_positive("--t-renorm", cli.t_renorm)?;
+    studies::cli::ensure_non_negative("--t-align", cli.t_align)?;
+    studies::cli::ensure_positive("--clone-d0", cli.clone_d0)?;
     anyhow::ensure!(
-        cli.t_renorm > 0.0 && cli.t_total >= 2.0 * cli.t_renorm,
-        "need --t-renorm > 0 and --t-total >= 2 --t-renorm"
+        cli.t_total >= 2.0 * cli.t_renorm,
+        "--t-total {} must be at least twice --t-renorm {}",
+        cli.t_total,
+        cli.t_renorm
     );
     anyhow::ensure!(
-        cli.t_align + cli.t_renorm <= cli.t_total && cli.clone_d0 > 0.0,
-        "need --t-align + --t-renorm <= --t-total and --clone-d0 > 0"
+        cli.t_align + cli.t_renorm <= cli.t_total,
+        "--t-align {} plus --t-renorm {} must not exceed --t-total {}",
+        cli.t_align,
+        cli.t_renorm,
+        cli.t_total
+    );
+    // One history row per re-orthonormalisation: a time and six exponents, plus the clone's.
+    studies::cli::ensure_fits(
+        &format!(
+            "--t-total {} / --t-renorm {}",
+            studies::cli::show(cli.t_total),
+            studies::cli::show(cli.t_renorm)
+        ),
+        cli.t_total / cli.t_renorm,
+        72.0,
+    )?;
+    // The tangent flow (36 more components) and the clone cost several trajectories.
+    studies::cli::warn_if_long(
+        &format!(
+            "lyapunov --transient {} --t-total {}",
+            cli.transient, cli.t_total
+        ),
+        8.0 * (cli.transient + cli.t_total) * studies::cli::SECONDS_PER_TIME_UNIT,
+        false,
     );
     let loaded = cli.common.load_params()?;
-    let path = output_path(cli.out.as_deref(), "lyapunov")?;
     let settings = cli.solver.settings()?;
+    let path = output_path(cli.out.as_deref(), "lyapunov")?;
     let rs = RegimeSettings {
         transient: if cli.steady {
             Transient::Steady(SteadyCriteria::default())

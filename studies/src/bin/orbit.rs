@@ -43,21 +43,32 @@ struct Cli {
     no_plot: bool,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.init_threads()?;
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     if let Some(n) = cli.samples {
-        anyhow::ensure!(n >= 1, "--samples must be at least 1, got {n}");
+        studies::cli::ensure_at_least("--samples", n, 1)?;
+        // Each sample: its time (also kept apart) and the six state components.
+        studies::cli::ensure_fits(&format!("--samples {n}"), n as f64 + 1.0, 64.0)?;
     }
+    studies::cli::warn_if_long(
+        &format!("orbit --t-end {}", studies::cli::show(cli.t_end)),
+        cli.t_end * studies::cli::SECONDS_PER_TIME_UNIT,
+        false,
+    );
     let loaded = cli.common.load_params()?;
-    let path = output_path(cli.out.as_deref(), "orbit")?;
     let method: Method = cli.solver.method.into();
     // Dense output on every step only when samples are asked for.
     let settings = integrator::Settings {
         dense_output: cli.samples.is_some(),
         ..cli.solver.settings()?
     };
+    let path = output_path(cli.out.as_deref(), "orbit")?;
 
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;

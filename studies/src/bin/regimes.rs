@@ -17,9 +17,15 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter};
 use studies::basins::GapParam;
-use studies::cli::{CommonArgs, output_path, parse_range};
+use studies::cli::{CommonArgs, output_path};
 use studies::regimes::{self, RegimeMap, RegimeMapConfig};
 use studies::run::SolverArgs;
+
+/// A lower bound on the memory one cell's result takes (regime, speed, exponents).
+const BYTES_PER_CELL: f64 = 64.0;
+/// One cell, a run with its regime classified, on one core (measured: `regimes --quick
+/// --threads 1 --no-plot`, 12 cells in 8.0 s).
+const SECONDS_PER_CELL: f64 = 0.67;
 
 /// Regime map over T/Ta and the gap, each cell a run from rest to its steady regime.
 #[derive(Parser, Debug)]
@@ -65,14 +71,17 @@ struct Cli {
     no_grazing_curve: bool,
 }
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let torque = parse_range(&cli.torque_range).context("--torque-range")?;
+    let torque = studies::cli::parse_range_named("--torque-range", &cli.torque_range)?;
     let gap = match (&cli.gap_range, cli.gap_param) {
-        (Some(s), _) => parse_range(s).context("--gap-range")?,
+        (Some(s), _) => studies::cli::parse_range_named("--gap-range", s)?,
         (None, GapParam::Lp) => (1.0, 2.1),
         (None, GapParam::R0) => (3.9, 5.0),
     };
@@ -81,7 +90,14 @@ fn main() -> Result<()> {
     } else {
         (cli.n_torque, cli.n_gap)
     };
-    let path = output_path(cli.out.as_deref(), "regimes")?;
+    studies::cli::ensure_at_least("--n-torque", nr, 1)?;
+    studies::cli::ensure_at_least("--n-gap", ng, 1)?;
+    let cells = nr as f64 * ng as f64;
+    studies::cli::ensure_fits(
+        &format!("--n-torque {nr} x --n-gap {ng}"),
+        cells,
+        BYTES_PER_CELL,
+    )?;
     let cfg = RegimeMapConfig {
         torque,
         n_torque: nr,
@@ -92,6 +108,13 @@ fn main() -> Result<()> {
         settings: cli.solver.settings_or(regimes::DEFAULT_RTOL)?,
         criteria: Default::default(),
     };
+    cfg.check(&loaded.params)?;
+    studies::cli::warn_if_long(
+        &format!("regimes --n-torque {nr} --n-gap {ng}"),
+        cells * SECONDS_PER_CELL,
+        true,
+    );
+    let path = output_path(cli.out.as_deref(), "regimes")?;
     let start = std::time::Instant::now();
     let map = regimes::run(&loaded, &cfg, &path, cli.fresh, cli.common.progress())?;
     let wall = start.elapsed().as_secs_f64();

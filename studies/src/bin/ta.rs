@@ -64,8 +64,11 @@ const ZETA_HAT_MAX: f64 = 1.5;
 /// Relative tolerance of the reduced-system bisection that seeds the brackets.
 const REDUCED_TOL: f64 = 1e-6;
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     anyhow::ensure!(
