@@ -67,7 +67,9 @@ impl CommonArgs {
             Some(path) => (Params::from_toml_file(&path)?, path.display().to_string()),
             None => (Params::baseline(), "built-in baseline".to_string()),
         };
-        params.apply_overrides(&self.set)?;
+        params
+            .apply_overrides(&self.set)
+            .with_context(|| format!("--set, on the parameters of {source}"))?;
         Ok(LoadedParams { params, source })
     }
 

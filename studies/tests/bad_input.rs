@@ -68,11 +68,18 @@ macro_rules! bin {
     };
 }
 
+/// A refusal case: the binary and its name, the arguments, what the error must say.
+type Case = (
+    (&'static str, &'static str),
+    &'static [&'static str],
+    &'static [&'static str],
+);
+
 const HUGE: &str = "1000000000000000";
 
 #[test]
 fn bad_option_values_are_refused_in_one_line_naming_them() {
-    let cases: &[((&str, &str), &[&str], &[&str])] = &[
+    let cases: &[Case] = &[
         // Every study: threads, overrides, the parameters file.
         (bin!("fig3"), &["--threads", "0"], &["--threads", "0"]),
         (
@@ -90,7 +97,9 @@ fn bad_option_values_are_refused_in_one_line_naming_them() {
         (
             bin!("fig3"),
             &["--set", "kapa=0.03"],
-            &["unknown parameter key `kapa`"],
+            &[
+                "--set, on the parameters of data/params/calibrated.toml: unknown parameter key `kapa`",
+            ],
         ),
         (bin!("fig6"), &["--set", "kappa=nan"], &["kappa = NaN"]),
         (

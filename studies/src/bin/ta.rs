@@ -102,7 +102,8 @@ fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
             "ta study rotor (baseline with zeta = 0, cq_hat = 0)".to_string(),
         ),
     };
-    p.apply_overrides(&common.set)?;
+    p.apply_overrides(&common.set)
+        .with_context(|| format!("--set, on the parameters of {source}"))?;
     anyhow::ensure!(
         p.cq_hat == 0.0,
         "the ta study is defined without drag: cq_hat must be 0, got {}",
