@@ -39,9 +39,14 @@ impl FileReader {
     pub fn open_with(path: impl AsRef<Path>, engine: Engine) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
         if !path.is_file() {
+            let kind = if path.is_dir() {
+                std::io::ErrorKind::IsADirectory
+            } else {
+                std::io::ErrorKind::NotFound
+            };
             return Err(StoreError::Io {
                 path,
-                source: std::io::Error::from(std::io::ErrorKind::NotFound),
+                source: std::io::Error::from(kind),
             });
         }
         let inner = guard::contain(&path, "/", || engine.open(&path))?;

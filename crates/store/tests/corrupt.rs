@@ -135,6 +135,33 @@ fn a_cut_file_is_corrupt_not_missing_its_objects() {
     assert!(corrupt > 0, "no cut was found corrupt");
 }
 
+#[test]
+fn a_directory_or_a_missing_file_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = FileReader::open(dir.path()).unwrap_err();
+    assert!(
+        e.to_string().contains(&dir.path().display().to_string()),
+        "{e}"
+    );
+    assert!(
+        std::error::Error::source(&e)
+            .unwrap()
+            .to_string()
+            .contains("directory"),
+        "{e}"
+    );
+    let missing = dir.path().join("missing.h5");
+    let e = FileReader::open(&missing).unwrap_err();
+    assert!(e.to_string().contains("missing.h5"), "{e}");
+    assert!(
+        std::error::Error::source(&e)
+            .unwrap()
+            .to_string()
+            .contains("not found"),
+        "{e}"
+    );
+}
+
 /// One edit of a valid file.
 #[derive(Clone, Debug)]
 enum Edit {
