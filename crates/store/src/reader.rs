@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::engine::{Engine, ReadBackend};
+use crate::engine::{Engine, ReadBackend, guard};
 use crate::error::{Result, StoreError};
 use crate::params::Parameter;
 use crate::schema::{self, EnumMapping};
@@ -39,12 +39,17 @@ impl FileReader {
     pub fn open_with(path: impl AsRef<Path>, engine: Engine) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
         if !path.is_file() {
+            let kind = if path.is_dir() {
+                std::io::ErrorKind::IsADirectory
+            } else {
+                std::io::ErrorKind::NotFound
+            };
             return Err(StoreError::Io {
                 path,
-                source: std::io::Error::from(std::io::ErrorKind::NotFound),
+                source: std::io::Error::from(kind),
             });
         }
-        let inner = engine.open(&path)?;
+        let inner = guard::contain(&path, "/", || engine.open(&path))?;
         Ok(FileReader {
             path,
             engine,
@@ -64,11 +69,44 @@ impl FileReader {
 
     /// Child group and dataset names of the group at `path`.
     pub fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
-        self.inner.children(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.children(&path))
+    }
+
+    /// Runs one engine call on `object`, a panic or engine failure turned into
+    /// [`StoreError::Corrupt`] naming the file.
+    fn guarded<T>(&self, object: &str, f: impl FnOnce(&dyn ReadBackend) -> Result<T>) -> Result<T> {
+        match guard::contain(&self.path, object, || f(self.inner.as_ref())) {
+            Err(e @ StoreError::NotFound { .. }) => Err(self.explain_missing(object, e)),
+            other => other,
+        }
+    }
+
+    /// An object the engine cannot find may be one a damaged file lost: when its group
+    /// cannot be read, or lists it, the file is corrupt rather than the object missing.
+    fn explain_missing(&self, object: &str, missing: StoreError) -> StoreError {
+        let Some((parent, name)) = object.rsplit_once('/') else {
+            return missing;
+        };
+        if name.is_empty() {
+            return missing;
+        }
+        let parent = if parent.is_empty() { "/" } else { parent };
+        match self.guarded(parent, |r| r.children(parent)) {
+            Err(StoreError::NotFound { .. }) => missing,
+            Err(corrupt) => corrupt,
+            Ok((groups, datasets)) if groups.iter().chain(&datasets).any(|c| c == name) => {
+                StoreError::Corrupt {
+                    file: self.path.clone(),
+                    what: format!("`{object}` is listed in `{parent}` but cannot be read"),
+                }
+            }
+            Ok(_) => missing,
+        }
     }
 
     fn walk(&self, path: &str, groups: &mut Vec<String>, datasets: &mut Vec<String>) -> Result<()> {
-        let (gs, ds) = self.inner.children(path)?;
+        let (gs, ds) = self.guarded(path, |r| r.children(path))?;
         let prefix = if path == "/" { "" } else { path };
         for d in ds {
             datasets.push(format!("{prefix}/{d}"));
@@ -99,19 +137,19 @@ impl FileReader {
 
     /// Whether an object (group or dataset) exists at `path`.
     pub fn exists(&self, path: &str) -> bool {
-        canon(path).is_ok_and(|p| self.inner.kind(&p).is_some())
+        canon(path).is_ok_and(|p| matches!(self.guarded(&p, |r| Ok(r.kind(&p))), Ok(Some(_))))
     }
 
     /// All attributes of a group or dataset, sorted by name.
     pub fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>> {
-        self.inner.attrs(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.attrs(&path))
     }
 
     /// One attribute of a group or dataset.
     pub fn attr(&self, path: &str, name: &str) -> Result<AttrValue> {
         let path = canon(path)?;
-        self.inner
-            .attrs(&path)?
+        self.guarded(&path, |r| r.attrs(&path))?
             .into_iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v)
@@ -148,22 +186,25 @@ impl FileReader {
 
     /// Element type and shape of a dataset.
     pub fn info(&self, path: &str) -> Result<DatasetInfo> {
-        self.inner.info(&canon(path)?)
+        let path = canon(path)?;
+        self.guarded(&path, |r| r.info(&path))
     }
 
     /// Read a float dataset with its shape.
     pub fn read_f64(&self, path: &str) -> Result<Array<f64>> {
         let path = canon(path)?;
-        let shape = self.inner.info(&path)?.shape;
-        let data = self.inner.read_f64(&path)?;
+        let (shape, data) =
+            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_f64(&path)?)))?;
+        check_len(&self.path, &path, &shape, data.len())?;
         Ok(Array { shape, data })
     }
 
     /// Read an integer dataset with its shape.
     pub fn read_i64(&self, path: &str) -> Result<Array<i64>> {
         let path = canon(path)?;
-        let shape = self.inner.info(&path)?.shape;
-        let data = self.inner.read_i64(&path)?;
+        let (shape, data) =
+            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_i64(&path)?)))?;
+        check_len(&self.path, &path, &shape, data.len())?;
         Ok(Array { shape, data })
     }
 
@@ -201,6 +242,19 @@ impl FileReader {
             });
         }
         Ok(out)
+    }
+}
+
+/// A dataset read from a damaged file may hold fewer or more values than its shape says.
+fn check_len(file: &Path, object: &str, shape: &[usize], len: usize) -> Result<()> {
+    let expected = shape.iter().try_fold(1usize, |a, &n| a.checked_mul(n));
+    if expected == Some(len) {
+        Ok(())
+    } else {
+        Err(StoreError::Corrupt {
+            file: file.to_path_buf(),
+            what: format!("dataset `{object}` has shape {shape:?} but {len} values were read"),
+        })
     }
 }
 

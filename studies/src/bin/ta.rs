@@ -64,8 +64,11 @@ const ZETA_HAT_MAX: f64 = 1.5;
 /// Relative tolerance of the reduced-system bisection that seeds the brackets.
 const REDUCED_TOL: f64 = 1e-6;
 
-fn main() -> Result<()> {
-    studies::cli::exit_quietly_on_closed_pipe();
+fn main() -> std::process::ExitCode {
+    studies::cli::main(run)
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     anyhow::ensure!(
@@ -99,7 +102,8 @@ fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
             "ta study rotor (baseline with zeta = 0, cq_hat = 0)".to_string(),
         ),
     };
-    p.apply_overrides(&common.set)?;
+    p.apply_overrides(&common.set)
+        .with_context(|| format!("--set, on the parameters of {source}"))?;
     anyhow::ensure!(
         p.cq_hat == 0.0,
         "the ta study is defined without drag: cq_hat must be 0, got {}",
