@@ -80,16 +80,33 @@ fn non_finite_points_are_skipped() {
         "NaN/inf points changed the picture"
     );
     assert!(!a.is_empty() && !b.is_empty());
-    // All-bad data still renders (with the default range).
+}
+
+/// All-bad data renders as no data: the default range `[0, 1]` on both axes and no mark,
+/// the same picture and the same SVG as the panel without its layers.
+#[test]
+fn all_non_finite_data_draws_nothing() {
     let nan = vec![(f64::NAN, f64::NAN); 10];
-    Figure::new(300, 200)
-        .panel(
+    let all_bad = || {
+        Figure::new(300, 200).panel(
             Panel::new()
                 .scatter(Scatter::new(nan.clone()))
-                .line(Line::new(nan)),
+                .line(Line::new(nan.clone())),
         )
-        .to_svg()
-        .unwrap();
+    };
+    let empty = || Figure::new(300, 200).panel(Panel::new());
+    let svg = all_bad().to_svg().unwrap();
+    assert!(svg.starts_with("<svg width=\"300\" height=\"200\""));
+    assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+    assert_eq!(
+        svg,
+        empty().to_svg().unwrap(),
+        "all-NaN layers drew something"
+    );
+    assert!(
+        all_bad().to_png().unwrap() == empty().to_png().unwrap(),
+        "all-NaN layers changed the picture"
+    );
 }
 
 #[test]
