@@ -3,7 +3,7 @@
 //! the closed-form Floquet exponents of the vibrating-table ball's period-one orbit,
 //! with saltation (right) and without (measurably wrong).
 
-use integrator::Settings;
+use integrator::{EventAction, HybridSystem, Integrator, Method, Settings};
 use poincare::problems::{Lorenz, TableBall, VanDerPol};
 use poincare::{
     CloneSettings, LyapunovSettings, NoSaltation, largest_exponent_clone, lyapunov_spectrum,
@@ -147,8 +147,35 @@ fn table_ball_floquet_exponents_with_and_without_saltation() {
     assert_eq!(e.mismatched, 0);
 }
 
+/// Van der Pol with an accumulator of its divergence: `z' = tr(df/dx) = mu (1 - x^2)`.
+struct VanDerPolDivergence(VanDerPol);
+
+impl HybridSystem for VanDerPolDivergence {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, &x[..2], &mut dx[..2]);
+        dx[2] = self.0.mu * (1.0 - x[0] * x[0]);
+    }
+    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
+        EventAction::Continue
+    }
+}
+
 /// A limit cycle: the flow exponent is zero, the other is its Floquet exponent
-/// (negative); the sum is the mean of the divergence `mu (1 - x^2)` over the cycle.
+/// (negative); the sum is the mean of the divergence `mu (1 - x^2)` over the averaging
+/// window `[100, 2100]` (Liouville: `det Phi = exp(int tr J)`, and the QR steps keep
+/// `prod |R_ii| = |det Phi|`).
+///
+/// The oracle is that integral, accumulated along an independent run of the flow (no
+/// tangent vectors, no QR) with the same tolerances (`rtol 1e-10`, `atol 1e-12`). Both
+/// sides carry the integration error only: the accumulator's relative `1e-10` on
+/// `|int div| ~ 2200`, and `ln det Phi`'s relative `1e-10` per interval summed over 2000
+/// intervals, each `2e-7` absolute, `1e-10` once divided by the window's length; the two
+/// runs' phase difference along the cycle (their step sequences differ) enters at the
+/// same order. `1e-8` allows a hundred times that, while one interval's `ln |R_ii|`
+/// dropped or a wrong Jacobian entry moves the sum by `1e-3` or more.
 #[test]
 fn van_der_pol_limit_cycle() {
     let s = LyapunovSettings {
@@ -157,12 +184,38 @@ fn van_der_pol_limit_cycle() {
         t_renorm: 1.0,
         ..Default::default()
     };
-    let r = lyapunov_spectrum(VanDerPol { mu: 1.0 }, 0.0, &[2.0, 0.0], &s).unwrap();
+    let vdp = VanDerPol { mu: 1.0 };
+    let r = lyapunov_spectrum(vdp, 0.0, &[2.0, 0.0], &s).unwrap();
     println!("Van der Pol: {:?} +- {:?}", r.exponents, r.std_error);
     assert_eq!(r.flow_index, Some(0));
     assert!(r.exponents[0].abs() < 2e-3);
     let (_, lt) = r.largest_transverse();
     assert!(lt < -0.5, "transverse exponent {lt}");
+
+    let (t_a, t_b) = (s.t_transient, s.t_transient + r.averaging_time);
+    assert_eq!((t_a, t_b), (100.0, 2100.0));
+    let mut it = Integrator::new(
+        VanDerPolDivergence(vdp),
+        Method::Dop853,
+        Settings::with_tolerances(1e-10, 1e-12),
+        0.0,
+        &[2.0, 0.0, 0.0],
+    )
+    .unwrap();
+    it.integrate(t_a, &mut ()).unwrap();
+    let z_a = it.state()[2];
+    it.integrate(t_b, &mut ()).unwrap();
+    let mean_div = (it.state()[2] - z_a) / (t_b - t_a);
+    println!(
+        "Van der Pol: sum of exponents {:.12}, mean divergence {mean_div:.12}, difference {:.1e}",
+        r.sum(),
+        r.sum() - mean_div
+    );
+    assert!(
+        (r.sum() - mean_div).abs() < 1e-8,
+        "sum {} vs mean divergence {mean_div}",
+        r.sum()
+    );
 }
 
 #[test]
