@@ -1,6 +1,7 @@
 //! The baseline rotor through the event-driven integrator: energy balance, saltation
-//! against finite differences of the flow, the stalls that stop other integrators, and
-//! agreement between methods and thread counts.
+//! against finite differences of the flow, the stalls that stop other integrators,
+//! agreement between methods, and a parallel sweep's results in index order whatever
+//! order its points complete in.
 
 use integrator::{Integrator, Method, Settings, Variational};
 use model::state::{DPHI, PHI};
@@ -109,40 +110,87 @@ fn first_impact_agrees_between_dp5_and_dop853() {
     );
 }
 
-/// Runs inside rayon pools of 1 and 2 threads give bit-identical logs.
+/// The payload of one sweep point: the state after `tau = 60` from rest at torque ratio
+/// `r`, then the onset count.
+fn sweep_point(r: f64) -> Vec<f64> {
+    let p = params(&[&format!("torque_ratio={r}")]);
+    let mut it =
+        rotor_integrator(&p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
+    let mut log = ContactLog::default();
+    it.integrate(60.0, &mut log).unwrap();
+    let mut v = it.state().to_vec();
+    v.push(log.count(EventKind::Onset) as f64);
+    v
+}
+
+/// `studies::sweep::run` gathers its points as they complete, from every thread of the
+/// pool, and must return them in index order: the basis of "the same datasets for any
+/// thread count". Here point 0 is held back until every other point has completed, so
+/// the points arrive in an order other than the index order (checked), and the payloads
+/// returned must be those of the same points evaluated one after another on this thread,
+/// bit for bit. (With one thread the order cannot be forced; the test then needs a pool
+/// of at least two, which it sets up when it is the first to use the global pool.)
 #[test]
-fn identical_output_for_any_thread_count() {
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            use rayon::prelude::*;
-            [5.0, 14.45, 20.0]
-                .par_iter()
-                .map(|r| {
-                    let p = params(&[&format!("torque_ratio={r}")]);
-                    let mut it = rotor_integrator(
-                        &p,
-                        Method::Dop853,
-                        Settings::with_tolerances(1e-10, 1e-12),
-                    )
-                    .unwrap();
-                    let mut log = ContactLog::default();
-                    it.integrate(300.0, &mut log).unwrap();
-                    (log, it.state().to_vec())
-                })
-                .collect::<Vec<_>>()
-        })
+fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_order() {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::time::{Duration, Instant};
+
+    // sweep::run evaluates on the global pool.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build_global();
+    assert!(
+        rayon::current_num_threads() >= 2,
+        "the global pool has {} thread(s)",
+        rayon::current_num_threads()
+    );
+    let torques = [5.0, 14.45, 20.0, 3.0, 8.0, 26.0];
+    let n = torques.len();
+    let expected: Vec<Vec<f64>> = torques.iter().map(|&r| sweep_point(r)).collect();
+    let width = expected[0].len();
+
+    let dir = std::env::temp_dir().join(format!("sweep-order-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = studies::sweep::SweepSpec {
+        journal: dir.join("out.h5.journal"),
+        fingerprint: studies::sweep::fingerprint("sweep order test"),
+        row_width: width,
+        label: "order".into(),
+        fresh: true,
+        stop_after: None,
+        progress: false,
     };
-    let one = run(1);
-    let two = run(2);
-    for (a, b) in one.iter().zip(&two) {
-        assert_eq!(a.0, b.0);
+    let done = AtomicUsize::new(0);
+    let order = Mutex::new(Vec::new());
+    let got = studies::sweep::run(&spec, n, |i| {
+        if i == 0 {
+            let start = Instant::now();
+            while done.load(Ordering::SeqCst) < n - 1 && start.elapsed() < Duration::from_secs(120)
+            {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+        }
+        let v = sweep_point(torques[i]);
+        order.lock().unwrap().push(i);
+        done.fetch_add(1, Ordering::SeqCst);
+        v
+    })
+    .unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let order = order.into_inner().unwrap();
+    assert_eq!(
+        order.last(),
+        Some(&0),
+        "point 0 should complete last: {order:?}"
+    );
+    assert_eq!(got.len(), n);
+    for (i, (a, b)) in expected.iter().zip(&got).enumerate() {
         assert_eq!(
-            a.1.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            b.1.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            b.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "point {i} (T/Ta = {}), completion order {order:?}",
+            torques[i]
         );
     }
 }
