@@ -1,6 +1,8 @@
 //! Oracles of the `ta` study: the paper's `Ta = 1.3 kappa^(4/3)` (Eq. 7), its `kappa -> 0`
 //! limit, the effect of damping and the collapse on `zeta_hat = zeta kappa^(-2/3)`.
 
+mod common;
+
 use studies::ta::{
     Bisection, Criterion, Threshold, Verdict, find_threshold, reduced_threshold, zeta_from_hat,
 };
@@ -59,17 +61,18 @@ fn damping_lowers_the_threshold_and_collapses_on_zeta_hat() {
     }
 }
 
+/// One case from the workspace root, as a user runs it: the coefficient of Eq. 7 at
+/// `kappa = 0.01`, `zeta = 0`, printed and in the file, which also holds the parameters
+/// it ran with.
 #[test]
 fn single_case_mode_writes_the_attributes() {
-    let dir = std::env::temp_dir().join(format!("ta-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("single.h5");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ta"))
-        .args(["--set", "kappa=0.01", "--set", "zeta=0", "--out"])
-        .arg(&out)
-        .output()
-        .expect("running the ta binary");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("single.h5");
+    let o = common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_ta"))
+            .args(["--set", "kappa=0.01", "--set", "zeta=0", "--out"])
+            .arg(&out),
+    );
     let stdout = String::from_utf8_lossy(&o.stdout);
     let last = stdout.lines().last().unwrap_or("");
     let x: f64 = last
@@ -85,16 +88,44 @@ fn single_case_mode_writes_the_attributes() {
         (c - x).abs() < 1e-5 && (c - 1.3 * r).abs() < 1e-12,
         "{c} {r}"
     );
-    std::fs::remove_dir_all(&dir).ok();
+    // The parameters it ran with: the study's own rotor (Eq. 7 is for zeta = cq = 0,
+    // whatever data/params holds), with the two overrides.
+    let params = f.parameters("/parameters/model").unwrap();
+    let get = |key: &str| {
+        params
+            .iter()
+            .find(|p| p.key == key)
+            .unwrap_or_else(|| panic!("no parameter {key}"))
+            .value
+            .clone()
+    };
+    let source = get("params_source");
+    assert!(
+        source
+            .as_str()
+            .is_some_and(|s| s.starts_with("ta study rotor")),
+        "{source:?}"
+    );
+    assert_eq!(get("kappa").as_f64(), Some(0.01));
+    assert_eq!(get("zeta").as_f64(), Some(0.0));
+    assert_eq!(get("cq_hat").as_f64(), Some(0.0));
 }
 
+/// A bad value is named with why, the run fails and nothing is written.
 #[test]
 fn bad_values_are_named() {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ta"))
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ta-bad.h5");
+    let o = common::study(env!("CARGO_BIN_EXE_ta"))
         .args(["--set", "kappa=-1", "--out"])
-        .arg(std::env::temp_dir().join("ta-bad.h5"))
+        .arg(&out)
         .output()
         .unwrap();
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("kappa"));
+    let err = common::text(&o);
+    assert!(
+        err.contains("kappa = -1: must be a finite number in (0, 1)"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing may be written");
 }
