@@ -14,6 +14,8 @@ use integrator::{
 use model::{Params, RotorSystem};
 use studies::regime::{RegimeSettings, Transient, analyse, end_of_transient};
 
+mod common;
+
 fn params(r: f64) -> Params {
     let mut p = Params::baseline();
     p.apply_overrides(&[format!("torque_ratio={r}")])
@@ -234,9 +236,15 @@ fn contraction(ratio: f64) -> (f64, f64, f64, u64, usize) {
 }
 
 /// Baseline, `T/Ta = 2`: a chaotic impacting regime with compliant impacts only (no
-/// stick phase in the steady part). With stick phases (`T/Ta = 3`, printed, not
-/// asserted) one direction collapses onto the sliding surface, `det S = 0` in exact
-/// arithmetic, and both sides are rounding-dominated.
+/// stick phase in the steady part): the identity holds within 1 %.
+///
+/// With stick phases (`T/Ta = 3`) the identity degenerates, and what is asserted is the
+/// degeneration: at a stick one direction collapses onto the sliding surface, so
+/// `det S = 0` exactly (the sliding velocity's rate vanishes in the stick mode, `ln |det
+/// S| = -inf`), and the spectrum, computed in floating point, keeps that direction only
+/// at rounding level: its sum is finite but far below the smooth part (the divergence,
+/// about `-0.1`), each stick costing that exponent about `ln(1e-16) ~ -37` before
+/// rounding rebuilds it; at least one unit below the divergence is asserted.
 #[test]
 fn exponent_sum_equals_mean_contraction() {
     let (sum, div, salt, events, sticks) = contraction(2.0);
@@ -247,50 +255,141 @@ fn exponent_sum_equals_mean_contraction() {
         "sum {sum} vs contraction {}",
         div + salt
     );
-    let _ = contraction(3.0);
+    let (sum, div, salt, _, sticks) = contraction(3.0);
+    assert!(sticks > 10, "T/Ta = 3 should stick: {sticks} stick events");
+    assert_eq!(
+        salt,
+        f64::NEG_INFINITY,
+        "det S at a stick must be exactly 0"
+    );
+    assert!(
+        sum.is_finite() && sum < div - 1.0,
+        "with {sticks} sticks the sum of exponents {sum} should lie far below the divergence {div}"
+    );
+}
+
+/// One run of the `lyapunov` binary from the workspace root, on the baseline parameters
+/// (whose regimes the tests above establish), with `args`; the file it wrote.
+fn lyapunov_binary(dir: &std::path::Path, name: &str, args: &[&str]) -> store::FileReader {
+    let out = dir.join(name);
+    common::run_ok(
+        common::study(env!("CARGO_BIN_EXE_lyapunov"))
+            .args(["--params", "data/params/baseline.toml"])
+            .args(args)
+            .arg("--out")
+            .arg(&out),
+    );
+    store::FileReader::open(&out).expect("opens")
 }
 
 /// The `lyapunov` binary writes the contract names (`/lyapunov/spectrum`,
-/// `/lyapunov/clone_max`, `/lyapunov/history`, `/zero_one_k`, root `regime`).
+/// `/lyapunov/clone_max`, `/lyapunov/history`, `/zero_one_k`, `/section/points`,
+/// `/period`, root `regime`), and its regime label is the one the physics gives, checked
+/// by criteria independent of the classifier:
+///
+/// * baseline `T/Ta = 3` (the rubbing chaotic regime of `chaotic_spectrum_and_clone_agree`):
+///   `chaotic`, with a largest exponent more than three standard errors above 0, the
+///   clone (no Jacobian, no saltation) agreeing with it within their errors, the 0-1 test's
+///   `K > 0.8` and no period on the section;
+/// * baseline `T/Ta = 10` after a transient of 2500 (the contact-free whirl of
+///   `circular_whirl_has_zero_flow_exponent`): `periodic(1)`, with no event, every section
+///   point the closed-form whirl's state ([`studies::curves::whirl_at`]) within `1e-6` (the
+///   free vibration left by the last impact near `tau = 880` decays as
+///   `exp(-zeta (tau - 880))`, `e^-16 ~ 1e-7` times an amplitude below `R0 = 4.47` by
+///   `tau = 2500`), a flow exponent 0 and the others negative.
 #[test]
-fn lyapunov_binary_writes_the_contract() {
+fn lyapunov_binary_writes_the_contract_and_the_physical_regime() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let out = dir.path().join("l.h5");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_lyapunov"))
-        .args([
+    let r = lyapunov_binary(
+        dir.path(),
+        "chaotic.h5",
+        &[
             "--set",
             "torque_ratio=3",
             "--t-total",
             "800",
             "--t-align",
             "50",
-            "--out",
-        ])
-        .arg(&out)
-        .status()
-        .expect("lyapunov runs");
-    assert!(st.success());
-    let r = store::FileReader::open(&out).expect("opens");
+        ],
+    );
     let sp = r.read_f64("/lyapunov/spectrum").expect("spectrum");
     assert_eq!(sp.shape, vec![6]);
-    assert_eq!(
-        r.read_f64("/lyapunov/clone_max").expect("clone").shape,
-        vec![1]
-    );
+    let se = r.read_f64("/lyapunov/std_error").expect("std_error").data;
+    let clone = r.read_f64("/lyapunov/clone_max").expect("clone");
+    assert_eq!(clone.shape, vec![1]);
+    let clone_se = r
+        .attr_f64("/lyapunov/clone_max", "std_error")
+        .expect("clone error");
     let h = r.read_f64("/lyapunov/history").expect("history");
     assert_eq!(h.shape[1], 7);
-    assert_eq!(r.read_f64("/zero_one_k").expect("K").shape, vec![1]);
+    let k = r.read_f64("/zero_one_k").expect("K");
+    assert_eq!(k.shape, vec![1]);
+    let period = r.read_i64("/period").expect("period").data[0];
     let regime = r.attr_str("/", "regime").expect("regime");
+    let (l1, c1, k) = (sp.data[0], clone.data[0], k.data[0]);
     println!(
-        "lyapunov binary at T/Ta = 3: regime {regime}, spectrum {:?}",
+        "lyapunov binary at T/Ta = 3: regime {regime}, spectrum {:?} +- {se:?}, clone {c1} +- {clone_se}, K {k}, period {period}",
         sp.data
     );
     assert!(
-        regime == "chaotic"
-            || regime == "quasi-periodic"
-            || regime == "undetermined"
-            || regime.starts_with("periodic(")
+        l1 > 3.0 * se[0] && l1 > 0.01,
+        "lambda_1 = {l1} +- {} is not positive",
+        se[0]
     );
+    assert!(
+        (l1 - c1).abs() <= 3.0 * (se[0] + clone_se),
+        "spectrum {l1} +- {} and clone {c1} +- {clone_se} disagree",
+        se[0]
+    );
+    assert!(k > 0.8, "0-1 test K = {k}");
+    assert_eq!(period, 0, "a chaotic run has no period on the section");
+    assert_eq!(regime, "chaotic");
+
+    let r = lyapunov_binary(
+        dir.path(),
+        "whirl.h5",
+        &[
+            "--set",
+            "torque_ratio=10",
+            "--transient",
+            "2500",
+            "--t-total",
+            "1000",
+            "--t-align",
+            "500",
+        ],
+    );
+    let sp = r.read_f64("/lyapunov/spectrum").expect("spectrum").data;
+    let flow = r.attr_i64("/lyapunov", "flow_index").expect("flow index");
+    let events = r.attr_i64("/lyapunov", "events").expect("events");
+    let pts = r.read_f64("/section/points").expect("section points");
+    let regime = r.attr_str("/", "regime").expect("regime");
+    let mut p = Params::baseline();
+    p.torque_ratio = 10.0;
+    let whirl = studies::curves::whirl_at(&p, 10.0).expect("a whirl clear of the pins");
+    let off = pts
+        .data
+        .chunks(7)
+        .flat_map(|row| [0, 1, 2, 3, 5].map(|j| (row[1 + j] - whirl[j]).abs()))
+        .fold(0.0, f64::max);
+    println!(
+        "lyapunov binary at T/Ta = 10: regime {regime}, events {events}, spectrum {sp:?} (flow {flow}), {} section points at most {off:.1e} from the closed-form whirl {whirl:?}",
+        pts.shape[0]
+    );
+    assert_eq!(events, 0, "the whirl is contact-free");
+    assert!(pts.shape[0] > 100, "{} section points", pts.shape[0]);
+    assert!(
+        off < 1e-6,
+        "section points {off:e} from the closed-form whirl"
+    );
+    let flow = usize::try_from(flow).expect("a flow direction");
+    assert!(sp[flow].abs() < 1e-3, "flow exponent {}", sp[flow]);
+    for (i, e) in sp.iter().enumerate() {
+        if i != flow {
+            assert!(*e < -1e-3, "exponent {i} = {e} is not negative");
+        }
+    }
+    assert_eq!(regime, "periodic(1)");
 }
 
 /// Baseline, `T/Ta = 4.5`: over one long run the clone postpones renormalisations, its
