@@ -616,6 +616,7 @@ pub fn write(
     w.set_attr("/", "contact_first_torque_ratio", a)?;
     w.set_attr("/", "contact_last_torque_ratio", b)?;
     w.set_attr("/", "enlargements", zoom.describe())?;
+    w.set_attr("/", PLATFORM_ATTR, platform())?;
     let cr = &c.criteria;
     w.set_attr(
         "/",
@@ -725,35 +726,129 @@ pub fn read(path: &Path) -> Result<Sweep> {
     Ok(Sweep { lo, hi, points })
 }
 
-/// Tolerances of [`compare`]: what counts as the same steady regime.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tolerances {
-    /// Relative tolerance on the mean speed.
-    pub speed_rel: f64,
-    /// Impact counts agree within `max(count_abs, count_rel * max(n))`.
-    pub count_abs: usize,
-    /// See `count_abs`.
-    pub count_rel: f64,
-    /// Relative tolerance on the largest radius and the largest peak force.
-    pub size_rel: f64,
+/// Root attribute naming the platform a file was computed on ([`platform`]).
+pub const PLATFORM_ATTR: &str = "platform";
+
+/// What the bits of a sweep depend on beside its inputs and the program: the target
+/// (architecture, OS, C library), the C library's version (its `libm` computes the
+/// `sin`, `cos`, `exp`, `ln`, `pow` of every step) and, on x86-64, whether the CPU has the
+/// FMA and AVX2 units (glibc picks other implementations of those functions on CPUs
+/// without them). Two files with the same inputs and the same platform hold the same bits:
+/// the program itself is compiled without fast-math, so its floating-point operations are
+/// neither reordered nor fused (that is why the toolchain's version is not part of this).
+///
+/// Example: `x86_64-linux-gnu, glibc 2.36, fma avx2`.
+pub fn platform() -> String {
+    let libc = std::process::Command::new("getconf")
+        .arg("GNU_LIBC_VERSION")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "libc unknown".into());
+    let env = if cfg!(target_env = "gnu") {
+        "gnu"
+    } else if cfg!(target_env = "musl") {
+        "musl"
+    } else if cfg!(target_env = "msvc") {
+        "msvc"
+    } else {
+        "other"
+    };
+    #[cfg(target_arch = "x86_64")]
+    let features = {
+        let mut f = Vec::new();
+        if std::arch::is_x86_feature_detected!("fma") {
+            f.push("fma");
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            f.push("avx2");
+        }
+        if f.is_empty() {
+            "no fma".to_string()
+        } else {
+            f.join(" ")
+        }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let features = String::from("-");
+    format!(
+        "{}-{}-{env}, {libc}, {features}",
+        std::env::consts::ARCH,
+        std::env::consts::OS
+    )
 }
 
-impl Default for Tolerances {
-    /// The settle criterion's own notion of "the same regime": speed 2e-3, impact count
-    /// max(3, 25 %), sizes 5 % (radius) and 25 % (largest peak force, which the
-    /// chaotic runs scatter).
-    fn default() -> Self {
+/// Tolerances of [`compare_across_machines`], derived from the integrator's relative
+/// tolerance `rtol` of the sweep.
+///
+/// Across machines the runs differ by rounding: a C library's `libm` may return another
+/// last bit. Each run is then an integration of its own, within the error control of
+/// the same `rtol` (and `atol = rtol / 100`); how far two of them end apart depends on
+/// the dynamics:
+///
+/// * A run that never touches the bearing (`touched = 0`: the smooth run-up to a whirl
+///   that clears the pins) is smooth throughout and attracted to its whirl: the two runs
+///   differ by at most their two global errors. The step controller keeps each step's
+///   local error below `rtol |x|`, and an error along the neutral direction (the rotor
+///   angle) adds up over the steps of a window, about `10^3` of them (`W = 100`, steps of
+///   about `0.1`). So the mean speed, the settle time's window and the recorded length
+///   agree to `smooth * rtol` with `smooth = 10^3`; the largest radii, maxima of samples
+///   at step ends and dense-output quarter points, also move with the sample times when a
+///   step decision flips (the samples sit where the steps fall), which allows
+///   `sampled * rtol` with `sampled = 10^4`. Measured with rounding-size changes of the
+///   inputs (`zeta` by one ulp: at most `1e-10`; `atol` by `1e-7` relative, which moves
+///   every step: `3.4e-6` on the largest radius of the whole run, `2e-14` on the speed).
+///   The status, the impact count (0) and the `touched` flag are exact.
+/// * A run that touched: impacts with friction and stick make its motion sensitive to
+///   rounding (the chaotic runs) and a rounding-size change can land it on another
+///   attractor (the same `zeta` change moves the mean speed of 14 of the 72 runs that
+///   touch by more than 10 %, 22 by more than `1e-3`, and the status of 13; no run's
+///   `touched` flag, in that test or the `atol` one). Such runs are not
+///   compared value by value; what is compared is what a change of the rounding cannot
+///   move: that the run touched (the first contact comes at the end of the smooth
+///   run-up, as for the runs above), that it did not fail, and the bounds every run
+///   obeys: its steady impacts (peak force finite and positive, force peak no later
+///   than the end of its recorded steady part, a contact index of the bearing) and its
+///   radii (the steady part's largest radius at most the whole run's).
+///
+/// The grid is exact (the same arithmetic on the same inputs), and so are the datasets
+/// derived from the runs, checked in the new file by [`compare_files`]:
+/// `/impacts/offsets` the running sum of `/sweep/impact_count`, `/impacts/torque_ratio`
+/// each impact's grid value. The regime datasets of `--regimes`, when present, are
+/// compared by their layout only (their indicators are those of the chaotic runs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// The integrator's relative tolerance of the sweep's runs.
+    pub rtol: f64,
+    /// Smooth runs' mean speed agrees to `smooth * rtol` (relative).
+    pub smooth: f64,
+    /// Smooth runs' largest radii agree to `sampled * rtol` (relative).
+    pub sampled: f64,
+}
+
+impl Tolerances {
+    /// The tolerances of a sweep run with relative tolerance `rtol`.
+    pub fn for_rtol(rtol: f64) -> Self {
         Tolerances {
-            speed_rel: 2e-3,
-            count_abs: 3,
-            count_rel: 0.25,
-            size_rel: 0.05,
+            rtol,
+            smooth: 1e3,
+            sampled: 1e4,
         }
     }
 }
 
-/// Compare a sweep with a reference; every difference beyond tolerance is one line.
-pub fn compare(reference: &Sweep, new: &Sweep, tol: &Tolerances) -> Vec<String> {
+impl Default for Tolerances {
+    /// For [`DEFAULT_RTOL`].
+    fn default() -> Self {
+        Tolerances::for_rtol(DEFAULT_RTOL)
+    }
+}
+
+/// Compare a sweep with a reference computed on another machine, within `tol` (what is
+/// compared, and why, is documented on [`Tolerances`]); every difference is one line.
+pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances) -> Vec<String> {
     let mut out = Vec::new();
     if reference.points.len() != new.points.len() {
         out.push(format!(
@@ -763,44 +858,191 @@ pub fn compare(reference: &Sweep, new: &Sweep, tol: &Tolerances) -> Vec<String> 
         ));
         return out;
     }
-    let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+    let rel = |a: f64, b: f64| {
+        if a == b {
+            0.0
+        } else {
+            (a - b).abs() / a.abs().max(b.abs())
+        }
+    };
     for (a, b) in reference.points.iter().zip(&new.points) {
         let at = format!("T/Ta = {:.4}", a.r);
-        if a.r != b.r {
+        if a.r.to_bits() != b.r.to_bits() {
             out.push(format!("{at}: grid value differs ({} now)", b.r));
             continue;
         }
-        if a.status != b.status {
+        if a.touched != b.touched {
+            out.push(format!(
+                "{at}: touched the bearing {} in the reference, {} now",
+                a.touched, b.touched
+            ));
+            continue;
+        }
+        if (a.status == Status::Failed) != (b.status == Status::Failed) {
             out.push(format!(
                 "{at}: status {:?} in the reference, {:?} now",
                 a.status, b.status
             ));
+            continue;
         }
-        if rel(a.mean_speed, b.mean_speed) > tol.speed_rel {
+        if !a.touched {
+            if a.status != b.status
+                || a.settle_time != b.settle_time
+                || a.duration != b.duration
+                || !b.impacts.is_empty()
+            {
+                out.push(format!(
+                    "{at}: smooth run: status {:?}, settled at {}, recorded {}, {} impacts in the reference; {:?}, {}, {}, {} now",
+                    a.status,
+                    a.settle_time,
+                    a.duration,
+                    a.impacts.len(),
+                    b.status,
+                    b.settle_time,
+                    b.duration,
+                    b.impacts.len()
+                ));
+            }
+            if !(rel(a.mean_speed, b.mean_speed) <= tol.smooth * tol.rtol) {
+                out.push(format!(
+                    "{at}: smooth run: mean speed {:e} in the reference, {:e} now (relative {:.1e} > {:.0e})",
+                    a.mean_speed,
+                    b.mean_speed,
+                    rel(a.mean_speed, b.mean_speed),
+                    tol.smooth * tol.rtol
+                ));
+            }
+            for (name, x, y) in [
+                ("largest radius", a.max_radius, b.max_radius),
+                (
+                    "largest radius of the run",
+                    a.max_radius_overall,
+                    b.max_radius_overall,
+                ),
+            ] {
+                if !(rel(x, y) <= tol.sampled * tol.rtol) {
+                    out.push(format!(
+                        "{at}: smooth run: {name} {x:e} in the reference, {y:e} now (relative {:.1e} > {:.0e})",
+                        rel(x, y),
+                        tol.sampled * tol.rtol
+                    ));
+                }
+            }
+            continue;
+        }
+        if b.status == Status::Failed {
+            continue;
+        }
+        if !(b.max_radius <= b.max_radius_overall && b.mean_speed.is_finite()) {
             out.push(format!(
-                "{at}: mean speed {:.6} in the reference, {:.6} now",
-                a.mean_speed, b.mean_speed
+                "{at}: largest radius {} of the steady part above the run's {}, or mean speed {}",
+                b.max_radius, b.max_radius_overall, b.mean_speed
             ));
         }
-        let (na, nb) = (a.impacts.len(), b.impacts.len());
-        if na.abs_diff(nb) as f64 > (tol.count_abs as f64).max(tol.count_rel * na.max(nb) as f64) {
+        // An impact is recorded when its contact interval ends in the steady part; its
+        // force peak may come before the part starts.
+        let (t0, t1) = (b.settle_time, b.settle_time + b.duration);
+        if let Some(i) = b.impacts.iter().find(|i| {
+            !(i.force.is_finite() && i.force > 0.0)
+                || !(i.time >= 0.0 && i.time <= t1)
+                || i.contact < -1
+                || !(i.u.is_finite() && i.v.is_finite())
+        }) {
             out.push(format!(
-                "{at}: {na} steady impacts in the reference, {nb} now"
-            ));
-        }
-        if rel(a.max_radius, b.max_radius) > tol.size_rel {
-            out.push(format!(
-                "{at}: largest radius {:.4} in the reference, {:.4} now",
-                a.max_radius, b.max_radius
-            ));
-        }
-        let fa = a.impacts.iter().map(|i| i.force).fold(0.0, f64::max);
-        let fb = b.impacts.iter().map(|i| i.force).fold(0.0, f64::max);
-        if (fa > 0.0 || fb > 0.0) && rel(fa, fb) > 5.0 * tol.size_rel {
-            out.push(format!(
-                "{at}: largest peak force {fa:.2} in the reference, {fb:.2} now"
+                "{at}: impact out of bounds: force {} at tau = {} (steady part [{t0}, {t1}]), contact {}, at ({}, {})",
+                i.force, i.time, i.contact, i.u, i.v
             ));
         }
     }
     out
+}
+
+/// How [`compare_files`] compared two fig3 files.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Comparison {
+    /// Both files were made on the same platform: every dataset bit for bit.
+    Bits,
+    /// The platforms differ (or the reference does not say): [`compare_across_machines`].
+    AcrossMachines {
+        /// The reference's platform (`"unknown"` if not recorded).
+        reference: String,
+        /// The new file's.
+        new: String,
+    },
+}
+
+/// Compare the fig3 file `new` with the `reference` file: the same datasets (paths,
+/// types, shapes) in both, then, when both were made on the same [`platform`], every
+/// dataset bit for bit; otherwise every run within `tol` ([`compare_across_machines`]).
+/// Returns how it compared and every difference, one line each.
+pub fn compare_files(
+    reference: &Path,
+    new: &Path,
+    tol: &Tolerances,
+) -> Result<(Comparison, Vec<String>)> {
+    let open =
+        |p: &Path| store::FileReader::open(p).with_context(|| format!("opening {}", p.display()));
+    let (ra, rb) = (open(reference)?, open(new)?);
+    let pf = |r: &store::FileReader| {
+        r.attr_str("/", PLATFORM_ATTR)
+            .unwrap_or_else(|_| "unknown".into())
+    };
+    let (pa, pb) = (pf(&ra), pf(&rb));
+    let mut out = Vec::new();
+    let (la, lb) = (ra.datasets()?, rb.datasets()?);
+    for d in la.iter().filter(|d| !lb.contains(d)) {
+        out.push(format!("{d}: only in the reference"));
+    }
+    for d in lb.iter().filter(|d| !la.contains(d)) {
+        out.push(format!("{d}: not in the reference"));
+    }
+    if pa == pb && pa != "unknown" {
+        out.extend(
+            ra.compare_datasets(&rb, store::compare::Agreement::Bits)?
+                .iter()
+                .filter(|c| c.difference.is_some())
+                .map(store::compare::DatasetComparison::describe),
+        );
+        return Ok((Comparison::Bits, out));
+    }
+    for d in la.iter().filter(|d| lb.contains(d)) {
+        let (ia, ib) = (ra.info(d)?, rb.info(d)?);
+        if ia.dtype != ib.dtype || ia.shape.len() != ib.shape.len() {
+            out.push(format!("{d}: {ia:?} in the reference, {ib:?} now"));
+        }
+    }
+    let (b, i) = (
+        |n: &str| rb.read_f64(n).map(|a| a.data),
+        |n: &str| rb.read_i64(n).map(|a| a.data),
+    );
+    let (grid, counts, offsets, at) = (
+        b("/sweep/torque_ratio")?,
+        i("/sweep/impact_count")?,
+        i("/impacts/offsets")?,
+        b("/impacts/torque_ratio")?,
+    );
+    let mut sum = 0;
+    let mut consistent = offsets.len() == counts.len() + 1 && offsets.first() == Some(&0);
+    for (k, c) in counts.iter().enumerate() {
+        sum += c;
+        let from = offsets.get(k).copied().unwrap_or(sum);
+        consistent &= offsets.get(k + 1) == Some(&sum)
+            && (from..sum).all(|m| {
+                at.get(m as usize)
+                    .is_some_and(|r| r.to_bits() == grid[k].to_bits())
+            });
+    }
+    if !consistent || at.len() as i64 != sum {
+        out.push(
+            "/impacts/offsets, /impacts/torque_ratio: not the running sum of /sweep/impact_count and the runs' grid values".into(),
+        );
+    }
+    out.extend(compare_across_machines(&read(reference)?, &read(new)?, tol));
+    Ok((
+        Comparison::AcrossMachines {
+            reference: pa,
+            new: pb,
+        },
+        out,
+    ))
 }

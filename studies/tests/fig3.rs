@@ -124,56 +124,115 @@ fn bad_parameters_are_named_and_nothing_is_written() {
     );
 }
 
-/// CI's reproducibility check: `fig3 --quick` against the committed reference, within
-/// the tolerances of `fig3::Tolerances::default()` (run status exact, mean speed 2e-3
-/// relative, steady impact count within max(3, 25 %), largest radius 5 %, largest peak
-/// force 25 %).
-#[test]
-fn quick_sweep_reproduces_the_committed_reference() {
-    let dir = tempfile::tempdir().unwrap();
-    let new = dir.path().join("fig3-quick.h5");
+/// `fig3 --quick` on the baseline into `out`, with `extra` options.
+fn quick_sweep(out: &Path, extra: &[&str]) {
     run_ok(
         fig3_bin()
             .args([
                 "--quick",
                 "--no-plot",
+                "--no-progress",
                 "--params",
                 "data/params/baseline.toml",
-                "--out",
             ])
-            .arg(&new),
+            .args(extra)
+            .arg("--out")
+            .arg(out),
     );
-    let reference = workspace_root().join("data/reference/fig3-quick.h5");
-    let a = fig3::read(&reference).expect("reference readable");
-    let b = fig3::read(&new).expect("new file readable");
-    let diffs = fig3::compare(&a, &b, &fig3::Tolerances::default());
+}
+
+fn reference() -> std::path::PathBuf {
+    workspace_root().join("data/reference/fig3-quick.h5")
+}
+
+/// CI's reproducibility check: `fig3 --quick` against the committed reference, every
+/// dataset. On the platform the reference was made on (`fig3::platform`: architecture,
+/// C library and its version, FMA/AVX2) bit for bit; on another, within the tolerances
+/// of `fig3::Tolerances` (derived from the sweep's `rtol`, stated there). Either way the
+/// new file also passes the cross-machine comparison, and the check says which it made.
+#[test]
+fn quick_sweep_reproduces_the_committed_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let new = dir.path().join("fig3-quick.h5");
+    quick_sweep(&new, &[]);
+    let tol = fig3::Tolerances::default();
+    let (how, diffs) = fig3::compare_files(&reference(), &new, &tol).expect("files readable");
+    println!("compared with the reference: {how:?}");
     assert!(
         diffs.is_empty(),
-        "fig3 --quick differs from data/reference/fig3-quick.h5 in {} place(s):\n  {}\n\
+        "fig3 --quick differs from data/reference/fig3-quick.h5 ({how:?}) in {} place(s):\n  {}\n\
          If the change is intended, regenerate the reference:\n  \
          cargo run --release -p studies --bin fig3 -- --quick --no-plot --params data/params/baseline.toml --out data/reference/fig3-quick.h5",
         diffs.len(),
         diffs.join("\n  ")
     );
+    let r = FileReader::open(&new).unwrap();
+    assert_eq!(r.datasets().unwrap().len(), 15, "{:?}", r.datasets());
+    assert_eq!(
+        r.attr_str("/", fig3::PLATFORM_ATTR).unwrap(),
+        fig3::platform()
+    );
+    let (a, b) = (fig3::read(&reference()).unwrap(), fig3::read(&new).unwrap());
+    let across = fig3::compare_across_machines(&a, &b, &tol);
+    assert!(across.is_empty(), "{across:?}");
 }
 
-/// The comparison itself reports a changed run readably.
+/// The cross-machine comparison against a stand-in for another machine: the same sweep
+/// with `zeta` one ulp larger, a change of the size of a rounding difference. Bit for
+/// bit the files differ (the comparison would fail it on one machine); within the
+/// cross-machine tolerances they agree.
+#[test]
+fn a_rounding_size_change_passes_across_machines_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let new = dir.path().join("fig3-quick-ulp.h5");
+    quick_sweep(&new, &["--set", "zeta=0.010000000000000002"]);
+    let r = FileReader::open(&new).unwrap();
+    let bits = FileReader::open(reference())
+        .unwrap()
+        .dataset_difference(&r)
+        .unwrap();
+    assert!(bits.is_some(), "one ulp of zeta changed no bit");
+    let (a, b) = (fig3::read(&reference()).unwrap(), fig3::read(&new).unwrap());
+    let d = fig3::compare_across_machines(&a, &b, &fig3::Tolerances::default());
+    assert!(d.is_empty(), "{d:#?}");
+}
+
+/// The comparisons report a changed run readably: bit for bit any change; across
+/// machines a smooth run's speed beyond `10^3 rtol`, a touched run's flag, an impact out
+/// of its run's bounds, and nothing for a scattered chaotic run.
 #[test]
 fn comparison_reports_what_differs() {
     let reference = fig3::read(&workspace_root().join("data/reference/fig3-quick.h5")).unwrap();
-    assert!(fig3::compare(&reference, &reference, &fig3::Tolerances::default()).is_empty());
+    let tol = fig3::Tolerances::default();
+    assert!(fig3::compare_across_machines(&reference, &reference, &tol).is_empty());
+    let smooth = reference
+        .points
+        .iter()
+        .position(|p| !p.touched)
+        .expect("a run that never touches");
     let busy = reference
         .points
         .iter()
         .position(|p| p.impacts.len() > 10)
         .expect("a run with impacts");
     let mut changed = reference.clone();
-    changed.points[0].mean_speed *= 1.01;
-    changed.points[busy].impacts.clear();
-    let diffs = fig3::compare(&reference, &changed, &fig3::Tolerances::default());
-    assert!(diffs.iter().any(|d| d.contains("mean speed")), "{diffs:?}");
+    changed.points[smooth].mean_speed *= 1.0 + 2e-6;
+    changed.points[busy].impacts[3].force = -1.0;
+    let diffs = fig3::compare_across_machines(&reference, &changed, &tol);
+    assert_eq!(diffs.len(), 2, "{diffs:#?}");
+    assert!(diffs[0].contains("smooth run: mean speed"), "{diffs:?}");
+    assert!(diffs[1].contains("impact out of bounds"), "{diffs:?}");
+    // Within tolerance, or a touched run's scatter: no difference.
+    let mut close = reference.clone();
+    close.points[smooth].mean_speed *= 1.0 + 5e-7;
+    close.points[busy].mean_speed *= 1.2;
+    close.points[busy].impacts.truncate(5);
+    assert!(fig3::compare_across_machines(&reference, &close, &tol).is_empty());
+    let mut touched = reference.clone();
+    touched.points[smooth].touched = true;
+    let diffs = fig3::compare_across_machines(&reference, &touched, &tol);
     assert!(
-        diffs.iter().any(|d| d.contains("steady impacts")),
+        diffs.len() == 1 && diffs[0].contains("touched the bearing"),
         "{diffs:?}"
     );
 }
