@@ -865,6 +865,8 @@ pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances)
             (a - b).abs() / a.abs().max(b.abs())
         }
     };
+    // NaN is never within a tolerance.
+    let within = |r: f64, limit: f64| r <= limit;
     for (a, b) in reference.points.iter().zip(&new.points) {
         let at = format!("T/Ta = {:.4}", a.r);
         if a.r.to_bits() != b.r.to_bits() {
@@ -903,7 +905,7 @@ pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances)
                     b.impacts.len()
                 ));
             }
-            if !(rel(a.mean_speed, b.mean_speed) <= tol.smooth * tol.rtol) {
+            if !within(rel(a.mean_speed, b.mean_speed), tol.smooth * tol.rtol) {
                 out.push(format!(
                     "{at}: smooth run: mean speed {:e} in the reference, {:e} now (relative {:.1e} > {:.0e})",
                     a.mean_speed,
@@ -920,7 +922,7 @@ pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances)
                     b.max_radius_overall,
                 ),
             ] {
-                if !(rel(x, y) <= tol.sampled * tol.rtol) {
+                if !within(rel(x, y), tol.sampled * tol.rtol) {
                     out.push(format!(
                         "{at}: smooth run: {name} {x:e} in the reference, {y:e} now (relative {:.1e} > {:.0e})",
                         rel(x, y),
@@ -943,10 +945,14 @@ pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances)
         // force peak may come before the part starts.
         let (t0, t1) = (b.settle_time, b.settle_time + b.duration);
         if let Some(i) = b.impacts.iter().find(|i| {
-            !(i.force.is_finite() && i.force > 0.0)
-                || !(i.time >= 0.0 && i.time <= t1)
-                || i.contact < -1
-                || !(i.u.is_finite() && i.v.is_finite())
+            let bounded = i.force.is_finite()
+                && i.force > 0.0
+                && i.time >= 0.0
+                && i.time <= t1
+                && i.contact >= -1
+                && i.u.is_finite()
+                && i.v.is_finite();
+            !bounded
         }) {
             out.push(format!(
                 "{at}: impact out of bounds: force {} at tau = {} (steady part [{t0}, {t1}]), contact {}, at ({}, {})",
