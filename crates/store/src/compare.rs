@@ -7,13 +7,25 @@
 //!     within (rtol, atol):    |a - b| <= atol + rtol max(|a|, |b|)      (or both NaN)
 //! ```
 //!
-//! and integers agree when equal. Attributes are not compared here: provenance (time,
-//! command line) differs between any two runs; the parameters are attributes and are
-//! compared by the caller when wanted ([`FileReader::parameters`]).
+//! and integers agree when equal.
+//!
+//! Attributes are compared separately ([`FileReader::compare_attributes`]), on every
+//! object (the root, every group, every dataset), float values bit for bit as above,
+//! leaving out the root attributes the caller names: provenance such as the creation
+//! time and the command line ([`RUN_PROVENANCE_ATTRS`]) differs between any two runs
+//! of the same inputs, and the writing engine's name ([`schema::HDF5_ENGINE_ATTR`])
+//! between engines.
 
 use crate::error::Result;
 use crate::reader::FileReader;
-use crate::value::{DType, DatasetInfo};
+use crate::schema;
+use crate::value::{AttrValue, DType, DatasetInfo};
+
+/// The root attributes that differ between two runs of the same inputs and the same
+/// build: when the file was created, and the command line (which names the output file
+/// and options such as `--threads` that do not change the results). Everything else a
+/// run stores, its results included, is expected to be the same.
+pub const RUN_PROVENANCE_ATTRS: &[&str] = &[schema::CREATED_UTC_ATTR, schema::COMMAND_LINE_ATTR];
 
 /// How two float elements must agree.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -201,14 +213,118 @@ impl FileReader {
 
     /// The first way the datasets of `other` differ from this file's, or `None` when the
     /// two files hold the same datasets (same paths, shapes and values, floats bit for
-    /// bit, NaNs included). Attributes are not compared: provenance (time, command line)
-    /// differs between any two runs. This is the check behind "the same inputs give the
-    /// same datasets".
+    /// bit, NaNs included). Attributes are not compared here (see
+    /// [`FileReader::compare_attributes`]): provenance (time, command line) differs between
+    /// any two runs. This is the check behind "the same inputs give the same datasets".
     pub fn dataset_difference(&self, other: &FileReader) -> Result<Option<String>> {
         Ok(self
             .compare_datasets(other, Agreement::Bits)?
             .iter()
             .find(|c| c.difference.is_some())
             .map(DatasetComparison::describe))
+    }
+}
+
+/// Whether two attribute values are the same, floats bit for bit (NaN = NaN, 0 != -0).
+fn same_attr(a: &AttrValue, b: &AttrValue) -> bool {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    match (a, b) {
+        (AttrValue::F64(x), AttrValue::F64(y)) => x.to_bits() == y.to_bits(),
+        (AttrValue::F64Array(x), AttrValue::F64Array(y)) => bits(x) == bits(y),
+        _ => a == b,
+    }
+}
+
+/// One attribute that is in one file only or has another value in the other.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AttributeDifference {
+    /// Path of the object (group or dataset) that carries it; `/` for the root.
+    pub object: String,
+    /// Name of the attribute.
+    pub name: String,
+    /// Its value in the first file (`None`: absent).
+    pub first: Option<AttrValue>,
+    /// Its value in the second file (`None`: absent).
+    pub second: Option<AttrValue>,
+}
+
+impl AttributeDifference {
+    /// One line: `object@name: first / second`.
+    pub fn describe(&self) -> String {
+        let show = |v: &Option<AttrValue>| match v {
+            None => "absent".to_string(),
+            Some(v) => format!("{v:?}"),
+        };
+        format!(
+            "{}@{}: {} / {}",
+            self.object,
+            self.name,
+            show(&self.first),
+            show(&self.second)
+        )
+    }
+}
+
+impl FileReader {
+    /// Every attribute of every object (the root, groups and datasets) of either file
+    /// that differs between the two: present in one only, or with another type or value
+    /// (floats bit for bit). Root attributes named in `ignore_root` are left out (e.g.
+    /// [`RUN_PROVENANCE_ATTRS`]); attributes of other objects never are. Sorted by object
+    /// path, then name; empty when the files carry the same attributes.
+    pub fn compare_attributes(
+        &self,
+        other: &FileReader,
+        ignore_root: &[&str],
+    ) -> Result<Vec<AttributeDifference>> {
+        let objects = |r: &FileReader| -> Result<Vec<String>> {
+            let mut v = vec!["/".to_string()];
+            v.extend(r.groups()?);
+            v.extend(r.datasets()?);
+            Ok(v)
+        };
+        let mut paths = objects(self)?;
+        paths.extend(objects(other)?);
+        paths.sort();
+        paths.dedup();
+        let attrs = |r: &FileReader, p: &str| -> Result<Vec<(String, AttrValue)>> {
+            if p == "/" || r.exists(p) {
+                r.attrs(p)
+            } else {
+                Ok(Vec::new())
+            }
+        };
+        let mut out = Vec::new();
+        for path in paths {
+            let (mine, theirs) = (attrs(self, &path)?, attrs(other, &path)?);
+            let mut names: Vec<&str> = mine
+                .iter()
+                .chain(&theirs)
+                .map(|(n, _)| n.as_str())
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            for name in names {
+                if path == "/" && ignore_root.contains(&name) {
+                    continue;
+                }
+                let find = |list: &[(String, AttrValue)]| {
+                    list.iter().find(|(n, _)| n == name).map(|(_, v)| v.clone())
+                };
+                let (first, second) = (find(&mine), find(&theirs));
+                let same = match (&first, &second) {
+                    (Some(a), Some(b)) => same_attr(a, b),
+                    _ => false,
+                };
+                if !same {
+                    out.push(AttributeDifference {
+                        object: path.clone(),
+                        name: name.to_string(),
+                        first,
+                        second,
+                    });
+                }
+            }
+        }
+        Ok(out)
     }
 }

@@ -1,7 +1,7 @@
 //! Dataset comparison within relative and absolute tolerances: what agrees, what is counted, and the
 //! largest differences reported, on files built with known perturbations.
 
-use store::{Agreement, Difference, FileReader, FileWriter};
+use store::{Agreement, AttrValue, Difference, FileReader, FileWriter};
 
 fn file(dir: &std::path::Path, name: &str, x: &[f64], k: &[i64], extra: bool) -> FileReader {
     let path = dir.join(name);
@@ -111,4 +111,115 @@ fn relative_agreement_counts_and_measures_the_differences() {
         )
         .unwrap();
     assert!(matches!(find(&short, "/g/x"), Some(Difference::Values(_))));
+}
+
+/// A file with one dataset and attributes on the root, a group and the dataset: `root`
+/// and `leaf` are the values of the root's and the dataset's `result` attributes.
+fn with_attrs(
+    dir: &std::path::Path,
+    name: &str,
+    created: &str,
+    root: f64,
+    leaf: &[f64],
+    extra: bool,
+) -> FileReader {
+    let path = dir.join(name);
+    let mut w = FileWriter::create(&path).unwrap();
+    w.write_f64("/g/x", &[1.0, 2.0], &[2]).unwrap();
+    w.set_attr("/", store::schema::CREATED_UTC_ATTR, created)
+        .unwrap();
+    w.set_attr(
+        "/",
+        store::schema::COMMAND_LINE_ATTR,
+        format!("run --out {name}"),
+    )
+    .unwrap();
+    w.set_attr("/", "result", root).unwrap();
+    w.set_attr("/", "missing", f64::NAN).unwrap();
+    w.set_attr("/g", "count", 3_i64).unwrap();
+    // The ignored names are ignored on the root only: here they are results.
+    w.set_attr("/g", store::schema::CREATED_UTC_ATTR, created)
+        .unwrap();
+    w.set_attr("/g/x", "result", leaf.to_vec()).unwrap();
+    if extra {
+        w.set_attr("/g/x", "note", "only here").unwrap();
+    }
+    w.commit().unwrap();
+    FileReader::open(&path).unwrap()
+}
+
+#[test]
+fn attributes_compare_bit_for_bit_on_every_object_except_the_named_root_ones() {
+    use store::compare::RUN_PROVENANCE_ATTRS;
+    let dir = tempfile::tempdir().unwrap();
+    let ignore = RUN_PROVENANCE_ATTRS;
+    let a = with_attrs(
+        dir.path(),
+        "a.h5",
+        "2026-01-01T00:00:00Z",
+        0.1,
+        &[1.5, 0.0],
+        false,
+    );
+    // Another time and command line, the same results: once the root's provenance is
+    // left out, only the group's attribute of the same name differs (it is not
+    // provenance there); with nothing left out, the root's two differ as well.
+    let same = with_attrs(
+        dir.path(),
+        "b.h5",
+        "2026-01-02T00:00:00Z",
+        0.1,
+        &[1.5, 0.0],
+        false,
+    );
+    let named = |list: &[store::compare::AttributeDifference]| -> Vec<(String, String)> {
+        list.iter()
+            .map(|d| (d.object.clone(), d.name.clone()))
+            .collect()
+    };
+    let pair = |o: &str, n: &str| (o.to_string(), n.to_string());
+    assert_eq!(
+        named(&a.compare_attributes(&same, ignore).unwrap()),
+        [pair("/g", "created_utc")]
+    );
+    assert_eq!(
+        named(&a.compare_attributes(&same, &[]).unwrap()),
+        [
+            pair("/", "command_line"),
+            pair("/", "created_utc"),
+            pair("/g", "created_utc")
+        ]
+    );
+
+    // One bit off in the root's result, -0 against 0 in the dataset's, an attribute in
+    // the second file only: three differences, with both values (or absent).
+    let next = f64::from_bits(0.1f64.to_bits() + 1);
+    let c = with_attrs(
+        dir.path(),
+        "c.h5",
+        "2026-01-01T00:00:00Z",
+        next,
+        &[1.5, -0.0],
+        true,
+    );
+    let d = a.compare_attributes(&c, ignore).unwrap();
+    assert_eq!(
+        named(&d),
+        [
+            pair("/", "result"),
+            pair("/g/x", "note"),
+            pair("/g/x", "result")
+        ]
+    );
+    assert_eq!(d[0].first, Some(AttrValue::F64(0.1)));
+    assert_eq!(d[0].second, Some(AttrValue::F64(next)));
+    assert_eq!(
+        (
+            d[1].first.as_ref(),
+            d[1].second.as_ref().and_then(AttrValue::as_str)
+        ),
+        (None, Some("only here"))
+    );
+    assert_eq!(d[1].describe(), "/g/x@note: absent / Str(\"only here\")");
+    assert_eq!(d[2].second, Some(AttrValue::F64Array(vec![1.5, -0.0])));
 }
