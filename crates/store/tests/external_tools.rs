@@ -1,6 +1,10 @@
 //! Interop proof with the reference tools: `h5dump` (libhdf5) and h5py through
-//! `.ci/check_hdf5.py`. Each check runs only when its tool is installed and
-//! otherwise prints that it skipped (CI installs both).
+//! `.ci/check_hdf5.py`.
+//!
+//! These tests need the tools, so they are `#[ignore]`d: on a machine without them
+//! `cargo test` reports them as ignored rather than passing without checking anything.
+//! `.ci/run` installs the tools and runs them with `-- --ignored`, and there a missing
+//! tool fails the test.
 
 mod common;
 
@@ -13,11 +17,21 @@ fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.ci/check_hdf5.py")
 }
 
-fn have(cmd: &str, args: &[&str]) -> bool {
-    Command::new(cmd)
+/// Panics, naming the tool and how to install it, unless `cmd args` runs and succeeds.
+fn require(cmd: &str, args: &[&str], install: &str) {
+    let ok = Command::new(cmd)
         .args(args)
         .output()
-        .is_ok_and(|o| o.status.success())
+        .is_ok_and(|o| o.status.success());
+    assert!(ok, "`{cmd} {}` failed: {install}", args.join(" "));
+}
+
+fn require_h5dump() {
+    require("h5dump", &["--version"], "install hdf5-tools");
+}
+
+fn require_h5py() {
+    require("python3", &["-c", "import h5py"], "pip install h5py");
 }
 
 fn write_for(engine: Engine, dir: &Path) -> PathBuf {
@@ -25,11 +39,9 @@ fn write_for(engine: Engine, dir: &Path) -> PathBuf {
 }
 
 #[test]
+#[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn h5dump_reads_every_engine_file() {
-    if !have("h5dump", &["--version"]) {
-        println!("SKIPPED: h5dump not found (install hdf5-tools)");
-        return;
-    }
+    require_h5dump();
     let dir = tempfile::tempdir().unwrap();
     for &engine in Engine::all() {
         let path = write_for(engine, dir.path());
@@ -66,11 +78,9 @@ fn h5dump_reads_every_engine_file() {
 }
 
 #[test]
+#[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn h5py_reads_every_dataset_and_attribute() {
-    if !have("python3", &["-c", "import h5py"]) {
-        println!("SKIPPED: python3 with h5py not found (pip install h5py)");
-        return;
-    }
+    require_h5py();
     let dir = tempfile::tempdir().unwrap();
     for &engine in Engine::all() {
         let path = write_for(engine, dir.path());
@@ -112,7 +122,10 @@ fn h5py_reads_every_dataset_and_attribute() {
 }
 
 #[test]
+#[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn appended_row_log_opens_in_tools() {
+    require_h5dump();
+    require_h5py();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("log.h5");
     let mut log = store::append::RowLog::create(&path, "rows", 2, 3).unwrap();
@@ -120,7 +133,8 @@ fn appended_row_log_opens_in_tools() {
         log.append_rows(&[f64::from(i), -f64::from(i)]).unwrap();
     }
     drop(log);
-    if have("h5dump", &["--version"]) {
+    // h5dump sees the unlimited dimension and the rows appended.
+    {
         // Read-only inspection needs no file locks; HDF5 1.10's locking is known to refuse
         // files spuriously on some file systems and under load.
         let out = Command::new("h5dump")
@@ -131,10 +145,9 @@ fn appended_row_log_opens_in_tools() {
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{stdout}");
         assert!(stdout.contains("( 14 ) / ( H5S_UNLIMITED )"), "{stdout}");
-    } else {
-        println!("SKIPPED h5dump part: h5dump not found");
     }
-    if have("python3", &["-c", "import h5py"]) {
+    // h5py reads every row.
+    {
         let out = Command::new("python3")
             .arg(script())
             .arg(&path)
@@ -144,7 +157,5 @@ fn appended_row_log_opens_in_tools() {
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{stdout}");
         assert!(stdout.contains("float64 shape=(14,)"), "{stdout}");
-    } else {
-        println!("SKIPPED h5py part: python3 with h5py not found");
     }
 }
