@@ -203,7 +203,8 @@ fn run_to(bin: &Path, args: &[&str], out: &Path) {
 #[test]
 #[ignore = "needs the studies built with --features libhdf5: .ci/run builds them and sets STUDIES_LIBHDF5_BIN_DIR"]
 fn either_engine_writes_the_same_results() {
-    let dir = std::env::var_os(LIBHDF5_BIN_DIR).map(PathBuf::from).unwrap_or_else(|| {
+    // A relative directory is taken from the workspace root, where CI runs.
+    let dir = std::env::var_os(LIBHDF5_BIN_DIR).map(|d| common::workspace_root().join(d)).unwrap_or_else(|| {
         panic!("{LIBHDF5_BIN_DIR} must name the directory of the studies built with --features libhdf5")
     });
     let tmp = tempfile::tempdir().unwrap();
@@ -249,11 +250,11 @@ fn either_engine_writes_the_same_results() {
             "{name}: {datasets} datasets, {attrs} attributes"
         );
         // And the `compare` study agrees (exit status 0: the same datasets).
-        let status = Command::new(env!("CARGO_BIN_EXE_compare"))
+        let out = Command::new(env!("CARGO_BIN_EXE_compare"))
             .arg(&a)
             .arg(&b)
             .output()
             .unwrap();
-        assert!(status.status.success(), "{}", common::text(&status));
+        assert!(out.status.success(), "{}", common::text(&out));
     }
 }
