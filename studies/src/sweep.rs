@@ -102,43 +102,48 @@ where
 
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<(usize, Vec<f64>)>();
-    let mut new_points = 0usize;
-    let mut write_error: Option<anyhow::Error> = None;
-    std::thread::scope(|scope| {
-        let work = &work;
+    // The points are evaluated on the calling thread's rayon pool (the global one, or
+    // the one a caller `install`ed); a scoped thread journals them as they complete.
+    let (log, done, write_error) = std::thread::scope(|scope| {
         let stop = &stop;
-        let pending = &pending;
-        scope.spawn(move || {
-            pending.par_iter().for_each_with(tx, |tx, &i| {
-                if stop.load(Ordering::Relaxed) {
-                    return;
+        let bar = &bar;
+        let writer = scope.spawn(move || {
+            let mut new_points = 0usize;
+            let mut write_error: Option<anyhow::Error> = None;
+            for (i, payload) in rx {
+                if write_error.is_some() || (spec.stop_after.is_some_and(|s| new_points >= s)) {
+                    stop.store(true, Ordering::Relaxed);
+                    continue;
                 }
-                let payload = work(i);
-                let _ = tx.send((i, payload));
-            });
-        });
-        for (i, payload) in rx {
-            if write_error.is_some() || (spec.stop_after.is_some_and(|s| new_points >= s)) {
-                stop.store(true, Ordering::Relaxed);
-                continue;
+                if let Err(e) = log.append(i, &payload) {
+                    write_error = Some(e);
+                    stop.store(true, Ordering::Relaxed);
+                    continue;
+                }
+                done[i] = Some(payload);
+                new_points += 1;
+                bar.inc(1);
+                if spec.stop_after.is_some_and(|s| new_points >= s) {
+                    stop.store(true, Ordering::Relaxed);
+                }
             }
-            if let Err(e) = log.append(i, &payload) {
+            if write_error.is_none()
+                && let Err(e) = log.sync()
+            {
                 write_error = Some(e);
-                stop.store(true, Ordering::Relaxed);
-                continue;
             }
-            done[i] = Some(payload);
-            new_points += 1;
-            bar.inc(1);
-            if spec.stop_after.is_some_and(|s| new_points >= s) {
-                stop.store(true, Ordering::Relaxed);
+            (log, done, write_error)
+        });
+        pending.par_iter().for_each_with(tx, |tx, &i| {
+            if stop.load(Ordering::Relaxed) {
+                return;
             }
-        }
-        if write_error.is_none()
-            && let Err(e) = log.sync()
-        {
-            write_error = Some(e);
-        }
+            let payload = work(i);
+            let _ = tx.send((i, payload));
+        });
+        writer
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
     });
     bar.finish_and_clear();
     drop(log);

@@ -128,23 +128,19 @@ fn sweep_point(r: f64) -> Vec<f64> {
 /// thread count". Here point 0 is held back until every other point has completed, so
 /// the points arrive in an order other than the index order (checked), and the payloads
 /// returned must be those of the same points evaluated one after another on this thread,
-/// bit for bit. (With one thread the order cannot be forced; the test then needs a pool
-/// of at least two, which it sets up when it is the first to use the global pool.)
+/// bit for bit. The points are evaluated on the pool the caller installed.
 #[test]
 fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_order() {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::time::{Duration, Instant};
 
-    // sweep::run evaluates on the global pool.
-    let _ = rayon::ThreadPoolBuilder::new()
+    // sweep::run evaluates on the caller's pool: a pool of three threads installed here
+    // (not the global one), checked inside the work.
+    let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(3)
-        .build_global();
-    assert!(
-        rayon::current_num_threads() >= 2,
-        "the global pool has {} thread(s)",
-        rayon::current_num_threads()
-    );
+        .build()
+        .unwrap();
     let torques = [5.0, 14.45, 20.0, 3.0, 8.0, 26.0];
     let n = torques.len();
     let expected: Vec<Vec<f64>> = torques.iter().map(|&r| sweep_point(r)).collect();
@@ -163,20 +159,29 @@ fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_or
     };
     let done = AtomicUsize::new(0);
     let order = Mutex::new(Vec::new());
-    let got = studies::sweep::run(&spec, n, |i| {
-        if i == 0 {
-            let start = Instant::now();
-            while done.load(Ordering::SeqCst) < n - 1 && start.elapsed() < Duration::from_secs(120)
-            {
-                std::thread::sleep(Duration::from_millis(5));
-            }
-        }
-        let v = sweep_point(torques[i]);
-        order.lock().unwrap().push(i);
-        done.fetch_add(1, Ordering::SeqCst);
-        v
-    })
-    .unwrap();
+    let got = pool
+        .install(|| {
+            studies::sweep::run(&spec, n, |i| {
+                assert_eq!(
+                    rayon::current_num_threads(),
+                    3,
+                    "point {i} evaluated outside the caller's pool"
+                );
+                if i == 0 {
+                    let start = Instant::now();
+                    while done.load(Ordering::SeqCst) < n - 1
+                        && start.elapsed() < Duration::from_secs(120)
+                    {
+                        std::thread::sleep(Duration::from_millis(5));
+                    }
+                }
+                let v = sweep_point(torques[i]);
+                order.lock().unwrap().push(i);
+                done.fetch_add(1, Ordering::SeqCst);
+                v
+            })
+        })
+        .unwrap();
     std::fs::remove_dir_all(&dir).ok();
     let order = order.into_inner().unwrap();
     assert_eq!(
