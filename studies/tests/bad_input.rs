@@ -663,35 +663,49 @@ fn a_sweep_that_fails_to_write_resumes_to_the_uninterrupted_result() {
     };
     let reference = dir.path().join("reference.h5");
     run_ok(&mut fig3(&reference));
-    let out = dir.path().join("full").join("fig3.h5");
-    std::fs::create_dir(out.parent().unwrap()).unwrap();
-    let mut limited = with_file_size_limit(env!("CARGO_BIN_EXE_fig3"), 64);
-    limited
-        .args([
-            "--range",
-            "4:10",
-            "--n",
-            "6",
-            "--threads",
-            "1",
-            "--no-progress",
-            "--no-plot",
-            "--out",
-        ])
-        .arg(&out);
-    let o = limited.output().unwrap();
-    assert_refused("fig3 on a full disk", &o, 1, &["File too large"]);
-    assert!(!out.exists(), "{out:?} written on a full disk");
-    assert!(!out.with_extension("h5.tmp").exists());
-    // Whatever the failed run left (its journal), a run with room finishes it, to the
-    // result of a run never interrupted.
-    run_ok(&mut fig3(&out));
-    let cmp = study(env!("CARGO_BIN_EXE_compare"))
-        .arg(&reference)
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(cmp.status.code(), Some(0), "{}", text(&cmp));
+    // A limit of 0 fails the journal's header, 1 KiB its first records, 64 KiB the
+    // output file.
+    for kib in [0, 1, 64] {
+        let out = dir.path().join(format!("full-{kib}")).join("fig3.h5");
+        std::fs::create_dir(out.parent().unwrap()).unwrap();
+        let mut limited = with_file_size_limit(env!("CARGO_BIN_EXE_fig3"), kib);
+        limited
+            .args([
+                "--range",
+                "4:10",
+                "--n",
+                "6",
+                "--threads",
+                "1",
+                "--no-progress",
+                "--no-plot",
+                "--out",
+            ])
+            .arg(&out);
+        let o = limited.output().unwrap();
+        assert_refused(
+            &format!("fig3 on a disk full at {kib} KiB"),
+            &o,
+            1,
+            &["File too large"],
+        );
+        assert!(!out.exists(), "{out:?} written on a full disk");
+        assert!(!out.with_extension("h5.tmp").exists());
+        // Whatever the failed run left (its journal), a run with room finishes it, to the
+        // result of a run never interrupted.
+        run_ok(&mut fig3(&out));
+        let cmp = study(env!("CARGO_BIN_EXE_compare"))
+            .arg(&reference)
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(
+            cmp.status.code(),
+            Some(0),
+            "limit {kib} KiB: {}",
+            text(&cmp)
+        );
+    }
 }
 
 #[test]

@@ -129,7 +129,7 @@ fn bad_options_are_refused_and_nothing_is_written() {
         (&["--samples", "0"], "--samples must be at least 1, got 0"),
         (
             &["--torque-ratio", "nan"],
-            "torque_ratio = NaN: must be finite",
+            "--torque-ratio must be a positive number, got NaN",
         ),
     ] {
         let r = study(env!("CARGO_BIN_EXE_fig9"))

@@ -1,4 +1,4 @@
-//! Streaming rows to a file during a long, resumable sweep.
+//! Streaming rows to an HDF5 file as they are computed.
 //!
 //! # What `hdf5-pure` 0.47 can append
 //!
@@ -14,11 +14,14 @@
 //! row width in attribute [`ROW_LEN_ATTR`]. One [`RowLog::append_rows`] call is
 //! one in-place append, so after a crash the log holds a whole number of the
 //! rows appended so far (an incomplete trailing row, which should not happen,
-//! is ignored by [`RowLog::rows`]). A resumable sweep opens the log, skips the
-//! rows already there, appends the rest, and at the end writes its final file
-//! with [`FileWriter`](crate::FileWriter) (provenance, parameters, datasets) and
-//! deletes the log. The log is always written by the pure engine; it is plain
-//! HDF5, readable by [`FileReader`] with any engine and by h5py.
+//! is ignored by [`RowLog::rows`]). The log is always written by the pure
+//! engine; it is plain HDF5, readable by [`FileReader`] with any engine and by
+//! h5py, which suits rows that other tools read while they grow.
+//!
+//! The studies' resumable sweeps do not journal through it: their journal
+//! (`studies::sweep::journal`) is a file of checksummed records, which a torn
+//! write or a damaged byte cannot turn into a wrong result. A `RowLog` has no
+//! such check: a damaged value in a chunk reads back as a value.
 
 use std::path::{Path, PathBuf};
 

@@ -16,7 +16,7 @@
 //!
 //! The layout conventions (units, provenance attribute names, parameters,
 //! integer enums) and the registry of study datasets are in [`schema`].
-//! Streaming rows to a file during a long sweep is in [`append`].
+//! Streaming rows to an HDF5 file as they are computed is in [`append`].
 //!
 //! ```
 //! use store::{FileWriter, FileReader, Parameter, Provenance, schema};
