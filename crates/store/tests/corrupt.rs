@@ -108,11 +108,19 @@ fn a_cut_file_is_corrupt_not_missing_its_objects() {
     };
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cut.h5");
-    let mut corrupt = 0;
+    let (mut corrupt, mut refused_at_open) = (0, 0);
     for keep in (0..bytes.len()).step_by(bytes.len() / 97 + 1) {
         std::fs::write(&path, &bytes[..keep]).unwrap();
-        let Ok(r) = FileReader::open(&path) else {
-            continue;
+        let r = match FileReader::open(&path) {
+            Ok(r) => r,
+            Err(e) => {
+                assert!(
+                    e.to_string().contains(&path.display().to_string()),
+                    "the file cut to {keep} bytes: the error does not name it: {e}"
+                );
+                refused_at_open += 1;
+                continue;
+            }
         };
         for d in common::SAMPLE_DATASETS {
             let (got, want) = match whole.info(d).unwrap().dtype {
@@ -132,7 +140,13 @@ fn a_cut_file_is_corrupt_not_missing_its_objects() {
             }
         }
     }
-    assert!(corrupt > 0, "no cut was found corrupt");
+    // The pure engine opens many cut files and finds the loss when it reads an object;
+    // the reference library (feature libhdf5) refuses every cut file when it opens it.
+    if cfg!(feature = "libhdf5") {
+        assert!(refused_at_open > 0, "no cut file was refused");
+    } else {
+        assert!(corrupt > 0, "no cut was found corrupt");
+    }
 }
 
 #[test]
