@@ -15,7 +15,7 @@
 //!   repeat with a period `k <= k_max` (relative tolerance `cycle_tol`, as
 //!   [`poincare::detect_period`]); the attractor is that cycle of `k` points;
 //! * **steady**: two successive windows of the run agree by the steady criterion of
-//!   [`crate::steady`] (mean speed, impact count, mean peak force, radius growth); the
+//!   [`rotor::steady`] (mean speed, impact count, mean peak force, radius growth); the
 //!   run then goes on for `tail_returns` section returns (at most `record_windows`
 //!   windows) and the attractor is that tail (a cycle found meanwhile ends it early);
 //! * **unresolved** if neither happened by `t_max` (label `-1`), **failed** if the
@@ -56,8 +56,8 @@ use model::{EventKind, Params, RotorSystem};
 use poincare::{PeriodSettings, Section, Sectioned};
 
 use crate::cli::LoadedParams;
-use crate::steady::{SteadyCriteria, WindowStats};
 use crate::sweep::{self, SweepSpec};
+use rotor::steady::{SteadyCriteria, WindowStats};
 
 /// Default torque ratio of the study (the paper's Figure 5).
 pub const DEFAULT_TORQUE_RATIO: f64 = 14.45;
@@ -653,7 +653,7 @@ pub fn endpoint(
         dense_output: false,
         ..settings.clone()
     };
-    let (sys, x0) = crate::run::rotor_system(p);
+    let (sys, x0) = rotor::run::rotor_system(p);
     let section = Section::angle(PHI, 0.0, Direction::Rising)?;
     let sys = Sectioned::new(sys, vec![section], &x0)?;
     let mut it = Integrator::new(sys, method, settings, 0.0, &x0)?;

@@ -1,7 +1,7 @@
 //! The torque sweep behind Figure 3 (peak impact forces) and Figure 4 (impact points).
 //!
 //! For each torque ratio `r_i = lo + (hi - lo) i/(n-1)` the rotor runs from its initial
-//! state (rest by default) to its steady regime ([`crate::steady`]); the peak normal
+//! state (rest by default) to its steady regime ([`rotor::steady`]); the peak normal
 //! force and the disk centre of every steady impact are kept.
 
 use std::path::{Path, PathBuf};
@@ -10,8 +10,8 @@ use anyhow::{Context, Result};
 use store::FileWriter;
 
 use crate::cli::LoadedParams;
-use crate::steady::{Impact, SteadyResult, steady_run};
 use crate::sweep::{self, SweepSpec, TorqueSweep};
+use rotor::steady::{Impact, SteadyResult, steady_run};
 
 /// Default relative tolerance of the sweep's runs.
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -103,7 +103,7 @@ pub struct Point {
     pub regime: Option<RegimeInfo>,
 }
 
-/// The regime of one run as the sweep records it ([`crate::regime::analyse`]).
+/// The regime of one run as the sweep records it ([`rotor::regime::analyse`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RegimeInfo {
     /// [`REGIME_MAPPING`] code: -1 analysis failed, 0 undetermined, 1 periodic,
@@ -135,11 +135,11 @@ const REGIME_ROW: f64 = -1.0;
 
 fn classify(p: &model::Params, c: &Fig3Config) -> RegimeInfo {
     use poincare::Regime;
-    let settings = crate::regime::RegimeSettings {
-        transient: crate::regime::Transient::Steady(c.criteria),
+    let settings = rotor::regime::RegimeSettings {
+        transient: rotor::regime::Transient::Steady(c.criteria),
         ..Default::default()
     };
-    match crate::regime::analyse(p, &settings) {
+    match rotor::regime::analyse(p, &settings) {
         Ok(rep) => {
             let (code, period) = match rep.classification.regime {
                 Regime::Undetermined => (0, 0),

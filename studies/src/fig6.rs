@@ -9,8 +9,8 @@ use anyhow::Result;
 use model::Params;
 
 use crate::cli::LoadedParams;
-use crate::steady::steady_run;
 use crate::sweep::{self, TorqueSweep};
+use rotor::steady::steady_run;
 
 /// The three bearings compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

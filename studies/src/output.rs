@@ -124,3 +124,82 @@ pub fn write_samples(w: &mut FileWriter, name: &str, rows: &[f64], dim: usize) -
     )?;
     Ok(())
 }
+
+/// Write the orbit to group `g` of an output file: dataset `g/orbit` (`[n, 3]`:
+/// `tau, u, v`) and the group attributes `impacts`, `revolutions`,
+/// `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label`.
+pub fn write_steady_orbit(
+    o: &rotor::regime::SteadyOrbit,
+    w: &mut store::FileWriter,
+    g: &str,
+) -> store::Result<()> {
+    let flat: Vec<f64> = o.path.iter().flatten().copied().collect();
+    w.write_f64(&format!("{g}/orbit"), &flat, &[o.path.len(), 3])?;
+    w.set_unit(
+        &format!("{g}/orbit"),
+        "1/omega, eps, eps",
+        "steady part: tau, u, v",
+    )?;
+    w.set_attr(g, "impacts", o.impacts as i64)?;
+    w.set_attr(g, "revolutions", o.revolutions)?;
+    w.set_attr(g, "impacts_per_revolution", o.impacts_per_revolution())?;
+    w.set_attr(g, "mean_speed", o.mean_speed)?;
+    w.set_attr(g, "t_start", o.t_start)?;
+    w.set_attr(g, "settled", i64::from(o.settled))?;
+    w.set_attr(g, "label", o.label())
+}
+
+/// The criterion as store parameters.
+pub fn ta_criterion_parameters(c: &rotor::ta::Criterion) -> Vec<store::Parameter> {
+    use store::Parameter as P;
+    vec![
+        P::new(
+            "pass_speed",
+            c.pass_speed,
+            "omega",
+            "speed that counts as past the critical speed",
+        ),
+        P::new(
+            "confirm",
+            c.confirm,
+            "1",
+            "confirmation window W = confirm / T after reaching pass_speed",
+        ),
+        P::new(
+            "pass_slow",
+            c.pass_slow,
+            "1",
+            "pass speed is max(pass_speed, 1 + pass_slow kappa^(2/3))",
+        ),
+        P::new(
+            "fallback",
+            c.fallback,
+            "1",
+            "least speed in the confirmation window eta_p - fallback (eta_p - 1)",
+        ),
+        P::new(
+            "min_rise",
+            c.min_rise,
+            "1",
+            "least mean acceleration over the window, fraction of T",
+        ),
+        P::new(
+            "slow_times",
+            c.slow_times,
+            "kappa^(-2/3)/omega",
+            "time limit eta_p/T + slow_times kappa^(-2/3)",
+        ),
+        P::new(
+            "capture_slow",
+            c.capture_slow,
+            "1",
+            "a captured run stays below 1 + capture_slow kappa^(2/3) over the capture window",
+        ),
+        P::new(
+            "capture_window",
+            c.capture_window,
+            "kappa^(-2/3)/omega",
+            "capture window at the end of a run",
+        ),
+    ]
+}

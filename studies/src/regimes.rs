@@ -2,12 +2,12 @@
 //!
 //! On the grid `r_i = r_lo + (r_hi - r_lo) i/(n_r - 1)`, `g_j = g_lo + (g_hi - g_lo)
 //! j/(n_g - 1)` (the gap parameter `lp` or `R0`), each cell `(j, i)` is one run from rest
-//! to its steady regime ([`crate::steady`], the `fig3` sweep's criteria), and
+//! to its steady regime ([`rotor::steady`], the `fig3` sweep's criteria), and
 //!
 //! ```text
 //!     impacts per revolution   n_rev = N_impacts / ((phi_end - phi_settle) / 2 pi)
 //!     mean speed               s = (phi_end - phi_settle) / duration
-//!     regime                   crate::regime::analyse (as `fig3 --regimes`)
+//!     regime                   rotor::regime::analyse (as `fig3 --regimes`)
 //!     largest exponent         lambda_1 of the Lyapunov spectrum with saltation
 //!     max multiplier           max |mu| of the Floquet multipliers of P^k, if periodic(k)
 //!                              (k = 1 also for a contact-free steady part)
@@ -34,9 +34,9 @@ use store::FileWriter;
 
 use crate::basins::GapParam;
 use crate::cli::LoadedParams;
-use crate::regime::{RegimeSettings, Transient, analyse_from, end_of_transient};
-use crate::steady::{SteadyCriteria, steady_run};
 use crate::sweep::{self, SweepSpec};
+use rotor::regime::{RegimeSettings, Transient, analyse_from, end_of_transient};
+use rotor::steady::{SteadyCriteria, steady_run};
 
 /// Default relative tolerance (as the `fig3` sweep).
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -195,7 +195,7 @@ impl Cell {
 }
 
 /// Impacts per revolution of a steady run.
-pub fn impacts_per_revolution(s: &crate::steady::SteadyResult) -> f64 {
+pub fn impacts_per_revolution(s: &rotor::steady::SteadyResult) -> f64 {
     let revs = s.mean_speed * s.duration / (2.0 * std::f64::consts::PI);
     if revs > 0.0 {
         s.impacts.len() as f64 / revs
@@ -238,7 +238,7 @@ pub fn max_multiplier(
         tol: 1e-8,
         ..ShootSettings::default()
     };
-    let set = crate::branches::for_returns(&base, k);
+    let set = rotor::branches::for_returns(&base, k);
     let orbit = find_orbit(&sys, &sec, &first.x, &set).context("shooting")?;
     let mu = multipliers(&sec, &orbit.ret.dp, first.x.len())?;
     Ok(mu.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max))
@@ -368,7 +368,7 @@ pub fn write(
     loaded: &LoadedParams,
     c: &RegimeMapConfig,
     m: &RegimeMap,
-    grazing: Option<&crate::curves::GrazingCurve>,
+    grazing: Option<&rotor::curves::GrazingCurve>,
 ) -> Result<std::path::PathBuf> {
     let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
     let (nr, ng) = (m.torques.len(), m.gaps.len());
@@ -519,7 +519,7 @@ pub fn write(
             &g.closed_form,
             &[n],
             "Ta",
-            "T/Ta of the grazing from the closed-form whirl (studies::curves)",
+            "T/Ta of the grazing from the closed-form whirl (rotor::curves)",
         )?;
         w.set_attr(&format!("{base}/gap"), "parameter", g.key.as_str())?;
         w.set_attr(

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use store::FileWriter;
 
 use crate::fig6::Bearing;
-use crate::run::{ContactLog, rotor_integrator};
+use rotor::run::{ContactLog, rotor_integrator};
 
 /// What one run-up records.
 #[derive(Clone, Debug)]

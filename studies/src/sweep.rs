@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use integrator::{Method, Settings};
 
 use crate::cli::LoadedParams;
-use crate::steady::SteadyCriteria;
+use rotor::steady::SteadyCriteria;
 
 use journal::{Header, Journal};
 

@@ -6,9 +6,9 @@ mod common;
 
 use std::path::Path;
 
+use rotor::steady::{SteadyCriteria, steady_run};
 use store::FileReader;
 use studies::basins::{self, basin_entropy};
-use studies::steady::{SteadyCriteria, steady_run};
 
 use common::workspace_root;
 

@@ -18,10 +18,10 @@ use std::path::Path;
 use continuation::BifurcationKind;
 use integrator::{Method, Settings};
 use model::Params;
-use studies::branches::{
+use rotor::branches::{
     BranchParameter, FollowSettings, OrbitSettings, RotorFamily, find_rotor_orbit, follow_branch,
 };
-use studies::steady::{SteadyCriteria, steady_run};
+use rotor::steady::{SteadyCriteria, steady_run};
 
 fn calibrated() -> Params {
     Params::from_toml_file(Path::new(concat!(
@@ -114,7 +114,7 @@ fn period_doubling_branch_passes_through_the_fig3_dots() {
         let orbit =
             continuation::find_orbit(&fam.system(r), &branch.section, &near.x, &shoot).unwrap();
         let at =
-            studies::branches::evaluate(&fam, &branch.section, &orbit.x, r, 2, &set.shoot).unwrap();
+            rotor::branches::evaluate(&fam, &branch.section, &orbit.x, r, 2, &set.shoot).unwrap();
         let peaks = at.peak_forces();
         assert_eq!(peaks.len(), 4, "T/Ta = {r}: four impacts per period");
         // The sweep records from the end of its transient (tau = 300 to 500), where the

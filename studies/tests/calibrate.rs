@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use integrator::{Method, Settings};
 use model::Params;
-use store::FileReader;
-use studies::calibrate::{
+use rotor::calibrate::{
     self, Bracket, Calibration, FreeParam, Outcome, ThresholdOptions, TouchOptions,
 };
+use store::FileReader;
 
 fn settings() -> Settings {
     Settings::with_tolerances(calibrate::DEFAULT_RTOL, calibrate::DEFAULT_RTOL * 1e-2)

@@ -1,8 +1,8 @@
 //! The rotor's circular whirl grazing the pins: the continuation's located grazing, in
-//! `T/Ta` and along the gap, against the closed form of `studies::curves`.
+//! `T/Ta` and along the gap, against the closed form of `rotor::curves`.
 
 use model::Params;
-use studies::curves::{
+use rotor::curves::{
     ANGLE_SECTION, InTorque, grazing_curve, locate_whirl_grazing, rotor_cont_settings, whirl,
     whirl_grazing,
 };

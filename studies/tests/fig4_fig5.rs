@@ -5,7 +5,7 @@ mod common;
 
 use integrator::Method;
 use model::Params;
-use studies::regime::{Transient, bearing_outline, steady_orbit};
+use rotor::regime::{Transient, bearing_outline, steady_orbit};
 
 /// Curve 0 is the ring `|B| = R0`; every point of pin `i`'s arc is at distance `rho`
 /// from the tip `P_i = (rho + g) e_i` and inside the ring, its ends on the ring.

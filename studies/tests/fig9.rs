@@ -7,8 +7,8 @@ mod common;
 use std::path::Path;
 
 use common::{run_ok, study, text, workspace_root};
+use rotor::curves::whirl_at;
 use store::FileReader;
-use studies::curves::whirl_at;
 
 fn fig9(out: &Path, extra: &[&str]) {
     run_ok(

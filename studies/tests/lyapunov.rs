@@ -12,7 +12,7 @@ use integrator::{
     Direction, EventAction, HybridSystem, IntegrateOutcome, Integrator, Settings, TangentSystem,
 };
 use model::{Params, RotorSystem};
-use studies::regime::{RegimeSettings, Transient, analyse, end_of_transient};
+use rotor::regime::{RegimeSettings, Transient, analyse, end_of_transient};
 
 mod common;
 
@@ -184,7 +184,7 @@ fn contraction(ratio: f64) -> (f64, f64, f64, u64, usize) {
     };
     let p = params(ratio);
     let (t0, x0, sys, _) = end_of_transient(&p, &s).expect("transient");
-    let r = studies::regime::analyse_from(t0, &x0, sys.clone(), true, &s).expect("analysis");
+    let r = rotor::regime::analyse_from(t0, &x0, sys.clone(), true, &s).expect("analysis");
     let sum = r.spectrum.sum();
 
     let n = x0.len();
@@ -293,7 +293,7 @@ fn lyapunov_binary(dir: &std::path::Path, name: &str, args: &[&str]) -> store::F
 ///   `K > 0.8` and no period on the section;
 /// * baseline `T/Ta = 10` after a transient of 2500 (the contact-free whirl of
 ///   `circular_whirl_has_zero_flow_exponent`): `periodic(1)`, with no event, every section
-///   point the closed-form whirl's state ([`studies::curves::whirl_at`]) within `1e-6` (the
+///   point the closed-form whirl's state ([`rotor::curves::whirl_at`]) within `1e-6` (the
 ///   free vibration left by the last impact near `tau = 880` decays as
 ///   `exp(-zeta (tau - 880))`, `e^-16 ~ 1e-7` times an amplitude below `R0 = 4.47` by
 ///   `tau = 2500`), a flow exponent 0 and the others negative.
@@ -366,7 +366,7 @@ fn lyapunov_binary_writes_the_contract_and_the_physical_regime() {
     let regime = r.attr_str("/", "regime").expect("regime");
     let mut p = Params::baseline();
     p.torque_ratio = 10.0;
-    let whirl = studies::curves::whirl_at(&p, 10.0).expect("a whirl clear of the pins");
+    let whirl = rotor::curves::whirl_at(&p, 10.0).expect("a whirl clear of the pins");
     let off = pts
         .data
         .chunks(7)
@@ -403,7 +403,7 @@ fn paired_segments_agree_where_one_long_run_does_not() {
         ..RegimeSettings::default()
     };
     let (t0, x0, sys, _) = end_of_transient(&params(4.5), &s).expect("transient");
-    let e = studies::regime::paired_largest_exponent(t0, &x0, sys, 40, 60.0, &s)
+    let e = rotor::regime::paired_largest_exponent(t0, &x0, sys, 40, 60.0, &s)
         .expect("paired estimate");
     let rel = (e.qr - e.clone).abs() / e.qr.abs();
     println!(

@@ -5,8 +5,8 @@ mod common;
 
 use std::path::Path;
 
+use rotor::steady::{SteadyCriteria, steady_run};
 use store::FileReader;
-use studies::steady::{SteadyCriteria, steady_run};
 
 use common::workspace_root;
 

@@ -8,7 +8,7 @@
 
 use continuation::Family;
 use continuation::shooting::{multipliers, section_map};
-use studies::curves::{ANGLE_SECTION, InTorque, rotor_cont_settings, whirl, whirl_grazing};
+use rotor::curves::{ANGLE_SECTION, InTorque, rotor_cont_settings, whirl, whirl_grazing};
 
 #[test]
 fn impact_orbit_multipliers_match_finite_differences() {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use studies::ta::{
+use rotor::ta::{
     Bisection, Criterion, Threshold, Verdict, find_threshold, reduced_threshold, zeta_from_hat,
 };
 

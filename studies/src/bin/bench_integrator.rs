@@ -42,7 +42,7 @@ use clap::Parser;
 use integrator::{Direction, EventAction, HybridSystem, Integrator, Method, Settings, Stats};
 use model::state::{MAX_DIM, ROTOR_DIM};
 use model::{ContactLaw, ContactMode, EventKind, Params, Rotor, RotorSystem, SlipDir};
-use studies::run::{ContactLog, rotor_integrator, rotor_system};
+use rotor::run::{ContactLog, rotor_integrator, rotor_system};
 
 /// Benchmark of the event-driven integrator against SciPy and a fixed-step RK4.
 #[derive(Parser, Debug)]

@@ -12,7 +12,7 @@
 //! Each seed value is run to its steady regime; where that regime is periodic with a
 //! contact-free section point its orbit is found by Newton and followed both ways. A
 //! torque seed whose steady run shows no period starts instead from the closed-form
-//! contact-free whirl (`studies::curves::whirl_at`) where one clears the pins. Grazings
+//! contact-free whirl (`rotor::curves::whirl_at`) where one clears the pins. Grazings
 //! of the contacts are located and continued past.
 //! Writes `branches.h5` (datasets documented in `store::schema`) and `branches.png` /
 //! `branches.svg` beside it.
@@ -26,11 +26,11 @@ use indicatif::ProgressBar;
 use integrator::Method;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
 use rayon::prelude::*;
-use store::FileWriter;
-use studies::branches::{
+use rotor::branches::{
     BranchParameter, FollowSettings, OrbitSettings, RotorBifurcation, RotorBranch, RotorFamily,
     find_rotor_orbit, follow_branch, section_phase, switch_period_doubling,
 };
+use store::FileWriter;
 use studies::cli::{CommonArgs, output_path, progress_bar};
 
 /// The most levels of period doubling followed.
@@ -138,7 +138,7 @@ fn run() -> Result<()> {
     fset.cont.p_max = hi;
     fset.cont.h_max = cli.h_max;
     // Watch the contacts' gap events: grazings are located and continued past.
-    fset.cont.gap_events = Some(studies::curves::gap_events(&loaded.params));
+    fset.cont.gap_events = Some(rotor::curves::gap_events(&loaded.params));
     fset.cont.grazing = true;
     fset.max_points = max_points;
     let dots = match &cli.fig3 {
@@ -163,11 +163,11 @@ fn run() -> Result<()> {
                 let o = match find_rotor_orbit(&fam, s, &oset) {
                     Ok(o) => o,
                     // The steady run found no period: if a contact-free whirl exists
-                    // at this torque, seed from its closed form (studies::curves).
-                    Err(e) => match (parameter, studies::curves::whirl_at(&fam.params_at(s), s)) {
-                        (BranchParameter::TorqueRatio, Some(x)) => studies::branches::evaluate(
+                    // at this torque, seed from its closed form (rotor::curves).
+                    Err(e) => match (parameter, rotor::curves::whirl_at(&fam.params_at(s), s)) {
+                        (BranchParameter::TorqueRatio, Some(x)) => rotor::branches::evaluate(
                             &fam,
-                            &studies::curves::ANGLE_SECTION,
+                            &rotor::curves::ANGLE_SECTION,
                             &x,
                             s,
                             1,
@@ -382,14 +382,14 @@ fn say(bar: &ProgressBar, line: String) {
 /// branch, the linear interpolation matches `o` within 1e-2 (relative). On the same
 /// section the states are compared; on another section (a seed picks its own phase) the
 /// phase-free features are: the period, and the peak forces of the period, sorted.
-fn on_branch(b: &RotorBranch, o: &studies::branches::RotorOrbit) -> bool {
+fn on_branch(b: &RotorBranch, o: &rotor::branches::RotorOrbit) -> bool {
     if b.k != o.k {
         return false;
     }
     let same_section = section_phase(&b.section) == section_phase(&o.section);
     let close =
         |a: f64, c: f64, s: f64, v: f64| (a + s * (c - a) - v).abs() <= 1e-2 * (1.0 + v.abs());
-    let sorted = |x: &studies::branches::RotorOrbit| {
+    let sorted = |x: &rotor::branches::RotorOrbit| {
         let mut f = x.peak_forces();
         f.sort_by(f64::total_cmp);
         f

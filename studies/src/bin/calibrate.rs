@@ -23,11 +23,11 @@ use clap::Parser;
 use integrator::Method;
 use model::Params;
 use plot::{Color, Figure, LegendPosition, Panel, Scatter};
-use store::FileWriter;
-use studies::calibrate::{
+use rotor::calibrate::{
     self, Bracket, Calibration, Evaluation, FreeParam, Phase, SearchResult, TARGET_LOWER,
     TARGET_UPPER, ThresholdOptions,
 };
+use store::FileWriter;
 use studies::cli::{CommonArgs, LoadedParams, output_path};
 use studies::run::SolverArgs;
 

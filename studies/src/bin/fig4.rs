@@ -20,11 +20,11 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
 use plot::{Figure, Line, Panel, Panel3d, Plane, Scatter, Series3d, palette, plane};
+use rotor::regime::{Transient, bearing_outline, steady_orbit};
+use rotor::steady::SteadyCriteria;
 use studies::cli::{CommonArgs, output_path};
 use studies::fig3::{self, Fig3Config};
-use studies::regime::{Transient, bearing_outline, steady_orbit};
 use studies::run::SolverArgs;
-use studies::steady::SteadyCriteria;
 
 /// Impact points of the fig3 sweep in (T/Ta, u, v) and the orbits at chosen torques.
 #[derive(Parser, Debug)]
@@ -201,7 +201,7 @@ fn run() -> Result<()> {
     )?;
     for (i, (_, o)) in orbits.iter().enumerate() {
         let g = format!("/orbits/{i}");
-        o.write(&mut w, &g)?;
+        studies::output::write_steady_orbit(o, &mut w, &g)?;
     }
     let written = w.commit()?;
     let stem = written.with_extension("");

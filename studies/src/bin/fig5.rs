@@ -18,10 +18,10 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
 use plot::{Figure, Line, Panel, Scatter, palette};
+use rotor::regime::{SteadyOrbit, Transient, bearing_outline, steady_orbit};
+use rotor::steady::SteadyCriteria;
 use studies::cli::{CommonArgs, output_path};
-use studies::regime::{SteadyOrbit, Transient, bearing_outline, steady_orbit};
 use studies::run::SolverArgs;
-use studies::steady::SteadyCriteria;
 
 /// Two orbits at one torque: from the initial state of the parameters (rest by
 /// default) and from a displaced disk `u(0) = u0`.
@@ -120,7 +120,7 @@ fn run() -> Result<()> {
     let mut panels = Vec::new();
     for (k, (name, u0, o)) in runs.iter().enumerate() {
         let g = format!("/{name}");
-        o.write(&mut w, &g)?;
+        studies::output::write_steady_orbit(o, &mut w, &g)?;
         let ip: Vec<f64> = o.impact_points.iter().flat_map(|&(a, b)| [a, b]).collect();
         w.write_f64(
             &format!("{g}/impact_points"),

@@ -18,10 +18,10 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Parser;
+use rotor::regime::{RegimeSettings, Transient, analyse};
+use rotor::steady::SteadyCriteria;
 use studies::cli::{CommonArgs, output_path};
-use studies::regime::{RegimeSettings, Transient, analyse};
 use studies::run::SolverArgs;
-use studies::steady::SteadyCriteria;
 
 /// Lyapunov spectrum, clone estimate, 0-1 test, period and regime of one run.
 #[derive(Parser, Debug)]

@@ -16,9 +16,10 @@ use integrator::observers::Sampler;
 use integrator::{IntegrateOutcome, Method};
 use model::EventKind;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
+use rotor::regime::bearing_outline;
+use rotor::run::{ContactLog, rotor_integrator};
 use studies::cli::{CommonArgs, output_path};
-use studies::regime::bearing_outline;
-use studies::run::{ContactLog, SolverArgs, rotor_integrator};
+use studies::run::SolverArgs;
 
 /// One trajectory of the rotor (from rest unless u0, v0, phi0 ... are set), with every
 /// contact onset, release, slip reversal, stick, unstick and force peak.

@@ -123,8 +123,8 @@ fn run() -> Result<()> {
     } else {
         let t = std::time::Instant::now();
         let p = &loaded.params;
-        let set = studies::curves::rotor_cont_settings(p, 1e-11);
-        match studies::curves::grazing_curve_through(p, cli.gap_param.key(), &map.gaps, &set) {
+        let set = rotor::curves::rotor_cont_settings(p, 1e-11);
+        match rotor::curves::grazing_curve_through(p, cli.gap_param.key(), &map.gaps, &set) {
             Ok(g) => {
                 eprintln!(
                     "regimes: whirl grazing curve at {} gap values in {:.1} s",
@@ -175,7 +175,7 @@ fn run() -> Result<()> {
 fn draw(
     m: &RegimeMap,
     c: &RegimeMapConfig,
-    grazing: Option<&studies::curves::GrazingCurve>,
+    grazing: Option<&rotor::curves::GrazingCurve>,
     stem: &Path,
 ) -> Result<()> {
     let (nr, ng) = (m.torques.len(), m.gaps.len());

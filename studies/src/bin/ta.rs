@@ -18,7 +18,7 @@
 //! (`T_min / Ta`) and prints `threshold_coefficient = X` last.
 //!
 //! The passage criterion, the time limit and the bisection checks are documented in
-//! [`studies::ta`].
+//! [`rotor::ta`].
 
 use std::path::{Path, PathBuf};
 
@@ -28,12 +28,12 @@ use integrator::Method;
 use model::Params;
 use plot::{Figure, LegendPosition, Line, Panel, Scatter, palette};
 use rayon::prelude::*;
-use store::{EnumMapping, FileWriter, Parameter};
-use studies::cli::{CommonArgs, LoadedParams, output_path};
-use studies::ta::{
+use rotor::ta::{
     Bisection, Criterion, Threshold, Verdict, find_threshold, reduced_threshold, zeta_from_hat,
     zeta_hat,
 };
+use store::{EnumMapping, FileWriter, Parameter};
+use studies::cli::{CommonArgs, LoadedParams, output_path};
 
 /// Least passing torque of the contact-free rotor (paper, Eq. 7).
 #[derive(Parser, Debug)]
@@ -115,7 +115,7 @@ fn study_params(common: &CommonArgs) -> Result<LoadedParams> {
             model::state::NAMES[i]
         );
     }
-    let p = studies::ta::contact_free_params(p.kappa, p.zeta, 1.0)?;
+    let p = rotor::ta::contact_free_params(p.kappa, p.zeta, 1.0)?;
     Ok(LoadedParams { params: p, source })
 }
 
@@ -155,7 +155,7 @@ fn single(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
         th.passed.peak_radius,
         written.display()
     );
-    if let Some(sn) = studies::ta::saddle_node(kappa, zeta) {
+    if let Some(sn) = rotor::ta::saddle_node(kappa, zeta) {
         println!(
             "saddle-node of the steady whirl: r_sn = {:.6} at speed {:.6}",
             sn.torque / model::params::minimum_torque(kappa),
@@ -174,7 +174,7 @@ fn open(
     bis: &Bisection,
 ) -> Result<FileWriter> {
     let mut w = studies::output::create(path, loaded, Method::Dop853, &crit.settings())?;
-    let mut ps = crit.parameters();
+    let mut ps = studies::output::ta_criterion_parameters(crit);
     ps.push(Parameter::new(
         "rel_tol",
         bis.rel_tol,
@@ -193,13 +193,13 @@ fn open(
 
 /// Every run of every case, flattened, with the case index.
 fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
-    let runs: Vec<(usize, &studies::ta::Passage)> = cases
+    let runs: Vec<(usize, &rotor::ta::Passage)> = cases
         .iter()
         .enumerate()
         .flat_map(|(i, t)| t.runs.iter().map(move |r| (i, r)))
         .collect();
     let n = runs.len();
-    let col = |f: &dyn Fn(&studies::ta::Passage) -> f64| -> Vec<f64> {
+    let col = |f: &dyn Fn(&rotor::ta::Passage) -> f64| -> Vec<f64> {
         runs.iter().map(|(_, r)| f(r)).collect()
     };
     w.write_i64(

@@ -421,26 +421,6 @@ impl SteadyOrbit {
         }
     }
 
-    /// Write the orbit to group `g` of an output file: dataset `g/orbit` (`[n, 3]`:
-    /// `tau, u, v`) and the group attributes `impacts`, `revolutions`,
-    /// `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label`.
-    pub fn write(&self, w: &mut store::FileWriter, g: &str) -> store::Result<()> {
-        let flat: Vec<f64> = self.path.iter().flatten().copied().collect();
-        w.write_f64(&format!("{g}/orbit"), &flat, &[self.path.len(), 3])?;
-        w.set_unit(
-            &format!("{g}/orbit"),
-            "1/omega, eps, eps",
-            "steady part: tau, u, v",
-        )?;
-        w.set_attr(g, "impacts", self.impacts as i64)?;
-        w.set_attr(g, "revolutions", self.revolutions)?;
-        w.set_attr(g, "impacts_per_revolution", self.impacts_per_revolution())?;
-        w.set_attr(g, "mean_speed", self.mean_speed)?;
-        w.set_attr(g, "t_start", self.t_start)?;
-        w.set_attr(g, "settled", i64::from(self.settled))?;
-        w.set_attr(g, "label", self.label())
-    }
-
     /// A label such as `"4.00 impacts/rev, pins 0,1,2,3"` or `"no contact"`.
     pub fn label(&self) -> String {
         if self.impacts == 0 {

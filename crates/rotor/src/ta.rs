@@ -326,61 +326,6 @@ impl Criterion {
             + self.slow_times * slow_scale(kappa)
             + self.bottleneck * bottleneck_time(kappa, zeta, torque)
     }
-
-    /// The criterion as store parameters.
-    pub fn parameters(&self) -> Vec<store::Parameter> {
-        use store::Parameter as P;
-        vec![
-            P::new(
-                "pass_speed",
-                self.pass_speed,
-                "omega",
-                "speed that counts as past the critical speed",
-            ),
-            P::new(
-                "confirm",
-                self.confirm,
-                "1",
-                "confirmation window W = confirm / T after reaching pass_speed",
-            ),
-            P::new(
-                "pass_slow",
-                self.pass_slow,
-                "1",
-                "pass speed is max(pass_speed, 1 + pass_slow kappa^(2/3))",
-            ),
-            P::new(
-                "fallback",
-                self.fallback,
-                "1",
-                "least speed in the confirmation window eta_p - fallback (eta_p - 1)",
-            ),
-            P::new(
-                "min_rise",
-                self.min_rise,
-                "1",
-                "least mean acceleration over the window, fraction of T",
-            ),
-            P::new(
-                "slow_times",
-                self.slow_times,
-                "kappa^(-2/3)/omega",
-                "time limit eta_p/T + slow_times kappa^(-2/3)",
-            ),
-            P::new(
-                "capture_slow",
-                self.capture_slow,
-                "1",
-                "a captured run stays below 1 + capture_slow kappa^(2/3) over the capture window",
-            ),
-            P::new(
-                "capture_window",
-                self.capture_window,
-                "kappa^(-2/3)/omega",
-                "capture window at the end of a run",
-            ),
-        ]
-    }
 }
 
 /// One run from rest at torque ratio `r`, classified.
