@@ -426,17 +426,6 @@ fn bad_option_values_are_refused_in_one_line_naming_them() {
         failed.is_empty(),
         "not refused as they should be: {failed:#?}"
     );
-    // bench_integrator writes no file.
-    for (args, needles) in [
-        (&["--reps", "0"][..], &["--reps", "got 0"][..]),
-        (&["--scipy-timeout", "0"], &["--scipy-timeout", "got 0"]),
-    ] {
-        let o = with_backtraces(env!("CARGO_BIN_EXE_bench_integrator"))
-            .args(args)
-            .output()
-            .unwrap();
-        assert_refused(&format!("bench_integrator {args:?}"), &o, 1, needles);
-    }
     // compare: status 2 for an error.
     let o = with_backtraces(env!("CARGO_BIN_EXE_compare"))
         .args(["a.h5", "b.h5", "--rtol=-1"])

@@ -22,7 +22,7 @@ tau = 101.5 does not finish in 60 s, tau = 150 not in 11 minutes).
 ``--check`` evaluates the RHS at fixed states and compares with values computed by the
 workbench's ``Rotor::field`` (baseline parameters, r = 14.45, closed contacts slipping in
 the direction of sgn(vt)); they were printed by
-``cargo run --release -p studies --bin bench_integrator -- --emit-check``.
+``cargo run --release -p bench --bin bench_integrator -- --emit-check``.
 """
 
 import argparse
@@ -70,6 +70,19 @@ def baseline(r):
     )
 
 
+@njit(cache=False)
+def add_reaction(fx, fy, tc, nx, ny, h, lever, du, dv, dphi, stiffness, mu):
+    """(fx, fy, tc) plus the force and torque of one closed contact: gap h < 0 along the
+    normal (nx, ny), tangent (-ny, nx), lever arm of the friction force about the shaft,
+    friction mu sgn(vt) against the slip velocity vt = B'.t + phi' lever."""
+    tx = -ny
+    ty = nx
+    vt = du * tx + dv * ty + dphi * lever
+    fn = -stiffness * h
+    lam = -mu * fn * np.sign(vt)
+    return fx + (-fn * nx + lam * tx), fy + (-fn * ny + lam * ty), tc + lam * lever
+
+
 def make_rhs(p):
     """The right-hand side f(t, s), s = (u, u', v, v', phi, phi'), compiled by numba."""
     k, z2, t0, cq = p["k"], 2.0 * p["zeta"], p["t0"], p["cq"]
@@ -83,37 +96,19 @@ def make_rhs(p):
         fx = 0.0
         fy = 0.0
         tc = 0.0
-        # Pins: d = P - B, gap |d| - rho, normal d/|d|, slip B'.t + phi' |d|.
+        # Pins: d = P - B, gap |d| - rho, normal d/|d|, lever |d|.
         for i in range(n_pins):
             dx = tips[i, 0] - u
             dy = tips[i, 1] - v
             dist = math.sqrt(dx * dx + dy * dy)
             h = dist - rho
             if h < 0.0:
-                nx = dx / dist
-                ny = dy / dist
-                tx = -ny
-                ty = nx
-                vt = du * tx + dv * ty + dphi * dist
-                fn = -kp * h
-                lam = -mu * fn * np.sign(vt)
-                fx += -fn * nx + lam * tx
-                fy += -fn * ny + lam * ty
-                tc += lam * dist
-        # Ring: gap R0 - |B|, normal B/|B|, slip B'.t + phi' rho.
+                fx, fy, tc = add_reaction(fx, fy, tc, dx / dist, dy / dist, h, dist, du, dv, dphi, kp, mu)
+        # Ring: gap R0 - |B|, normal B/|B|, lever rho.
         rb = math.sqrt(u * u + v * v)
         hw = r0 - rb
         if hw < 0.0:
-            nx = u / rb
-            ny = v / rb
-            tx = -ny
-            ty = nx
-            vt = du * tx + dv * ty + dphi * rho
-            fn = -kw * hw
-            lam = -mu_w * fn * np.sign(vt)
-            fx += -fn * nx + lam * tx
-            fy += -fn * ny + lam * ty
-            tc += lam * rho
+            fx, fy, tc = add_reaction(fx, fy, tc, u / rb, v / rb, hw, rho, du, dv, dphi, kw, mu_w)
         sn = math.sin(phi)
         cs = math.cos(phi)
         phidd = (
