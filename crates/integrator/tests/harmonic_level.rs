@@ -7,7 +7,7 @@
 //!   global integration error, which for `rtol = atol = 1e-10` is the limiting factor
 //!   (about `1e-11` after 1000 crossings in `t ~ 3`, growing linearly with time). The
 //!   peer is SciPy's DOP853 on the same problem at the same tolerances
-//!   (`studies/bench/peers/scipy_harmonic.py`): its worst errors, `5.12e-8` at
+//!   (`crates/bench/peers/scipy_harmonic.py`): its worst errors, `5.12e-8` at
 //!   `omega = 1` and `3.46e-11` at `omega = 1000` (`4.2e-11` and `1.1e-11` relative to
 //!   `max(1, t)`), bound ours from above (ours: `1.49e-8` and `1.57e-11`, or `6.1e-12`
 //!   and `5.2e-12` relative). Neither reaches `1e-12 max(1, t)` against the analytic
@@ -89,7 +89,7 @@ fn run(method: Method, omega: f64, n: usize, tol: f64) -> f64 {
 
 /// SciPy's `solve_ivp` DOP853 at `rtol = atol = 1e-10`, worst `|t - t_exact|` over the
 /// first 1000 crossings, at `omega = 1` and `omega = 1000`
-/// (`studies/bench/peers/scipy_harmonic.py`).
+/// (`crates/bench/peers/scipy_harmonic.py`).
 const SCIPY_DOP853_WORST: [(f64, f64); 2] = [(1.0, 5.117e-8), (1000.0, 3.461e-11)];
 
 #[test]
