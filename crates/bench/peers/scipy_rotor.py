@@ -28,7 +28,9 @@ the direction of sgn(vt)); they were printed by
 import argparse
 import json
 import math
+import os
 import sys
+import threading
 import time
 
 import numpy as np
@@ -184,6 +186,18 @@ def timed_run(r, t_end, rtol, atol, repeat):
     }
 
 
+def exit_with_parent(pid):
+    """End this process once `pid` is no longer its parent: a bench killed outright
+    (SIGKILL) cannot stop its peer, and a run that never finishes would go on alone."""
+
+    def watch():
+        while os.getppid() == pid:
+            time.sleep(0.5)
+        os._exit(3)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--r", type=float, default=5.0, help="torque ratio r = T0/Ta")
@@ -192,7 +206,10 @@ def main():
     ap.add_argument("--atol", type=float, default=1e-12)
     ap.add_argument("--repeat", type=int, default=1, help="timed runs; the median is reported")
     ap.add_argument("--check", action="store_true", help="compare the RHS with Rotor::field")
+    ap.add_argument("--parent-pid", type=int, help="exit once this process is gone")
     a = ap.parse_args()
+    if a.parent_pid is not None:
+        exit_with_parent(a.parent_pid)
     if a.check:
         sys.exit(check())
     print(json.dumps(timed_run(a.r, a.t_end, a.rtol, a.atol, max(1, a.repeat))))

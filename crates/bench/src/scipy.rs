@@ -90,6 +90,7 @@ impl Peer {
             .args(["--r", &r.to_string(), "--t-end", &t_end.to_string()])
             .args(["--rtol", "1e-9", "--atol", "1e-12"])
             .args(["--repeat", &repeat.to_string()])
+            .args(["--parent-pid", &std::process::id().to_string()])
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
