@@ -22,13 +22,15 @@ tau = 101.5 does not finish in 60 s, tau = 150 not in 11 minutes).
 ``--check`` evaluates the RHS at fixed states and compares with values computed by the
 workbench's ``Rotor::field`` (baseline parameters, r = 14.45, closed contacts slipping in
 the direction of sgn(vt)); they were printed by
-``cargo run --release -p studies --bin bench_integrator -- --emit-check``.
+``cargo run --release -p bench --bin bench_integrator -- --emit-check``.
 """
 
 import argparse
 import json
 import math
+import os
 import sys
+import threading
 import time
 
 import numpy as np
@@ -70,6 +72,19 @@ def baseline(r):
     )
 
 
+@njit(cache=False)
+def add_reaction(fx, fy, tc, nx, ny, h, lever, du, dv, dphi, stiffness, mu):
+    """(fx, fy, tc) plus the force and torque of one closed contact: gap h < 0 along the
+    normal (nx, ny), tangent (-ny, nx), lever arm of the friction force about the shaft,
+    friction mu sgn(vt) against the slip velocity vt = B'.t + phi' lever."""
+    tx = -ny
+    ty = nx
+    vt = du * tx + dv * ty + dphi * lever
+    fn = -stiffness * h
+    lam = -mu * fn * np.sign(vt)
+    return fx + (-fn * nx + lam * tx), fy + (-fn * ny + lam * ty), tc + lam * lever
+
+
 def make_rhs(p):
     """The right-hand side f(t, s), s = (u, u', v, v', phi, phi'), compiled by numba."""
     k, z2, t0, cq = p["k"], 2.0 * p["zeta"], p["t0"], p["cq"]
@@ -83,37 +98,19 @@ def make_rhs(p):
         fx = 0.0
         fy = 0.0
         tc = 0.0
-        # Pins: d = P - B, gap |d| - rho, normal d/|d|, slip B'.t + phi' |d|.
+        # Pins: d = P - B, gap |d| - rho, normal d/|d|, lever |d|.
         for i in range(n_pins):
             dx = tips[i, 0] - u
             dy = tips[i, 1] - v
             dist = math.sqrt(dx * dx + dy * dy)
             h = dist - rho
             if h < 0.0:
-                nx = dx / dist
-                ny = dy / dist
-                tx = -ny
-                ty = nx
-                vt = du * tx + dv * ty + dphi * dist
-                fn = -kp * h
-                lam = -mu * fn * np.sign(vt)
-                fx += -fn * nx + lam * tx
-                fy += -fn * ny + lam * ty
-                tc += lam * dist
-        # Ring: gap R0 - |B|, normal B/|B|, slip B'.t + phi' rho.
+                fx, fy, tc = add_reaction(fx, fy, tc, dx / dist, dy / dist, h, dist, du, dv, dphi, kp, mu)
+        # Ring: gap R0 - |B|, normal B/|B|, lever rho.
         rb = math.sqrt(u * u + v * v)
         hw = r0 - rb
         if hw < 0.0:
-            nx = u / rb
-            ny = v / rb
-            tx = -ny
-            ty = nx
-            vt = du * tx + dv * ty + dphi * rho
-            fn = -kw * hw
-            lam = -mu_w * fn * np.sign(vt)
-            fx += -fn * nx + lam * tx
-            fy += -fn * ny + lam * ty
-            tc += lam * rho
+            fx, fy, tc = add_reaction(fx, fy, tc, u / rb, v / rb, hw, rho, du, dv, dphi, kw, mu_w)
         sn = math.sin(phi)
         cs = math.cos(phi)
         phidd = (
@@ -189,6 +186,18 @@ def timed_run(r, t_end, rtol, atol, repeat):
     }
 
 
+def exit_with_parent(pid):
+    """End this process once `pid` is no longer its parent: a bench killed outright
+    (SIGKILL) cannot stop its peer, and a run that never finishes would go on alone."""
+
+    def watch():
+        while os.getppid() == pid:
+            time.sleep(0.5)
+        os._exit(3)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--r", type=float, default=5.0, help="torque ratio r = T0/Ta")
@@ -197,7 +206,10 @@ def main():
     ap.add_argument("--atol", type=float, default=1e-12)
     ap.add_argument("--repeat", type=int, default=1, help="timed runs; the median is reported")
     ap.add_argument("--check", action="store_true", help="compare the RHS with Rotor::field")
+    ap.add_argument("--parent-pid", type=int, help="exit once this process is gone")
     a = ap.parse_args()
+    if a.parent_pid is not None:
+        exit_with_parent(a.parent_pid)
     if a.check:
         sys.exit(check())
     print(json.dumps(timed_run(a.r, a.t_end, a.rtol, a.atol, max(1, a.repeat))))
