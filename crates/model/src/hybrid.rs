@@ -16,9 +16,9 @@
 
 use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
 
-use crate::contact::{ContactLaw, PinnedBearing};
+use crate::contact::{Bearing, ContactLaw};
 use crate::drive::{Drive, DriveLaw};
-use crate::params::FrictionLaw;
+use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, seed};
 use crate::rotor::{ContactMode, Rotor, SlipDir};
 use crate::state::MAX_DIM;
@@ -97,7 +97,7 @@ pub struct Transition {
 
 /// The rotor with the discrete state of its contacts: the system the integrator runs.
 #[derive(Clone, Debug)]
-pub struct RotorSystem<C: ContactLaw = PinnedBearing, D: DriveLaw = Drive> {
+pub struct RotorSystem<C: ContactLaw = Bearing, D: DriveLaw = Drive> {
     rotor: Rotor<C, D>,
     modes: Vec<ContactMode>,
     peak: Vec<f64>,
@@ -105,7 +105,22 @@ pub struct RotorSystem<C: ContactLaw = PinnedBearing, D: DriveLaw = Drive> {
     trial: Vec<ContactMode>,
 }
 
+impl RotorSystem {
+    /// The system of a parameter set and its full initial state
+    /// ([`Params::initial_state`]: the rotor's six, then the bearing law's own states).
+    pub fn from_params(p: &Params) -> (Self, Vec<f64>) {
+        let x0 = p.initial_state();
+        (RotorSystem::new(Rotor::from_params(p), &x0), x0)
+    }
+}
+
 impl<C: ContactLaw, D: DriveLaw> RotorSystem<C, D> {
+    /// Names of the state's columns ([`Rotor::state_names`]): `u, du, v, dv, phi, dphi`,
+    /// then the contact law's own (`psi, dpsi` for the turning race).
+    pub fn state_names(&self) -> Vec<String> {
+        self.rotor.state_names()
+    }
+
     /// The rotor with the contact modes consistent with the initial state `x0`: a contact
     /// with negative gap starts closed, slipping in the direction of its slip velocity.
     pub fn new(rotor: Rotor<C, D>, x0: &[f64]) -> Self {

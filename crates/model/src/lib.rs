@@ -7,7 +7,7 @@
 //! - [`params`]: the dimensionless parameter set, TOML files, `key=value` overrides and
 //!   validation; [`rig`]: conversion from and to dimensional rig data;
 //! - [`drive`]: drive laws (constant torque with quadratic drag, linear motor curve);
-//! - [`contact`]: contact laws (pins, ring) behind one trait;
+//! - [`contact`]: contact laws (pins, ring, the turning race) behind one trait;
 //! - [`rotor`]: the vector field in each contact mode, energy and power balance;
 //! - [`hybrid`]: the rotor as a hybrid system for the `integrator` crate (events,
 //!   Coulomb slip/stick switching, exact Jacobian-vector products);
@@ -22,9 +22,11 @@ pub mod rig;
 pub mod rotor;
 pub mod state;
 
-pub use contact::{ContactLaw, Kinematics, PinnedBearing, Pins, Ring, Surface};
+pub use contact::{
+    Bearing, ContactLaw, Kinematics, PinnedBearing, Pins, Ring, Surface, TurningRace,
+};
 pub use drive::{Drive, DriveLaw, LinearMotor, QuadraticDrag};
 pub use hybrid::{EventKind, RotorSystem, Transition};
-pub use params::{ParamError, Params};
+pub use params::{BearingKind, ParamError, Params};
 pub use rig::{RigData, Scales};
 pub use rotor::{ContactMode, Energy, PowerBalance, Rotor, SlipDir};

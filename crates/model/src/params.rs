@@ -12,6 +12,7 @@
 //! [`Params::set`], so a key means the same thing everywhere and an unknown key is an
 //! error that names it. [`Params::validate`] reports every bad value at once.
 
+use std::collections::BTreeMap;
 use std::f64::consts::{SQRT_2, TAU};
 use std::fmt;
 use std::path::Path;
@@ -47,6 +48,86 @@ pub enum DriveKind {
     /// `T = Ta (r - b phi')`: a linear DC-motor curve with stall torque `r Ta` and slope
     /// `b Ta` (key `motor_slope`).
     Linear,
+}
+
+/// The back-up bearing (key `bearing`).
+///
+/// `"pins"`, `"ring"` and `"none"` are the pinned bearing of the paper, whose pins and
+/// ring the keys `n_pins`/`pin_angles` and `ring` set as they always did: `"ring"` is
+/// `n_pins = 0, ring = true`, `"none"` is `n_pins = 0, ring = false`, `"pins"` has at
+/// least one pin and the ring unless `ring = false`. `"turning_race"` is the ring on a
+/// freely turning race ([`crate::contact::TurningRace`]), with the keys of
+/// [`BearingKind::parameter_keys`] and [`BearingKind::initial_keys`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BearingKind {
+    /// Pins (and the ring unless `ring = false`): the paper's bearing, the default.
+    Pins,
+    /// The ring alone (the paper's "pins removed", Fig. 9).
+    Ring,
+    /// No bearing: the free rotor (key value `"none"`).
+    Free,
+    /// The ring on a freely turning race.
+    TurningRace,
+}
+
+impl BearingKind {
+    /// Every bearing, in the order its name is listed in errors.
+    pub const ALL: [BearingKind; 4] = [
+        BearingKind::Pins,
+        BearingKind::Ring,
+        BearingKind::Free,
+        BearingKind::TurningRace,
+    ];
+
+    /// The value of the key `bearing`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BearingKind::Pins => "pins",
+            BearingKind::Ring => "ring",
+            BearingKind::Free => "none",
+            BearingKind::TurningRace => "turning_race",
+        }
+    }
+
+    /// The bearing of a `bearing` value.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+
+    /// The accepted values, quoted and comma-separated.
+    pub fn names() -> String {
+        Self::ALL
+            .iter()
+            .map(|b| format!("\"{}\"", b.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The parameter keys the bearing's law declares (beyond the common keys), with
+    /// their defaults.
+    pub fn parameter_keys(self) -> &'static [(KeyInfo, f64)] {
+        match self {
+            BearingKind::TurningRace => &crate::contact::turning_race::PARAMETER_KEYS,
+            _ => &[],
+        }
+    }
+
+    /// The initial-value keys of the bearing law's own states, in the order of the states
+    /// ([`crate::ContactLaw::extra_names`]), with their defaults.
+    pub fn initial_keys(self) -> &'static [(KeyInfo, f64)] {
+        match self {
+            BearingKind::TurningRace => &crate::contact::turning_race::INITIAL_KEYS,
+            _ => &[],
+        }
+    }
+
+    /// Whether the bearing's law declares `key`.
+    pub fn declares(self, key: &str) -> bool {
+        self.parameter_keys()
+            .iter()
+            .chain(self.initial_keys())
+            .any(|(k, _)| k.key == key)
+    }
 }
 
 /// Every dimensionless parameter of the model and the initial state.
@@ -85,6 +166,12 @@ pub struct Params {
     pub mu_ring: Option<f64>,
     /// Whether the bearing ring is present (`false`, with `n_pins = 0`: no bearing at all).
     pub ring: bool,
+    /// The bearing as the key `bearing` gave it; `None` (the key absent): the pinned
+    /// bearing `ring` and `n_pins` describe ([`Params::bearing_kind`]).
+    pub bearing: Option<BearingKind>,
+    /// Values given for keys a bearing law declares (`race_inertia`, `psi0`, ...); the
+    /// keys left out take the law's defaults ([`Params::law_value`]).
+    pub law_values: BTreeMap<String, f64>,
     /// Friction law at every contact.
     pub friction: FrictionLaw,
     /// Drive law.
@@ -114,6 +201,8 @@ impl Default for Params {
             kw: None,
             mu_ring: None,
             ring: true,
+            bearing: None,
+            law_values: BTreeMap::new(),
             friction: FrictionLaw::Coulomb,
             drive: DriveKind::QuadraticDrag,
             motor_slope: 0.0,
@@ -404,17 +493,40 @@ pub const KEYS: &[KeyInfo] = &[
 ];
 
 /// Keys that are not numbers: `ring` (bool), `drive` (`"quadratic"` or `"linear"`),
-/// `pin_angles` (list of radians).
-pub const OTHER_KEYS: &[&str] = &["ring", "drive", "pin_angles"];
+/// `pin_angles` (list of radians), `bearing` (a [`BearingKind`] name).
+pub const OTHER_KEYS: &[&str] = &["ring", "drive", "pin_angles", "bearing"];
+
+/// What the key `bearing` takes.
+const BEARING_EXPECTED: &str = "one of \"pins\", \"ring\", \"none\", \"turning_race\"";
+
+/// The passes over a parameters file: `bearing` first, then every other key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    Bearing,
+    Rest,
+}
 
 const STATE_KEYS: [&str; 6] = ["u0", "du0", "v0", "dv0", "phi0", "dphi0"];
 
+/// Whether some bearing's law declares `key`.
+fn law_key(key: &str) -> bool {
+    BearingKind::ALL.iter().any(|b| b.declares(key))
+}
+
 fn known_keys() -> String {
-    KEYS.iter()
+    let mut keys: Vec<&str> = KEYS
+        .iter()
         .map(|k| k.key)
         .chain(OTHER_KEYS.iter().copied())
-        .collect::<Vec<_>>()
-        .join(", ")
+        .collect();
+    for b in BearingKind::ALL {
+        for (k, _) in b.parameter_keys().iter().chain(b.initial_keys()) {
+            if !keys.contains(&k.key) {
+                keys.push(k.key);
+            }
+        }
+    }
+    keys.join(", ")
 }
 
 /// Where a key sits in a parameters file.
@@ -522,7 +634,10 @@ impl Params {
             }
         }
         let mut p = Self::baseline();
-        p.apply_table(&table, "", &places, origin)?;
+        // `bearing` first: it sets `ring` and `n_pins`, which the file may then only
+        // confirm (a contradiction is refused by validation, whatever the order).
+        p.apply_table(&table, "", &places, origin, Pass::Bearing)?;
+        p.apply_table(&table, "", &places, origin, Pass::Rest)?;
         p.validate().map_err(|e| ParamError::File {
             path: origin.to_string(),
             problem: Box::new(e),
@@ -536,9 +651,13 @@ impl Params {
         prefix: &str,
         places: &[KeyPlace],
         origin: &str,
+        pass: Pass,
     ) -> Result<(), ParamError> {
         for (key, value) in table {
             let dotted = format!("{prefix}{key}");
+            if !value.is_table() && (key == "bearing") != (pass == Pass::Bearing) {
+                continue;
+            }
             let v = match value {
                 toml::Value::Float(x) => Value::Number(*x),
                 toml::Value::Integer(i) => Value::Number(*i as f64),
@@ -555,7 +674,7 @@ impl Params {
                     }
                 }
                 toml::Value::Table(t) => {
-                    self.apply_table(t, &format!("{dotted}."), places, origin)?;
+                    self.apply_table(t, &format!("{dotted}."), places, origin, pass)?;
                     continue;
                 }
                 other => Value::Text(other.to_string()),
@@ -574,18 +693,32 @@ impl Params {
     }
 
     /// Apply `key=value` overrides (the studies' `--set`), then validate.
+    ///
+    /// A `bearing` override is applied before the others, so that `ring`, `n_pins` or a
+    /// law's key among the same overrides are checked against it, whatever their order.
     pub fn apply_overrides<S: AsRef<str>>(&mut self, overrides: &[S]) -> Result<(), ParamError> {
+        let mut split = Vec::with_capacity(overrides.len());
         for o in overrides {
             let o = o.as_ref();
             let (k, v) = o
                 .split_once('=')
                 .ok_or_else(|| ParamError::BadOverride(o.to_string()))?;
-            self.set(k.trim(), Value::parse_cli(v))?;
+            split.push((k.trim(), v));
+        }
+        for bearing_pass in [true, false] {
+            for (k, v) in &split {
+                if (*k == "bearing") == bearing_pass {
+                    self.set(k, Value::parse_cli(v))?;
+                }
+            }
         }
         self.validate()
     }
 
     /// Set one parameter by its key. Does not validate (call [`Params::validate`]).
+    ///
+    /// `bearing` sets `ring` and `n_pins` to the bearing's (`"pins"`: the ring, the pins
+    /// kept) and forgets values of law keys the new bearing does not declare.
     pub fn set(&mut self, key: &str, value: Value) -> Result<(), ParamError> {
         let num = |expected: &'static str| -> Result<f64, ParamError> {
             match &value {
@@ -652,6 +785,25 @@ impl Params {
                     });
                 }
             },
+            "bearing" => match &value {
+                Value::Text(s) if BearingKind::from_name(s).is_some() => {
+                    let b = BearingKind::from_name(s).expect("checked");
+                    self.bearing = Some(b);
+                    self.ring = b != BearingKind::Free;
+                    if b != BearingKind::Pins {
+                        self.n_pins = 0;
+                        self.pin_angles = None;
+                    }
+                    self.law_values.retain(|k, _| b.declares(k));
+                }
+                other => {
+                    return Err(ParamError::WrongType {
+                        key: key.into(),
+                        expected: BEARING_EXPECTED,
+                        value: other.to_string(),
+                    });
+                }
+            },
             "drive" => match &value {
                 Value::Text(s) if s == "quadratic" => self.drive = DriveKind::QuadraticDrag,
                 Value::Text(s) if s == "linear" => self.drive = DriveKind::Linear,
@@ -666,6 +818,9 @@ impl Params {
             _ => {
                 if let Some(i) = STATE_KEYS.iter().position(|k| *k == key) {
                     self.initial[i] = num("a number")?;
+                } else if law_key(key) {
+                    let x = num("a number")?;
+                    self.law_values.insert(key.to_string(), x);
                 } else {
                     return Err(ParamError::UnknownKey {
                         key: key.to_string(),
@@ -698,15 +853,75 @@ impl Params {
                 FrictionLaw::Coulomb => 0.0,
                 FrictionLaw::Tanh { v0 } => v0,
             },
-            _ => self.initial[STATE_KEYS.iter().position(|k| *k == key)?],
+            _ => match STATE_KEYS.iter().position(|k| *k == key) {
+                Some(i) => self.initial[i],
+                None => self.law_value(key)?,
+            },
         })
     }
 
-    /// Every numeric key with its resolved value, in the order of [`KEYS`].
+    /// Every numeric key with its resolved value, in the order of [`KEYS`], then the keys
+    /// the bearing's law declares (its parameters, then its initial values).
     pub fn resolved(&self) -> Vec<(KeyInfo, f64)> {
+        let b = self.bearing_kind();
         KEYS.iter()
+            .chain(
+                b.parameter_keys()
+                    .iter()
+                    .chain(b.initial_keys())
+                    .map(|(k, _)| k),
+            )
             .filter_map(|k| self.get(k.key).map(|v| (*k, v)))
             .collect()
+    }
+
+    /// The bearing: the one the key `bearing` gave, or else the pinned bearing `ring`
+    /// and the pins describe (`"pins"` with any pin, `"ring"` with the ring alone,
+    /// `"none"` with neither).
+    pub fn bearing_kind(&self) -> BearingKind {
+        match self.bearing {
+            Some(b) => b,
+            None => match (self.pin_angle_list().is_empty(), self.ring) {
+                (false, _) => BearingKind::Pins,
+                (true, true) => BearingKind::Ring,
+                (true, false) => BearingKind::Free,
+            },
+        }
+    }
+
+    /// The value of a key the bearing's law declares: as given, or the law's default;
+    /// `None` if the bearing does not declare it.
+    pub fn law_value(&self, key: &str) -> Option<f64> {
+        let b = self.bearing_kind();
+        let (_, default) = b
+            .parameter_keys()
+            .iter()
+            .chain(b.initial_keys())
+            .find(|(k, _)| k.key == key)?;
+        Some(self.law_values.get(key).copied().unwrap_or(*default))
+    }
+
+    /// Initial values of the bearing law's own states (none for rigid obstacles).
+    pub fn law_initial(&self) -> Vec<f64> {
+        self.bearing_kind()
+            .initial_keys()
+            .iter()
+            .map(|(k, d)| self.law_values.get(k.key).copied().unwrap_or(*d))
+            .collect()
+    }
+
+    /// The full initial state: the rotor's six ([`Params::initial`]), then the bearing
+    /// law's own states ([`Params::law_initial`]).
+    pub fn initial_state(&self) -> Vec<f64> {
+        self.full_state(&self.initial)
+    }
+
+    /// A rotor state `(u, u', v, v', phi, phi')` completed with the bearing law's initial
+    /// states: the full state of the system these parameters build.
+    pub fn full_state(&self, rotor: &[f64; 6]) -> Vec<f64> {
+        let mut x = rotor.to_vec();
+        x.extend(self.law_initial());
+        x
     }
 
     /// `Ta = 1.3 kappa^(4/3)`.
@@ -873,10 +1088,81 @@ impl Params {
                 ),
             );
         }
+        self.validate_bearing(&mut problems);
         if problems.is_empty() {
             Ok(())
         } else {
             Err(ParamError::Invalid(problems))
+        }
+    }
+
+    /// The bearing's consistency with `ring` and the pins, and its law's keys.
+    fn validate_bearing(&self, problems: &mut Vec<Problem>) {
+        let b = self.bearing_kind();
+        let named = format!("\"{}\"", b.name());
+        let mut conflict = |reason: String| {
+            problems.push(Problem {
+                key: "bearing".into(),
+                value: named.clone(),
+                reason,
+            });
+        };
+        if self.bearing.is_some() {
+            let pins = self.pin_angle_list().len();
+            let with_pins = || match &self.pin_angles {
+                Some(a) => format!("pin_angles = {a:?}"),
+                None => format!("n_pins = {}", self.n_pins),
+            };
+            match b {
+                BearingKind::Pins if pins == 0 => conflict(format!(
+                    "conflicts with {}: the pins bearing needs a pin (bearing \"ring\" is the ring alone, \"none\" no bearing)",
+                    with_pins()
+                )),
+                BearingKind::Ring | BearingKind::Free | BearingKind::TurningRace if pins > 0 => {
+                    conflict(format!(
+                        "conflicts with {}: this bearing has no pins (bearing \"pins\" has)",
+                        with_pins()
+                    ))
+                }
+                _ => {}
+            }
+            let wants_ring = b != BearingKind::Free;
+            if b != BearingKind::Pins && self.ring != wants_ring {
+                conflict(format!(
+                    "conflicts with ring = {}: this bearing {} the ring",
+                    self.ring,
+                    if wants_ring { "has" } else { "has no" }
+                ));
+            }
+        }
+        for (key, value) in &self.law_values {
+            if !b.declares(key) {
+                let owners: Vec<String> = BearingKind::ALL
+                    .iter()
+                    .filter(|o| o.declares(key))
+                    .map(|o| format!("\"{}\"", o.name()))
+                    .collect();
+                problems.push(Problem {
+                    key: key.clone(),
+                    value: format!("{value}"),
+                    reason: format!(
+                        "not a key of bearing {named} (a key of bearing {})",
+                        owners.join(", ")
+                    ),
+                });
+            } else if !value.is_finite() {
+                problems.push(Problem {
+                    key: key.clone(),
+                    value: format!("{value}"),
+                    reason: "must be finite".into(),
+                });
+            } else if key == "race_inertia" && *value <= 0.0 {
+                problems.push(Problem {
+                    key: key.clone(),
+                    value: format!("{value}"),
+                    reason: "the race's inertia must be positive".into(),
+                });
+            }
         }
     }
 
@@ -897,6 +1183,9 @@ impl Params {
             s.push_str(&format!("pin_angles = {a:?}\n"));
         }
         s.push_str(&format!("ring = {}\n", self.ring));
+        if let Some(b) = self.bearing {
+            s.push_str(&format!("bearing = \"{}\"\n", b.name()));
+        }
         let drive = match self.drive {
             DriveKind::QuadraticDrag => "quadratic",
             DriveKind::Linear => "linear",

@@ -30,11 +30,11 @@
 //!     dE/dtau = T(phi') phi'/k - 2 zeta |B'|^2 + sum_closed lambda vt .
 //! ```
 
-use crate::contact::{ContactLaw, Kinematics, PinnedBearing, Pins, Ring};
+use crate::contact::{Bearing, ContactLaw, Kinematics};
 use crate::drive::{Drive, DriveLaw};
 use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, Real};
-use crate::state::{DPHI, DU, DV, MAX_DIM, PHI, ROTOR_DIM, U, V};
+use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V};
 
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
@@ -160,7 +160,7 @@ impl<R: Real> Energy<R> {
 
 /// The rotor: shaft, drive and bearing.
 #[derive(Clone, Debug)]
-pub struct Rotor<C: ContactLaw = PinnedBearing, D: DriveLaw = Drive> {
+pub struct Rotor<C: ContactLaw = Bearing, D: DriveLaw = Drive> {
     /// `k = kappa^2`.
     pub k: f64,
     /// Shaft damping ratio `zeta`.
@@ -174,13 +174,14 @@ pub struct Rotor<C: ContactLaw = PinnedBearing, D: DriveLaw = Drive> {
 }
 
 impl Rotor {
-    /// The rotor of a parameter set: pins and ring as the parameters say.
+    /// The rotor of a parameter set: the bearing its key `bearing` (or `ring` and the
+    /// pins) selects ([`Bearing::from_params`]).
     pub fn from_params(p: &Params) -> Self {
         Rotor {
             k: p.k(),
             zeta: p.zeta,
             drive: Drive::from_params(p),
-            contacts: (Pins::from_params(p), Ring::from_params(p)),
+            contacts: Bearing::from_params(p),
             friction: p.friction,
         }
     }
@@ -203,6 +204,14 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// Number of contact points.
     pub fn n_contacts(&self) -> usize {
         self.contacts.n_contacts()
+    }
+
+    /// Names of the state's columns: `u, du, v, dv, phi, dphi` (initial-value keys `u0`,
+    /// `du0`, ...), then the contact law's own ([`ContactLaw::extra_names`]).
+    pub fn state_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = NAMES.iter().map(|s| s.to_string()).collect();
+        names.extend(self.contacts.extra_names());
+        names
     }
 
     /// The rotor accelerations and rates for a given contact wrench (rotor part of `dx`).

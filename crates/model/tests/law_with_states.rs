@@ -1,122 +1,75 @@
-//! A contact law with degrees of freedom of its own, as a ball-bearing back-up will have:
-//! the ring of the bearing mounted on a race that turns freely about the bearing's axis
-//! (inertia `J`, states `theta, w` after the rotor's six). Friction at the ring spins the
-//! race; the disk may roll on it without slip (stick).
+//! A contact law with degrees of freedom of its own: the library's turning race
+//! (bearing `"turning_race"`, [`model::TurningRace`]), the bearing ring mounted on a race
+//! that turns freely about the bearing's axis (states `psi, psi'` after the rotor's six).
+//! Friction at the ring spins the race; the disk may roll on it without slip (stick).
 //!
 //! Oracles: the stick mode keeps the slip against the moving race constant; the energy
 //! rate equals the power balance with the race's kinetic energy counted; and without
 //! drive and damping the angular momentum about the bearing's axis,
 //!
 //! ```text
-//!     L = G x G' + phi'/k + J w,     G = B + (cos phi, sin phi),
+//!     L = G x G' + phi'/k + race_inertia psi'/k,     G = B + (cos phi, sin phi),
 //! ```
 //!
 //! is conserved through impacts, slip and stick (the shaft force is central, the contact
-//! forces are internal).
+//! forces are internal). `L` is written with the key `race_inertia = J_r/(m Rg^2)` as the
+//! parameters give it, so it also checks the law's unit conversion (`J_r/(m eps^2) =
+//! race_inertia / k`). A race too heavy to turn is the fixed ring: the event times of the
+//! ring-only bearing.
 
 mod common;
 
 use common::Rng;
-use integrator::{Integrator, Method, Observer, Settings};
-use model::real::{Dual, Real, seed};
+use integrator::{EventLog, Integrator, Method, Observer, Settings};
+use model::real::{Dual, seed};
 use model::state::{DPHI, DU, DV, PHI, U, V};
-use model::{
-    ContactLaw, ContactMode, Drive, Kinematics, Params, Rotor, RotorSystem, SlipDir, Surface,
-};
+use model::{ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir, TurningRace};
 
 /// Race angle and speed.
 const THETA: usize = 6;
 const W: usize = 7;
 
-/// A ring of clearance `R0` on a freely turning race.
-#[derive(Clone, Debug)]
-struct SpinningRing {
-    clearance: f64,
-    rho: f64,
-    inertia: f64,
-    surface: Surface,
+/// The parameters of the turning race with `race_inertia` given in the unit `m eps^2`
+/// the translation equations use (`J = race_inertia / k`), the race as stiff as the pins.
+fn race_params(extra: &[&str], inertia: f64) -> Params {
+    let mut p = Params::baseline();
+    let k = p.k();
+    let mut o: Vec<String> = vec![
+        "bearing=turning_race".into(),
+        format!("race_inertia={}", inertia * k),
+        "kw=1000".into(),
+    ];
+    o.extend(extra.iter().map(|s| s.to_string()));
+    p.apply_overrides(&o).unwrap();
+    p
 }
 
-impl SpinningRing {
-    /// Distance from the axis of the disk's contact point, `|B| + rho = R0 - h + rho`: the
-    /// race's material point there moves at `w` times it, and the friction force acts on
-    /// the race there. (At the race's own radius `R0 + rho` instead, the penalty
-    /// contact's penetration would make the two tangential forces a couple `lambda delta`
-    /// and `L` would drift.)
-    fn arm<R: Real>(&self, gap: R) -> R {
-        -gap + (self.clearance + self.rho)
-    }
-}
-
-impl ContactLaw for SpinningRing {
-    fn n_contacts(&self) -> usize {
-        1
-    }
-    fn id(&self, _j: usize) -> i64 {
-        -1
-    }
-    fn surface(&self, _j: usize) -> Surface {
-        self.surface
-    }
-    fn kinematics<R: Real>(&self, _j: usize, x: &[R]) -> Kinematics<R> {
-        let r = (x[U] * x[U] + x[V] * x[V]).sqrt();
-        let n = [x[U] / r, x[V] / r];
-        let t = [-n[1], n[0]];
-        let gap = -r + self.clearance;
-        Kinematics {
-            gap,
-            normal: n,
-            tangent: t,
-            lever: R::cst(self.rho),
-            // The disk material's velocity along t, less the race surface's.
-            slip: x[DU] * t[0] + x[DV] * t[1] + x[DPHI] * self.rho - x[W] * self.arm(gap),
-            penetration_rate: n[0] * x[DU] + n[1] * x[DV],
-        }
-    }
-    fn contact_point(&self, _j: usize, x: &[f64]) -> [f64; 2] {
-        let r = x[U].hypot(x[V]);
-        [x[U] * (r + self.rho) / r, x[V] * (r + self.rho) / r]
-    }
-    fn extra_dim(&self) -> usize {
-        2
-    }
-    fn extra_rhs<R: Real>(&self, offset: usize, x: &[R], dx: &mut [R]) {
-        dx[offset] = x[offset + 1];
-        dx[offset + 1] = R::cst(0.0);
-    }
-    /// The race takes `-tangential t` at the contact point: torque `-tangential arm`.
-    fn add_reaction<R: Real>(
-        &self,
-        offset: usize,
-        _j: usize,
-        kin: &Kinematics<R>,
-        _normal_force: R,
-        tangential: R,
-        dx: &mut [R],
-    ) {
-        dx[offset + 1] -= tangential * self.arm(kin.gap) / self.inertia;
-    }
-    fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
-        x[offset + 1] * x[offset + 1] * (0.5 * self.inertia)
-    }
-}
-
-fn rotor(p: &Params, inertia: f64) -> Rotor<SpinningRing> {
+fn rotor(p: &Params) -> Rotor<TurningRace> {
     Rotor {
         k: p.k(),
         zeta: p.zeta,
-        drive: Drive::from_params(p),
-        contacts: SpinningRing {
-            clearance: p.r0,
-            rho: p.disk_radius(),
-            inertia,
-            surface: Surface {
-                stiffness: p.kp,
-                friction: p.mu,
-            },
-        },
+        drive: model::Drive::from_params(p),
+        contacts: TurningRace::from_params(p),
         friction: p.friction,
     }
+}
+
+#[test]
+fn the_parameters_select_the_library_law() {
+    let p = race_params(&[], 0.7);
+    let r = Rotor::from_params(&p);
+    assert!(
+        matches!(&r.contacts, model::Bearing::TurningRace(law) if *law == TurningRace::from_params(&p))
+    );
+    assert_eq!(r.dim(), 8);
+    assert_eq!(
+        r.state_names(),
+        ["u", "du", "v", "dv", "phi", "dphi", "psi", "dpsi"]
+    );
+    // The race's inertia in the unit m eps^2 is race_inertia / k.
+    let law = TurningRace::from_params(&p);
+    assert!((law.inertia - 0.7).abs() < 1e-12 * 0.7, "{}", law.inertia);
+    assert_eq!(law.n_contacts(), 1);
 }
 
 /// A random state pressing the ring, with the race turning.
@@ -139,10 +92,10 @@ fn pressing(p: &Params, rng: &mut Rng) -> [f64; 8] {
 
 #[test]
 fn stick_keeps_the_slip_against_the_race_constant() {
-    let p = Params::baseline();
     let mut rng = Rng::new(41);
     for inertia in [0.05, 1.0, 20.0] {
-        let rotor = rotor(&p, inertia);
+        let p = race_params(&[], inertia);
+        let rotor = rotor(&p);
         for _ in 0..50 {
             let x = pressing(&p, &mut rng);
             let a = rotor.slip_acceleration(&x, &[ContactMode::Stick], 0);
@@ -156,9 +109,9 @@ fn stick_keeps_the_slip_against_the_race_constant() {
 
 #[test]
 fn energy_rate_equals_the_power_balance_with_the_race() {
-    let p = Params::baseline();
+    let p = race_params(&[], 0.7);
     let mut rng = Rng::new(42);
-    let rotor = rotor(&p, 0.7);
+    let rotor = rotor(&p);
     for mode in [
         ContactMode::Slip(SlipDir::Positive),
         ContactMode::Slip(SlipDir::Negative),
@@ -185,12 +138,13 @@ fn energy_rate_equals_the_power_balance_with_the_race() {
     }
 }
 
-/// `L` of the disk and the race about the bearing's axis.
-fn angular_momentum(k: f64, inertia: f64, x: &[f64]) -> f64 {
+/// `L` of the disk and the race about the bearing's axis, with the race's inertia as the
+/// key `race_inertia` gives it (unit `m Rg^2`).
+fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
     let (s, c) = x[PHI].sin_cos();
     let (gx, gy) = (x[U] + c, x[V] + s);
     let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
-    gx * dgy - gy * dgx + x[DPHI] / k + inertia * x[W]
+    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[W] / k
 }
 
 /// The largest change of `L` over the accepted steps, and the contact transitions seen.
@@ -203,26 +157,12 @@ struct Watch {
     onsets: usize,
 }
 
-impl<D: model::DriveLaw> Observer<RotorSystem<SpinningRing, D>> for Watch {
-    fn on_accepted(
-        &mut self,
-        _t0: f64,
-        _x0: &[f64],
-        _t1: f64,
-        x1: &[f64],
-        _s: &RotorSystem<SpinningRing, D>,
-    ) {
+impl Observer<RotorSystem> for Watch {
+    fn on_accepted(&mut self, _t0: f64, _x0: &[f64], _t1: f64, x1: &[f64], _s: &RotorSystem) {
         let dl = (angular_momentum(self.k, self.inertia, x1) - self.l0).abs();
         self.worst = self.worst.max(dl);
     }
-    fn on_event(
-        &mut self,
-        _t: f64,
-        _xb: &[f64],
-        _xa: &[f64],
-        _f: &[usize],
-        s: &RotorSystem<SpinningRing, D>,
-    ) {
+    fn on_event(&mut self, _t: f64, _xb: &[f64], _xa: &[f64], _f: &[usize], s: &RotorSystem) {
         for tr in s.last_transitions() {
             match tr.kind {
                 model::EventKind::Stick => self.sticks += 1,
@@ -235,17 +175,23 @@ impl<D: model::DriveLaw> Observer<RotorSystem<SpinningRing, D>> for Watch {
 
 #[test]
 fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
-    let mut p = Params::baseline();
-    p.apply_overrides(&["zeta=0", "cq_hat=0", "torque_ratio=0", "mu=0.3"])
-        .unwrap();
-    let inertia = 2.0;
-    let rotor = rotor(&p, inertia);
-    // A spinning disk whirling out to the ring, the race at rest.
-    let mut x0 = [0.0; 8];
-    x0[DPHI] = 3.0;
-    x0[DU] = 1.0;
+    let p = race_params(
+        &[
+            "zeta=0",
+            "cq_hat=0",
+            "torque_ratio=0",
+            "mu=0.3",
+            "dphi0=3",
+            "du0=1",
+        ],
+        2.0,
+    );
+    let inertia = p.get("race_inertia").unwrap();
+    // A spinning disk whirling out to the ring, the race at rest: the system and initial
+    // state the parameters build.
+    let (sys, x0) = RotorSystem::from_params(&p);
+    assert_eq!(x0.len(), 8);
     let l0 = angular_momentum(p.k(), inertia, &x0);
-    let sys = RotorSystem::new(rotor, &x0);
     let mut it = Integrator::new(
         sys,
         Method::Dop853,
@@ -283,4 +229,84 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
         "|L - L0| up to {:e}",
         watch.worst
     );
+}
+
+/// Event times and fired events of a run of `p`'s system up to `t_end`.
+fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
+    let (sys, x0) = RotorSystem::from_params(p);
+    let mut it = Integrator::new(
+        sys,
+        Method::Dop853,
+        Settings::with_tolerances(1e-12, 1e-14),
+        0.0,
+        &x0,
+    )
+    .unwrap();
+    let mut log = EventLog::default();
+    it.integrate(t_end, &mut log).unwrap();
+    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
+}
+
+#[test]
+fn a_race_too_heavy_to_turn_is_the_fixed_ring() {
+    let mut ring = Params::baseline();
+    ring.apply_overrides(&["bearing=ring", "u0=3"]).unwrap();
+    let mut race = Params::baseline();
+    race.apply_overrides(&["bearing=turning_race", "race_inertia=1e12", "u0=3"])
+        .unwrap();
+    let a = event_times(&ring, 120.0);
+    let b = event_times(&race, 120.0);
+    let n = 50;
+    assert!(a.len() >= n, "only {} ring events", a.len());
+    for (i, (ea, eb)) in a.iter().zip(&b).take(n).enumerate() {
+        assert_eq!(ea.1, eb.1, "event {i}: fired {:?} against {:?}", ea.1, eb.1);
+        assert!(
+            (ea.0 - eb.0).abs() < 1e-8,
+            "event {i}: ring at {} and race at {} ({:e})",
+            ea.0,
+            eb.0,
+            ea.0 - eb.0
+        );
+    }
+}
+
+#[test]
+fn the_jacobian_is_exact_in_every_mode() {
+    use integrator::TangentSystem;
+    let p = race_params(&[], 0.7);
+    let rotor = rotor(&p);
+    let mut rng = Rng::new(43);
+    for mode in [
+        ContactMode::Open,
+        ContactMode::Slip(SlipDir::Positive),
+        ContactMode::Slip(SlipDir::Negative),
+        ContactMode::Stick,
+    ] {
+        for _ in 0..20 {
+            let x = pressing(&p, &mut rng);
+            let mut sys = RotorSystem::new(rotor.clone(), &x);
+            sys.set_modes(&[mode]);
+            for k in 0..8 {
+                let mut e = [0.0; 8];
+                e[k] = 1.0;
+                let mut jcol = [0.0; 8];
+                sys.jvp(0.0, &x, &e, &mut jcol);
+                let fd = common::central_difference(&x, k, |y| {
+                    let mut f = [0.0; 8];
+                    rotor.field(y, &[mode], &mut f);
+                    f
+                });
+                let scale = jcol.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                for i in 0..8 {
+                    let err = (fd[i] - jcol[i]).abs() / scale;
+                    assert!(
+                        err < 1e-7,
+                        "{mode:?}: dF{i}/dx{k}: exact {} vs fd {} ({err:e})",
+                        jcol[i],
+                        fd[i]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use model::Params;
-use model::params::{DriveKind, KEYS, ParamError};
+use model::params::{BearingKind, DriveKind, KEYS, ParamError};
 use proptest::prelude::*;
 
 fn params_dir() -> PathBuf {
@@ -172,6 +172,7 @@ fn committed_files_read_to_the_values_written_in_them() {
         for (k, v) in &stated {
             match k.as_str() {
                 "ring" => assert_eq!(p.ring.to_string(), *v),
+                "bearing" => assert_eq!(format!("\"{}\"", p.bearing_kind().name()), *v),
                 "drive" => assert_eq!(
                     p.drive,
                     if v == "\"linear\"" {
@@ -181,7 +182,12 @@ fn committed_files_read_to_the_values_written_in_them() {
                     }
                 ),
                 _ => {
-                    assert!(KEYS.iter().any(|i| i.key == k), "{k}");
+                    let b = p.bearing_kind();
+                    assert!(
+                        KEYS.iter().any(|i| i.key == k) || b.declares(k),
+                        "{}: {k}",
+                        path.display()
+                    );
                     let want: f64 = v.parse().unwrap();
                     assert_eq!(p.get(k), Some(want), "{}: {k}", path.display());
                 }
@@ -255,5 +261,233 @@ proptest! {
             prop_assert!(!text.contains('\n'), "{}", text);
             prop_assert!(!text.is_empty());
         }
+    }
+}
+
+/// The error of `overrides` on the baseline, checked to be one line.
+fn override_error(overrides: &[&str]) -> String {
+    let e = Params::baseline()
+        .apply_overrides(overrides)
+        .map(|_| ())
+        .expect_err(&format!("{overrides:?} accepted"))
+        .to_string();
+    assert!(!e.contains('\n'), "{overrides:?}: {e}");
+    e
+}
+
+#[test]
+fn a_bad_bearing_is_refused_naming_it_and_the_accepted_ones() {
+    let e = override_error(&["bearing=ball"]);
+    assert!(
+        e.contains("parameter `bearing`") && e.contains("\"ball\""),
+        "{e}"
+    );
+    for b in BearingKind::ALL {
+        assert!(
+            e.contains(&format!("\"{}\"", b.name())),
+            "{} not listed: {e}",
+            b.name()
+        );
+    }
+    let e = override_error(&["bearing=1"]);
+    assert!(
+        e.contains("parameter `bearing`") && e.contains("got 1"),
+        "{e}"
+    );
+    let (e, _) = error_of("kappa = 0.03\nbearing = \"balls\"\n");
+    assert!(
+        e.contains("line 2") && e.contains("\"balls\"") && e.contains("\"turning_race\""),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_law_key_is_refused_unless_the_bearing_declares_it() {
+    for (overrides, key) in [
+        (&["psi0=0.5"][..], "psi0"),
+        (&["bearing=pins", "dpsi0=1"][..], "dpsi0"),
+        (&["race_inertia=0.2", "bearing=ring"][..], "race_inertia"),
+        (&["bearing=none", "psi0=0"][..], "psi0"),
+    ] {
+        let e = override_error(overrides);
+        let chosen = Params::baseline().bearing_kind();
+        assert!(e.contains(&format!("{key} = ")), "{overrides:?}: {e}");
+        assert!(e.contains("not a key of bearing"), "{overrides:?}: {e}");
+        assert!(e.contains("\"turning_race\""), "{overrides:?}: {e}");
+        let named = overrides
+            .iter()
+            .find_map(|o| o.strip_prefix("bearing="))
+            .unwrap_or(chosen.name());
+        assert!(
+            e.contains(&format!("bearing \"{named}\"")),
+            "{overrides:?}: {e}"
+        );
+    }
+    // In a file too, with the file named.
+    let (e, _) = error_of("psi0 = 0.5\n");
+    assert!(
+        e.contains("psi0 = 0.5") && e.contains("bearing \"pins\""),
+        "{e}"
+    );
+    // A key no bearing declares stays unknown.
+    let e = override_error(&["bearing=turning_race", "xr0=1"]);
+    assert!(e.contains("unknown parameter key `xr0`"), "{e}");
+    // The declared keys are accepted with their bearing, in any order.
+    let mut p = Params::baseline();
+    p.apply_overrides(&[
+        "psi0=0.5",
+        "race_inertia=0.2",
+        "bearing=turning_race",
+        "dpsi0=-1",
+    ])
+    .unwrap();
+    assert_eq!(p.bearing_kind(), BearingKind::TurningRace);
+    assert_eq!(p.law_initial(), [0.5, -1.0]);
+    assert_eq!(p.get("race_inertia"), Some(0.2));
+    assert_eq!(p.initial_state().len(), 8);
+    // Left out, they take the law's defaults: the race at rest.
+    let mut q = Params::baseline();
+    q.apply_overrides(&["bearing=turning_race"]).unwrap();
+    assert_eq!(q.law_initial(), [0.0, 0.0]);
+    assert!(q.get("race_inertia").is_some_and(|j| j > 0.0));
+    // Bad values of them are refused naming the key.
+    for (o, needle) in [
+        ("race_inertia=0", "race_inertia = 0"),
+        ("race_inertia=-1", "race_inertia = -1"),
+        ("psi0=nan", "psi0 = NaN"),
+        ("dpsi0=inf", "dpsi0 = inf"),
+    ] {
+        let e = override_error(&["bearing=turning_race", o]);
+        assert!(e.contains(needle), "{o}: {e}");
+    }
+}
+
+#[test]
+fn a_bearing_contradicting_ring_or_the_pins_is_refused_naming_both_keys() {
+    for (overrides, other) in [
+        (&["bearing=none", "ring=true"][..], "ring = true"),
+        (&["ring=true", "bearing=none"][..], "ring = true"),
+        (&["bearing=ring", "ring=false"][..], "ring = false"),
+        (&["bearing=turning_race", "ring=false"][..], "ring = false"),
+        (&["bearing=ring", "n_pins=4"][..], "n_pins = 4"),
+        (&["n_pins=3", "bearing=none"][..], "n_pins = 3"),
+        (
+            &["bearing=turning_race", "pin_angles=0,1"][..],
+            "pin_angles = [0.0, 1.0]",
+        ),
+        (&["bearing=pins", "n_pins=0"][..], "n_pins = 0"),
+    ] {
+        let e = override_error(overrides);
+        let b = overrides
+            .iter()
+            .find_map(|o| o.strip_prefix("bearing="))
+            .unwrap();
+        assert!(
+            e.contains(&format!("bearing = \"{b}\"")),
+            "{overrides:?}: {e}"
+        );
+        assert!(
+            e.contains(&format!("conflicts with {other}")),
+            "{overrides:?}: {e}"
+        );
+    }
+    // In one file, whatever the order of the keys.
+    for text in [
+        "bearing = \"none\"\nring = true\n",
+        "ring = true\nbearing = \"none\"\n",
+        "[b]\nring = true\n[a]\nbearing = \"none\"\n",
+    ] {
+        let (e, _) = error_of(text);
+        assert!(
+            e.contains("bearing = \"none\"") && e.contains("conflicts with ring = true"),
+            "{text:?}: {e}"
+        );
+    }
+    // Settings that agree are accepted.
+    for (overrides, kind) in [
+        (
+            &["bearing=none", "ring=false", "n_pins=0"][..],
+            BearingKind::Free,
+        ),
+        (&["bearing=ring", "ring=true"][..], BearingKind::Ring),
+        (
+            &["bearing=pins", "ring=false", "n_pins=6"][..],
+            BearingKind::Pins,
+        ),
+        (
+            &["bearing=turning_race", "n_pins=0"][..],
+            BearingKind::TurningRace,
+        ),
+    ] {
+        let mut p = Params::baseline();
+        p.apply_overrides(overrides)
+            .unwrap_or_else(|e| panic!("{overrides:?}: {e}"));
+        assert_eq!(p.bearing_kind(), kind, "{overrides:?}");
+    }
+}
+
+#[test]
+fn the_old_keys_still_select_the_bearing() {
+    for (overrides, kind, ring, pins) in [
+        (&[][..], BearingKind::Pins, true, 4),
+        (&["ring=false"][..], BearingKind::Pins, false, 4),
+        (&["n_pins=0"][..], BearingKind::Ring, true, 0),
+        (&["n_pins=0", "ring=false"][..], BearingKind::Free, false, 0),
+        (&["bearing=ring"][..], BearingKind::Ring, true, 0),
+        (&["bearing=none"][..], BearingKind::Free, false, 0),
+        (
+            &["bearing=turning_race"][..],
+            BearingKind::TurningRace,
+            true,
+            0,
+        ),
+    ] {
+        let mut p = Params::baseline();
+        p.apply_overrides(overrides).unwrap();
+        assert_eq!(p.bearing_kind(), kind, "{overrides:?}");
+        assert_eq!(
+            (p.ring, p.pin_angle_list().len()),
+            (ring, pins),
+            "{overrides:?}"
+        );
+    }
+    // A file with ring = false and no pins is the bearing "none".
+    let p = Params::from_toml_str("ring = false\nn_pins = 0\n", "t").unwrap();
+    assert_eq!(p.bearing_kind(), BearingKind::Free);
+    // A later source's bearing replaces an earlier one's ring and pins: the baseline
+    // file states n_pins = 4 and ring = true.
+    let mut p = Params::from_toml_file(&params_dir().join("baseline.toml")).unwrap();
+    p.apply_overrides(&["bearing=none"]).unwrap();
+    assert_eq!((p.ring, p.pin_angle_list().len()), (false, 0));
+    // And forgets the race's keys when the bearing changes.
+    let mut p = Params::from_toml_file(&params_dir().join("turning_race.toml")).unwrap();
+    assert_eq!(p.bearing_kind(), BearingKind::TurningRace);
+    p.apply_overrides(&["bearing=ring"]).unwrap();
+    assert_eq!((p.get("psi0"), p.law_initial().len()), (None, 0));
+}
+
+#[test]
+fn the_bearing_and_its_keys_round_trip_through_toml() {
+    for overrides in [
+        &[
+            "bearing=turning_race",
+            "race_inertia=0.3",
+            "psi0=1.5",
+            "dpsi0=-0.25",
+        ][..],
+        &["bearing=none"][..],
+        &["bearing=ring", "kw=5000"][..],
+        &["ring=false", "n_pins=0"][..],
+    ] {
+        let mut p = Params::baseline();
+        p.apply_overrides(overrides).unwrap();
+        let q = Params::from_toml_str(&p.to_toml(), "round trip")
+            .unwrap_or_else(|e| panic!("{overrides:?}: {e}\n{}", p.to_toml()));
+        assert_eq!(q.bearing_kind(), p.bearing_kind(), "{overrides:?}");
+        assert_eq!(q.resolved().len(), p.resolved().len(), "{overrides:?}");
+        for (a, b) in p.resolved().iter().zip(q.resolved()) {
+            assert_eq!((a.0.key, a.1), (b.0.key, b.1), "{overrides:?}");
+        }
+        assert_eq!(q.initial_state(), p.initial_state(), "{overrides:?}");
     }
 }

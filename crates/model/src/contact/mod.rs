@@ -16,14 +16,19 @@
 //! [`Real`] so the same code gives the exact Jacobian through dual numbers.
 //!
 //! New bearings are one new type implementing [`ContactLaw`]; laws combine as tuples,
-//! and `()` is "no bearing".
+//! and `()` is "no bearing". [`Bearing`] is the law a parameter set selects with its
+//! `bearing` key: the pinned bearing of the paper (pins, ring, both or neither) or the
+//! [`TurningRace`], a law with states of its own.
 
 mod pins;
 mod ring;
+pub mod turning_race;
 
 pub use pins::Pins;
 pub use ring::Ring;
+pub use turning_race::TurningRace;
 
+use crate::params::{BearingKind, Params};
 use crate::real::Real;
 
 /// The kinematics of one contact point at one state.
@@ -79,6 +84,14 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
     /// follow the rotor's six. Zero for rigid obstacles.
     fn extra_dim(&self) -> usize {
         0
+    }
+
+    /// Names of the law's own states, in order ([`extra_dim`](Self::extra_dim) of them):
+    /// the columns after the rotor's `u, du, v, dv, phi, dphi`. The initial value of
+    /// state `s` is the parameter key `s0` (`psi` from `psi0`), declared with the law's
+    /// other keys in [`BearingKind::initial_keys`].
+    fn extra_names(&self) -> Vec<String> {
+        Vec::new()
     }
 
     /// Rates of the law's own states (stored from `offset` in `x` and `dx`) without
@@ -180,6 +193,11 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
     fn extra_dim(&self) -> usize {
         self.0.extra_dim() + self.1.extra_dim()
     }
+    fn extra_names(&self) -> Vec<String> {
+        let mut names = self.0.extra_names();
+        names.extend(self.1.extra_names());
+        names
+    }
     fn extra_rhs<R: Real>(&self, offset: usize, x: &[R], dx: &mut [R]) {
         self.0.extra_rhs(offset, x, dx);
         self.1.extra_rhs(offset + self.0.extra_dim(), x, dx);
@@ -208,3 +226,87 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
 
 /// The bearing of the paper: pins inside a ring (either may be empty).
 pub type PinnedBearing = (Pins, Ring);
+
+/// The bearing a parameter set selects (key `bearing`): every law the studies can run,
+/// behind one type so that the rotor's type does not depend on the parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Bearing {
+    /// Pins and ring as `n_pins`/`pin_angles` and `ring` say (bearings `"pins"`,
+    /// `"ring"`, `"none"`): the same law objects, in the same order, as before the
+    /// `bearing` key existed.
+    Pinned(PinnedBearing),
+    /// The ring on a freely turning race (bearing `"turning_race"`), two states of its own.
+    TurningRace(TurningRace),
+}
+
+impl Bearing {
+    /// The bearing of a parameter set ([`Params::bearing_kind`]).
+    pub fn from_params(p: &Params) -> Self {
+        match p.bearing_kind() {
+            BearingKind::TurningRace => Bearing::TurningRace(TurningRace::from_params(p)),
+            BearingKind::Pins | BearingKind::Ring | BearingKind::Free => {
+                Bearing::Pinned((Pins::from_params(p), Ring::from_params(p)))
+            }
+        }
+    }
+}
+
+macro_rules! dispatch {
+    ($self:ident, $law:ident => $e:expr) => {
+        match $self {
+            Bearing::Pinned($law) => $e,
+            Bearing::TurningRace($law) => $e,
+        }
+    };
+}
+
+impl ContactLaw for Bearing {
+    #[inline]
+    fn n_contacts(&self) -> usize {
+        dispatch!(self, law => law.n_contacts())
+    }
+    fn id(&self, j: usize) -> i64 {
+        dispatch!(self, law => law.id(j))
+    }
+    #[inline]
+    fn surface(&self, j: usize) -> Surface {
+        dispatch!(self, law => law.surface(j))
+    }
+    #[inline]
+    fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R> {
+        dispatch!(self, law => law.kinematics(j, x))
+    }
+    #[inline]
+    fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
+        dispatch!(self, law => law.event_gap(j, x))
+    }
+    fn contact_point(&self, j: usize, x: &[f64]) -> [f64; 2] {
+        dispatch!(self, law => law.contact_point(j, x))
+    }
+    #[inline]
+    fn extra_dim(&self) -> usize {
+        dispatch!(self, law => law.extra_dim())
+    }
+    fn extra_names(&self) -> Vec<String> {
+        dispatch!(self, law => law.extra_names())
+    }
+    #[inline]
+    fn extra_rhs<R: Real>(&self, offset: usize, x: &[R], dx: &mut [R]) {
+        dispatch!(self, law => law.extra_rhs(offset, x, dx))
+    }
+    #[inline]
+    fn add_reaction<R: Real>(
+        &self,
+        offset: usize,
+        j: usize,
+        kin: &Kinematics<R>,
+        normal_force: R,
+        tangential: R,
+        dx: &mut [R],
+    ) {
+        dispatch!(self, law => law.add_reaction(offset, j, kin, normal_force, tangential, dx))
+    }
+    fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
+        dispatch!(self, law => law.extra_energy(offset, x))
+    }
+}

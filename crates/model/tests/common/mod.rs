@@ -84,7 +84,7 @@ pub fn random_state(
     x[PHI] = rng.uniform(-10.0, 10.0);
     x[DPHI] = rng.uniform(-1.0, 3.0);
     let slip = |j: usize| {
-        let k = <model::PinnedBearing as model::ContactLaw>::kinematics(&rotor.contacts, j, &x[..]);
+        let k = model::ContactLaw::kinematics(&rotor.contacts, j, &x[..]);
         assert!(
             k.gap < 0.0,
             "case {case:?}: contact {j} is not closed (gap {})",
