@@ -11,6 +11,7 @@
 //! - [`rotor`]: the vector field in each contact mode, energy and power balance;
 //! - [`hybrid`]: the rotor as a hybrid system for the `integrator` crate (events,
 //!   Coulomb slip/stick switching, exact Jacobian-vector products);
+//! - [`whirl`]: the steady synchronous whirl in closed form and its grazing of the bearing;
 //! - [`real`]: the scalar layer (f64 and dual numbers) everything is written over.
 
 pub mod contact;
@@ -21,6 +22,7 @@ pub mod real;
 pub mod rig;
 pub mod rotor;
 pub mod state;
+pub mod whirl;
 
 pub use contact::{
     Bearing, ContactLaw, Kinematics, PinnedBearing, Pins, Ring, Surface, TurningRace,
