@@ -2,7 +2,7 @@
 
 use clap::{Args, ValueEnum};
 use integrator::{Integrator, Method, Observer, Settings};
-use model::{Params, Rotor, RotorSystem};
+use model::{Params, RotorSystem};
 
 /// The embedded Runge-Kutta pair.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -56,10 +56,10 @@ impl SolverArgs {
     }
 }
 
-/// The rotor system of a parameter set and its initial state.
+/// The rotor system of a parameter set and its full initial state (the rotor's six, then
+/// the bearing law's own states).
 pub fn rotor_system(p: &Params) -> (RotorSystem, Vec<f64>) {
-    let x0 = p.initial.to_vec();
-    (RotorSystem::new(Rotor::from_params(p), &x0), x0)
+    RotorSystem::from_params(p)
 }
 
 /// An integrator for the rotor of `p` from its initial state at `tau = 0`.

@@ -178,7 +178,9 @@ pub struct Params {
     pub drive: DriveKind,
     /// Slope `b` of the linear motor curve `T = Ta (r - b phi')`.
     pub motor_slope: f64,
-    /// Initial state `(u, u', v, v', phi, phi')`; zero is "from rest".
+    /// Initial state of the rotor `(u, u', v, v', phi, phi')`; zero is "from rest". The
+    /// bearing law's own states start from its initial-value keys ([`Params::law_initial`];
+    /// [`Params::initial_state`] is the full state).
     pub initial: [f64; 6],
 }
 
@@ -1129,9 +1131,13 @@ impl Params {
             let wants_ring = b != BearingKind::Free;
             if b != BearingKind::Pins && self.ring != wants_ring {
                 conflict(format!(
-                    "conflicts with ring = {}: this bearing {} the ring",
+                    "conflicts with ring = {}: this bearing {}",
                     self.ring,
-                    if wants_ring { "has" } else { "has no" }
+                    if wants_ring {
+                        "has the ring"
+                    } else {
+                        "has no ring"
+                    }
                 ));
             }
         }
