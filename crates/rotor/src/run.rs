@@ -1,12 +1,11 @@
 //! Running the rotor through the integrator, and the log of its contact events.
 
 use integrator::{Integrator, Method, Observer, Settings};
-use model::{Params, Rotor, RotorSystem};
+use model::{Params, RotorSystem};
 
 /// The rotor system of a parameter set and its initial state.
 pub fn rotor_system(p: &Params) -> (RotorSystem, Vec<f64>) {
-    let x0 = p.initial.to_vec();
-    (RotorSystem::new(Rotor::from_params(p), &x0), x0)
+    RotorSystem::from_params(p)
 }
 
 /// An integrator for the rotor of `p` from its initial state at `tau = 0`.
