@@ -149,16 +149,14 @@ impl Figure {
         self.panels.push(p.into());
         self
     }
-    /// Sets the font scale.
-    pub fn font_scale(mut self, s: f64) -> Self {
-        self.font_scale = s;
-        self
-    }
-    /// Sets the SVG dot policy.
-    pub fn svg_points(mut self, mode: SvgPoints) -> Self {
-        self.svg_points = mode;
-        self
-    }
+    setter!(
+        /// Sets the font scale.
+        font_scale: f64 => font_scale
+    );
+    setter!(
+        /// Sets the SVG dot policy.
+        svg_points: SvgPoints => svg_points
+    );
 
     /// Checks size, layout and font scale.
     pub fn validate(&self) -> Result<()> {

@@ -25,23 +25,38 @@
 //! # Ok::<(), plot::PlotError>(())
 //! ```
 
+#[macro_use]
+mod builder;
+mod chart2d;
+mod chart3d;
+mod clip;
 mod color;
+mod coords;
 mod error;
 mod figure;
+mod legend;
+mod marks;
 mod panel;
+mod ranges;
+mod raster;
+mod regions;
 mod render;
+mod structure;
+mod ticks;
 mod view3d;
 
 use std::path::Path;
 use std::sync::OnceLock;
 
 pub use color::{Color, PALETTE, palette};
+pub use coords::{AxisMap, from_axis_space, to_axis_space};
 pub use error::{PlotError, Result};
 pub use figure::{AnyPanel, Figure, Layout, Saved, SvgPoints};
-pub use panel::{
-    Axis, Layer, LegendPosition, Line, Panel, PointColors, Range, Region, Scale, Scatter,
-    region_letter,
-};
+pub use panel::{Axis, Layer, LegendPosition, Line, Panel, PointColors, Range, Scale, Scatter};
+pub use ranges::{RobustRange, full_range, robust_range};
+pub use regions::{Region, region_letter};
+pub use structure::structure_window;
+pub use ticks::{Tick, ticks};
 pub use view3d::{Panel3d, Plane, Series3d, View, plane, project};
 
 /// DejaVu Sans (Bitstream Vera licence, see `fonts/LICENSE`).

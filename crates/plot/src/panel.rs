@@ -1,7 +1,9 @@
-//! Two-dimensional panels and their content.
+//! Two-dimensional panels and their content: axes, scatter and line layers, legend
+//! placement. Marked regions and enlargements are in [`crate::regions`].
 
+use crate::builder::zip_xy;
 use crate::color::{Color, palette};
-use crate::error::{PlotError, Result};
+use crate::regions::Region;
 
 /// How an axis maps values to positions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -16,13 +18,22 @@ pub enum Scale {
 /// How an axis range is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    /// From the finite data, widened on each side by `padding` times the span
-    /// (for a log axis: the span of the decades).
+    /// The robust range of the finite data ([`crate::robust_range`]: a few isolated
+    /// extreme values are left out), widened on each side by `padding` times its span
+    /// (for a log axis: the span of the decades). Points left out are drawn on the edge
+    /// of the plotting area with a triangle pointing outwards, and a note in the panel
+    /// says how many there are and how far they reach.
     Auto {
         /// Fraction of the data span added on each side (0.05 is 5 %).
         padding: f64,
     },
-    /// Exactly `[lo, hi]`.
+    /// From the smallest to the largest finite value, widened like [`Range::Auto`]:
+    /// every point is inside, however far out.
+    Full {
+        /// Fraction of the data span added on each side.
+        padding: f64,
+    },
+    /// Exactly `[lo, hi]`; points outside are not drawn.
     Fixed(f64, f64),
 }
 
@@ -89,7 +100,7 @@ impl Scatter {
     }
     /// Builds a series from separate x and y slices (the shorter length wins).
     pub fn from_xy(x: &[f64], y: &[f64]) -> Self {
-        Self::new(x.iter().copied().zip(y.iter().copied()).collect())
+        Self::new(zip_xy(x, y))
     }
     /// Sets one colour for every point.
     pub fn color(mut self, c: Color) -> Self {
@@ -107,16 +118,14 @@ impl Scatter {
         self.colors = PointColors::Categories { index, labels };
         self
     }
-    /// Sets the dot diameter in pixels.
-    pub fn size(mut self, px: f64) -> Self {
-        self.size = px;
-        self
-    }
-    /// Sets the legend label.
-    pub fn label(mut self, text: impl Into<String>) -> Self {
-        self.label = Some(text.into());
-        self
-    }
+    setter!(
+        /// Sets the dot diameter in pixels.
+        size: f64 => size
+    );
+    setter!(
+        /// Sets the legend label.
+        label
+    );
 }
 
 /// A polyline; a non-finite point breaks the line into separate pieces.
@@ -144,23 +153,21 @@ impl Line {
     }
     /// Builds a line from separate x and y slices (the shorter length wins).
     pub fn from_xy(x: &[f64], y: &[f64]) -> Self {
-        Self::new(x.iter().copied().zip(y.iter().copied()).collect())
+        Self::new(zip_xy(x, y))
     }
-    /// Sets the colour.
-    pub fn color(mut self, c: Color) -> Self {
-        self.color = c;
-        self
-    }
+    setter!(
+        /// Sets the colour.
+        color: Color => color
+    );
     /// Sets the stroke width in pixels.
     pub fn width(mut self, px: u32) -> Self {
         self.width = px.max(1);
         self
     }
-    /// Sets the legend label.
-    pub fn label(mut self, text: impl Into<String>) -> Self {
-        self.label = Some(text.into());
-        self
-    }
+    setter!(
+        /// Sets the legend label.
+        label
+    );
 }
 
 /// Something drawn inside a panel, in the order added.
@@ -170,19 +177,6 @@ pub enum Layer {
     Scatter(Scatter),
     /// A polyline.
     Line(Line),
-}
-
-/// A rectangle marking a region of a panel (e.g. the part shown enlarged elsewhere).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Region {
-    /// `(x_min, x_max)` in data units.
-    pub x: (f64, f64),
-    /// `(y_min, y_max)` in data units.
-    pub y: (f64, f64),
-    /// Label written beside the rectangle, e.g. `"(a)"`.
-    pub label: String,
-    /// Rectangle and label colour.
-    pub color: Color,
 }
 
 /// Where the legend goes inside the plotting area.
@@ -248,14 +242,24 @@ impl Panel {
         self.y.range = Range::Fixed(lo, hi);
         self
     }
-    /// Automatic x range with the given padding fraction.
+    /// Robust automatic x range ([`Range::Auto`]) with the given padding fraction.
     pub fn x_auto(mut self, padding: f64) -> Self {
         self.x.range = Range::Auto { padding };
         self
     }
-    /// Automatic y range with the given padding fraction.
+    /// Robust automatic y range ([`Range::Auto`]) with the given padding fraction.
     pub fn y_auto(mut self, padding: f64) -> Self {
         self.y.range = Range::Auto { padding };
+        self
+    }
+    /// x range over all the data ([`Range::Full`]) with the given padding fraction.
+    pub fn x_full(mut self, padding: f64) -> Self {
+        self.x.range = Range::Full { padding };
+        self
+    }
+    /// y range over all the data ([`Range::Full`]) with the given padding fraction.
+    pub fn y_full(mut self, padding: f64) -> Self {
+        self.y.range = Range::Full { padding };
         self
     }
     /// Makes the x axis logarithmic.
@@ -278,112 +282,8 @@ impl Panel {
         self.layers.push(Layer::Line(l));
         self
     }
-    /// Sets the legend position.
-    pub fn legend(mut self, pos: LegendPosition) -> Self {
-        self.legend = pos;
-        self
-    }
-    /// Marks a region with a rectangle and a label. With an empty label the region is
-    /// labelled `(a)`, `(b)`, `(c)`, … by its position in the list.
-    pub fn mark_region(mut self, x: (f64, f64), y: (f64, f64), label: &str) -> Self {
-        let label = if label.is_empty() {
-            region_letter(self.regions.len())
-        } else {
-            label.to_string()
-        };
-        self.regions.push(Region {
-            x: order(x),
-            y: order(y),
-            label,
-            color: Color::RED,
-        });
-        self
-    }
-
-    /// A new panel showing marked region `index` of this one: same layers (scatter
-    /// points outside the region dropped), fixed ranges equal to the region, axis
-    /// labels kept and the region's label as title.
-    pub fn enlargement(&self, index: usize) -> Result<Panel> {
-        let r = self.regions.get(index).ok_or(PlotError::NoSuchRegion {
-            index,
-            count: self.regions.len(),
-        })?;
-        let inside = |&(x, y): &(f64, f64)| x >= r.x.0 && x <= r.x.1 && y >= r.y.0 && y <= r.y.1;
-        let layers = self
-            .layers
-            .iter()
-            .map(|l| match l {
-                Layer::Line(l) => Layer::Line(l.clone()),
-                Layer::Scatter(s) => {
-                    let keep: Vec<bool> = s.points.iter().map(inside).collect();
-                    let points = filter(&s.points, &keep);
-                    let colors = match &s.colors {
-                        PointColors::Single(c) => PointColors::Single(*c),
-                        PointColors::PerPoint(c) if c.len() == s.points.len() => {
-                            PointColors::PerPoint(filter(c, &keep))
-                        }
-                        PointColors::Categories { index, labels }
-                            if index.len() == s.points.len() =>
-                        {
-                            PointColors::Categories {
-                                index: filter(index, &keep),
-                                labels: labels.clone(),
-                            }
-                        }
-                        // Wrong lengths are reported when the original panel renders;
-                        // here keep them wrong so the enlargement reports them too.
-                        other => other.clone(),
-                    };
-                    Layer::Scatter(Scatter {
-                        points,
-                        colors,
-                        size: s.size,
-                        label: s.label.clone(),
-                    })
-                }
-            })
-            .collect();
-        Ok(Panel {
-            title: r.label.clone(),
-            x: Axis {
-                label: self.x.label.clone(),
-                range: Range::Fixed(r.x.0, r.x.1),
-                scale: self.x.scale,
-            },
-            y: Axis {
-                label: self.y.label.clone(),
-                range: Range::Fixed(r.y.0, r.y.1),
-                scale: self.y.scale,
-            },
-            layers,
-            regions: Vec::new(),
-            legend: LegendPosition::Hidden,
-        })
-    }
-}
-
-/// `(a)`, `(b)`, … for 0, 1, …; past `(z)` it continues `(aa)`, `(ab)`, ….
-pub fn region_letter(i: usize) -> String {
-    let mut s = String::new();
-    let mut n = i;
-    loop {
-        s.insert(0, char::from(b'a' + (n % 26) as u8));
-        if n < 26 {
-            break;
-        }
-        n = n / 26 - 1;
-    }
-    format!("({s})")
-}
-
-fn order((a, b): (f64, f64)) -> (f64, f64) {
-    if a <= b { (a, b) } else { (b, a) }
-}
-
-fn filter<T: Clone>(v: &[T], keep: &[bool]) -> Vec<T> {
-    v.iter()
-        .zip(keep)
-        .filter(|(_, k)| **k)
-        .map(|(x, _)| x.clone())
-        .collect()
+    setter!(
+        /// Sets the legend position.
+        legend: LegendPosition => legend
+    );
 }

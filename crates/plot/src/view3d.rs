@@ -56,21 +56,18 @@ impl Series3d {
             label: None,
         }
     }
-    /// Sets the colour.
-    pub fn color(mut self, c: Color) -> Self {
-        self.color = c;
-        self
-    }
-    /// Sets the dot diameter or stroke width in pixels.
-    pub fn size(mut self, px: f64) -> Self {
-        self.size = px;
-        self
-    }
-    /// Sets the legend label.
-    pub fn label(mut self, t: impl Into<String>) -> Self {
-        self.label = Some(t.into());
-        self
-    }
+    setter!(
+        /// Sets the colour.
+        color: Color => color
+    );
+    setter!(
+        /// Sets the dot diameter or stroke width in pixels.
+        size: f64 => size
+    );
+    setter!(
+        /// Sets the legend label.
+        label
+    );
 }
 
 /// A 3D chart: a box with three labelled axes seen from `view`.
