@@ -20,7 +20,7 @@ use crate::panel::{Layer, Panel, Scale};
 use crate::ranges::{axis_name, resolve, usable, valid_on};
 use crate::raster::{DotGrid, Dots, draw_dots, raster_image, scatter_color};
 use crate::render::{Ctx, Target, chart_builder};
-use crate::ticks::{LinearLabels, log_label};
+use crate::ticks::{LinearLabels, TickedLinear, log_label};
 
 /// Draws `panel` into `area`.
 pub(crate) fn draw_panel<DB: DrawingBackend>(
@@ -39,14 +39,11 @@ where
     })?;
     let ((x0, x1), (y0, y1)) = (xr, yr);
     let r = (xr, yr);
+    let (lx, ly) = (TickedLinear::from(x0..x1), TickedLinear::from(y0..y1));
     match (panel.x.scale, panel.y.scale) {
-        (Scale::Linear, Scale::Linear) => draw_chart(area, panel, ctx, x0..x1, y0..y1, r),
-        (Scale::Log, Scale::Linear) => {
-            draw_chart(area, panel, ctx, (x0..x1).log_scale(), y0..y1, r)
-        }
-        (Scale::Linear, Scale::Log) => {
-            draw_chart(area, panel, ctx, x0..x1, (y0..y1).log_scale(), r)
-        }
+        (Scale::Linear, Scale::Linear) => draw_chart(area, panel, ctx, lx, ly, r),
+        (Scale::Log, Scale::Linear) => draw_chart(area, panel, ctx, (x0..x1).log_scale(), ly, r),
+        (Scale::Linear, Scale::Log) => draw_chart(area, panel, ctx, lx, (y0..y1).log_scale(), r),
         (Scale::Log, Scale::Log) => {
             let (xs, ys) = ((x0..x1).log_scale(), (y0..y1).log_scale());
             draw_chart(area, panel, ctx, xs, ys, r)

@@ -17,7 +17,7 @@ use crate::panel::{Axis, LegendPosition, Range, Scale};
 use crate::ranges::{axis_name, resolve};
 use crate::raster::{DotGrid, draw_dots};
 use crate::render::{Ctx, chart_builder};
-use crate::ticks::LinearLabels;
+use crate::ticks::{LinearLabels, TickedLinear};
 use crate::view3d::Panel3d;
 
 /// Draws `p` into `area`.
@@ -48,7 +48,11 @@ where
         })?;
     }
     let mut chart = chart_builder(area, &p.title, 14.0, ctx)
-        .build_cartesian_3d(r[0].0..r[0].1, r[2].0..r[2].1, r[1].0..r[1].1)
+        .build_cartesian_3d(
+            TickedLinear::from(r[0].0..r[0].1),
+            TickedLinear::from(r[2].0..r[2].1),
+            TickedLinear::from(r[1].0..r[1].1),
+        )
         .map_err(ctx.err())?;
     let (az, el) = (p.view.azimuth, p.view.elevation);
     chart.with_projection(|mut pb| {

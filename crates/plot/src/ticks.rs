@@ -1,14 +1,19 @@
 //! Tick positions and their labels.
 //!
-//! On a linear axis the ticks are plotters' key points of `[lo, hi]` (what
-//! `configure_mesh().x_labels(n)` draws): multiples of a step `{1, 2, 5} · 10^k`, at
-//! most `n` of them, inside the range. Labels print every tick with as many decimals
+//! On a linear axis the ticks of `[lo, hi]` with room for `n` labels are the multiples
+//! `k · step`, `⌈lo / step⌉ ≤ k ≤ ⌊hi / step⌋`, of the finest step `{1, 2, 5} · 10^e`
+//! that gives at most `n` of them. They are computed here from the integers `k` and
+//! handed to plotters as the key points of the axis ([`TickedLinear`]): plotters' own
+//! key points, accumulated in floats, can miss the last tick of a narrow range far from
+//! zero (e.g. `[386977.27412, 386977.27563]` with room for 3 gets 2 ticks, not 3). Labels print every tick with as many decimals
 //! as the step needs (`d = max(0, -⌊log10 step⌋)`), or in scientific notation with a
 //! mantissa precise to the step when the range is beyond `[1e-3, 1e5)` in magnitude,
 //! so neighbouring ticks never share a label. Log axes use plotters' decades and
 //! [`log_label`].
 
-use plotters::coord::ranged1d::Ranged;
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 
 /// One tick of a linear axis.
@@ -33,10 +38,64 @@ pub fn ticks(lo: f64, hi: f64, max: usize) -> Vec<Tick> {
 }
 
 fn tick_values(lo: f64, hi: f64, max: usize) -> Vec<f64> {
-    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) || max == 0 {
         return Vec::new();
     }
-    RangedCoordf64::from(lo..hi).key_points(max)
+    // Multiples of `step` in [lo, hi], with a margin of a few float roundings.
+    let count = |step: f64| {
+        let k0 = (lo / step - 1e-9).ceil();
+        let k1 = (hi / step + 1e-9).floor();
+        (k0, (k1 - k0 + 1.0).max(0.0))
+    };
+    let mut e = (hi - lo).log10().floor() as i32 + 1;
+    let mut best = None;
+    'finer: loop {
+        for m in [10.0, 5.0, 2.0] {
+            let step = m * 10f64.powi(e - 1);
+            let (k0, n) = count(step);
+            if n > max as f64 || step <= (hi - lo) * 1e-15 {
+                break 'finer;
+            }
+            best = Some((step, k0, n as usize));
+        }
+        e -= 1;
+    }
+    match best {
+        Some((step, k0, n)) => (0..n).map(|i| (k0 + i as f64) * step).collect(),
+        None => Vec::new(),
+    }
+}
+
+/// A linear axis: plotters' map of `[lo, hi]` to pixels, with the ticks of
+/// [`ticks`] as its key points.
+pub(crate) struct TickedLinear(RangedCoordf64);
+
+impl From<Range<f64>> for TickedLinear {
+    fn from(r: Range<f64>) -> Self {
+        Self(r.into())
+    }
+}
+
+impl Ranged for TickedLinear {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        self.0.map(v, limit)
+    }
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        let r = self.0.range();
+        tick_values(r.start, r.end, hint.max_num_points())
+    }
+    fn range(&self) -> Range<f64> {
+        self.0.range()
+    }
+}
+
+impl ValueFormatter<f64> for TickedLinear {
+    fn format_ext(&self, v: &f64) -> String {
+        let r = self.0.range();
+        LinearLabels::new(r.start, r.end, 10).label(*v)
+    }
 }
 
 /// Labels of the ticks of a linear axis.

@@ -167,7 +167,6 @@ fn run() -> Result<()> {
 
 fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path, colour: Colour) -> Result<()> {
     let dots = sweep.force_dots();
-    let fmax = dots.iter().map(|d| d.0.1).fold(1.0_f64, f64::max);
     let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
     let (classes, labels): (Vec<u16>, Vec<String>) = match colour {
         Colour::Contact => (
@@ -193,12 +192,19 @@ fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path, colour: Colour
         .x_label("torque ratio T/Ta")
         .y_label("peak normal force (k1 eps)")
         .x_range(sweep.lo, sweep.hi)
-        .y_range(0.0, fmax * 1.05)
+        .y_auto(0.05)
         .scatter(Scatter::new(points).categories(classes, labels).size(1.5))
         .legend(LegendPosition::TopRight);
+    // Each enlargement spans the robust range of the forces in its window, so that a
+    // spike (marked on the main panel's edge) does not flatten it.
     for &(a, b) in &zoom.regions {
-        let top = sweep.max_force_in(a, b).max(1.0) * 1.08;
-        main = main.mark_region((a, b), (0.0, top), "");
+        let forces: Vec<f64> = dots
+            .iter()
+            .filter(|d| d.0.0 >= a && d.0.0 <= b)
+            .map(|d| d.0.1)
+            .collect();
+        let r = plot::robust_range(&forces, 0.08);
+        main = main.mark_region((a, b), (r.lo, r.hi), "");
     }
     let mut fig = Figure::new(1600, 1150).main_and_row(0.58);
     fig.push(main.clone());
