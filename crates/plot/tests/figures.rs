@@ -288,3 +288,44 @@ fn projections() {
     );
     assert!((side[0].0 - 2.0).abs() < 1e-12);
 }
+
+/// One spike far above a diagram in [0, 10) (x in [0, 0.6], so every number above 1
+/// written in the SVG is a y tick): the automatic range leaves it out, so the
+/// y ticks stay within the diagram, and the panel marks it on the edge with a note giving
+/// its count and value; with the full range the ticks reach the spike.
+#[test]
+fn a_spike_is_marked_on_the_edge_instead_of_flattening_the_diagram() {
+    let mut pts: Vec<(f64, f64)> = (0..600)
+        .map(|i| (i as f64 * 0.001, 10.0 * ((i * 37 % 600) as f64) / 600.0))
+        .collect();
+    pts.push((0.3, 3000.0));
+    let panel = Panel::new().scatter(Scatter::new(pts));
+    let svg = |p: Panel| {
+        Figure::new(600, 400)
+            .svg_points(SvgPoints::Vector)
+            .panel(p)
+            .to_svg()
+            .unwrap()
+    };
+    // The numbers written as text, i.e. the tick labels and the note's values.
+    let numbers = |svg: &str| -> Vec<f64> {
+        svg.split('>')
+            .filter_map(|s| s.split('<').next())
+            .filter_map(|t| t.trim().parse::<f64>().ok())
+            .collect()
+    };
+    let robust = svg(panel.clone());
+    assert!(robust.contains("1 point above (max 3000)"), "no note");
+    let top = numbers(&robust).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top <= 10.5,
+        "a y tick at {top}: the spike flattened the diagram"
+    );
+    let full = svg(panel.y_full(0.03));
+    assert!(!full.contains("point above"));
+    let top = numbers(&full).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top >= 2500.0,
+        "the full range should reach the spike, top tick {top}"
+    );
+}
