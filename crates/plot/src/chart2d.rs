@@ -5,7 +5,6 @@
 //! points beyond a robust range marked on the edge ([`crate::marks`]), and marked
 //! regions drawn as rectangles in data units with their labels beside them.
 
-use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -19,18 +18,11 @@ use crate::marks::Marks;
 use crate::panel::{Layer, Panel, Scale};
 use crate::ranges::{axis_name, resolve, usable, valid_on};
 use crate::raster::{DotGrid, Dots, draw_dots, raster_image, scatter_color};
-use crate::render::{Ctx, Target, chart_builder};
+use crate::render::{Area, Backend, Ctx, Target, chart_builder};
 use crate::ticks::{LinearLabels, TickedLinear, log_label};
 
 /// Draws `panel` into `area`.
-pub(crate) fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    panel: &Panel,
-    ctx: &Ctx,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+pub(crate) fn draw_panel<DB: Backend>(area: &Area<DB>, panel: &Panel, ctx: &Ctx) -> Result<()> {
     let xr = resolve(&panel.x, usable(panel).map(|p| p.0), || {
         axis_name(&panel.title, "x")
     })?;
@@ -52,7 +44,7 @@ where
 }
 
 fn draw_chart<DB, XS, YS>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     panel: &Panel,
     ctx: &Ctx,
     xs: XS,
@@ -60,8 +52,7 @@ fn draw_chart<DB, XS, YS>(
     (xr, yr): (Pt, Pt),
 ) -> Result<()>
 where
-    DB: DrawingBackend,
-    DB::ErrorType: 'static,
+    DB: Backend,
     XS: AsRangedCoord<Value = f64>,
     YS: AsRangedCoord<Value = f64>,
     XS::CoordDescType: ValueFormatter<f64>,

@@ -6,7 +6,6 @@
 //! plotters' 3D charts have y up and ours z up, so our `(x, y, z)` is plotters'
 //! `(x, z, y)`.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -16,19 +15,12 @@ use crate::legend::{draw_legend, panel3d_entries};
 use crate::panel::{Axis, LegendPosition, Range, Scale};
 use crate::ranges::{axis_name, resolve};
 use crate::raster::{DotGrid, draw_dots};
-use crate::render::{Ctx, chart_builder};
+use crate::render::{Area, Backend, Ctx, chart_builder};
 use crate::ticks::{LinearLabels, TickedLinear};
 use crate::view3d::Panel3d;
 
 /// Draws `p` into `area`.
-pub(crate) fn draw_panel3d<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    p: &Panel3d,
-    ctx: &Ctx,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+pub(crate) fn draw_panel3d<DB: Backend>(area: &Area<DB>, p: &Panel3d, ctx: &Ctx) -> Result<()> {
     let mut r = [(0.0, 1.0); 3];
     for (k, rk) in r.iter_mut().enumerate() {
         let axis = Axis {

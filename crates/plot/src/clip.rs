@@ -7,11 +7,10 @@
 //! each side `p_k s ≤ q_k` narrows `[s0, s1]`, and the segment is kept when `s0 ≤ s1`.
 //! Clipped segments are then joined into polylines in pixels.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::Result;
-use crate::render::Ctx;
+use crate::render::{Area, Backend, Ctx};
 
 /// A point in axis space or in data units.
 pub(crate) type Pt = (f64, f64);
@@ -79,15 +78,12 @@ impl Runs {
         !self.cur.is_empty()
     }
     /// Draws every run with `style`.
-    pub(crate) fn draw<DB: DrawingBackend>(
+    pub(crate) fn draw<DB: Backend>(
         mut self,
-        area: &DrawingArea<DB, Shift>,
+        area: &Area<DB>,
         style: ShapeStyle,
         ctx: &Ctx,
-    ) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    ) -> Result<()> {
         self.flush();
         for run in self.done {
             area.draw(&PathElement::new(run, style))

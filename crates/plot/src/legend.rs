@@ -10,7 +10,7 @@ use plotters::style::Color as _;
 use crate::color::{Color, palette};
 use crate::error::Result;
 use crate::panel::{Layer, LegendPosition, Panel, PointColors};
-use crate::render::Ctx;
+use crate::render::{Backend, Ctx};
 use crate::view3d::Panel3d;
 
 /// What a legend entry shows beside its text.
@@ -80,8 +80,7 @@ pub(crate) fn draw_legend<'a, DB, CT>(
     ctx: &Ctx,
 ) -> Result<()>
 where
-    DB: DrawingBackend + 'a,
-    DB::ErrorType: 'static,
+    DB: Backend + 'a,
     CT: CoordTranslate,
     CT::From: Clone + 'static,
 {

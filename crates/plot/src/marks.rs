@@ -3,7 +3,6 @@
 //! a note in the panel says how many lie beyond each edge and how far the farthest one
 //! reaches, e.g. "1 point above (max 3000)".
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::Color as _;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -12,7 +11,7 @@ use crate::clip::Pt;
 use crate::color::Color;
 use crate::error::Result;
 use crate::panel::{LegendPosition, Panel, Range};
-use crate::render::Ctx;
+use crate::render::{Area, Backend, Ctx};
 
 /// The four edges: left, right, below, above.
 const EDGES: [&str; 4] = ["left", "right", "below", "above"];
@@ -79,16 +78,13 @@ impl Marks {
 
     /// Draws the triangles (`to_px` maps axis space to pixels of `pa`) and the note,
     /// placed in the top-left corner, or the bottom-left one when the legend is there.
-    pub(crate) fn draw<DB: DrawingBackend>(
+    pub(crate) fn draw<DB: Backend>(
         &self,
-        pa: &DrawingArea<DB, Shift>,
+        pa: &Area<DB>,
         to_px: &dyn Fn(Pt) -> (i32, i32),
         legend: LegendPosition,
         ctx: &Ctx,
-    ) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    ) -> Result<()> {
         if self.points.is_empty() {
             return Ok(());
         }

@@ -5,7 +5,6 @@
 //! `py · w + px`; of all points that fall on one cell the last one gives its colour,
 //! and each cell is drawn once, so the cost is bounded by the area, not the point count.
 
-use plotters::coord::Shift;
 use plotters::element::BitMapElement;
 use plotters::prelude::*;
 use plotters::style::Color as _;
@@ -13,7 +12,7 @@ use plotters::style::Color as _;
 use crate::color::{Color, palette};
 use crate::error::{PlotError, Result};
 use crate::panel::{PointColors, Scatter};
-use crate::render::Ctx;
+use crate::render::{Area, Backend, Ctx};
 
 /// Pixel cells hit by a scatter series: `(x, y, colour)` relative to the plotting area.
 pub(crate) type Dots = Vec<(i32, i32, Color)>;
@@ -67,15 +66,12 @@ impl DotGrid {
 }
 
 /// Draws dots of diameter `size` (one pixel below 2).
-pub(crate) fn draw_dots<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+pub(crate) fn draw_dots<DB: Backend>(
+    area: &Area<DB>,
     dots: &Dots,
     size: f64,
     ctx: &Ctx,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<()> {
     if size.is_finite() && size >= 2.0 {
         let r = (size / 2.0).round().max(1.0) as u32;
         for &(x, y, c) in dots {

@@ -13,6 +13,14 @@ use crate::figure::{AnyPanel, Figure, Layout, SvgPoints};
 
 const FONT: &str = "sans-serif";
 
+/// A plotters backend whose errors can be kept in a [`PlotError`].
+pub(crate) trait Backend: DrawingBackend<ErrorType: 'static> {}
+
+impl<T: DrawingBackend> Backend for T where T::ErrorType: 'static {}
+
+/// A drawing area in pixels of a backend.
+pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
+
 /// What the figure is being drawn for.
 #[derive(Clone, Copy)]
 pub(crate) enum Target {
@@ -84,14 +92,7 @@ pub(crate) fn render_svg(fig: &Figure, name: &Path) -> Result<String> {
     Ok(s.replace("href=\"data:png;base64,", "href=\"data:image/png;base64,"))
 }
 
-fn draw_figure<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    fig: &Figure,
-    ctx: &Ctx,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+fn draw_figure<DB: Backend>(root: &Area<DB>, fig: &Figure, ctx: &Ctx) -> Result<()> {
     root.fill(&WHITE).map_err(ctx.err())?;
     let mut area = root.clone();
     if !fig.title.is_empty() {

@@ -258,34 +258,20 @@ fn million_points_render_quickly_and_svg_stays_bounded() {
     assert!(!vector.contains("<image"));
 }
 
+fn view(azimuth: f64, elevation: f64) -> View {
+    View { azimuth, elevation }
+}
+
 #[test]
 fn projections() {
     let p = [[1.0, 2.0, 3.0]];
     assert_eq!(plane(&p, Plane::XZ), vec![(1.0, 3.0)]);
     assert_eq!(plane(&p, Plane::YZ), vec![(2.0, 3.0)]);
-    let front = project(
-        &p,
-        View {
-            azimuth: 0.0,
-            elevation: 0.0,
-        },
-    );
+    let front = project(&p, view(0.0, 0.0));
     assert!((front[0].0 - 1.0).abs() < 1e-12 && (front[0].1 - 3.0).abs() < 1e-12);
-    let top = project(
-        &p,
-        View {
-            azimuth: 0.0,
-            elevation: 90.0,
-        },
-    );
+    let top = project(&p, view(0.0, 90.0));
     assert!((top[0].0 - 1.0).abs() < 1e-12 && (top[0].1 - 2.0).abs() < 1e-12);
-    let side = project(
-        &p,
-        View {
-            azimuth: 90.0,
-            elevation: 0.0,
-        },
-    );
+    let side = project(&p, view(90.0, 0.0));
     assert!((side[0].0 - 2.0).abs() < 1e-12);
 }
 
