@@ -23,10 +23,10 @@ use crate::ticks::{LinearLabels, TickedLinear, log_label};
 
 /// Draws `panel` into `area`.
 pub(crate) fn draw_panel<DB: Backend>(area: &Area<DB>, panel: &Panel, ctx: &Ctx) -> Result<()> {
-    let xr = resolve(&panel.x, usable(panel).map(|p| p.0), || {
+    let xr = resolve(&panel.x, usable(panel).map(|p| (p.0, p.2)), || {
         axis_name(&panel.title, "x")
     })?;
-    let yr = resolve(&panel.y, usable(panel).map(|p| p.1), || {
+    let yr = resolve(&panel.y, usable(panel).map(|p| (p.1, p.2)), || {
         axis_name(&panel.title, "y")
     })?;
     let ((x0, x1), (y0, y1)) = (xr, yr);

@@ -35,7 +35,7 @@ pub(crate) fn draw_panel3d<DB: Backend>(area: &Area<DB>, p: &Panel3d, ctx: &Ctx)
             .series
             .iter()
             .flat_map(|s| s.points.iter().filter(|q| q.iter().all(|v| v.is_finite())));
-        *rk = resolve(&axis, finite.map(|q| q[k]), || {
+        *rk = resolve(&axis, finite.map(|q| (q[k], false)), || {
             axis_name(&p.title, ["x", "y", "z"][k])
         })?;
     }

@@ -18,11 +18,12 @@ pub enum Scale {
 /// How an axis range is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
-    /// The robust range of the finite data ([`crate::robust_range`]: a few isolated
-    /// extreme values are left out), widened on each side by `padding` times its span
-    /// (for a log axis: the span of the decades). Points left out are drawn on the edge
-    /// of the plotting area with a triangle pointing outwards, and a note in the panel
-    /// says how many there are and how far they reach.
+    /// The robust range of the finite scatter points ([`crate::robust_range`]: a few
+    /// isolated extreme values are left out), extended to every line vertex (a curve is
+    /// shown whole), widened on each side by `padding` times its span (for a log axis:
+    /// the span of the decades). Points left out are drawn on the edge of the plotting
+    /// area with a triangle pointing outwards, and a note in the panel says how many
+    /// there are and how far they reach.
     Auto {
         /// Fraction of the data span added on each side (0.05 is 5 %).
         padding: f64,

@@ -7,8 +7,9 @@
 //! bound is `s_j` for the smallest `j ≥ max(b, n-1-m)` with `s_{j+1} - s_j > w`, else
 //! `s_{n-1}` (the lower bound likewise from below). So one spike far above a diagram is
 //! left out, a branch of many points or values spread without a gap never is. The range
-//! `[lo, hi]` found is widened by `padding · (hi - lo)` on each side; a range of zero
-//! width by `max(0.05 |lo|, 0.5)` (a decade on a log axis).
+//! `[lo, hi]` found (for a panel: of its scatter points, extended to every line vertex)
+//! is widened by `padding · (hi - lo)` on each side; a range of zero width by
+//! `max(0.05 |lo|, 0.5)` (a decade on a log axis).
 
 use crate::coords::{from_axis_space, to_axis_space};
 use crate::error::{PlotError, Result};
@@ -34,22 +35,33 @@ pub struct RobustRange {
 /// The robust range of the finite `values` (the module documentation gives the rule),
 /// padded by `padding` times its width on each side; `[0, 1]` when no value is finite.
 pub fn robust_range(values: &[f64], padding: f64) -> RobustRange {
-    range_of(values.iter().copied(), padding, true, false)
+    range_of(values.iter().map(|&v| (v, true)), padding, true, false)
 }
 
 /// The padded range from the smallest to the largest finite value.
 pub fn full_range(values: &[f64], padding: f64) -> RobustRange {
-    range_of(values.iter().copied(), padding, false, false)
+    range_of(values.iter().map(|&v| (v, true)), padding, false, false)
 }
 
+/// `values` are `(value, may be left out)`; only the robust rule leaves any out.
 fn range_of(
-    values: impl Iterator<Item = f64>,
+    values: impl Iterator<Item = (f64, bool)>,
     padding: f64,
     robust: bool,
     log: bool,
 ) -> RobustRange {
-    let mut s: Vec<f64> = values.filter(|v| v.is_finite()).collect();
+    let (mut s, mut kept) = (Vec::new(), (f64::INFINITY, f64::NEG_INFINITY));
+    for (v, may) in values.filter(|v| v.0.is_finite()) {
+        if may {
+            s.push(v);
+        } else {
+            kept = (kept.0.min(v), kept.1.max(v));
+        }
+    }
     s.sort_unstable_by(f64::total_cmp);
+    if s.is_empty() && kept.0 <= kept.1 {
+        s.push(kept.0);
+    }
     let n = s.len();
     if n == 0 {
         return RobustRange {
@@ -74,14 +86,15 @@ fn range_of(
             i = k;
         }
     }
-    let (lo, hi) = pad(s[i], s[j], padding, log);
+    let (a, b) = (s[i].min(kept.0), s[j].max(kept.1));
+    let (lo, hi) = pad(a, b, padding, log);
     RobustRange {
         lo,
         hi,
-        below: i,
-        above: n - 1 - j,
-        min: s[0],
-        max: s[n - 1],
+        below: s.iter().filter(|&&v| v < a).count(),
+        above: s.iter().filter(|&&v| v > b).count(),
+        min: s[0].min(kept.0),
+        max: s[n - 1].max(kept.1),
     }
 }
 
@@ -111,10 +124,11 @@ pub(crate) fn valid_on(scale: Scale, v: f64) -> bool {
     v.is_finite() && (scale == Scale::Linear || v > 0.0)
 }
 
-/// Resolves an axis range from its setting and the data values along it.
+/// Resolves an axis range from its setting and the data values along it, each with
+/// whether a robust range may leave it out (scatter points may, line vertices not).
 pub(crate) fn resolve(
     axis: &Axis,
-    values: impl Iterator<Item = f64>,
+    values: impl Iterator<Item = (f64, bool)>,
     name: impl Fn() -> String,
 ) -> Result<(f64, f64)> {
     let bad = |lo, hi, reason| PlotError::InvalidRange {
@@ -147,8 +161,8 @@ pub(crate) fn resolve(
     }
     let scale = axis.scale;
     let t = values
-        .filter(|&v| valid_on(scale, v))
-        .map(|v| to_axis_space(scale, v));
+        .filter(|&(v, _)| valid_on(scale, v))
+        .map(|(v, may)| (to_axis_space(scale, v), may));
     let r = range_of(t, padding, robust, scale == Scale::Log);
     if r.min.is_nan() {
         return Ok((0.0, 1.0));
@@ -157,21 +171,22 @@ pub(crate) fn resolve(
 }
 
 /// The points of all layers that can be drawn: both coordinates finite (and positive
-/// on a log axis). Only these decide automatic ranges.
-pub(crate) fn usable(panel: &Panel) -> impl Iterator<Item = (f64, f64)> + '_ {
+/// on a log axis), each with whether a robust range may leave it out (scatter points:
+/// yes, they are then marked on the edge; line vertices: no, a curve is always shown
+/// whole). Only these decide automatic ranges.
+pub(crate) fn usable(panel: &Panel) -> impl Iterator<Item = (f64, f64, bool)> + '_ {
     let (sx, sy) = (panel.x.scale, panel.y.scale);
     panel
         .layers
         .iter()
-        .flat_map(|l| layer_points(l).iter().copied())
-        .filter(move |&(x, y)| valid_on(sx, x) && valid_on(sy, y))
-}
-
-fn layer_points(l: &Layer) -> &[(f64, f64)] {
-    match l {
-        Layer::Scatter(s) => &s.points,
-        Layer::Line(l) => &l.points,
-    }
+        .flat_map(|l| {
+            let (points, may) = match l {
+                Layer::Scatter(s) => (&s.points, true),
+                Layer::Line(l) => (&l.points, false),
+            };
+            points.iter().map(move |&(x, y)| (x, y, may))
+        })
+        .filter(move |&(x, y, _)| valid_on(sx, x) && valid_on(sy, y))
 }
 
 #[cfg(test)]
@@ -183,7 +198,9 @@ mod tests {
         let axis = Axis::default();
         let (lo, hi) = resolve(
             &axis,
-            [1.0, f64::NAN, 3.0, f64::INFINITY].into_iter(),
+            [1.0, f64::NAN, 3.0, f64::INFINITY]
+                .map(|v| (v, true))
+                .into_iter(),
             || "x".into(),
         )
         .unwrap();
@@ -192,7 +209,12 @@ mod tests {
             scale: Scale::Log,
             ..Axis::default()
         };
-        let (lo, hi) = resolve(&log, [-1.0, 0.0, 10.0, 1000.0].into_iter(), || "y".into()).unwrap();
+        let (lo, hi) = resolve(
+            &log,
+            [-1.0, 0.0, 10.0, 1000.0].map(|v| (v, true)).into_iter(),
+            || "y".into(),
+        )
+        .unwrap();
         assert!(lo < 10.0 && lo > 5.0 && hi > 1000.0);
         let empty = resolve(&axis, std::iter::empty(), || "x".into()).unwrap();
         assert_eq!(empty, (0.0, 1.0));

@@ -307,6 +307,18 @@ fn a_spike_is_marked_on_the_edge_instead_of_flattening_the_diagram() {
         top <= 10.5,
         "a y tick at {top}: the spike flattened the diagram"
     );
+    // A line is shown whole: the same spike as a line vertex widens the range.
+    let line = Line::new(vec![(0.0, 5.0), (0.3, 3000.0), (0.6, 5.0)]);
+    let with_line = svg(panel.clone().line(line));
+    assert!(
+        !with_line.contains("point above"),
+        "the spike is inside now"
+    );
+    let top = numbers(&with_line).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top >= 2500.0,
+        "the line's vertex at 3000 is cut, top tick {top}"
+    );
     let full = svg(panel.y_full(0.03));
     assert!(!full.contains("point above"));
     let top = numbers(&full).into_iter().fold(f64::MIN, f64::max);
