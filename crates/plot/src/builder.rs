@@ -1,7 +1,7 @@
 //! Builder methods that set one field and return the value, shared by the panel,
 //! series and figure types.
 
-/// `setter!(/// doc, name: Type => field)` defines `pub fn name(mut self, v: Type) -> Self`
+/// `setter!(/// doc, name: Type => field)` (or `=> field.subfield`) defines `pub fn name(mut self, v: Type) -> Self`
 /// that stores `v` in `field`; `setter!(/// doc, label)` defines the usual
 /// `label(text)` that stores `Some(text.into())` in `label`.
 macro_rules! setter {
@@ -12,10 +12,10 @@ macro_rules! setter {
             self
         }
     };
-    ($(#[$doc:meta])* $name:ident: $ty:ty => $field:ident) => {
+    ($(#[$doc:meta])* $name:ident: $ty:ty => $($field:ident).+) => {
         $(#[$doc])*
         pub fn $name(mut self, v: $ty) -> Self {
-            self.$field = v;
+            self.$($field).+ = v;
             self
         }
     };

@@ -253,16 +253,14 @@ impl Panel {
         self.y.range = Range::Auto { padding };
         self
     }
-    /// x range over all the data ([`Range::Full`]) with the given padding fraction.
-    pub fn x_full(mut self, padding: f64) -> Self {
-        self.x.range = Range::Full { padding };
-        self
-    }
-    /// y range over all the data ([`Range::Full`]) with the given padding fraction.
-    pub fn y_full(mut self, padding: f64) -> Self {
-        self.y.range = Range::Full { padding };
-        self
-    }
+    setter!(
+        /// Sets how the x range is chosen, e.g. [`Range::Full`] to show every point.
+        x_range_by: Range => x.range
+    );
+    setter!(
+        /// Sets how the y range is chosen, e.g. [`Range::Full`] to show every point.
+        y_range_by: Range => y.range
+    );
     /// Makes the x axis logarithmic.
     pub fn x_log(mut self) -> Self {
         self.x.scale = Scale::Log;

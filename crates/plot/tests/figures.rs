@@ -319,7 +319,7 @@ fn a_spike_is_marked_on_the_edge_instead_of_flattening_the_diagram() {
         top >= 2500.0,
         "the line's vertex at 3000 is cut, top tick {top}"
     );
-    let full = svg(panel.y_full(0.03));
+    let full = svg(panel.y_range_by(Range::Full { padding: 0.03 }));
     assert!(!full.contains("point above"));
     let top = numbers(&full).into_iter().fold(f64::MIN, f64::max);
     assert!(
