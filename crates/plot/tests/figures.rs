@@ -258,33 +258,72 @@ fn million_points_render_quickly_and_svg_stays_bounded() {
     assert!(!vector.contains("<image"));
 }
 
+fn view(azimuth: f64, elevation: f64) -> View {
+    View { azimuth, elevation }
+}
+
 #[test]
 fn projections() {
     let p = [[1.0, 2.0, 3.0]];
     assert_eq!(plane(&p, Plane::XZ), vec![(1.0, 3.0)]);
     assert_eq!(plane(&p, Plane::YZ), vec![(2.0, 3.0)]);
-    let front = project(
-        &p,
-        View {
-            azimuth: 0.0,
-            elevation: 0.0,
-        },
-    );
+    let front = project(&p, view(0.0, 0.0));
     assert!((front[0].0 - 1.0).abs() < 1e-12 && (front[0].1 - 3.0).abs() < 1e-12);
-    let top = project(
-        &p,
-        View {
-            azimuth: 0.0,
-            elevation: 90.0,
-        },
-    );
+    let top = project(&p, view(0.0, 90.0));
     assert!((top[0].0 - 1.0).abs() < 1e-12 && (top[0].1 - 2.0).abs() < 1e-12);
-    let side = project(
-        &p,
-        View {
-            azimuth: 90.0,
-            elevation: 0.0,
-        },
-    );
+    let side = project(&p, view(90.0, 0.0));
     assert!((side[0].0 - 2.0).abs() < 1e-12);
+}
+
+/// One spike far above a diagram in [0, 10) (x in [0, 0.6], so every number above 1
+/// written in the SVG is a y tick): the automatic range leaves it out, so the
+/// y ticks stay within the diagram, and the panel marks it on the edge with a note giving
+/// its count and value; with the full range the ticks reach the spike.
+#[test]
+fn a_spike_is_marked_on_the_edge_instead_of_flattening_the_diagram() {
+    let mut pts: Vec<(f64, f64)> = (0..600)
+        .map(|i| (i as f64 * 0.001, 10.0 * ((i * 37 % 600) as f64) / 600.0))
+        .collect();
+    pts.push((0.3, 3000.0));
+    let panel = Panel::new().scatter(Scatter::new(pts));
+    let svg = |p: Panel| {
+        Figure::new(600, 400)
+            .svg_points(SvgPoints::Vector)
+            .panel(p)
+            .to_svg()
+            .unwrap()
+    };
+    // The numbers written as text, i.e. the tick labels and the note's values.
+    let numbers = |svg: &str| -> Vec<f64> {
+        svg.split('>')
+            .filter_map(|s| s.split('<').next())
+            .filter_map(|t| t.trim().parse::<f64>().ok())
+            .collect()
+    };
+    let robust = svg(panel.clone());
+    assert!(robust.contains("1 point above (max 3000)"), "no note");
+    let top = numbers(&robust).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top <= 10.5,
+        "a y tick at {top}: the spike flattened the diagram"
+    );
+    // A line is shown whole: the same spike as a line vertex widens the range.
+    let line = Line::new(vec![(0.0, 5.0), (0.3, 3000.0), (0.6, 5.0)]);
+    let with_line = svg(panel.clone().line(line));
+    assert!(
+        !with_line.contains("point above"),
+        "the spike is inside now"
+    );
+    let top = numbers(&with_line).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top >= 2500.0,
+        "the line's vertex at 3000 is cut, top tick {top}"
+    );
+    let full = svg(panel.y_range_by(Range::Full { padding: 0.03 }));
+    assert!(!full.contains("point above"));
+    let top = numbers(&full).into_iter().fold(f64::MIN, f64::max);
+    assert!(
+        top >= 2500.0,
+        "the full range should reach the spike, top tick {top}"
+    );
 }
