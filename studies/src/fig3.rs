@@ -11,7 +11,7 @@ use store::FileWriter;
 
 use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec, TorqueSweep};
-use rotor::steady::{Impact, SteadyResult, steady_run};
+use rotor::steady::{Impact, SteadyResult, steady_run_settled};
 
 /// Default relative tolerance of the sweep's runs.
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -133,13 +133,24 @@ pub const REGIME_LABELS: [&str; 5] = [
 /// time, never negative, there).
 const REGIME_ROW: f64 = -1.0;
 
-fn classify(p: &model::Params, c: &Fig3Config) -> RegimeInfo {
+/// The regime of the steady part of a run, analysed from the run's own hybrid state at
+/// its settle time (the trajectory continues; the transient is not integrated again).
+fn classify(
+    p: &model::Params,
+    run: &Result<(SteadyResult, rotor::steady::HybridState)>,
+) -> RegimeInfo {
     use poincare::Regime;
     let settings = rotor::regime::RegimeSettings {
-        transient: rotor::regime::Transient::Steady(c.criteria),
+        clone_estimate: false,
         ..Default::default()
     };
-    match rotor::regime::analyse(p, &settings) {
+    let analysed = match run {
+        Ok((r, at)) => {
+            rotor::regime::analyse_from(at.t, &at.x, at.system.clone(), r.settled, &settings)
+        }
+        Err(e) => Err(anyhow::anyhow!("the steady run failed: {e:#}")),
+    };
+    match analysed {
         Ok(rep) => {
             let (code, period) = match rep.classification.regime {
                 Regime::Undetermined => (0, 0),
@@ -347,11 +358,12 @@ pub fn run(
     let payloads = sweep::run(&spec, c.n, |i| {
         let mut p = loaded.params.clone();
         p.torque_ratio = grid[i];
-        let res = steady_run(&p, c.method, &c.settings, &c.criteria);
-        if let Err(e) = &res {
+        let run = steady_run_settled(&p, c.method, &c.settings, &c.criteria);
+        if let Err(e) = &run {
             eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
         }
-        let regime = regimes.then(|| classify(&p, c));
+        let regime = regimes.then(|| classify(&p, &run));
+        let res = run.map(|(r, _)| r);
         encode(grid[i], &res, regime)
     })?;
     Ok(Sweep {

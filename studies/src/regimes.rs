@@ -35,8 +35,8 @@ use store::FileWriter;
 use crate::basins::GapParam;
 use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec};
-use rotor::regime::{RegimeSettings, Transient, analyse_from, end_of_transient};
-use rotor::steady::{SteadyCriteria, steady_run};
+use rotor::regime::{RegimeSettings, Transient, analyse_from};
+use rotor::steady::{SteadyCriteria, steady_run_settled};
 
 /// Default relative tolerance (as the `fig3` sweep).
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -125,6 +125,7 @@ impl RegimeMapConfig {
             transient: Transient::Steady(self.criteria),
             method: self.method,
             rtol: self.settings.rtol.get(0),
+            clone_estimate: false,
             ..RegimeSettings::default()
         }
     }
@@ -258,23 +259,26 @@ pub fn cell(p: &Params, c: &RegimeMapConfig) -> Cell {
         window_events: f64::NAN,
         settle_time: f64::NAN,
     };
-    match steady_run(p, c.method, &c.settings, &c.criteria) {
-        Ok(s) => {
+    let at_settle = match steady_run_settled(p, c.method, &c.settings, &c.criteria) {
+        Ok((s, at)) => {
             out.status = i64::from(s.settled);
             out.mean_speed = s.mean_speed;
             out.impacts_per_revolution = impacts_per_revolution(&s);
             out.settle_time = s.settle_time;
+            (at, s.settled)
         }
         Err(e) => {
             eprintln!("regimes: run at T/Ta = {} failed: {e:#}", p.torque_ratio);
             return out;
         }
-    }
+    };
+    // The regime settings are the run's own (method, tolerance, criteria), so its hybrid
+    // state at the settle time is the one a fresh run to that time would reach: the
+    // analysis continues the trajectory instead of integrating the transient again.
     let rs = c.regime_settings();
-    let analysed = end_of_transient(p, &rs).and_then(|(t0, x0, sys, settled)| {
-        let rep = analyse_from(t0, &x0, sys.clone(), settled, &rs)?;
-        Ok((t0, x0, sys, rep))
-    });
+    let (at, settled) = at_settle;
+    let analysed = analyse_from(at.t, &at.x, at.system.clone(), settled, &rs)
+        .map(|rep| (at.t, at.x, at.system, rep));
     match analysed {
         Ok((t0, x0, sys, rep)) => {
             let (code, period) = match rep.classification.regime {

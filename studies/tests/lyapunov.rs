@@ -34,18 +34,22 @@ fn chaotic_spectrum_and_clone_agree() {
         ..RegimeSettings::default()
     };
     let r = analyse(&params(3.0), &s).expect("analysis runs");
+    let clone = r
+        .clone
+        .as_ref()
+        .expect("the clone estimate is on by default");
     let qr = r.spectrum.exponents[0];
-    let cl = r.clone.exponent;
+    let cl = clone.exponent;
     let k = r.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN);
     println!(
         "T/Ta = 3: spectrum {:?}\n  QR lambda_1 = {qr:.6} +- {:.1e}, clone = {cl:.6} +- {:.1e}, rel. diff {:.3e}, K = {k:.3}, regime {}, clone postponed {} mismatched {}",
         r.spectrum.exponents,
         r.spectrum.std_error[0],
-        r.clone.std_error,
+        clone.std_error,
         (qr - cl).abs() / qr.abs(),
         r.regime_name(),
-        r.clone.postponed,
-        r.clone.mismatched
+        clone.postponed,
+        clone.mismatched
     );
     assert!(k > 0.8, "0-1 test K = {k} does not say chaotic");
     assert!(
@@ -79,7 +83,7 @@ fn circular_whirl_has_zero_flow_exponent() {
         r.mean_speed,
         sp.exponents,
         sp.largest(),
-        r.clone.exponent,
+        r.clone.as_ref().map_or(f64::NAN, |c| c.exponent),
         r.regime_name()
     );
     assert_eq!(sp.events, 0, "the whirl should be contact-free");

@@ -2,7 +2,7 @@
 //! and the classification that weighs them.
 //!
 //! From the initial state of the parameters the rotor is integrated through a transient
-//! of length `t_s` (fixed, or the settle time of [`steady_run`]); the hybrid state at
+//! of length `t_s` (fixed, or the settle time of [`steady_run`](crate::steady::steady_run)); the hybrid state at
 //! `t_s` (continuous state and contact modes) is the start of every indicator:
 //!
 //! ```text
@@ -30,15 +30,15 @@ use poincare::{
 };
 
 use crate::run::rotor_integrator;
-use crate::steady::{SteadyCriteria, steady_run};
+use crate::steady::{SteadyCriteria, steady_run_settled};
 
 /// How the transient is skipped.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Transient {
     /// A fixed transient length (unit `1/omega`).
     Fixed(f64),
-    /// Until the settle time of [`steady_run`] with these criteria (the run is repeated
-    /// up to that time to get the hybrid state there).
+    /// Until the settle time of [`steady_run`](crate::steady::steady_run) with these criteria (the hybrid state
+    /// there is the steady run's own).
     Steady(SteadyCriteria),
 }
 
@@ -76,6 +76,10 @@ pub struct RegimeSettings {
     pub classify: ClassifySettings,
     /// Record the running estimates every this many intervals (default `10`).
     pub history_stride: usize,
+    /// Whether to compute the clone estimate of the largest exponent as well (default
+    /// `true`); the classification does not use it, so grids that store only the
+    /// classification and the spectrum turn it off.
+    pub clone_estimate: bool,
 }
 
 impl Default for RegimeSettings {
@@ -96,6 +100,7 @@ impl Default for RegimeSettings {
             },
             classify: ClassifySettings::default(),
             history_stride: 10,
+            clone_estimate: true,
         }
     }
 }
@@ -118,8 +123,9 @@ pub struct RegimeReport {
     pub settled: bool,
     /// The Lyapunov spectrum with saltation.
     pub spectrum: LyapunovSpectrum,
-    /// The clone estimate of the largest exponent.
-    pub clone: CloneEstimate,
+    /// The clone estimate of the largest exponent (`None` unless
+    /// [`RegimeSettings::clone_estimate`]).
+    pub clone: Option<CloneEstimate>,
     /// Section points `(t, u, u', v, v', phi, phi')`, one row per crossing.
     pub section_points: Vec<(f64, Vec<f64>)>,
     /// The 0-1 test on the speed at the section, if enough points.
@@ -162,35 +168,28 @@ pub fn end_of_transient(
         dense_output: false,
         ..s.integrator()
     };
-    // Under a steady transient, integrate window by window as `steady_run` does, so that
-    // with the same settings the steps, and so the state at `t_s`, are the steady run's
-    // (one integration straight to `t_s` takes other steps, and on a chaotic transient
-    // ends elsewhere).
-    let stride = match &s.transient {
-        Transient::Steady(c) => c.window,
-        Transient::Fixed(_) => f64::INFINITY,
-    };
-    let (t_s, settled) = match &s.transient {
-        Transient::Fixed(t) => {
+    match &s.transient {
+        Transient::Fixed(t_s) => {
+            let t_s = *t_s;
             anyhow::ensure!(
-                t.is_finite() && *t >= 0.0,
-                "transient must be non-negative, got {t}"
+                t_s.is_finite() && t_s >= 0.0,
+                "transient must be non-negative, got {t_s}"
             );
-            (*t, true)
+            let mut it =
+                rotor_integrator(p, s.method, settings).context("setting up the integrator")?;
+            if let IntegrateOutcome::Terminated { t } = it.integrate(t_s, &mut ())? {
+                anyhow::bail!(
+                    "integration stopped at tau = {t} before the end of the transient {t_s}"
+                );
+            }
+            Ok((it.t(), it.state().to_vec(), it.system().clone(), true))
         }
         Transient::Steady(c) => {
-            let r = steady_run(p, s.method, &settings, c).context("finding the settle time")?;
-            (r.settle_time, r.settled)
-        }
-    };
-    let mut it = rotor_integrator(p, s.method, settings).context("setting up the integrator")?;
-    while it.t() < t_s {
-        let t_next = (it.t() + stride).min(t_s);
-        if let IntegrateOutcome::Terminated { t } = it.integrate(t_next, &mut ())? {
-            anyhow::bail!("integration stopped at tau = {t} before the end of the transient {t_s}");
+            let (r, at) =
+                steady_run_settled(p, s.method, &settings, c).context("finding the settle time")?;
+            Ok((at.t, at.x, at.system, r.settled))
         }
     }
-    Ok((it.t(), it.state().to_vec(), it.system().clone(), settled))
 }
 
 /// Analyse the regime of the run of `p` (see the module docs).
@@ -238,8 +237,14 @@ pub fn analyse_from(
         history_stride: s.history_stride,
         ..CloneSettings::default()
     };
-    let clone = poincare::largest_exponent_clone(sys.clone(), t0, x0, &cs)
-        .context("computing the clone estimate")?;
+    let clone = if s.clone_estimate {
+        Some(
+            poincare::largest_exponent_clone(sys.clone(), t0, x0, &cs)
+                .context("computing the clone estimate")?,
+        )
+    } else {
+        None
+    };
 
     // The rotor-angle section.
     let section = Section::angle(PHI, s.section_phase, Direction::Rising)?;

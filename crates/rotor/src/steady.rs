@@ -226,6 +226,17 @@ impl Observer<RotorSystem> for WindowObserver {
     }
 }
 
+/// The hybrid state of a run at one time: what an analysis needs to continue the run.
+#[derive(Clone, Debug)]
+pub struct HybridState {
+    /// The time `tau`.
+    pub t: f64,
+    /// The state (the rotor's six, then the bearing's own).
+    pub x: Vec<f64>,
+    /// The system with its contact modes at `t`.
+    pub system: RotorSystem,
+}
+
 /// Run the rotor of `p` from its initial state until its steady regime and record it.
 pub fn steady_run(
     p: &Params,
@@ -233,6 +244,18 @@ pub fn steady_run(
     settings: &Settings,
     c: &SteadyCriteria,
 ) -> Result<SteadyResult> {
+    steady_run_settled(p, method, settings, c).map(|(r, _)| r)
+}
+
+/// [`steady_run`], and the hybrid state at its settle time, where the recording starts:
+/// an analysis of the steady regime continues the trajectory from there instead of
+/// integrating the transient again.
+pub fn steady_run_settled(
+    p: &Params,
+    method: Method,
+    settings: &Settings,
+    c: &SteadyCriteria,
+) -> Result<(SteadyResult, HybridState)> {
     anyhow::ensure!(
         c.window > 0.0 && c.max_time >= c.window,
         "bad steady criteria {c:?}"
@@ -274,6 +297,11 @@ pub fn steady_run(
         }
     }
     let settle_time = it.t();
+    let at_settle = HybridState {
+        t: settle_time,
+        x: it.state().to_vec(),
+        system: it.system().clone(),
+    };
     let mut impacts = Vec::new();
     let mut max_radius = 0.0_f64;
     let phi0 = it.state()[PHI];
@@ -289,7 +317,7 @@ pub fn steady_run(
     }
     overall_radius = overall_radius.max(max_radius);
     let duration = it.t() - settle_time;
-    Ok(SteadyResult {
+    let result = SteadyResult {
         settled,
         settle_time,
         duration,
@@ -299,5 +327,6 @@ pub fn steady_run(
         impacts,
         ever_touched: obs.touched,
         rhs_evals: it.stats().rhs_evals,
-    })
+    };
+    Ok((result, at_settle))
 }

@@ -16,7 +16,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Parser;
 use rotor::regime::{RegimeSettings, Transient, analyse};
 use rotor::steady::SteadyCriteria;
@@ -118,6 +118,10 @@ fn run() -> Result<()> {
     };
     let start = std::time::Instant::now();
     let r = analyse(&loaded.params, &rs)?;
+    let clone = r
+        .clone
+        .as_ref()
+        .context("the clone estimate was not computed")?;
     let wall = start.elapsed().as_secs_f64();
 
     let dim = r.x_start.len();
@@ -135,18 +139,14 @@ fn run() -> Result<()> {
         "omega",
         "block-averaged standard error of each exponent",
     )?;
-    w.write_f64("/lyapunov/clone_max", &[r.clone.exponent], &[1])?;
+    w.write_f64("/lyapunov/clone_max", &[clone.exponent], &[1])?;
     w.set_unit(
         "/lyapunov/clone_max",
         "omega",
         "largest exponent from a perturbed copy (no Jacobian, no saltation)",
     )?;
-    w.set_attr("/lyapunov/clone_max", "std_error", r.clone.std_error)?;
-    w.set_attr(
-        "/lyapunov/clone_max",
-        "mismatched",
-        r.clone.mismatched as i64,
-    )?;
+    w.set_attr("/lyapunov/clone_max", "std_error", clone.std_error)?;
+    w.set_attr("/lyapunov/clone_max", "mismatched", clone.mismatched as i64)?;
     let rows: Vec<f64> = sp
         .history
         .iter()
@@ -163,17 +163,12 @@ fn run() -> Result<()> {
         "1/omega, omega",
         "running estimates: column 0 the averaging time, then the exponents",
     )?;
-    let crows: Vec<f64> = r
-        .clone
+    let crows: Vec<f64> = clone
         .history
         .iter()
         .flat_map(|h| [h.t, h.exponents[0]])
         .collect();
-    w.write_f64(
-        "/lyapunov/clone_history",
-        &crows,
-        &[r.clone.history.len(), 2],
-    )?;
+    w.write_f64("/lyapunov/clone_history", &crows, &[clone.history.len(), 2])?;
     w.set_unit(
         "/lyapunov/clone_history",
         "1/omega, omega",
@@ -248,14 +243,14 @@ fn run() -> Result<()> {
     println!(
         "sum = {:+.6}, clone max = {:+.5} (+- {:.1e}), K = {k:.3}, period = {period}, {} section points, mean speed {:.4}",
         sp.sum(),
-        r.clone.exponent,
-        r.clone.std_error,
+        clone.exponent,
+        clone.std_error,
         n_pts,
         r.mean_speed
     );
     println!(
         "clone: {} intervals, {} postponed, {} mismatched",
-        r.clone.intervals, r.clone.postponed, r.clone.mismatched
+        clone.intervals, clone.postponed, clone.mismatched
     );
     println!(
         "regime: {regime} (support {}, dissent [{}]) in {wall:.1} s -> {}",
