@@ -131,7 +131,11 @@ impl Family for RotorFamily {
 
 /// The section `phi = phase (mod 2 pi)`.
 pub fn angle_section(phase: f64) -> Section {
-    Section::Angle { index: PHI, phase }
+    Section::Angle {
+        index: PHI,
+        phase,
+        direction: integrator::Direction::Rising,
+    }
 }
 
 /// The phase of an angle section.

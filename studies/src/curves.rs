@@ -31,6 +31,7 @@ use crate::run::rotor_system;
 pub const ANGLE_SECTION: Section = Section::Angle {
     index: 4,
     phase: 0.0,
+    direction: integrator::Direction::Rising,
 };
 
 /// The gap events of the rotor's contacts (`3 j`, one per pin and the ring).

@@ -134,19 +134,13 @@ pub const REGIME_LABELS: [&str; 5] = [
 const REGIME_ROW: f64 = -1.0;
 
 fn classify(p: &model::Params, c: &Fig3Config) -> RegimeInfo {
-    use poincare::Regime;
     let settings = crate::regime::RegimeSettings {
         transient: crate::regime::Transient::Steady(c.criteria),
         ..Default::default()
     };
     match crate::regime::analyse(p, &settings) {
         Ok(rep) => {
-            let (code, period) = match rep.classification.regime {
-                Regime::Undetermined => (0, 0),
-                Regime::Periodic(k) => (1, k as i64),
-                Regime::QuasiPeriodic => (2, 0),
-                Regime::Chaotic => (3, 0),
-            };
+            let (code, period) = rep.classification.regime.code();
             RegimeInfo {
                 code,
                 period,

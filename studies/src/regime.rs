@@ -144,12 +144,7 @@ impl RegimeReport {
 /// The regime as a short string: `periodic(k)`, `quasi-periodic`, `chaotic`,
 /// `undetermined`.
 pub fn regime_name(r: Regime) -> String {
-    match r {
-        Regime::Periodic(k) => format!("periodic({k})"),
-        Regime::QuasiPeriodic => "quasi-periodic".into(),
-        Regime::Chaotic => "chaotic".into(),
-        Regime::Undetermined => "undetermined".into(),
-    }
+    r.to_string()
 }
 
 /// The hybrid state (time, state, system with its contact modes) at the end of the

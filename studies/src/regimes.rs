@@ -29,7 +29,6 @@ use continuation::shooting::{ShootSettings, find_orbit, multipliers};
 use integrator::{Direction, Method, Settings};
 use model::Params;
 use model::state::PHI;
-use poincare::Regime;
 use store::FileWriter;
 
 use crate::basins::GapParam;
@@ -218,16 +217,14 @@ pub fn max_multiplier(
         dense_output: false,
         ..s.integrator()
     };
-    let mut map = poincare::ReturnMap::new(sys, section, s.method, settings, t0, x0, t0 + 1e4)?;
+    let mut map =
+        poincare::ReturnMap::new(sys, section.clone(), s.method, settings, t0, x0, t0 + 1e4)?;
     let first = map
         .next()
         .context("no section crossing after the transient")?
         .context("integrating to the section")?;
     let sys = map.into_integrator().system().inner().clone();
-    let sec = continuation::Section::Angle {
-        index: PHI,
-        phase: 0.0,
-    };
+    let sec = section;
     // A revolution of an impacting orbit takes a few thousand steps: an iterate that
     // needs more than 200,000, or has not come round k times in time, is lost, not slow.
     let base = ShootSettings {
@@ -277,12 +274,7 @@ pub fn cell(p: &Params, c: &RegimeMapConfig) -> Cell {
     });
     match analysed {
         Ok((t0, x0, sys, rep)) => {
-            let (code, period) = match rep.classification.regime {
-                Regime::Undetermined => (0, 0),
-                Regime::Periodic(k) => (1, k as i64),
-                Regime::QuasiPeriodic => (2, 0),
-                Regime::Chaotic => (3, 0),
-            };
+            let (code, period) = rep.classification.regime.code();
             out.regime = code;
             out.period = period;
             out.largest_exponent = rep.spectrum.largest();

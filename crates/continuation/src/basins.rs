@@ -143,7 +143,7 @@ fn attractor_of<S: HybridSystem + Clone>(
     let mut ys: Vec<Vec<f64>> = pts[set.transient..].to_vec();
     for y in &mut ys {
         section.project(y);
-        if let Section::Angle { index, phase } = section {
+        if let Section::Angle { index, phase, .. } = section {
             y[*index] = *phase;
         }
     }

@@ -32,6 +32,11 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// An angle section for shooting counts crossings either way.
+    #[error(
+        "angle section crossed either way (Direction::Either): shooting needs Rising or Falling"
+    )]
+    AngleEitherWay,
     /// The section was not reached `returns` times before `t_max`.
     #[error("section reached {reached} of {returns} times before t_max = {t_max}")]
     NoReturn {

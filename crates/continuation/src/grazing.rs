@@ -195,7 +195,7 @@ pub fn gap_states<S: HybridSystem + Clone>(
             value: bad as f64,
         });
     }
-    section.check(n)?;
+    crate::section::check(section, n)?;
     let shot = Shot::new(system.clone(), section.clone(), x0, set.returns).with_mask(&set.masked);
     let mut integration = set.integration.clone();
     integration.dense_output = true;

@@ -23,7 +23,7 @@ use integrator::TangentSystem;
 use crate::error::Error;
 use crate::linalg;
 use crate::section::Section;
-use crate::shooting::{SectionReturn, ShootSettings, section_map};
+use crate::shooting::{SectionReturn, ShootSettings, reduce, section_map};
 
 /// A multiple-shooting solution.
 #[derive(Clone, Debug)]
@@ -143,20 +143,7 @@ pub fn cyclic_multipliers(
         prod[i * r + i] = 1.0;
     }
     for j in 0..m {
-        let (qa, qb) = (&qs[j], &qs[(j + 1) % m]);
-        let dp = &segments[j].dp;
-        let mut f = vec![0.0; r * r];
-        for a in 0..r {
-            for b in 0..r {
-                let mut s = 0.0;
-                for i in 0..n {
-                    for k in 0..n {
-                        s += qb[i * r + a] * dp[i * n + k] * qa[k * r + b];
-                    }
-                }
-                f[a * r + b] = s;
-            }
-        }
+        let f = reduce(&qs[(j + 1) % m], &segments[j].dp, &qs[j], n);
         prod = linalg::matmul(&f, &prod, r);
     }
     linalg::eigenvalues(&prod, r)

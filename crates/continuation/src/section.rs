@@ -1,8 +1,13 @@
 //! Sections for shooting, and a wrapper that stops the flow at the `k`-th return.
 //!
+//! The section is [`poincare::Section`], the one type of both crates (its geometry:
+//! event function, gradient, projection, branch shift, tangent basis); this module adds
+//! what shooting needs on top, the stricter [`check`] and the stopping wrapper [`Shot`]:
+//!
 //! ```text
 //!     hyperplane:  g(x) = <n, x> - c,              grad g = n,
-//!     angle:       g(x) = x_i - (phi0 + 2 pi j),   grad g = e_i,   j = next branch,
+//!     angle:       g(x) = x_i - (phi0 + 2 pi j),   grad g = e_i,   j = next branch
+//!                  (the previous one for an angle crossed falling),
 //! ```
 //!
 //! The section map is `P^k(x0) = x(t_k)`, `t_k` the `k`-th accepted crossing. Its
@@ -22,136 +27,58 @@ use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
 
 use crate::error::Error;
 
-/// A section: a hyperplane or an angle (phase) surface.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Section {
-    /// `<normal, x> = offset`, crossings in `direction`.
-    Hyperplane {
-        /// The normal (same length as the state).
-        normal: Vec<f64>,
-        /// The offset.
-        offset: f64,
-        /// Which crossings count.
-        direction: Direction,
-    },
-    /// `x[index] = phase mod 2 pi`, crossed with `x[index]` increasing.
-    Angle {
-        /// Index of the angle in the state.
-        index: usize,
-        /// The phase.
-        phase: f64,
-    },
-}
+pub use poincare::Section;
 
-impl Section {
-    /// The gradient of the section function (length `n`).
-    pub fn gradient(&self, n: usize) -> Vec<f64> {
-        let mut g = vec![0.0; n];
-        match self {
-            Section::Hyperplane { normal, .. } => g[..normal.len()].copy_from_slice(normal),
-            Section::Angle { index, .. } => g[*index] = 1.0,
-        }
-        g
-    }
-
-    /// Checks the section against a state dimension.
-    pub fn check(&self, n: usize) -> Result<(), Error> {
-        match self {
-            Section::Hyperplane { normal, offset, .. } => {
-                if normal.len() != n {
-                    return Err(Error::StateLength {
-                        expected: n,
-                        got: normal.len(),
-                    });
-                }
-                if let Some(&v) = normal.iter().find(|v| !v.is_finite()) {
-                    return Err(Error::NonFinite {
-                        name: "section normal",
-                        value: v,
-                    });
-                }
-                if !offset.is_finite() {
-                    return Err(Error::NonFinite {
-                        name: "section offset",
-                        value: *offset,
-                    });
-                }
+/// Checks a section for shooting against the state dimension `n`: a hyperplane's
+/// normal of length `n` with finite entries and a finite offset; an angle's index
+/// inside the state, a finite phase, and one direction of crossing (`Rising` or
+/// `Falling`: the `k`-th return of an angle crossed either way has no fixed branch
+/// shift).
+pub fn check(section: &Section, n: usize) -> Result<(), Error> {
+    match section {
+        Section::Hyperplane { normal, offset, .. } => {
+            if normal.len() != n {
+                return Err(Error::StateLength {
+                    expected: n,
+                    got: normal.len(),
+                });
             }
-            Section::Angle { index, phase } => {
-                if *index >= n {
-                    return Err(Error::InvalidSetting {
-                        name: "angle section index",
-                        value: *index as f64,
-                    });
-                }
-                if !phase.is_finite() {
-                    return Err(Error::NonFinite {
-                        name: "angle section phase",
-                        value: *phase,
-                    });
-                }
+            if let Some(&v) = normal.iter().find(|v| !v.is_finite()) {
+                return Err(Error::NonFinite {
+                    name: "section normal",
+                    value: v,
+                });
+            }
+            if !offset.is_finite() {
+                return Err(Error::NonFinite {
+                    name: "section offset",
+                    value: *offset,
+                });
             }
         }
-        Ok(())
-    }
-
-    /// Moves `x` onto the section (orthogonal projection; for an angle, onto the nearest
-    /// branch).
-    pub fn project(&self, x: &mut [f64]) {
-        match self {
-            Section::Hyperplane { normal, offset, .. } => {
-                let nn: f64 = normal.iter().map(|v| v * v).sum();
-                let g: f64 = normal.iter().zip(x.iter()).map(|(a, b)| a * b).sum::<f64>() - offset;
-                for (v, a) in x.iter_mut().zip(normal) {
-                    *v -= a * g / nn;
-                }
+        Section::Angle {
+            index,
+            phase,
+            direction,
+        } => {
+            if *index >= n {
+                return Err(Error::InvalidSetting {
+                    name: "angle section index",
+                    value: *index as f64,
+                });
             }
-            Section::Angle { index, phase } => {
-                let j = ((x[*index] - phase) / (2.0 * PI)).round();
-                x[*index] = phase + 2.0 * PI * j;
+            if !phase.is_finite() {
+                return Err(Error::NonFinite {
+                    name: "angle section phase",
+                    value: *phase,
+                });
+            }
+            if *direction == Direction::Either {
+                return Err(Error::AngleEitherWay);
             }
         }
     }
-
-    /// The shift of `P^k(x)` against `x` at a fixed point: `2 pi k` in an angle's
-    /// component, zero elsewhere.
-    pub fn shift(&self, n: usize, k: usize) -> Vec<f64> {
-        let mut s = vec![0.0; n];
-        if let Section::Angle { index, .. } = self {
-            s[*index] = 2.0 * PI * k as f64;
-        }
-        s
-    }
-
-    /// An orthonormal basis of the section's tangent space, row-major `n x (n-1)`
-    /// (column `j` is basis vector `j`).
-    pub fn tangent_basis(&self, n: usize) -> Vec<f64> {
-        let g = self.gradient(n);
-        let gn = g.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let mut basis: Vec<Vec<f64>> = vec![g.iter().map(|v| v / gn).collect()];
-        for j in 0..n {
-            let mut v = vec![0.0; n];
-            v[j] = 1.0;
-            for b in &basis {
-                let d: f64 = b.iter().zip(&v).map(|(a, c)| a * c).sum();
-                for (vi, bi) in v.iter_mut().zip(b) {
-                    *vi -= d * bi;
-                }
-            }
-            let nv = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-            if nv > 0.5 && basis.len() < n {
-                basis.push(v.iter().map(|a| a / nv).collect());
-            }
-        }
-        let m = n - 1;
-        let mut q = vec![0.0; n * m];
-        for (j, b) in basis.iter().skip(1).enumerate() {
-            for i in 0..n {
-                q[i * m + j] = b[i];
-            }
-        }
-        q
-    }
+    Ok(())
 }
 
 /// A [`TangentSystem`] with one section event appended (index `inner.n_events()`),
@@ -182,12 +109,23 @@ pub struct Shot<S> {
 
 impl<S: HybridSystem> Shot<S> {
     /// Wraps `inner`, starting from `x0`, stopping at the `returns`-th crossing (an
-    /// angle section's first target is the first branch strictly ahead of `x0`).
+    /// angle section's first target is the first branch strictly ahead of `x0` in the
+    /// angle's direction; an angle crossed [`Direction::Either`], which [`check`]
+    /// refuses, is taken as rising).
     pub fn new(inner: S, section: Section, x0: &[f64], returns: usize) -> Self {
         let m = inner.n_events();
         let n = inner.dim();
         let target = match &section {
-            Section::Angle { index, phase } => {
+            Section::Angle {
+                index,
+                phase,
+                direction: Direction::Falling,
+            } => {
+                // The first branch strictly behind x0 (x0 on the section: the one before).
+                let j = ((x0[*index] - phase) / (2.0 * PI) - 1e-9).floor();
+                phase + 2.0 * PI * j
+            }
+            Section::Angle { index, phase, .. } => {
                 // The first branch strictly ahead of x0 (x0 on the section: the next one).
                 let j = ((x0[*index] - phase) / (2.0 * PI) + 1e-9).ceil();
                 phase + 2.0 * PI * j
@@ -233,18 +171,22 @@ impl<S: HybridSystem> Shot<S> {
 
     /// Value of the section function at `x`.
     pub fn section_value(&self, x: &[f64]) -> f64 {
-        match &self.section {
-            Section::Hyperplane { normal, offset, .. } => {
-                normal.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - offset
-            }
-            Section::Angle { index, .. } => x[*index] - self.target,
-        }
+        self.section.value(x, self.target)
     }
 
     fn section_rate(&self, dx: &[f64]) -> f64 {
+        self.section.rate(dx)
+    }
+
+    /// Which way the section's event function crosses zero at the crossings that count.
+    fn way(&self) -> Direction {
         match &self.section {
-            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(a, b)| a * b).sum(),
-            Section::Angle { index, .. } => dx[*index],
+            Section::Hyperplane { direction, .. } => *direction,
+            Section::Angle {
+                direction: Direction::Falling,
+                ..
+            } => Direction::Falling,
+            Section::Angle { .. } => Direction::Rising,
         }
     }
 }
@@ -305,10 +247,7 @@ impl<S: HybridSystem> HybridSystem for Shot<S> {
         if i < self.m {
             self.inner.direction(i)
         } else {
-            match &self.section {
-                Section::Hyperplane { direction, .. } => *direction,
-                Section::Angle { .. } => Direction::Rising,
-            }
+            self.way()
         }
     }
     fn switches(&self, i: usize) -> bool {
@@ -337,7 +276,11 @@ impl<S: HybridSystem> HybridSystem for Shot<S> {
                 self.points.push(x.to_vec());
             }
             if let Section::Angle { .. } = self.section {
-                self.target += 2.0 * PI;
+                if self.way() == Direction::Falling {
+                    self.target -= 2.0 * PI;
+                } else {
+                    self.target += 2.0 * PI;
+                }
             }
             if self.crossed >= self.returns {
                 action = EventAction::Stop;
@@ -355,7 +298,7 @@ impl<S: TangentSystem> TangentSystem for Shot<S> {
         if i < self.m {
             self.inner.event_gradient(i, t, x, grad)
         } else {
-            grad.copy_from_slice(&self.section.gradient(x.len()));
+            self.section.gradient_into(grad);
         }
     }
     fn reset_jacobian(&self, t: f64, x_minus: &[f64], fired: &[usize], jac: &mut [f64]) -> bool {

@@ -84,7 +84,7 @@ pub fn section_map<S: TangentSystem + Clone>(
             got: x0.len(),
         });
     }
-    section.check(n)?;
+    crate::section::check(section, n)?;
     let shot = Shot::new(system.clone(), section.clone(), x0, set.returns).with_mask(&set.masked);
     let var = Variational::new(shot);
     let z0 = var.initial_state(x0)?;
@@ -269,6 +269,13 @@ fn newton<S: TangentSystem + Clone>(
 /// The section-reduced monodromy `M = Q^T DP Q`, row-major `(n-1) x (n-1)`.
 pub fn reduced_monodromy(section: &Section, dp: &[f64], n: usize) -> Vec<f64> {
     let q = section.tangent_basis(n);
+    reduce(&q, dp, &q, n)
+}
+
+/// `Q_to^T DP Q_from`, row-major `(n-1) x (n-1)`, of a derivative `DP` (row-major
+/// `n x n`) between the tangent spaces of two sections with bases `q_from` and `q_to`
+/// (row-major `n x (n-1)`, [`Section::tangent_basis`]).
+pub fn reduce(q_to: &[f64], dp: &[f64], q_from: &[f64], n: usize) -> Vec<f64> {
     let m = n - 1;
     let mut out = vec![0.0; m * m];
     for a in 0..m {
@@ -276,7 +283,7 @@ pub fn reduced_monodromy(section: &Section, dp: &[f64], n: usize) -> Vec<f64> {
             let mut s = 0.0;
             for i in 0..n {
                 for j in 0..n {
-                    s += q[i * m + a] * dp[i * n + j] * q[j * m + b];
+                    s += q_to[i * m + a] * dp[i * n + j] * q_from[j * m + b];
                 }
             }
             out[a * m + b] = s;

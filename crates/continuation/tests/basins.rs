@@ -4,6 +4,7 @@
 use continuation::basins::{BasinSettings, Grid, basins};
 use continuation::problems::Duffing;
 use continuation::section::Section;
+use integrator::Direction;
 
 fn run(n: usize, threads: usize) -> continuation::basins::Basins {
     // x'' + 0.3 x' - x + x^3 = 0.1 cos(t): two period-one attractors, one in each well.
@@ -17,6 +18,7 @@ fn run(n: usize, threads: usize) -> continuation::basins::Basins {
     let sec = Section::Angle {
         index: 2,
         phase: 0.0,
+        direction: Direction::Rising,
     };
     let grid = Grid {
         u: (-2.0, 2.0),

@@ -4,6 +4,7 @@
 use continuation::continuation::continue_branch;
 use continuation::problems::Duffing;
 use continuation::{BifurcationKind, ContSettings, Family, Section};
+use integrator::Direction;
 
 struct InOmega(Duffing);
 
@@ -69,6 +70,7 @@ fn folds_match_harmonic_balance() {
     let sec = Section::Angle {
         index: 2,
         phase: 0.0,
+        direction: Direction::Rising,
     };
     let x0 = [d.force / (d.k - d.omega * d.omega), 0.0, 0.0];
     let set = ContSettings {

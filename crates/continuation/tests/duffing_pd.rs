@@ -6,6 +6,7 @@ use continuation::problems::Duffing;
 use continuation::section::Section;
 use continuation::shooting::{ShootSettings, find_orbit, section_map};
 use continuation::{BifurcationKind, ContSettings, Family};
+use integrator::Direction;
 
 struct InForce(Duffing);
 
@@ -35,6 +36,7 @@ fn period_one_after(sys: &Duffing, x: &[f64]) -> (bool, Vec<f64>) {
     let sec = Section::Angle {
         index: 2,
         phase: 0.0,
+        direction: Direction::Rising,
     };
     let set = ShootSettings {
         returns: 600,
@@ -53,6 +55,7 @@ fn period_doubling_matches_sweep() {
     let sec = Section::Angle {
         index: 2,
         phase: 0.0,
+        direction: Direction::Rising,
     };
     let d = base();
     let orbit = find_orbit(&d, &sec, &[1.0, 0.0, 0.0], &ShootSettings::default()).unwrap();

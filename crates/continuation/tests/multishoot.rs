@@ -7,6 +7,7 @@ use continuation::multishoot::find_multi_orbit;
 use continuation::problems::ShawHolmes;
 use continuation::section::Section;
 use continuation::shooting::{ShootSettings, section_map};
+use integrator::Direction;
 
 #[test]
 fn multiple_shooting_matches_closed_form() {
@@ -19,6 +20,7 @@ fn multiple_shooting_matches_closed_form() {
                 .map(|j| Section::Angle {
                     index: 2,
                     phase: 2.0 * PI * j as f64 / m as f64,
+                    direction: Direction::Rising,
                 })
                 .collect();
             // Guesses: the exact point perturbed, flowed to each section.

@@ -35,6 +35,46 @@ pub enum Regime {
     Undetermined,
 }
 
+impl Regime {
+    /// The regime as two integers, as datasets store it: `(0, 0)` undetermined,
+    /// `(1, k)` periodic with `k` returns, `(2, 0)` quasi-periodic, `(3, 0)` chaotic.
+    /// (A period beyond `i64::MAX`, which no detection reaches, is stored as `i64::MAX`.)
+    pub fn code(&self) -> (i64, i64) {
+        match *self {
+            Regime::Undetermined => (0, 0),
+            Regime::Periodic(k) => (1, i64::try_from(k).unwrap_or(i64::MAX)),
+            Regime::QuasiPeriodic => (2, 0),
+            Regime::Chaotic => (3, 0),
+        }
+    }
+
+    /// The regime of a [`Regime::code`], `None` for a pair no regime has (a period
+    /// that is negative or does not fit a `usize`, or a second number beside a code
+    /// other than periodic).
+    pub fn from_code(code: i64, period: i64) -> Option<Regime> {
+        match (code, period) {
+            (0, 0) => Some(Regime::Undetermined),
+            (1, k) => usize::try_from(k).ok().map(Regime::Periodic),
+            (2, 0) => Some(Regime::QuasiPeriodic),
+            (3, 0) => Some(Regime::Chaotic),
+            _ => None,
+        }
+    }
+}
+
+/// The regime as a short name: `periodic(k)`, `quasi-periodic`, `chaotic`,
+/// `undetermined`.
+impl std::fmt::Display for Regime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Regime::Periodic(k) => write!(f, "periodic({k})"),
+            Regime::QuasiPeriodic => f.write_str("quasi-periodic"),
+            Regime::Chaotic => f.write_str("chaotic"),
+            Regime::Undetermined => f.write_str("undetermined"),
+        }
+    }
+}
+
 /// The Lyapunov evidence: the largest exponent that decides, with its uncertainty.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LyapunovEvidence {

@@ -31,6 +31,7 @@
 
 pub mod classify;
 pub mod error;
+mod gram_schmidt;
 pub mod lyapunov;
 pub mod period;
 pub mod problems;

@@ -80,6 +80,19 @@ fn check_points<P: AsRef<[f64]>>(points: &[P]) -> Result<usize, Error> {
     Ok(dim)
 }
 
+/// [`check_points`] on a series of at least two returns (the rotation and winding
+/// numbers), `what` naming the quantity for the error.
+fn check_returns<P: AsRef<[f64]>>(points: &[P], what: &'static str) -> Result<usize, Error> {
+    if points.len() < 2 {
+        return Err(Error::SeriesTooShort {
+            len: points.len(),
+            min: 2,
+            what,
+        });
+    }
+    check_points(points)
+}
+
 /// The smallest period `k <= k_max` of the tail of `points` (see the module docs), or
 /// `None` when no period up to `k_max` repeats within the tolerance.
 ///
@@ -167,14 +180,7 @@ pub fn detect_period<P: AsRef<[f64]>>(
 
 /// Mean advance per return of the (unwrapped) angle `points[k][index]`, in turns.
 pub fn rotation_number<P: AsRef<[f64]>>(points: &[P], index: usize) -> Result<f64, Error> {
-    if points.len() < 2 {
-        return Err(Error::SeriesTooShort {
-            len: points.len(),
-            min: 2,
-            what: "a rotation number",
-        });
-    }
-    let dim = check_points(points)?;
+    let dim = check_returns(points, "a rotation number")?;
     if index >= dim {
         return Err(Error::IndexOutOfRange {
             name: "rotation angle",
@@ -196,14 +202,7 @@ pub fn winding_number<P: AsRef<[f64]>>(
     j: usize,
     centre: (f64, f64),
 ) -> Result<f64, Error> {
-    if points.len() < 2 {
-        return Err(Error::SeriesTooShort {
-            len: points.len(),
-            min: 2,
-            what: "a winding number",
-        });
-    }
-    let dim = check_points(points)?;
+    let dim = check_returns(points, "a winding number")?;
     for idx in [i, j] {
         if idx >= dim {
             return Err(Error::IndexOutOfRange {

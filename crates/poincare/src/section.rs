@@ -156,9 +156,7 @@ impl Section {
     /// Whether crossings in the direction `d` (of the section function, or of the angle)
     /// count.
     fn accepts(&self, d: Direction) -> bool {
-        let own = match self {
-            Section::Hyperplane { direction, .. } | Section::Angle { direction, .. } => *direction,
-        };
+        let own = self.direction();
         own == Direction::Either || own == d
     }
 
@@ -177,6 +175,121 @@ impl Section {
             Section::Hyperplane { .. } => 0.0,
             Section::Angle { index, phase, .. } => ((x[*index] - phase) / (2.0 * PI)).floor(),
         }
+    }
+
+    /// The direction of the crossings that count.
+    pub fn direction(&self) -> Direction {
+        match self {
+            Section::Hyperplane { direction, .. } | Section::Angle { direction, .. } => *direction,
+        }
+    }
+
+    /// The section's event function at `x`: `<n, x> - c` for a hyperplane, and
+    /// `x_i - level` for an angle, `level = phi0 + 2 pi j` the branch boundary watched
+    /// (ignored by a hyperplane).
+    pub fn value(&self, x: &[f64], level: f64) -> f64 {
+        match self {
+            Section::Hyperplane { normal, offset, .. } => {
+                normal.iter().zip(x).map(|(n, v)| n * v).sum::<f64>() - offset
+            }
+            Section::Angle { index, .. } => x[*index] - level,
+        }
+    }
+
+    /// The rate of the event function along the field value `dx`, `grad g . dx`.
+    pub fn rate(&self, dx: &[f64]) -> f64 {
+        match self {
+            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(n, v)| n * v).sum(),
+            Section::Angle { index, .. } => dx[*index],
+        }
+    }
+
+    /// Writes the gradient of the event function, `n` or `e_i`, into `grad` (the
+    /// components a short normal does not reach are zero).
+    pub fn gradient_into(&self, grad: &mut [f64]) {
+        grad.fill(0.0);
+        match self {
+            Section::Hyperplane { normal, .. } => grad[..normal.len()].copy_from_slice(normal),
+            Section::Angle { index, .. } => grad[*index] = 1.0,
+        }
+    }
+
+    /// The gradient of the event function, of length `n`.
+    pub fn gradient(&self, n: usize) -> Vec<f64> {
+        let mut g = vec![0.0; n];
+        self.gradient_into(&mut g);
+        g
+    }
+
+    /// Moves `x` onto the section: the orthogonal projection on a hyperplane; for an
+    /// angle, the angle set to the nearest branch `phi0 + 2 pi j`.
+    pub fn project(&self, x: &mut [f64]) {
+        match self {
+            Section::Hyperplane { normal, offset, .. } => {
+                let nn: f64 = normal.iter().map(|v| v * v).sum();
+                let g: f64 = normal.iter().zip(x.iter()).map(|(a, b)| a * b).sum::<f64>() - offset;
+                for (v, a) in x.iter_mut().zip(normal) {
+                    *v -= a * g / nn;
+                }
+            }
+            Section::Angle { index, phase, .. } => {
+                let j = ((x[*index] - phase) / (2.0 * PI)).round();
+                x[*index] = phase + 2.0 * PI * j;
+            }
+        }
+    }
+
+    /// The shift of the `k`-th return against its start on a periodic orbit: `2 pi k`
+    /// in an angle's component (`-2 pi k` for an angle crossed falling), zero elsewhere.
+    pub fn shift(&self, n: usize, k: usize) -> Vec<f64> {
+        let mut s = vec![0.0; n];
+        if let Section::Angle {
+            index, direction, ..
+        } = self
+        {
+            let turn = 2.0 * PI * k as f64;
+            s[*index] = if *direction == Direction::Falling {
+                -turn
+            } else {
+                turn
+            };
+        }
+        s
+    }
+
+    /// An orthonormal basis of the section's tangent space (the gradient's orthogonal
+    /// complement), row-major `n x (n-1)`, column `j` basis vector `j`: the unit vectors
+    /// `e_0, e_1, ..` orthogonalised in turn against the unit gradient and the vectors
+    /// already taken (modified Gram-Schmidt, one pass), those left shorter than `1/2`
+    /// skipped.
+    pub fn tangent_basis(&self, n: usize) -> Vec<f64> {
+        let g = self.gradient(n);
+        let gn = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut basis = faer::Mat::<f64>::zeros(n, n);
+        for (b, v) in basis.col_mut(0).iter_mut().zip(&g) {
+            *b = v / gn;
+        }
+        let mut taken = 1;
+        let mut v = faer::Col::<f64>::zeros(n);
+        for j in 0..n {
+            v.fill(0.0);
+            v[j] = 1.0;
+            let nv = crate::gram_schmidt::orthogonalise(basis.get(.., ..taken), v.as_mut(), 1);
+            if nv > 0.5 && taken < n {
+                for (b, a) in basis.col_mut(taken).iter_mut().zip(v.iter()) {
+                    *b = a / nv;
+                }
+                taken += 1;
+            }
+        }
+        let m = n - 1;
+        let mut q = vec![0.0; n * m];
+        for j in 0..taken - 1 {
+            for i in 0..n {
+                q[i * m + j] = basis[(i, j + 1)];
+            }
+        }
+        q
     }
 }
 
@@ -355,23 +468,21 @@ impl<S: HybridSystem> Sectioned<S> {
 
     /// Value of the event function of `slot` at `x`.
     fn slot_value(&self, slot: Slot, x: &[f64]) -> f64 {
-        match (&self.sections[slot.section], slot.kind) {
-            (Section::Hyperplane { normal, offset, .. }, _) => {
-                normal.iter().zip(x).map(|(n, v)| n * v).sum::<f64>() - offset
+        let section = &self.sections[slot.section];
+        let level = match section {
+            Section::Hyperplane { .. } => 0.0,
+            Section::Angle { phase, .. } => {
+                let k =
+                    self.branches[slot.section] + if slot.kind == SlotKind::Up { 1.0 } else { 0.0 };
+                phase + 2.0 * PI * k
             }
-            (Section::Angle { index, phase, .. }, kind) => {
-                let k = self.branches[slot.section] + if kind == SlotKind::Up { 1.0 } else { 0.0 };
-                x[*index] - (phase + 2.0 * PI * k)
-            }
-        }
+        };
+        section.value(x, level)
     }
 
     /// Rate of the event function of `slot` along the field value `dx`.
     fn slot_rate(&self, slot: Slot, dx: &[f64]) -> f64 {
-        match &self.sections[slot.section] {
-            Section::Hyperplane { normal, .. } => normal.iter().zip(dx).map(|(n, v)| n * v).sum(),
-            Section::Angle { index, .. } => dx[*index],
-        }
+        self.sections[slot.section].rate(dx)
     }
 }
 
@@ -517,11 +628,7 @@ impl<S: TangentSystem> TangentSystem for Sectioned<S> {
         if i < self.m {
             return self.inner.event_gradient(i, t, x, grad);
         }
-        grad.fill(0.0);
-        match &self.sections[self.slots[i - self.m].section] {
-            Section::Hyperplane { normal, .. } => grad[..normal.len()].copy_from_slice(normal),
-            Section::Angle { index, .. } => grad[*index] = 1.0,
-        }
+        self.sections[self.slots[i - self.m].section].gradient_into(grad);
     }
 
     fn reset_jacobian(&self, t: f64, x_minus: &[f64], fired: &[usize], jac: &mut [f64]) -> bool {
@@ -541,6 +648,34 @@ fn advance<S: HybridSystem>(it: &mut Integrator<Sectioned<S>>, t_end: f64) -> Re
     match it.step(t_end)? {
         StepOutcome::Step { .. } | StepOutcome::Events { .. } => Ok(true),
         StepOutcome::ReachedStop { .. } | StepOutcome::Terminated { .. } => Ok(false),
+    }
+}
+
+/// The next item of a map iterator: `pull` moves what the system has recorded into
+/// `queue`; the integrator is stepped until an item is queued or the integration is
+/// over (`running` false, after yielding an error once if it failed).
+fn drive<S: HybridSystem, T>(
+    it: &mut Integrator<Sectioned<S>>,
+    t_end: f64,
+    queue: &mut VecDeque<T>,
+    running: &mut bool,
+    mut pull: impl FnMut(&mut Integrator<Sectioned<S>>, &mut VecDeque<T>),
+) -> Option<Result<T, Error>> {
+    loop {
+        pull(it, queue);
+        if let Some(p) = queue.pop_front() {
+            return Some(Ok(p));
+        }
+        if !*running {
+            return None;
+        }
+        match advance(it, t_end) {
+            Ok(r) => *running = r,
+            Err(e) => {
+                *running = false;
+                return Some(Err(e));
+            }
+        }
     }
 }
 
@@ -617,37 +752,25 @@ impl<S: HybridSystem> ReturnMap<S> {
     pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
         self.it
     }
-
-    fn pull(&mut self) {
-        if !self.it.system().crossings.is_empty() {
-            let k = self.section;
-            let sys = self.it.system_mut();
-            self.queue
-                .extend(sys.crossings.drain(..).filter(|p| p.section == k));
-        }
-    }
 }
 
 impl<S: HybridSystem> Iterator for ReturnMap<S> {
     type Item = Result<SectionPoint, Error>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        loop {
-            self.pull();
-            if let Some(p) = self.queue.pop_front() {
-                return Some(Ok(p));
-            }
-            if !self.running {
-                return None;
-            }
-            match advance(&mut self.it, self.t_end) {
-                Ok(r) => self.running = r,
-                Err(e) => {
-                    self.running = false;
-                    return Some(Err(e));
+        let k = self.section;
+        drive(
+            &mut self.it,
+            self.t_end,
+            &mut self.queue,
+            &mut self.running,
+            |it, queue| {
+                if !it.system().crossings.is_empty() {
+                    let sys = it.system_mut();
+                    queue.extend(sys.crossings.drain(..).filter(|p| p.section == k));
                 }
-            }
-        }
+            },
+        )
     }
 }
 
@@ -698,25 +821,18 @@ impl<S: HybridSystem> Iterator for ImpactMap<S> {
     type Item = Result<EventPoint, Error>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        loop {
-            if !self.it.system().events.is_empty() {
-                let sys = self.it.system_mut();
-                self.queue.extend(sys.events.drain(..));
-            }
-            if let Some(p) = self.queue.pop_front() {
-                return Some(Ok(p));
-            }
-            if !self.running {
-                return None;
-            }
-            match advance(&mut self.it, self.t_end) {
-                Ok(r) => self.running = r,
-                Err(e) => {
-                    self.running = false;
-                    return Some(Err(e));
+        drive(
+            &mut self.it,
+            self.t_end,
+            &mut self.queue,
+            &mut self.running,
+            |it, queue| {
+                if !it.system().events.is_empty() {
+                    let sys = it.system_mut();
+                    queue.extend(sys.events.drain(..));
                 }
-            }
-        }
+            },
+        )
     }
 }
 

@@ -105,6 +105,7 @@ impl ShawHolmes {
         Section::Angle {
             index: 2,
             phase: 0.0,
+            direction: Direction::Rising,
         }
     }
 

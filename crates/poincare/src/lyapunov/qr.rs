@@ -9,10 +9,13 @@
 //! `ln |det Phi|`, i.e. the time average of `tr(df/dx)` plus the mean of
 //! `ln |det S|` over the events: an identity the tests check.
 
+use faer::MatMut;
+use faer::prelude::{Reborrow, ReborrowMut};
 use integrator::{Integrator, Method, Settings, TangentSystem, Variational};
 
 use super::{Blocks, HistoryPoint, check_times, default_settings};
 use crate::error::Error;
+use crate::gram_schmidt;
 
 /// Settings of [`lyapunov_spectrum`].
 #[derive(Clone, Debug, PartialEq)]
@@ -118,19 +121,12 @@ impl LyapunovSpectrum {
 /// Modified Gram-Schmidt with one re-orthogonalisation pass on the `n` column-major
 /// columns of `phi` (`n x n`), in place; writes `ln |R_ii|` into `logs`.
 fn orthonormalise(phi: &mut [f64], n: usize, t: f64, logs: &mut [f64]) -> Result<(), Error> {
+    let mut frame = MatMut::from_column_major_slice_mut(phi, n, n);
     for j in 0..n {
-        let (done, rest) = phi.split_at_mut(j * n);
-        let col = &mut rest[..n];
-        let norm0 = col.iter().map(|v| v * v).sum::<f64>().sqrt();
-        for _pass in 0..2 {
-            for q in done.chunks_exact(n) {
-                let r: f64 = q.iter().zip(col.iter()).map(|(a, b)| a * b).sum();
-                for (c, qv) in col.iter_mut().zip(q) {
-                    *c -= r * qv;
-                }
-            }
-        }
-        let norm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (done, rest) = frame.rb_mut().split_at_col_mut(j);
+        let mut col = rest.col_mut(0);
+        let norm0 = gram_schmidt::norm(col.rb());
+        let norm = gram_schmidt::orthogonalise(done.rb(), col.rb_mut(), 2);
         if !(norm > 1e-300 * norm0.max(1e-300) && norm.is_finite()) {
             return Err(Error::DegenerateTangent { t, column: j, norm });
         }
