@@ -651,29 +651,46 @@ fn advance<S: HybridSystem>(it: &mut Integrator<Sectioned<S>>, t_end: f64) -> Re
     }
 }
 
-/// The next item of a map iterator: `pull` moves what the system has recorded into
-/// `queue`; the integrator is stepped until an item is queued or the integration is
-/// over (`running` false, after yielding an error once if it failed).
-fn drive<S: HybridSystem, T>(
-    it: &mut Integrator<Sectioned<S>>,
+/// The integrator behind a map iterator, with the items recorded but not yet yielded.
+#[derive(Debug)]
+struct Driver<S: HybridSystem, T> {
+    it: Integrator<Sectioned<S>>,
     t_end: f64,
-    queue: &mut VecDeque<T>,
-    running: &mut bool,
-    mut pull: impl FnMut(&mut Integrator<Sectioned<S>>, &mut VecDeque<T>),
-) -> Option<Result<T, Error>> {
-    loop {
-        pull(it, queue);
-        if let Some(p) = queue.pop_front() {
-            return Some(Ok(p));
+    queue: VecDeque<T>,
+    running: bool,
+}
+
+impl<S: HybridSystem, T> Driver<S, T> {
+    fn new(it: Integrator<Sectioned<S>>, t_end: f64) -> Self {
+        Driver {
+            it,
+            t_end,
+            queue: VecDeque::new(),
+            running: true,
         }
-        if !*running {
-            return None;
-        }
-        match advance(it, t_end) {
-            Ok(r) => *running = r,
-            Err(e) => {
-                *running = false;
-                return Some(Err(e));
+    }
+
+    /// The next item: `pull` moves what the system has recorded into the queue; the
+    /// integrator is stepped until an item is queued or the integration is over (after
+    /// yielding an error once if it failed).
+    fn next(
+        &mut self,
+        mut pull: impl FnMut(&mut Integrator<Sectioned<S>>, &mut VecDeque<T>),
+    ) -> Option<Result<T, Error>> {
+        loop {
+            pull(&mut self.it, &mut self.queue);
+            if let Some(p) = self.queue.pop_front() {
+                return Some(Ok(p));
+            }
+            if !self.running {
+                return None;
+            }
+            match advance(&mut self.it, self.t_end) {
+                Ok(r) => self.running = r,
+                Err(e) => {
+                    self.running = false;
+                    return Some(Err(e));
+                }
             }
         }
     }
@@ -696,11 +713,8 @@ fn check_t_end(t_end: f64) -> Result<(), Error> {
 /// `None`. Crossings of the other sections are discarded.
 #[derive(Debug)]
 pub struct ReturnMap<S: HybridSystem> {
-    it: Integrator<Sectioned<S>>,
+    driver: Driver<S, SectionPoint>,
     section: usize,
-    t_end: f64,
-    queue: VecDeque<SectionPoint>,
-    running: bool,
 }
 
 impl<S: HybridSystem> ReturnMap<S> {
@@ -735,22 +749,19 @@ impl<S: HybridSystem> ReturnMap<S> {
         }
         check_t_end(t_end)?;
         Ok(ReturnMap {
-            it,
+            driver: Driver::new(it, t_end),
             section,
-            t_end,
-            queue: VecDeque::new(),
-            running: true,
         })
     }
 
     /// The integrator (its time, state, statistics, system).
     pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
-        &self.it
+        &self.driver.it
     }
 
     /// Gives the integrator back.
     pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
-        self.it
+        self.driver.it
     }
 }
 
@@ -759,18 +770,12 @@ impl<S: HybridSystem> Iterator for ReturnMap<S> {
 
     fn next(&mut self) -> Option<Self::Item> {
         let k = self.section;
-        drive(
-            &mut self.it,
-            self.t_end,
-            &mut self.queue,
-            &mut self.running,
-            |it, queue| {
-                if !it.system().crossings.is_empty() {
-                    let sys = it.system_mut();
-                    queue.extend(sys.crossings.drain(..).filter(|p| p.section == k));
-                }
-            },
-        )
+        self.driver.next(|it, queue| {
+            if !it.system().crossings.is_empty() {
+                let sys = it.system_mut();
+                queue.extend(sys.crossings.drain(..).filter(|p| p.section == k));
+            }
+        })
     }
 }
 
@@ -778,10 +783,7 @@ impl<S: HybridSystem> Iterator for ReturnMap<S> {
 /// event of the chosen indices, until `t_end`.
 #[derive(Debug)]
 pub struct ImpactMap<S: HybridSystem> {
-    it: Integrator<Sectioned<S>>,
-    t_end: f64,
-    queue: VecDeque<EventPoint>,
-    running: bool,
+    driver: Driver<S, EventPoint>,
 }
 
 impl<S: HybridSystem> ImpactMap<S> {
@@ -799,21 +801,18 @@ impl<S: HybridSystem> ImpactMap<S> {
         let sys = Sectioned::new(system, Vec::new(), x0)?.with_recorded_events(events)?;
         let it = Integrator::new(sys, method, settings, t0, x0)?;
         Ok(ImpactMap {
-            it,
-            t_end,
-            queue: VecDeque::new(),
-            running: true,
+            driver: Driver::new(it, t_end),
         })
     }
 
     /// The integrator (its time, state, statistics, system).
     pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
-        &self.it
+        &self.driver.it
     }
 
     /// Gives the integrator back.
     pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
-        self.it
+        self.driver.it
     }
 }
 
@@ -821,18 +820,12 @@ impl<S: HybridSystem> Iterator for ImpactMap<S> {
     type Item = Result<EventPoint, Error>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        drive(
-            &mut self.it,
-            self.t_end,
-            &mut self.queue,
-            &mut self.running,
-            |it, queue| {
-                if !it.system().events.is_empty() {
-                    let sys = it.system_mut();
-                    queue.extend(sys.events.drain(..));
-                }
-            },
-        )
+        self.driver.next(|it, queue| {
+            if !it.system().events.is_empty() {
+                let sys = it.system_mut();
+                queue.extend(sys.events.drain(..));
+            }
+        })
     }
 }
 
