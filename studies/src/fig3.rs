@@ -139,7 +139,6 @@ fn classify(
     p: &model::Params,
     run: &Result<(SteadyResult, rotor::steady::HybridState)>,
 ) -> RegimeInfo {
-    use poincare::Regime;
     let settings = rotor::regime::RegimeSettings {
         clone_estimate: false,
         ..Default::default()
@@ -152,12 +151,7 @@ fn classify(
     };
     match analysed {
         Ok(rep) => {
-            let (code, period) = match rep.classification.regime {
-                Regime::Undetermined => (0, 0),
-                Regime::Periodic(k) => (1, k as i64),
-                Regime::QuasiPeriodic => (2, 0),
-                Regime::Chaotic => (3, 0),
-            };
+            let (code, period) = rep.classification.regime.code();
             RegimeInfo {
                 code,
                 period,

@@ -6,7 +6,7 @@
 use integrator::{Integrator, Method, Settings, Variational};
 use model::state::{DPHI, PHI};
 use model::{EventKind, Params, Rotor, RotorSystem};
-use studies::run::{ContactLog, rotor_integrator};
+use rotor::run::{ContactLog, rotor_integrator};
 
 fn params(overrides: &[&str]) -> Params {
     let mut p = Params::baseline();
