@@ -1344,6 +1344,7 @@ pub fn write(
             "eps, eps omega, eps, eps omega, omega",
             "points (u, u', v, v', phi') of the attractor on phi = 0 mod 2 pi (rising): the cycle, or the tail of its first run",
         )?;
+        w.set_attr(&format!("{g}/section_points"), "columns", "u,du,v,dv,dphi")?;
         w.set_attr(&g, "impacts_per_revolution", a.impacts_per_revolution)?;
         w.set_attr(&g, "mean_speed", a.mean_speed)?;
         w.set_attr(&g, "period", a.period as i64)?;

@@ -17,6 +17,12 @@ pub fn model_parameters(loaded: &LoadedParams) -> Vec<Parameter> {
         .into_iter()
         .map(|(k, v)| Parameter::new(k.key, v, k.unit, k.meaning))
         .collect();
+    out.push(Parameter::new(
+        "bearing",
+        p.bearing_kind().name(),
+        "1",
+        "back-up bearing: pins, ring, none or turning_race",
+    ));
     out.push(Parameter::flag("ring", p.ring, "bearing ring present"));
     let drive = match p.drive {
         model::params::DriveKind::QuadraticDrag => "quadratic",
@@ -107,16 +113,28 @@ pub fn create(
     Ok(w)
 }
 
+/// The names of the state's columns of the system `p` builds
+/// ([`model::RotorSystem::state_names`]): `u, du, v, dv, phi, dphi`, then the bearing
+/// law's own states (`psi, dpsi` for the turning race).
+pub fn state_names(p: &model::Params) -> Vec<String> {
+    model::RotorSystem::from_params(p).0.state_names()
+}
+
+/// Sets the string attribute `columns` of the state dataset `name`: the state's column
+/// names, comma-separated (`"u,du,v,dv,phi,dphi"`, ...).
+pub fn set_state_columns(w: &mut FileWriter, name: &str, names: &[String]) -> Result<()> {
+    w.set_attr(name, "columns", names.join(","))?;
+    Ok(())
+}
+
 /// Writes state samples as the `[n, 1 + dim]` dataset `name`: each row the time `tau`
-/// and the state at it (`rows` flat, row-major), with its `columns`, unit and description.
-pub fn write_samples(w: &mut FileWriter, name: &str, rows: &[f64], dim: usize) -> Result<()> {
+/// and the state at it (`rows` flat, row-major), with its `columns` (`tau` and the state
+/// `names`, `dim` of them), unit and description.
+pub fn write_samples(w: &mut FileWriter, name: &str, rows: &[f64], names: &[String]) -> Result<()> {
+    let dim = names.len();
     let n = rows.len() / (1 + dim);
     w.write_f64(name, rows, &[n, 1 + dim])?;
-    w.set_attr(
-        name,
-        "columns",
-        format!("tau,{}", model::state::NAMES.join(",")),
-    )?;
+    w.set_attr(name, "columns", format!("tau,{}", names.join(",")))?;
     w.set_unit(
         name,
         "1/omega, eps, eps omega, rad, omega",

@@ -41,12 +41,14 @@ pub struct RunUp {
     pub bearing: Bearing,
     /// Sample times.
     pub time: Vec<f64>,
-    /// The state at each sample time (`u, u', v, v', phi, phi'`).
-    pub states: Vec<[f64; 6]>,
+    /// The state at each sample time (columns [`RunUp::columns`]).
+    pub states: Vec<Vec<f64>>,
     /// Times of the contact onsets.
     pub onsets: Vec<f64>,
     /// The state at `t_end`.
-    pub final_state: [f64; 6],
+    pub final_state: Vec<f64>,
+    /// Names of the state's columns (`u, du, v, dv, phi, dphi`, then the bearing law's).
+    pub columns: Vec<String>,
 }
 
 impl RunUp {
@@ -91,11 +93,6 @@ pub fn run_up(p: &Params, bearing: Bearing, c: &RunUpConfig) -> Result<RunUp> {
     it.integrate(c.t_end, &mut rec)
         .with_context(|| format!("integrating the {} run", bearing.name()))?;
     let (log, sampler) = rec;
-    let state6 = |x: &[f64]| -> [f64; 6] {
-        let mut s = [0.0; 6];
-        s.copy_from_slice(&x[..6]);
-        s
-    };
     let onsets = log
         .time
         .iter()
@@ -106,9 +103,10 @@ pub fn run_up(p: &Params, bearing: Bearing, c: &RunUpConfig) -> Result<RunUp> {
     Ok(RunUp {
         bearing,
         time: sampler.samples.iter().map(|(t, _)| *t).collect(),
-        states: sampler.samples.iter().map(|(_, x)| state6(x)).collect(),
+        states: sampler.samples.into_iter().map(|(_, x)| x).collect(),
         onsets,
-        final_state: state6(it.state()),
+        final_state: it.state().to_vec(),
+        columns: it.system().state_names(),
     })
 }
 
@@ -118,7 +116,7 @@ pub fn run_all(p: &Params, c: &RunUpConfig) -> Result<Vec<RunUp>> {
 }
 
 /// Writes each run under `/<bearing name>`: `time`, `radius`, `speed` (`f64[n]`),
-/// `samples` (`f64[n, 7]`: tau and the state), `onsets` (`f64[m]`), `final_state`, and the
+/// `samples` (`f64[n, 1 + dim]`: tau and the state), `onsets` (`f64[m]`), `final_state`, and the
 /// attributes `impacts`, `final_speed`, `late_mean_speed` (mean over the last quarter),
 /// `passage_time` (NaN if the speed never exceeds the critical speed).
 pub fn write(w: &mut FileWriter, runs: &[RunUp]) -> Result<()> {
@@ -142,10 +140,11 @@ pub fn write(w: &mut FileWriter, runs: &[RunUp]) -> Result<()> {
             .zip(&r.states)
             .flat_map(|(t, x)| std::iter::once(*t).chain(x.iter().copied()))
             .collect();
-        crate::output::write_samples(w, &ds("samples"), &rows, 6)?;
+        crate::output::write_samples(w, &ds("samples"), &rows, &r.columns)?;
         w.write_f64(&ds("onsets"), &r.onsets, &[r.onsets.len()])?;
         w.set_unit(&ds("onsets"), "1/omega", "times of the contact onsets")?;
-        w.write_f64(&ds("final_state"), &r.final_state, &[6])?;
+        w.write_f64(&ds("final_state"), &r.final_state, &[r.final_state.len()])?;
+        crate::output::set_state_columns(w, &ds("final_state"), &r.columns)?;
         w.set_unit(
             &ds("final_state"),
             "eps, eps omega, rad, omega",

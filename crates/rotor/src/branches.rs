@@ -31,7 +31,7 @@ use continuation::section::Shot;
 use continuation::shooting::{SectionReturn, residual, section_map};
 use continuation::{BifurcationKind, ContSettings, Family, Section, ShootSettings};
 use integrator::{IntegrateOutcome, Integrator, Method, Observer, Settings};
-use model::state::{PHI, ROTOR_DIM};
+use model::state::PHI;
 use model::{ContactLaw, EventKind, Params, Rotor, RotorSystem};
 use poincare::PeriodSettings;
 
@@ -118,7 +118,9 @@ impl RotorFamily {
 
     /// The rotor at `p` with every contact open (the section points are in free flight).
     pub fn system(&self, p: f64) -> RotorSystem {
-        RotorSystem::new(Rotor::from_params(&self.params_at(p)), &[0.0; ROTOR_DIM])
+        let rotor = Rotor::from_params(&self.params_at(p));
+        let open = vec![0.0; rotor.dim()];
+        RotorSystem::new(rotor, &open)
     }
 }
 

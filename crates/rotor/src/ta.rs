@@ -74,7 +74,7 @@ use std::fmt;
 use integrator::{HybridSystem, Integrator, Method, Settings, StepOutcome};
 use model::params::minimum_torque;
 use model::state::{DPHI, U, V};
-use model::{Params, Rotor, RotorSystem};
+use model::{Params, RotorSystem};
 
 /// The exponent of `kappa` in the passage torque, `T_min ~ C kappa^(4/3)`.
 pub const TORQUE_EXPONENT: f64 = 4.0 / 3.0;
@@ -397,8 +397,7 @@ pub fn run_passage(kappa: f64, zeta: f64, r: f64, crit: &Criterion) -> Result<Pa
     }
     let p = contact_free_params(kappa, zeta, r)?;
     let torque = r * minimum_torque(kappa);
-    let x0 = p.initial.to_vec();
-    let sys = RotorSystem::new(Rotor::from_params(&p), &x0);
+    let (sys, x0) = RotorSystem::from_params(&p);
     let fail = |source| TaError::Integrator {
         kappa,
         zeta,

@@ -47,6 +47,17 @@
 //! `kappa.description = "..."`. HDF5 attributes cannot carry attributes, hence
 //! the suffix companions. Keys may not contain `/` and are the same as in the
 //! TOML parameter files. Booleans are stored as i64 0/1 with unit `"1"`.
+//! `/parameters/model` also holds `bearing` (string): the back-up bearing that made the
+//! file, `"pins"`, `"ring"`, `"none"` or `"turning_race"`.
+//!
+//! # State columns
+//!
+//! A state dataset (`[n, dim]`, `[dim]`, or `[n, 1 + dim]` with `tau` first) carries
+//! every component of the state: the rotor's six `u, u', v, v', phi, phi'`, then the
+//! bearing law's own (`psi, psi'` of the `turning_race`: `dim = 8`). Its string
+//! attribute `columns` names them, comma-separated, as `RotorSystem::state_names` does:
+//! `"u,du,v,dv,phi,dphi"` or `"u,du,v,dv,phi,dphi,psi,dpsi"` (`"tau,u,..."` for the
+//! sampled ones). The extra states take the units of `phi`, `phi'` (`rad`, `omega`).
 //!
 //! # Integer enums
 //!
@@ -67,10 +78,10 @@
 //! | `orbit`: `/events/time` | f64 | `[n_events]` | `1/omega` | time of each contact event |
 //! | `orbit`: `/events/kind` | i64 | `[n_events]` | `1` | event kind; attribute `kinds` (and `enum_mapping`): `0=onset,1=release,2=slip_reversal,3=stick,4=unstick,5=force_peak` |
 //! | `orbit`: `/events/contact` | i64 | `[n_events]` | `1` | contact: pins `0..n_pins-1`, ring `-1` |
-//! | `orbit`: `/events/state` | f64 | `[n_events, dim]` | `eps`, `eps omega`, `rad`, `omega` | state `(u, u', v, v', phi, phi')` after the event; attribute `columns` |
+//! | `orbit`: `/events/state` | f64 | `[n_events, dim]` | `eps`, `eps omega`, `rad`, `omega` | state `(u, u', v, v', phi, phi')` after the event, then the bearing law's own states; attribute `columns` (see State columns) |
 //! | `orbit`: `/events/normal_force` | f64 | `[n_events]` | `k1 eps` | normal force at the event; at a force peak, the peak force |
-//! | `orbit`: `/final_state` | f64 | `[dim]` | as `/events/state` | state at the end time |
-//! | `orbit`: `/samples` (optional) | f64 | `[n_samples, 1 + dim]` | `1/omega`, then as the state | evenly spaced dense-output samples: `tau`, state |
+//! | `orbit`: `/final_state` | f64 | `[dim]` | as `/events/state` | state at the end time; attribute `columns` |
+//! | `orbit`: `/samples` (optional) | f64 | `[n_samples, 1 + dim]` | `1/omega`, then as the state | evenly spaced dense-output samples: `tau`, state; attribute `columns` (`tau,u,...`) |
 //! | `fig3`: `/sweep/torque_ratio` | f64 | `[n]` | `Ta` | torque ratio of each run |
 //! | `fig3`: `/sweep/status` | i64 | `[n]` | `1` | enum `1=settled,0=not_settled,-1=failed` |
 //! | `fig3`: `/sweep/{settle_time,steady_duration}` | f64 | `[n]` | `1/omega` | end of the transient; length of the recorded steady part |
@@ -90,8 +101,8 @@
 //! | `fig6`: `/{pinned,ring_only,free}/{status,impact_count,touched}` | i64 | `[n]` | `1` | as in `fig3` |
 //! | `fig6`: `/pinned_matches_free` | i64 | `[n]` | `1` | 1 where the pinned rotor ends impactless at the free rotor's speed |
 //! | `fig9`: `/{pinned,ring_only,free}/{time,radius,speed}` | f64 | `[n]` | `1/omega`, `eps`, `omega` | run-up from rest: sample times, lateral displacement `\|B\|`, rotor speed `phi'`; group attributes `impacts`, `final_speed`, `late_mean_speed` (last quarter), `passage_time` (first sample past the critical speed, NaN if none) |
-//! | `fig9`: `/{pinned,ring_only,free}/samples` | f64 | `[n, 7]` | `1/omega`, state units | `tau` and the state at each sample (`columns` attribute) |
-//! | `fig9`: `/{pinned,ring_only,free}/onsets`, `/{...}/final_state` | f64 | `[m]`, `[6]` | `1/omega`, state units | contact onset times; the state at `t_end` |
+//! | `fig9`: `/{pinned,ring_only,free}/samples` | f64 | `[n, 1 + dim]` (`[n, 7]` for the rotor alone) | `1/omega`, state units | `tau` and the state at each sample (`columns` attribute) |
+//! | `fig9`: `/{pinned,ring_only,free}/onsets`, `/{...}/final_state` | f64 | `[m]`, `[dim]` | `1/omega`, state units | contact onset times; the state at `t_end` (attribute `columns`) |
 //! | `ta`: `/kappa_sweep/kappa` | f64 | `[n_kappa]` | `1` | eccentricity ratios of the undamped sweep |
 //! | `ta`: `/kappa_sweep/{coefficient,coefficient_lo,coefficient_hi}` | f64 | `[n_kappa]` | `1` | `T_min / kappa^(4/3)`: bracket midpoint and ends (captured, passed) |
 //! | `ta`: `/kappa_sweep/{ratio,zeta,peak_radius,t_pass,n_runs}` | f64 | `[n_kappa]` | `1`, `1`, `eps`, `1/omega`, `1` | `T_min/Ta`, damping, peak whirl radius and passage time of the passing run, runs made |
@@ -120,7 +131,7 @@
 //! | `lyapunov`: `/lyapunov/clone_history` | f64 | `[n, 2]` | `1/omega`, `omega` | running clone estimate: averaging time, exponent |
 //! | `lyapunov`: `/lyapunov` attrs `averaging_time`, `t_renorm`, `t_start`, `events`, `flow_index` | attrs | | | averaging time, re-orthonormalisation interval, end of the transient, switching events averaged over, index of the flow's exponent (-1 none) |
 //! | `lyapunov`: `/zero_one_k` | f64 | `[1]` | `1` | 0-1 test `K` on the speed `phi'` at the section `phi = 0 mod 2 pi` (NaN: fewer than 100 points) |
-//! | `lyapunov`: `/section/points` | f64 | `[m, 1 + dim]` | `1/omega`, then as the state | crossings of `phi = 0 mod 2 pi` (rising): `tau`, state |
+//! | `lyapunov`: `/section/points` | f64 | `[m, 1 + dim]` | `1/omega`, then as the state | crossings of `phi = 0 mod 2 pi` (rising): `tau`, state; attribute `columns` |
 //! | `lyapunov`: `/period` | i64 | `[1]` | `1` | returns per period on the section; 0 none up to `k_max`, -1 not tested |
 //! | `lyapunov`: root `regime`, `regime_dissent`, `regime_support`, `mean_speed`, `settled` | attrs | | | `periodic(k)`, `quasi-periodic`, `chaotic` or `undetermined`; dissenting indicators; supporting verdicts; mean speed; transient criterion met |
 //! | `fig4`: `/impacts/points` | f64 | `[m, 3]` | `Ta`, `eps`, `eps` | steady impacts of the source sweep (attribute `source`): torque ratio, disk centre `(u, v)` at the force peak |
@@ -136,7 +147,7 @@
 //! | `basins`: `/basins/{t_end,mean_speed,impacts_per_revolution}` | f64 | `[ny, nx]` | `1/omega`, `omega`, `1` | time the run stopped; mean speed and contact onsets per revolution on its attractor |
 //! | `basins`: `/basins/fractions`, `/basins/counts` | f64, i64 | `[n_attractors]` | `1` | basin fraction and cell count of each attractor |
 //! | `basins`: `/basins` attrs `entropy`, `boundary_entropy`, `unresolved_fraction`, `torque_ratio`, `box_size` | f64, i64 | | `1` | basin entropy `S_b`, boundary basin entropy `S_bb` (boxes of `box_size^2` cells), unresolved fraction, the torque of the grid |
-//! | `basins`: `/attractors/<i>/section_points` | f64 | `[m, 5]` | `eps`, `eps omega`, `eps`, `eps omega`, `omega` | the attractor on `phi = 0 mod 2 pi` (rising): `(u, u', v, v', phi')`, its cycle or the tail of its first run; group attributes `impacts_per_revolution`, `mean_speed`, `period` (0 none), `contacts`, `max_radius`, `fraction`, `label` |
+//! | `basins`: `/attractors/<i>/section_points` | f64 | `[m, 5]` | `eps`, `eps omega`, `eps`, `eps omega`, `omega` | the attractor on `phi = 0 mod 2 pi` (rising): `(u, u', v, v', phi')`, its cycle or the tail of its first run (the rotor's coordinates only; attribute `columns` = `u,du,v,dv,dphi`); group attributes `impacts_per_revolution`, `mean_speed`, `period` (0 none), `contacts`, `max_radius`, `fraction`, `label` |
 //! | `basins`: `/continued/{torque_ratio,gap}/values` (group attributes `parameter`, `grid`) | f64 | `[n]` | `Ta` or `eps` | values of the continued parameter (`torque_ratio`; `lp` or `R0`) |
 //! | `basins`: `/continued/{torque_ratio,gap}/{fractions,mean_speed,impacts_per_revolution}` | f64 | `[n, k]` | `1`, `omega`, `1` | per value, each attractor's basin fraction, mean speed and impacts per revolution (canonical order, NaN padding) |
 //! | `basins`: `/continued/{torque_ratio,gap}/{unresolved,entropy,boundary_entropy}` | f64 | `[n]` | `1` | unresolved fraction, `S_b`, `S_bb` at each value |
@@ -151,7 +162,7 @@
 //! | `regimes`: `/regimes/whirl_grazing/{gap,torque_ratio,speed,closed_form}` (attribute `parameter` on `gap`, `stopped` on `torque_ratio`) | f64 | `[m]` | `eps`, `Ta`, `omega`, `Ta` | the contact-free whirl's grazing of the pins, continued through the map's gap values: located `T/Ta` and speed, and the closed form's `T/Ta` (`rotor::curves`); absent with `--quick` or `--no-grazing-curve` |
 //! | `branches`: `/seeds` | f64 | `[n_seeds]` | `1` | seed values of the continuation parameter (root attribute `continuation_parameter`: `torque_ratio`, `R0` or `lp`; `n_branches`) |
 //! | `branches`: `/branches/<i>/<parameter>` | f64 | `[n]` | `1` | continuation parameter at each point (`torque_ratio` in `Ta`; with `R0`/`lp` also `/branches/<i>/torque_ratio`, fixed); group attributes `returns` (k), `section_phase`, `seed`, `stop` |
-//! | `branches`: `/branches/<i>/state` | f64 | `[n, dim]` | `eps`, `eps omega`, `rad`, `omega` | orbit point on the section `phi = section_phase (mod 2 pi)`: `u, u', v, v', phi, phi'` |
+//! | `branches`: `/branches/<i>/state` | f64 | `[n, dim]` | `eps`, `eps omega`, `rad`, `omega` | orbit point on the section `phi = section_phase (mod 2 pi)`: `u, u', v, v', phi, phi'`, then the bearing law's own states; attribute `columns` |
 //! | `branches`: `/branches/<i>/period` | f64 | `[n]` | `1/omega` | time of `k` section returns |
 //! | `branches`: `/branches/<i>/multipliers` | f64 | `[n, dim-1, 2]` | `1` | Floquet multipliers `(re, im)` of `P^k` (saltation-aware), decreasing modulus |
 //! | `branches`: `/branches/<i>/stable` | i64 | `[n]` | `1` | 1 if every multiplier is inside the unit circle |
@@ -159,7 +170,7 @@
 //! | `branches`: `/branches/<i>/peak_contact` | i64 | `[n, m]` | `1` | contact of each interval: pins `0..n_pins-1`, ring `-1`, padding `-2` |
 //! | `branches`: `/branches/<i>/bifurcations/kind` | i64 | `[b]` | `1` | enum `0=fold,1=period_doubling,2=neimark_sacker,3=grazing` (sign changes of the test functions, located) |
 //! | `branches`: `/branches/<i>/bifurcations/{<parameter>,critical_distance}` | f64 | `[b]` | `1` | located parameter value; distance of the nearest multiplier to `+1`, `-1` or the unit circle there (large: a jump across it, not a smooth crossing) |
-//! | `branches`: `/branches/<i>/bifurcations/{multipliers,state}` | f64 | `[b, dim-1, 2]`, `[b, dim]` | `1`; as `state` | multipliers and section point at the located point |
+//! | `branches`: `/branches/<i>/bifurcations/{multipliers,state}` | f64 | `[b, dim-1, 2]`, `[b, dim]` | `1`; as `state` | multipliers and section point at the located point (`state`: attribute `columns`) |
 
 use crate::error::{Result, StoreError};
 

@@ -168,7 +168,7 @@ fn run() -> Result<()> {
                         (BranchParameter::TorqueRatio, Some(x)) => rotor::branches::evaluate(
                             &fam,
                             &rotor::curves::ANGLE_SECTION,
-                            &x,
+                            &fam.params_at(s).full_state(&x),
                             s,
                             1,
                             &oset.shoot,
@@ -436,6 +436,7 @@ fn write(
     w.set_attr("/", "continuation_parameter", key)?;
     w.write_f64("/seeds", seeds, &[seeds.len()])?;
     w.set_unit("/seeds", "1", "seed values of the continuation parameter")?;
+    let names = studies::output::state_names(&fam.base);
     for (i, (seed, b)) in branches.iter().enumerate() {
         let g = format!("/branches/{i}");
         let n = b.orbits.len();
@@ -454,10 +455,11 @@ fn write(
         let dim = b.orbits[0].x.len();
         let st: Vec<f64> = b.orbits.iter().flat_map(|o| o.x.clone()).collect();
         w.write_f64(&format!("{g}/state"), &st, &[n, dim])?;
+        studies::output::set_state_columns(&mut w, &format!("{g}/state"), &names)?;
         w.set_unit(
             &format!("{g}/state"),
             "eps, eps omega, rad, omega",
-            "orbit point on the section: u, u', v, v', phi, phi'",
+            "orbit point on the section, columns as named in `columns`",
         )?;
         let per: Vec<f64> = b.orbits.iter().map(|o| o.period).collect();
         w.write_f64(&format!("{g}/period"), &per, &[n])?;
@@ -573,6 +575,7 @@ fn write(
             .flat_map(|f| f.orbit.x.clone())
             .collect();
         w.write_f64(&format!("{g}/bifurcations/state"), &bs, &[nb, dim])?;
+        studies::output::set_state_columns(&mut w, &format!("{g}/bifurcations/state"), &names)?;
         w.set_unit(
             &format!("{g}/bifurcations/state"),
             "eps, eps omega, rad, omega",

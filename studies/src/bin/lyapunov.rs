@@ -205,7 +205,10 @@ fn run() -> Result<()> {
     w.set_attr(
         "/section/points",
         "columns",
-        format!("tau,{}", model::state::NAMES.join(",")),
+        format!(
+            "tau,{}",
+            studies::output::state_names(&loaded.params).join(",")
+        ),
     )?;
     w.set_unit(
         "/section/points",

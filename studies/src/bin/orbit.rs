@@ -54,7 +54,7 @@ fn run() -> Result<()> {
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     if let Some(n) = cli.samples {
         studies::cli::ensure_at_least("--samples", n, 1)?;
-        // Each sample: its time (also kept apart) and the six state components.
+        // Each sample: its time (also kept apart) and the state components.
         studies::cli::ensure_fits(&format!("--samples {n}"), n as f64 + 1.0, 64.0)?;
     }
     studies::cli::warn_if_long(
@@ -74,6 +74,7 @@ fn run() -> Result<()> {
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;
     let dim = it.state().len();
+    let names = it.system().state_names();
     let times: Vec<f64> = match cli.samples {
         Some(n) => (0..=n).map(|i| cli.t_end * i as f64 / n as f64).collect(),
         None => Vec::new(),
@@ -112,11 +113,11 @@ fn run() -> Result<()> {
         "contact: pins 0..n_pins-1, ring -1",
     )?;
     w.write_f64("/events/state", &ev.state, &[n, dim])?;
-    w.set_attr("/events/state", "columns", model::state::NAMES.join(","))?;
+    studies::output::set_state_columns(&mut w, "/events/state", &names)?;
     w.set_unit(
         "/events/state",
         "eps, eps omega, rad, omega",
-        "state (u, u', v, v', phi, phi') at the event",
+        "state at the event, columns as named in `columns`",
     )?;
     w.write_f64("/events/normal_force", &ev.normal_force, &[n])?;
     w.set_unit(
@@ -125,6 +126,7 @@ fn run() -> Result<()> {
         "normal force at the event; at a force peak, the peak force",
     )?;
     w.write_f64("/final_state", it.state(), &[dim])?;
+    studies::output::set_state_columns(&mut w, "/final_state", &names)?;
     w.set_unit(
         "/final_state",
         "eps, eps omega, rad, omega",
@@ -138,7 +140,7 @@ fn run() -> Result<()> {
             .iter()
             .flat_map(|(t, x)| std::iter::once(*t).chain(x.iter().copied()))
             .collect();
-        studies::output::write_samples(&mut w, "/samples", &rows, dim)?;
+        studies::output::write_samples(&mut w, "/samples", &rows, &names)?;
     }
     let stats = it.stats();
     w.set_attr("/", "rhs_evals", stats.rhs_evals as i64)?;
