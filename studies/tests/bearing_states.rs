@@ -81,7 +81,10 @@ fn orbit_on_the_turning_race_conserves_the_angular_momentum_and_spins_the_race()
     orbit(&out, &args);
     let f = FileReader::open(&out).unwrap();
     assert_eq!(bearing(&f), "turning_race");
-    let get = |key: &str| f.attr_f64(store::schema::MODEL_PARAMETERS_GROUP, key).unwrap();
+    let get = |key: &str| {
+        f.attr_f64(store::schema::MODEL_PARAMETERS_GROUP, key)
+            .unwrap()
+    };
     let (k, inertia) = (get("kappa").powi(2), get("race_inertia"));
     assert_eq!(inertia, 0.1, "the file's race inertia");
     let events = state_rows(&f, "/events/state", EIGHT);
@@ -122,7 +125,14 @@ fn the_default_bearing_still_writes_the_six_rotor_columns() {
     let out = dir.path().join("pins.h5");
     orbit(
         &out,
-        &["--set", "torque_ratio=14.45", "--t-end", "100", "--samples", "10"],
+        &[
+            "--set",
+            "torque_ratio=14.45",
+            "--t-end",
+            "100",
+            "--samples",
+            "10",
+        ],
     );
     let f = FileReader::open(&out).unwrap();
     assert_eq!(bearing(&f), "pins");
