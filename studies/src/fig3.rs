@@ -13,9 +13,6 @@ use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec, TorqueSweep};
 use rotor::steady::{Impact, SteadyResult, steady_run};
 
-/// Default relative tolerance of the sweep's runs.
-pub const DEFAULT_RTOL: f64 = 1e-9;
-
 /// Default enlarged regions of T/Ta, chosen from the diagram of the calibrated set: the
 /// onset of impacts, the irregular band, the ring-rubbing band.
 pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,19:27";
@@ -840,9 +837,9 @@ impl Tolerances {
 }
 
 impl Default for Tolerances {
-    /// For [`DEFAULT_RTOL`].
+    /// For [`rotor::DEFAULT_RTOL`].
     fn default() -> Self {
-        Tolerances::for_rtol(DEFAULT_RTOL)
+        Tolerances::for_rtol(rotor::DEFAULT_RTOL)
     }
 }
 

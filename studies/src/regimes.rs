@@ -38,9 +38,6 @@ use crate::sweep::{self, SweepSpec};
 use rotor::regime::{RegimeSettings, Transient, analyse_from, end_of_transient};
 use rotor::steady::{SteadyCriteria, steady_run};
 
-/// Default relative tolerance (as the `fig3` sweep).
-pub const DEFAULT_RTOL: f64 = 1e-9;
-
 const WIDTH: usize = 8;
 
 /// The map's grid and settings.
@@ -65,8 +62,7 @@ pub struct RegimeMapConfig {
 }
 
 fn grid(r: (f64, f64), n: usize) -> Vec<f64> {
-    let d = (n.max(2) - 1) as f64;
-    (0..n).map(|i| r.0 + (r.1 - r.0) * i as f64 / d).collect()
+    rotor::linspace(r, n)
 }
 
 impl RegimeMapConfig {

@@ -53,6 +53,28 @@ pub struct SweepSpec {
 }
 
 impl SweepSpec {
+    /// The sweep `label` whose results `description` determines (its fingerprint), with
+    /// payload rows of `row_width`, journaled next to `out`.
+    pub fn new(
+        label: &str,
+        description: &str,
+        row_width: usize,
+        out: &Path,
+        fresh: bool,
+        stop_after: Option<usize>,
+        progress: bool,
+    ) -> SweepSpec {
+        SweepSpec {
+            journal: SweepSpec::journal_for(out),
+            fingerprint: fingerprint(description),
+            row_width,
+            label: label.into(),
+            fresh,
+            stop_after,
+            progress,
+        }
+    }
+
     /// The journal path of an output file.
     pub fn journal_for(out: &Path) -> PathBuf {
         let mut s = out.as_os_str().to_owned();
@@ -196,10 +218,7 @@ pub struct TorqueSweep {
 impl TorqueSweep {
     /// The torque ratios `lo + (hi - lo) i / (n - 1)`.
     pub fn grid(&self) -> Vec<f64> {
-        let d = (self.n.max(2) - 1) as f64;
-        (0..self.n)
-            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / d)
-            .collect()
+        rotor::linspace((self.lo, self.hi), self.n)
     }
 
     /// The journal specification of this sweep (study `label`, payload rows of
@@ -224,14 +243,14 @@ impl TorqueSweep {
             self.settings,
             self.criteria
         );
-        SweepSpec {
-            journal: SweepSpec::journal_for(out),
-            fingerprint: fingerprint(&description),
+        SweepSpec::new(
+            label,
+            &description,
             row_width,
-            label: label.into(),
+            out,
             fresh,
             stop_after,
-            progress: self.progress,
-        }
+            self.progress,
+        )
     }
 }

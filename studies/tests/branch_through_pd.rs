@@ -68,10 +68,10 @@ fn period_doubling_branch_passes_through_the_fig3_dots() {
     let fam = RotorFamily::new(p.clone(), BranchParameter::TorqueRatio).unwrap();
     // The first guess from the same kind of run from rest as the sweep's (its tolerance).
     let set = OrbitSettings {
-        transient_rtol: studies::fig3::DEFAULT_RTOL,
+        transient_rtol: rotor::DEFAULT_RTOL,
         ..OrbitSettings::default()
     };
-    let fig3_settings = Settings::with_tolerances(studies::fig3::DEFAULT_RTOL, 1e-11);
+    let fig3_settings = Settings::with_tolerances(rotor::DEFAULT_RTOL, 1e-11);
 
     let start = find_rotor_orbit(&fam, grid_value(1035), &set).unwrap();
     assert_eq!(start.k, 2, "two section returns per period");

@@ -52,7 +52,7 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
     assert_eq!((torques.len(), gaps.len(), ipr.len()), (2, 1, 2));
     // The study's default tolerances: rtol 1e-9, atol rtol / 100 (computed, as the
     // command line does: a chaotic run follows the last bit of atol).
-    let rtol = studies::regimes::DEFAULT_RTOL;
+    let rtol = rotor::DEFAULT_RTOL;
     let settings = integrator::Settings::with_tolerances(rtol, rtol * 1e-2);
     for (i, r) in torques.iter().enumerate() {
         // The parameters as a user sets them for one run.

@@ -41,9 +41,10 @@ impl Grid {
     /// The cell centre `(u, w)` of index `k = row * nu + col`.
     pub fn point(&self, k: usize) -> (f64, f64) {
         let (row, col) = (k / self.nu, k % self.nu);
-        let u = self.u.0 + (self.u.1 - self.u.0) * (col as f64 + 0.5) / self.nu as f64;
-        let w = self.w.0 + (self.w.1 - self.w.0) * (row as f64 + 0.5) / self.nw as f64;
-        (u, w)
+        (
+            cell_centre(self.u, self.nu, col),
+            cell_centre(self.w, self.nw, row),
+        )
     }
 }
 
@@ -225,45 +226,70 @@ where
     }
     let fractions = counts[..na].iter().map(|&c| c as f64 / n as f64).collect();
     let unresolved = counts[na] as f64 / n as f64;
-    // Entropy over complete boxes.
-    let b = set.box_size;
+    let (entropy, boundary_entropy) = basin_entropy(&labels, grid.nu, grid.nw, set.box_size);
+    Ok(Basins {
+        labels,
+        attractors,
+        fractions,
+        unresolved,
+        entropy,
+        boundary_entropy,
+    })
+}
+
+/// The centre of cell `i` of `n` equal cells over `range`: `lo + (hi - lo) (i + 1/2) / n`.
+pub fn cell_centre(range: (f64, f64), n: usize, i: usize) -> f64 {
+    range.0 + (range.1 - range.0) * (i as f64 + 0.5) / n as f64
+}
+
+/// The basin entropy `S_b` and boundary basin entropy `S_bb` (module docs) of `labels`
+/// (row-major, `ny` rows of `nx`) over the complete boxes of `b x b` cells. Any label
+/// type: every distinct value is one basin, so an "unresolved" value (`None`, `-1`)
+/// counts as one more label. Zero without complete boxes; NaN for `b = 0`.
+pub fn basin_entropy<L: PartialEq + Copy>(
+    labels: &[L],
+    nx: usize,
+    ny: usize,
+    b: usize,
+) -> (f64, f64) {
     let (mut sum, mut boxes, mut sum_b, mut boxes_b) = (0.0, 0usize, 0.0, 0usize);
-    for br in 0..grid.nw / b {
-        for bc in 0..grid.nu / b {
-            let mut c = vec![0usize; na + 1];
+    if b == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    for br in 0..ny / b {
+        for bc in 0..nx / b {
+            let mut seen: Vec<(L, usize)> = Vec::new();
             for r in 0..b {
                 for q in 0..b {
-                    let k = (br * b + r) * grid.nu + bc * b + q;
-                    c[labels[k].unwrap_or(na)] += 1;
+                    let l = labels[(br * b + r) * nx + bc * b + q];
+                    match seen.iter_mut().find(|(m, _)| *m == l) {
+                        Some(e) => e.1 += 1,
+                        None => seen.push((l, 1)),
+                    }
                 }
             }
             let tot = (b * b) as f64;
-            let s: f64 = c
+            let s: f64 = seen
                 .iter()
-                .filter(|&&v| v > 0)
-                .map(|&v| {
+                .map(|&(_, v)| {
                     let p = v as f64 / tot;
                     -p * p.ln()
                 })
                 .sum();
             sum += s;
             boxes += 1;
-            if c.iter().filter(|&&v| v > 0).count() > 1 {
+            if seen.len() > 1 {
                 sum_b += s;
                 boxes_b += 1;
             }
         }
     }
-    Ok(Basins {
-        labels,
-        attractors,
-        fractions,
-        unresolved,
-        entropy: if boxes > 0 { sum / boxes as f64 } else { 0.0 },
-        boundary_entropy: if boxes_b > 0 {
+    (
+        if boxes > 0 { sum / boxes as f64 } else { 0.0 },
+        if boxes_b > 0 {
             sum_b / boxes_b as f64
         } else {
             0.0
         },
-    })
+    )
 }

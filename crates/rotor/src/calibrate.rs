@@ -457,11 +457,7 @@ fn upper_grid(o: &ThresholdOptions) -> Vec<f64> {
 }
 
 fn lower_grid(o: &ThresholdOptions) -> Vec<f64> {
-    let (lo, hi) = o.lower_range;
-    let n = o.lower_points.max(2);
-    (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect()
+    crate::linspace(o.lower_range, o.lower_points.max(2))
 }
 
 /// The upper threshold of `p` (its torque ratio is ignored).
@@ -788,31 +784,11 @@ impl CostFunction for &Calibration {
     }
 }
 
-/// A small deterministic generator (SplitMix64) for the initial simplex.
-#[derive(Clone, Debug)]
-pub struct SplitMix(u64);
-
-impl SplitMix {
-    /// Seeded generator.
-    pub fn new(seed: u64) -> Self {
-        SplitMix(seed)
-    }
-    /// Next value in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The initial simplex: the start point and one vertex per coordinate, displaced by
 /// `step` (coordinate units) times a seed-dependent factor in `[0.75, 1.25]`, with a
 /// seed-dependent sign.
 pub fn initial_simplex(start: &[f64], step: f64, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = SplitMix::new(seed);
+    let mut rng = poincare::rng::SplitMix64::new(seed);
     let mut out = vec![start.to_vec()];
     for i in 0..start.len() {
         let mut v = start.to_vec();

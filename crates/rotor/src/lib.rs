@@ -8,11 +8,13 @@
 //!     curves (the whirl's grazing in one and two parameters)
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
+//!     basins (the attractor of each initial condition of a grid, basin entropy)
 //! ```
 //!
 //! The studies (`studies/`) drive these over grids, journal them, store them in HDF5
 //! and draw them.
 
+pub mod basins;
 pub mod branches;
 pub mod calibrate;
 pub mod curves;
@@ -20,3 +22,16 @@ pub mod regime;
 pub mod run;
 pub mod steady;
 pub mod ta;
+
+/// Default relative tolerance of the runs of the sweeps over torque, gap and initial
+/// conditions (`fig3`, `regimes`, `basins`).
+pub const DEFAULT_RTOL: f64 = 1e-9;
+
+/// `n` evenly spaced values over `range`, both ends included:
+/// `lo + (hi - lo) i / (n - 1)`; one value is `lo`.
+pub fn linspace(range: (f64, f64), n: usize) -> Vec<f64> {
+    let d = (n.max(2) - 1) as f64;
+    (0..n)
+        .map(|i| range.0 + (range.1 - range.0) * i as f64 / d)
+        .collect()
+}

@@ -17,9 +17,8 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
 use plot::{Figure, LegendPosition, Panel, Scatter, palette};
-use studies::basins::{
-    self, Axis, BasinConfig, Continuation, Continued, GapParam, GridSpec, Study,
-};
+use rotor::basins::{self as compute, Continuation, Continued, GridSpec};
+use studies::basins::{self, Axis, BasinConfig, GapParam, Study};
 use studies::cli::{CommonArgs, output_path};
 use studies::run::SolverArgs;
 
@@ -38,7 +37,7 @@ struct Cli {
     #[command(flatten)]
     solver: SolverArgs,
     /// Torque ratio T/Ta of the main grid.
-    #[arg(long, value_name = "R", default_value_t = basins::DEFAULT_TORQUE_RATIO)]
+    #[arg(long, value_name = "R", default_value_t = compute::DEFAULT_TORQUE_RATIO)]
     torque_ratio: f64,
     /// Cells per side of the main grid.
     #[arg(long, default_value_t = 400)]
@@ -130,8 +129,8 @@ fn run() -> Result<()> {
         }
     };
     let grid = GridSpec {
-        x_axis: cli.x_axis,
-        y_axis: cli.y_axis,
+        x_axis: cli.x_axis.into(),
+        y_axis: cli.y_axis.into(),
         x: range(&cli.x_range, "x-range")?,
         y: range(&cli.y_range, "y-range")?,
         nx: n,
@@ -153,7 +152,7 @@ fn run() -> Result<()> {
     }
     if let Some(s) = &cli.gap_range {
         continuations.push(Continuation {
-            what: Continued::Gap(cli.gap_param),
+            what: Continued::Gap(cli.gap_param.into()),
             range: studies::cli::parse_range_named("--gap-range", s)?,
             steps,
             grid: coarse_grid.clone(),
@@ -163,7 +162,7 @@ fn run() -> Result<()> {
         grid,
         continuations,
         method: cli.solver.method.into(),
-        settings: cli.solver.settings_or(basins::DEFAULT_RTOL)?,
+        settings: cli.solver.settings_or(rotor::DEFAULT_RTOL)?,
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
@@ -235,7 +234,7 @@ fn run() -> Result<()> {
 }
 
 /// The attractor's legend text.
-fn legend(a: &basins::Endpoint, fraction: f64) -> String {
+fn legend(a: &compute::Endpoint, fraction: f64) -> String {
     let what = if a.touches() {
         format!("{:.2} impacts/rev", a.impacts_per_revolution)
     } else {

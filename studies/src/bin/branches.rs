@@ -116,7 +116,7 @@ fn run() -> Result<()> {
         let n = if cli.quick { 6 } else { cli.n_seeds };
         studies::cli::ensure_at_least("--n-seeds", n, 1)?;
         (0..n)
-            .map(|i| lo + (hi - lo) * (i as f64 + 0.5) / n as f64)
+            .map(|i| continuation::basins::cell_centre((lo, hi), n, i))
             .collect()
     };
     for &s in &seeds {

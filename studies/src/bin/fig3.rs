@@ -106,7 +106,7 @@ fn run() -> Result<()> {
         studies::cli::ensure_at_least("--stop-after", k, 1)?;
     }
     let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings_or(fig3::DEFAULT_RTOL)?;
+    let settings = cli.solver.settings_or(rotor::DEFAULT_RTOL)?;
     studies::cli::warn_if_long(
         &format!("fig3 --n {n}"),
         n as f64

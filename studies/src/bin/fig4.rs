@@ -90,7 +90,7 @@ fn quick_points(
         hi: 30.0,
         n: 40,
         method: cli.solver.method.into(),
-        settings: cli.solver.settings_or(fig3::DEFAULT_RTOL)?,
+        settings: cli.solver.settings_or(rotor::DEFAULT_RTOL)?,
         criteria: Default::default(),
         progress: cli.common.progress(),
     };

@@ -62,7 +62,7 @@ fn run() -> Result<()> {
     studies::cli::ensure_at_least("--n", n, 2)?;
     studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;
     let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings_or(studies::fig3::DEFAULT_RTOL)?;
+    let settings = cli.solver.settings_or(rotor::DEFAULT_RTOL)?;
     studies::cli::warn_if_long(
         &format!("fig6 --n {n} (3 bearings each)"),
         3.0 * n as f64 * SECONDS_PER_RUN,

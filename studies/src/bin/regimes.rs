@@ -105,7 +105,7 @@ fn run() -> Result<()> {
         gap,
         n_gap: ng,
         method: cli.solver.method.into(),
-        settings: cli.solver.settings_or(regimes::DEFAULT_RTOL)?,
+        settings: cli.solver.settings_or(rotor::DEFAULT_RTOL)?,
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
