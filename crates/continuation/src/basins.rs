@@ -293,3 +293,59 @@ pub fn basin_entropy<L: PartialEq + Copy>(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn basin_entropy_of_known_grids() {
+        // One label: no uncertainty.
+        assert_eq!(basin_entropy(&[3i64; 100], 10, 10, 5), (0.0, 0.0));
+        // A checkerboard in boxes of 2 x 2: every box holds two labels half and half.
+        let cb: Vec<i64> = (0..64).map(|k| ((k / 8 + k % 8) % 2) as i64).collect();
+        let (s, sb) = basin_entropy(&cb, 8, 8, 2);
+        assert!((s - 2f64.ln()).abs() < 1e-15 && (sb - 2f64.ln()).abs() < 1e-15);
+        // Two halves split between box columns: no box on the boundary.
+        let halves: Vec<i64> = (0..100).map(|k| i64::from(k % 10 >= 5)).collect();
+        assert_eq!(basin_entropy(&halves, 10, 10, 5), (0.0, 0.0));
+        // Unresolved cells are one more label: a box with 1/4 of each of four labels,
+        // as `i64` with -1 and as `Option` with `None`.
+        let four: Vec<i64> = (0..16)
+            .map(|k| [-1, 0, 1, 2][(k / 4 / 2) * 2 + (k % 4) / 2])
+            .collect();
+        let (s, sb) = basin_entropy(&four, 4, 4, 4);
+        assert!((s - 4f64.ln()).abs() < 1e-15 && (sb - 4f64.ln()).abs() < 1e-15);
+        let opt: Vec<Option<usize>> = four.iter().map(|&l| usize::try_from(l).ok()).collect();
+        assert_eq!(basin_entropy(&opt, 4, 4, 4), (s, sb));
+        // Two of four boxes on a boundary (one label split 3:1 in each): S_bb is their
+        // mean, S_b the mean over all four boxes; the incomplete last row and column
+        // are left out.
+        let mut l = vec![0i64; 25];
+        l[0] = 1; // box (0, 0)
+        l[3] = 1; // box (0, 1)
+        l[4] = 2; // column 4: outside every complete box
+        l[20] = 3; // row 4: likewise
+        let (s, sb) = basin_entropy(&l, 5, 5, 2);
+        let h = -(0.25f64 * 0.25f64.ln() + 0.75 * 0.75f64.ln());
+        assert!(
+            (sb - h).abs() < 1e-15 && (s - h / 2.0).abs() < 1e-15,
+            "{s} {sb}"
+        );
+        assert!(basin_entropy(&l, 5, 5, 0).0.is_nan());
+    }
+
+    #[test]
+    fn cell_centres_are_at_the_middle_of_equal_cells() {
+        assert_eq!(cell_centre((-1.0, 3.0), 4, 0), -0.5);
+        assert_eq!(cell_centre((-1.0, 3.0), 4, 3), 2.5);
+        let g = Grid {
+            u: (0.0, 2.0),
+            w: (-1.0, 1.0),
+            nu: 2,
+            nw: 4,
+        };
+        // k = row * nu + col.
+        assert_eq!(g.point(5), (1.5, 0.25));
+    }
+}
