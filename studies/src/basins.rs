@@ -154,6 +154,20 @@ pub struct Study {
 }
 
 impl BasinConfig {
+    /// Everything that determines the study's results (hashed into its journal's
+    /// fingerprint).
+    fn description(&self, loaded: &LoadedParams) -> String {
+        format!(
+            "basins v1\n{}\ngrid={:?}\ncontinuations={:?}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
+            loaded.params.to_toml(),
+            self.grid,
+            self.continuations,
+            self.method,
+            self.settings,
+            self.criteria
+        )
+    }
+
     /// The journal specification of the study writing to `out`.
     pub fn spec(
         &self,
@@ -162,15 +176,7 @@ impl BasinConfig {
         fresh: bool,
         stop_after: Option<usize>,
     ) -> SweepSpec {
-        let description = format!(
-            "basins v1\n{}\ngrid={:?}\ncontinuations={:?}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
-            loaded.params.to_toml(),
-            self.grid,
-            self.continuations,
-            self.method,
-            self.settings,
-            self.criteria
-        );
+        let description = self.description(loaded);
         SweepSpec::new("basins", &description, WIDTH, out, fresh, stop_after, true)
     }
 
