@@ -41,9 +41,10 @@ impl Grid {
     /// The cell centre `(u, w)` of index `k = row * nu + col`.
     pub fn point(&self, k: usize) -> (f64, f64) {
         let (row, col) = (k / self.nu, k % self.nu);
-        let u = self.u.0 + (self.u.1 - self.u.0) * (col as f64 + 0.5) / self.nu as f64;
-        let w = self.w.0 + (self.w.1 - self.w.0) * (row as f64 + 0.5) / self.nw as f64;
-        (u, w)
+        (
+            cell_centre(self.u, self.nu, col),
+            cell_centre(self.w, self.nw, row),
+        )
     }
 }
 
@@ -225,45 +226,126 @@ where
     }
     let fractions = counts[..na].iter().map(|&c| c as f64 / n as f64).collect();
     let unresolved = counts[na] as f64 / n as f64;
-    // Entropy over complete boxes.
-    let b = set.box_size;
+    let (entropy, boundary_entropy) = basin_entropy(&labels, grid.nu, grid.nw, set.box_size);
+    Ok(Basins {
+        labels,
+        attractors,
+        fractions,
+        unresolved,
+        entropy,
+        boundary_entropy,
+    })
+}
+
+/// The centre of cell `i` of `n` equal cells over `range`: `lo + (hi - lo) (i + 1/2) / n`.
+pub fn cell_centre(range: (f64, f64), n: usize, i: usize) -> f64 {
+    range.0 + (range.1 - range.0) * (i as f64 + 0.5) / n as f64
+}
+
+/// The basin entropy `S_b` and boundary basin entropy `S_bb` (module docs) of `labels`
+/// (row-major, `ny` rows of `nx`) over the complete boxes of `b x b` cells. Any label
+/// type: every distinct value is one basin, so an "unresolved" value (`None`, `-1`)
+/// counts as one more label. Zero without complete boxes; NaN for `b = 0`.
+pub fn basin_entropy<L: PartialEq + Copy>(
+    labels: &[L],
+    nx: usize,
+    ny: usize,
+    b: usize,
+) -> (f64, f64) {
     let (mut sum, mut boxes, mut sum_b, mut boxes_b) = (0.0, 0usize, 0.0, 0usize);
-    for br in 0..grid.nw / b {
-        for bc in 0..grid.nu / b {
-            let mut c = vec![0usize; na + 1];
+    if b == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    for br in 0..ny / b {
+        for bc in 0..nx / b {
+            let mut seen: Vec<(L, usize)> = Vec::new();
             for r in 0..b {
                 for q in 0..b {
-                    let k = (br * b + r) * grid.nu + bc * b + q;
-                    c[labels[k].unwrap_or(na)] += 1;
+                    let l = labels[(br * b + r) * nx + bc * b + q];
+                    match seen.iter_mut().find(|(m, _)| *m == l) {
+                        Some(e) => e.1 += 1,
+                        None => seen.push((l, 1)),
+                    }
                 }
             }
             let tot = (b * b) as f64;
-            let s: f64 = c
+            let s: f64 = seen
                 .iter()
-                .filter(|&&v| v > 0)
-                .map(|&v| {
+                .map(|&(_, v)| {
                     let p = v as f64 / tot;
                     -p * p.ln()
                 })
                 .sum();
             sum += s;
             boxes += 1;
-            if c.iter().filter(|&&v| v > 0).count() > 1 {
+            if seen.len() > 1 {
                 sum_b += s;
                 boxes_b += 1;
             }
         }
     }
-    Ok(Basins {
-        labels,
-        attractors,
-        fractions,
-        unresolved,
-        entropy: if boxes > 0 { sum / boxes as f64 } else { 0.0 },
-        boundary_entropy: if boxes_b > 0 {
+    (
+        if boxes > 0 { sum / boxes as f64 } else { 0.0 },
+        if boxes_b > 0 {
             sum_b / boxes_b as f64
         } else {
             0.0
         },
-    })
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn basin_entropy_of_known_grids() {
+        // One label: no uncertainty.
+        assert_eq!(basin_entropy(&[3i64; 100], 10, 10, 5), (0.0, 0.0));
+        // A checkerboard in boxes of 2 x 2: every box holds two labels half and half.
+        let cb: Vec<i64> = (0..64).map(|k| ((k / 8 + k % 8) % 2) as i64).collect();
+        let (s, sb) = basin_entropy(&cb, 8, 8, 2);
+        assert!((s - 2f64.ln()).abs() < 1e-15 && (sb - 2f64.ln()).abs() < 1e-15);
+        // Two halves split between box columns: no box on the boundary.
+        let halves: Vec<i64> = (0..100).map(|k| i64::from(k % 10 >= 5)).collect();
+        assert_eq!(basin_entropy(&halves, 10, 10, 5), (0.0, 0.0));
+        // Unresolved cells are one more label: a box with 1/4 of each of four labels,
+        // as `i64` with -1 and as `Option` with `None`.
+        let four: Vec<i64> = (0..16)
+            .map(|k| [-1, 0, 1, 2][(k / 4 / 2) * 2 + (k % 4) / 2])
+            .collect();
+        let (s, sb) = basin_entropy(&four, 4, 4, 4);
+        assert!((s - 4f64.ln()).abs() < 1e-15 && (sb - 4f64.ln()).abs() < 1e-15);
+        let opt: Vec<Option<usize>> = four.iter().map(|&l| usize::try_from(l).ok()).collect();
+        assert_eq!(basin_entropy(&opt, 4, 4, 4), (s, sb));
+        // Two of four boxes on a boundary (one label split 3:1 in each): S_bb is their
+        // mean, S_b the mean over all four boxes; the incomplete last row and column
+        // are left out.
+        let mut l = vec![0i64; 25];
+        l[0] = 1; // box (0, 0)
+        l[3] = 1; // box (0, 1)
+        l[4] = 2; // column 4: outside every complete box
+        l[20] = 3; // row 4: likewise
+        let (s, sb) = basin_entropy(&l, 5, 5, 2);
+        let h = -(0.25f64 * 0.25f64.ln() + 0.75 * 0.75f64.ln());
+        assert!(
+            (sb - h).abs() < 1e-15 && (s - h / 2.0).abs() < 1e-15,
+            "{s} {sb}"
+        );
+        assert!(basin_entropy(&l, 5, 5, 0).0.is_nan());
+    }
+
+    #[test]
+    fn cell_centres_are_at_the_middle_of_equal_cells() {
+        assert_eq!(cell_centre((-1.0, 3.0), 4, 0), -0.5);
+        assert_eq!(cell_centre((-1.0, 3.0), 4, 3), 2.5);
+        let g = Grid {
+            u: (0.0, 2.0),
+            w: (-1.0, 1.0),
+            nu: 2,
+            nw: 4,
+        };
+        // k = row * nu + col.
+        assert_eq!(g.point(5), (1.5, 0.25));
+    }
 }
