@@ -69,7 +69,6 @@ pub const DEFAULT_RTOL: f64 = 1e-9;
 pub const POINT_DIM: usize = 5;
 
 /// Width of a journal payload row.
-const WIDTH: usize = 8;
 
 /// An initial-state coordinate set by one axis of the grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -385,46 +384,63 @@ impl Endpoint {
         };
         format!("{what}, {kind}, mean speed {:.4}", self.mean_speed)
     }
+}
 
-    fn encode(&self) -> Vec<f64> {
-        let mut v = vec![
-            self.status as i64 as f64,
-            self.t_end,
-            self.mean_speed,
-            self.impacts_per_revolution,
-            self.period as f64,
-            self.contacts as f64,
-            self.max_radius,
-            self.spread,
-        ];
-        for p in &self.points {
-            v.extend_from_slice(p);
-            v.extend_from_slice(&[0.0; WIDTH - POINT_DIM]);
-        }
-        v
+/// One run of the study as its journal holds it: an [`Endpoint`] in serde's terms.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndpointRecord {
+    /// [`PointStatus`] code.
+    pub status: i64,
+    /// Time the run stopped.
+    pub t_end: f64,
+    /// Mean speed over the attractor's points.
+    pub mean_speed: f64,
+    /// Contact onsets per revolution.
+    pub impacts_per_revolution: f64,
+    /// Cycle period in section returns (0: none found).
+    pub period: u64,
+    /// Contacts touched: bit 0 the ring, bit `1 + i` pin `i`.
+    pub contacts: i64,
+    /// Largest `|B|`.
+    pub max_radius: f64,
+    /// Spread of the points.
+    pub spread: f64,
+    /// The attractor's section points.
+    pub points: Vec<[f64; POINT_DIM]>,
+}
+
+impl sweep::Record for EndpointRecord {
+    const NAME: &'static str = "basins.Endpoint";
+    const SCHEMA: u32 = 1;
+}
+
+/// The journal record of an endpoint.
+fn encode(e: &Endpoint) -> EndpointRecord {
+    EndpointRecord {
+        status: e.status as i64,
+        t_end: e.t_end,
+        mean_speed: e.mean_speed,
+        impacts_per_revolution: e.impacts_per_revolution,
+        period: e.period as u64,
+        contacts: e.contacts,
+        max_radius: e.max_radius,
+        spread: e.spread,
+        points: e.points.clone(),
     }
+}
 
-    fn decode(payload: &[f64]) -> Endpoint {
-        let h = &payload[..WIDTH];
-        let points = payload[WIDTH..]
-            .chunks(WIDTH)
-            .map(|r| {
-                let mut p = [0.0; POINT_DIM];
-                p.copy_from_slice(&r[..POINT_DIM]);
-                p
-            })
-            .collect();
-        Endpoint {
-            status: PointStatus::from_code(h[0] as i64),
-            t_end: h[1],
-            mean_speed: h[2],
-            impacts_per_revolution: h[3],
-            period: h[4] as usize,
-            contacts: h[5] as i64,
-            max_radius: h[6],
-            spread: h[7],
-            points,
-        }
+/// The endpoint of a journal record.
+fn decode(r: EndpointRecord) -> Endpoint {
+    Endpoint {
+        status: PointStatus::from_code(r.status),
+        t_end: r.t_end,
+        mean_speed: r.mean_speed,
+        impacts_per_revolution: r.impacts_per_revolution,
+        period: r.period as usize,
+        contacts: r.contacts,
+        max_radius: r.max_radius,
+        spread: r.spread,
+        points: r.points,
     }
 }
 
@@ -1116,7 +1132,6 @@ impl BasinConfig {
         SweepSpec {
             journal: SweepSpec::journal_for(out),
             fingerprint: sweep::fingerprint(&description),
-            row_width: WIDTH,
             label: "basins".into(),
             fresh,
             stop_after,
@@ -1165,13 +1180,13 @@ pub fn run(
     let total = offsets[stages.len()];
     let mut spec = cfg.spec(loaded, out, fresh, stop_after);
     spec.progress = progress;
-    let payloads = sweep::run(&spec, total, |i| {
+    let records = sweep::run(&spec, total, |i| {
         let s = offsets.partition_point(|&o| o <= i) - 1;
         let (q, g) = &stages[s];
         let k = i - offsets[s];
         let q = g.params_at(q, k);
         match endpoint(&q, cfg.method, &cfg.settings, &cfg.criteria) {
-            Ok(e) => e.encode(),
+            Ok(e) => encode(&e),
             Err(err) => {
                 let (a, b) = g.point(k);
                 eprintln!(
@@ -1180,11 +1195,11 @@ pub fn run(
                     g.x_axis.key(),
                     g.y_axis.key()
                 );
-                Endpoint::failed(f64::NAN).encode()
+                encode(&Endpoint::failed(f64::NAN))
             }
         }
     })?;
-    let mut ends: Vec<Endpoint> = payloads.iter().map(|p| Endpoint::decode(p)).collect();
+    let mut ends: Vec<Endpoint> = records.into_iter().map(decode).collect();
     let mut stage_ends: Vec<Vec<Endpoint>> = Vec::new();
     for s in (0..stages.len()).rev() {
         stage_ends.push(ends.split_off(offsets[s]));

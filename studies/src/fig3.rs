@@ -10,8 +10,9 @@ use anyhow::{Context, Result};
 use store::FileWriter;
 
 use crate::cli::LoadedParams;
-use crate::sweep::{self, SweepSpec, TorqueSweep};
+use crate::sweep::{self, Record, SweepSpec, TorqueSweep};
 use rotor::steady::{Impact, SteadyResult, steady_run};
+use serde::{Deserialize, Serialize};
 
 /// Default relative tolerance of the sweep's runs.
 pub const DEFAULT_RTOL: f64 = 1e-9;
@@ -19,8 +20,6 @@ pub const DEFAULT_RTOL: f64 = 1e-9;
 /// Default enlarged regions of T/Ta, chosen from the diagram of the calibrated set: the
 /// onset of impacts, the irregular band, the ring-rubbing band.
 pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,19:27";
-
-const WIDTH: usize = 8;
 
 /// The enlarged regions of the figure.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,7 +67,7 @@ impl Zoom {
 pub type Fig3Config = TorqueSweep;
 
 /// Status of one run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Status {
     /// The transient criterion was met.
     Settled = 1,
@@ -78,8 +77,8 @@ pub enum Status {
     Failed = -1,
 }
 
-/// One torque value's result.
-#[derive(Clone, Debug, PartialEq)]
+/// One torque value's result: also the sweep's journal record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// Torque ratio.
     pub r: f64,
@@ -104,7 +103,7 @@ pub struct Point {
 }
 
 /// The regime of one run as the sweep records it ([`rotor::regime::analyse`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RegimeInfo {
     /// [`REGIME_MAPPING`] code: -1 analysis failed, 0 undetermined, 1 periodic,
     /// 2 quasi-periodic, 3 chaotic.
@@ -128,10 +127,6 @@ pub const REGIME_LABELS: [&str; 5] = [
     "chaotic",
     "analysis failed",
 ];
-
-/// Tag in column 0 of the payload row that carries a run's regime (impact rows hold a
-/// time, never negative, there).
-const REGIME_ROW: f64 = -1.0;
 
 fn classify(p: &model::Params, c: &Fig3Config) -> RegimeInfo {
     use poincare::Regime;
@@ -213,97 +208,42 @@ pub struct Summary {
     pub failed: usize,
 }
 
-fn encode(r: f64, res: &Result<SteadyResult>, regime: Option<RegimeInfo>) -> Vec<f64> {
-    let mut v = encode_run(r, res);
-    if let Some(g) = regime {
-        v.extend_from_slice(&[
-            REGIME_ROW,
-            g.code as f64,
-            g.period as f64,
-            g.largest_exponent,
-            g.zero_one_k,
-            0.0,
-            0.0,
-            0.0,
-        ]);
-    }
-    v
+impl Record for Point {
+    const NAME: &'static str = "fig3.Point";
+    const SCHEMA: u32 = 1;
 }
 
-fn encode_run(r: f64, res: &Result<SteadyResult>) -> Vec<f64> {
+/// The point of torque ratio `r` from its run (and its regime, if classified).
+fn point(r: f64, res: &Result<SteadyResult>, regime: Option<RegimeInfo>) -> Point {
     match res {
-        Ok(s) => {
-            let status = if s.settled {
+        Ok(s) => Point {
+            r,
+            status: if s.settled {
                 Status::Settled
             } else {
                 Status::Unsettled
-            };
-            let mut v = vec![
-                r,
-                status as i64 as f64,
-                s.settle_time,
-                s.duration,
-                s.mean_speed,
-                s.max_radius,
-                f64::from(u8::from(s.ever_touched)),
-                s.max_radius_overall,
-            ];
-            for i in &s.impacts {
-                v.extend_from_slice(&[i.time, i.force, i.u, i.v, i.contact as f64, 0.0, 0.0, 0.0]);
-            }
-            v
-        }
-        Err(_) => vec![
+            },
+            settle_time: s.settle_time,
+            duration: s.duration,
+            mean_speed: s.mean_speed,
+            max_radius: s.max_radius,
+            max_radius_overall: s.max_radius_overall,
+            touched: s.ever_touched,
+            impacts: s.impacts.clone(),
+            regime,
+        },
+        Err(_) => Point {
             r,
-            Status::Failed as i64 as f64,
-            f64::NAN,
-            0.0,
-            f64::NAN,
-            f64::NAN,
-            0.0,
-            f64::NAN,
-        ],
-    }
-}
-
-fn decode(payload: &[f64]) -> Point {
-    let h = &payload[..WIDTH];
-    let status = match h[1] as i64 {
-        1 => Status::Settled,
-        0 => Status::Unsettled,
-        _ => Status::Failed,
-    };
-    let regime = payload[WIDTH..]
-        .chunks(WIDTH)
-        .find(|row| row[0] == REGIME_ROW)
-        .map(|row| RegimeInfo {
-            code: row[1] as i64,
-            period: row[2] as i64,
-            largest_exponent: row[3],
-            zero_one_k: row[4],
-        });
-    let impacts = payload[WIDTH..]
-        .chunks(WIDTH)
-        .filter(|row| row[0] != REGIME_ROW)
-        .map(|row| Impact {
-            time: row[0],
-            force: row[1],
-            u: row[2],
-            v: row[3],
-            contact: row[4] as i64,
-        })
-        .collect();
-    Point {
-        r: h[0],
-        status,
-        settle_time: h[2],
-        duration: h[3],
-        mean_speed: h[4],
-        max_radius: h[5],
-        touched: h[6] != 0.0,
-        max_radius_overall: h[7],
-        impacts,
-        regime,
+            status: Status::Failed,
+            settle_time: f64::NAN,
+            duration: 0.0,
+            mean_speed: f64::NAN,
+            max_radius: f64::NAN,
+            max_radius_overall: f64::NAN,
+            touched: false,
+            impacts: Vec::new(),
+            regime,
+        },
     }
 }
 
@@ -315,7 +255,7 @@ pub fn sweep_spec(
     fresh: bool,
     stop_after: Option<usize>,
 ) -> SweepSpec {
-    c.spec("fig3", WIDTH, loaded, out, fresh, stop_after)
+    c.spec("fig3", loaded, out, fresh, stop_after)
 }
 
 /// The journal specification of a sweep that also classifies every run.
@@ -326,7 +266,7 @@ pub fn sweep_spec_with_regimes(
     fresh: bool,
     stop_after: Option<usize>,
 ) -> SweepSpec {
-    c.spec("fig3+regimes", WIDTH, loaded, out, fresh, stop_after)
+    c.spec("fig3+regimes", loaded, out, fresh, stop_after)
 }
 
 /// Run the sweep (resuming from the journal next to `out` if there is one).
@@ -344,7 +284,7 @@ pub fn run(
     } else {
         sweep_spec(loaded, c, out, fresh, stop_after)
     };
-    let payloads = sweep::run(&spec, c.n, |i| {
+    let points = sweep::run(&spec, c.n, |i| {
         let mut p = loaded.params.clone();
         p.torque_ratio = grid[i];
         let res = steady_run(&p, c.method, &c.settings, &c.criteria);
@@ -352,12 +292,12 @@ pub fn run(
             eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
         }
         let regime = regimes.then(|| classify(&p, c));
-        encode(grid[i], &res, regime)
+        point(grid[i], &res, regime)
     })?;
     Ok(Sweep {
         lo: c.lo,
         hi: c.hi,
-        points: payloads.iter().map(|p| decode(p)).collect(),
+        points,
     })
 }
 

@@ -9,8 +9,9 @@ use anyhow::Result;
 use model::Params;
 
 use crate::cli::LoadedParams;
-use crate::sweep::{self, TorqueSweep};
+use crate::sweep::{self, Record, TorqueSweep};
 use rotor::steady::steady_run;
+use serde::{Deserialize, Serialize};
 
 /// The three bearings compared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,8 +59,8 @@ impl Bearing {
 /// What the sweep computes.
 pub type Fig6Config = TorqueSweep;
 
-/// One bearing's result at one torque value.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One bearing's result at one torque value: also the sweep's journal record.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpeedPoint {
     /// 1 settled, 0 not settled by the limit, -1 failed.
     pub status: i64,
@@ -80,38 +81,41 @@ pub struct Fig6 {
     pub speeds: [Vec<SpeedPoint>; 3],
 }
 
-const WIDTH: usize = 4;
+impl Record for SpeedPoint {
+    const NAME: &'static str = "fig6.SpeedPoint";
+    const SCHEMA: u32 = 1;
+}
 
 /// Run the sweep, resuming from the journal next to `out`.
 pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Result<Fig6> {
     let r = c.grid();
-    let spec = c.spec("fig6", WIDTH, loaded, out, fresh, None);
+    let spec = c.spec("fig6", loaded, out, fresh, None);
     // One job per (torque, bearing): index i = 3 k + b.
-    let payloads = sweep::run(&spec, 3 * c.n, |i| {
+    let points = sweep::run(&spec, 3 * c.n, |i| {
         let (k, b) = (i / 3, Bearing::ALL[i % 3]);
         let mut p = b.apply(&loaded.params);
         p.torque_ratio = r[k];
         match steady_run(&p, c.method, &c.settings, &c.criteria) {
-            Ok(s) => vec![
-                if s.settled { 1.0 } else { 0.0 },
-                s.mean_speed,
-                s.impacts.len() as f64,
-                f64::from(u8::from(s.ever_touched)),
-            ],
+            Ok(s) => SpeedPoint {
+                status: i64::from(s.settled),
+                mean_speed: s.mean_speed,
+                impacts: s.impacts.len(),
+                touched: s.ever_touched,
+            },
             Err(e) => {
                 eprintln!("fig6: run at T/Ta = {} ({}) failed: {e:#}", r[k], b.name());
-                vec![-1.0, f64::NAN, 0.0, 0.0]
+                SpeedPoint {
+                    status: -1,
+                    mean_speed: f64::NAN,
+                    impacts: 0,
+                    touched: false,
+                }
             }
         }
     })?;
     let mut speeds: [Vec<SpeedPoint>; 3] = Default::default();
-    for (i, p) in payloads.iter().enumerate() {
-        speeds[i % 3].push(SpeedPoint {
-            status: p[0] as i64,
-            mean_speed: p[1],
-            impacts: p[2] as usize,
-            touched: p[3] != 0.0,
-        });
+    for (i, p) in points.into_iter().enumerate() {
+        speeds[i % 3].push(p);
     }
     Ok(Fig6 { r, speeds })
 }
@@ -180,6 +184,6 @@ pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Re
         "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)",
     )?;
     let written = w.commit()?;
-    sweep::finish(&c.spec("fig6", WIDTH, loaded, path, false, None))?;
+    sweep::finish(&c.spec("fig6", loaded, path, false, None))?;
     Ok(written)
 }

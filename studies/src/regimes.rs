@@ -41,8 +41,6 @@ use rotor::steady::{SteadyCriteria, steady_run};
 /// Default relative tolerance (as the `fig3` sweep).
 pub const DEFAULT_RTOL: f64 = 1e-9;
 
-const WIDTH: usize = 8;
-
 /// The map's grid and settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RegimeMapConfig {
@@ -112,7 +110,6 @@ impl RegimeMapConfig {
         SweepSpec {
             journal: SweepSpec::journal_for(out),
             fingerprint: sweep::fingerprint(&description),
-            row_width: WIDTH,
             label: "regimes".into(),
             fresh,
             stop_after: None,
@@ -130,8 +127,8 @@ impl RegimeMapConfig {
     }
 }
 
-/// One cell of the map.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One cell of the map: also the sweep's journal record.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cell {
     /// Steady run status: 1 settled, 0 not settled by the limit, -1 failed.
     pub status: i64,
@@ -156,42 +153,9 @@ pub struct Cell {
     pub settle_time: f64,
 }
 
-impl Cell {
-    fn encode(&self) -> Vec<f64> {
-        vec![
-            self.status as f64,
-            self.mean_speed,
-            self.impacts_per_revolution,
-            self.regime as f64,
-            self.period as f64,
-            self.largest_exponent,
-            self.zero_one_k,
-            self.max_multiplier,
-            self.window_events,
-            self.settle_time,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-        ]
-    }
-
-    fn decode(v: &[f64]) -> Cell {
-        Cell {
-            status: v[0] as i64,
-            mean_speed: v[1],
-            impacts_per_revolution: v[2],
-            regime: v[3] as i64,
-            period: v[4] as i64,
-            largest_exponent: v[5],
-            zero_one_k: v[6],
-            max_multiplier: v[7],
-            window_events: v[8],
-            settle_time: v[9],
-        }
-    }
+impl sweep::Record for Cell {
+    const NAME: &'static str = "regimes.Cell";
+    const SCHEMA: u32 = 1;
 }
 
 /// Impacts per revolution of a steady run.
@@ -339,26 +303,25 @@ pub fn run(
     let mut spec = c.spec(loaded, out, fresh);
     spec.progress = progress;
     let n = c.n_torque * c.n_gap;
-    let payloads = sweep::run(&spec, n, |k| match c.params_at(p, k) {
-        Ok(q) => cell(&q, c).encode(),
-        Err(_) => Cell::decode(&[
-            -1.0,
-            f64::NAN,
-            f64::NAN,
-            -1.0,
-            0.0,
-            f64::NAN,
-            f64::NAN,
-            f64::NAN,
-            f64::NAN,
-            f64::NAN,
-        ])
-        .encode(),
+    let cells = sweep::run(&spec, n, |k| match c.params_at(p, k) {
+        Ok(q) => cell(&q, c),
+        Err(_) => Cell {
+            status: -1,
+            mean_speed: f64::NAN,
+            impacts_per_revolution: f64::NAN,
+            regime: -1,
+            period: 0,
+            largest_exponent: f64::NAN,
+            zero_one_k: f64::NAN,
+            max_multiplier: f64::NAN,
+            window_events: f64::NAN,
+            settle_time: f64::NAN,
+        },
     })?;
     Ok(RegimeMap {
         torques: c.torques(),
         gaps: c.gaps(),
-        cells: payloads.iter().map(|v| Cell::decode(v)).collect(),
+        cells,
     })
 }
 

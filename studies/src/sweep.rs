@@ -1,8 +1,8 @@
 //! Parallel, resumable, deterministic sweeps over indexed points.
 //!
-//! A sweep evaluates `work(i)` for `i in 0..n` on the rayon pool. Each result is a flat
-//! block of fixed-width rows of f64 (its *payload*). Each result is written, as soon as
-//! it is computed, as one checksummed record of a journal next to the output file
+//! A sweep evaluates `work(i)` for `i in 0..n` on the rayon pool. Each result is a typed
+//! [`Record`] of the study (a serde struct, named and versioned). Each result is
+//! written, as soon as it is computed, as one checksummed record of a journal next to the output file
 //! (`<out>.journal`, see [`journal`] for its format and how it survives a kill, a torn
 //! write or a damaged byte): an interrupted sweep resumes from the points already
 //! journaled, and a damaged journal is refused rather than trusted. The journal's header
@@ -19,6 +19,8 @@ use std::sync::mpsc;
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
 use integrator::{Method, Settings};
 
@@ -32,6 +34,19 @@ pub fn fingerprint(description: &str) -> u64 {
     journal::fnv1a(description.as_bytes())
 }
 
+/// The result of one point of a sweep, as its journal holds it.
+///
+/// A journal names the type of its records and their schema version in its header, and
+/// a journal of another type or version is refused: change [`Record::SCHEMA`] whenever
+/// the type's fields change.
+pub trait Record: Serialize + DeserializeOwned + Send {
+    /// Name of the record type in journal headers (at most
+    /// [`journal::NAME_LEN`] bytes).
+    const NAME: &'static str;
+    /// Schema version of the record type.
+    const SCHEMA: u32;
+}
+
 /// How a sweep runs.
 #[derive(Clone, Debug)]
 pub struct SweepSpec {
@@ -39,8 +54,6 @@ pub struct SweepSpec {
     pub journal: PathBuf,
     /// Hash of everything that determines the results.
     pub fingerprint: u64,
-    /// Width of every payload row.
-    pub row_width: usize,
     /// Progress bar label.
     pub label: String,
     /// Discard an existing journal instead of resuming it.
@@ -62,18 +75,20 @@ impl SweepSpec {
 }
 
 /// Evaluate `work(i)` for every `i < n` not already journaled, in parallel; return every
-/// payload in index order. The journal is left in place (delete it with
+/// record in index order. The journal is left in place (delete it with
 /// [`finish`] once the output is written).
-pub fn run<F>(spec: &SweepSpec, n: usize, work: F) -> Result<Vec<Vec<f64>>>
+pub fn run<R, F>(spec: &SweepSpec, n: usize, work: F) -> Result<Vec<R>>
 where
-    F: Fn(usize) -> Vec<f64> + Sync,
+    R: Record,
+    F: Fn(usize) -> R + Sync,
 {
     let header = Header {
         fingerprint: spec.fingerprint,
         n: n as u64,
-        row_width: spec.row_width as u64,
+        record: R::NAME.to_string(),
+        schema: R::SCHEMA,
     };
-    let opened = Journal::open(&spec.journal, header, spec.fresh)?;
+    let opened = Journal::open::<R>(&spec.journal, &header, spec.fresh)?;
     let (mut log, mut done) = (opened.journal, opened.done);
     if opened.torn_bytes > 0 {
         eprintln!(
@@ -101,7 +116,7 @@ where
     }
 
     let stop = AtomicBool::new(false);
-    let (tx, rx) = mpsc::channel::<(usize, Vec<f64>)>();
+    let (tx, rx) = mpsc::channel::<(usize, R)>();
     // The points are evaluated on the calling thread's rayon pool (the global one, or
     // the one a caller `install`ed); a scoped thread journals them as they complete.
     let (log, done, write_error) = std::thread::scope(|scope| {
@@ -202,13 +217,11 @@ impl TorqueSweep {
             .collect()
     }
 
-    /// The journal specification of this sweep (study `label`, payload rows of
-    /// `row_width`) writing to `out`: its fingerprint covers the parameters, the grid, the
-    /// solver and the criteria.
+    /// The journal specification of this sweep (study `label`) writing to `out`: its
+    /// fingerprint covers the parameters, the grid, the solver and the criteria.
     pub fn spec(
         &self,
         label: &str,
-        row_width: usize,
         loaded: &LoadedParams,
         out: &Path,
         fresh: bool,
@@ -227,7 +240,6 @@ impl TorqueSweep {
         SweepSpec {
             journal: SweepSpec::journal_for(out),
             fingerprint: fingerprint(&description),
-            row_width,
             label: label.into(),
             fresh,
             stop_after,

@@ -20,7 +20,10 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use store::FileReader;
-use studies::sweep::journal::{self, Header, Journal, Payloads};
+use studies::sweep::journal::{self, Header, Journal};
+
+/// The records of the small journal of the in-process tests: vectors of floats.
+type Payloads = journal::Records<Vec<f64>>;
 
 use common::{run_ok, text};
 
@@ -243,6 +246,18 @@ fn assert_resumed_from(s: &Study, o: &Output, m: usize, what: &str) {
 /// on stderr naming the journal as corrupt and what to do, the journal as it was, and
 /// nothing under the output's name.
 fn assert_refused(s: &Study, o: &Output, out: &Path, damaged: &[u8], what: &str) {
+    assert_refused_because(s, o, out, damaged, what, "corrupt");
+}
+
+/// [`assert_refused`] with `reason` in place of "corrupt" in the message.
+fn assert_refused_because(
+    s: &Study,
+    o: &Output,
+    out: &Path,
+    damaged: &[u8],
+    what: &str,
+    reason: &str,
+) {
     let journal = journal_of(out);
     let err = String::from_utf8_lossy(&o.stderr);
     let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
@@ -256,7 +271,7 @@ fn assert_refused(s: &Study, o: &Output, out: &Path, damaged: &[u8], what: &str)
     let line = lines[0];
     for needed in [
         &journal.display().to_string(),
-        "corrupt",
+        reason,
         "delete it",
         "--fresh",
     ] {
@@ -339,9 +354,8 @@ fn exercise(s: &Study, stream: u64) {
         .find(|i| scan.frames.iter().all(|f| f.index != *i))
         .unwrap();
     let mut stray = Vec::new();
-    let w = scan.header.row_width as usize;
-    let payload: Vec<f64> = (0..3 * w).map(|v| v as f64 * 0.25).collect();
-    journal::record_bytes(missing, 3, &payload, &mut stray);
+    let payload: Vec<u8> = (0..64u8).map(|v| v.wrapping_mul(37)).collect();
+    journal::record_bytes(missing, &payload, &mut stray);
     for (name, lo, hi) in [
         ("stray-head", 1, journal::RECORD_HEAD_LEN),
         ("stray-payload", journal::RECORD_HEAD_LEN, stray.len()),
@@ -554,6 +568,54 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
     check_identical(s, o, &out, &oracle, "--fresh over an old journal");
     report(s, "--fresh over that journal", "completed identically");
 
+    // A journal of format version 1 (rows of floats, written by an older version of
+    // the program) is refused as such; --fresh starts over.
+    let out = path("v1");
+    let v1 = old_journal(0x5eed, s.points as u64);
+    std::fs::write(journal_of(&out), &v1).unwrap();
+    let o = s.command(&out, 2).output().unwrap();
+    assert_refused_because(
+        s,
+        &o,
+        &out,
+        &v1,
+        "a journal of format version 1",
+        "written by an older version",
+    );
+    report(
+        s,
+        "journal of format version 1 (rows of floats)",
+        "refused with a clear message, nothing written",
+    );
+    let o = s.command(&out, 2).arg("--fresh").output().unwrap();
+    check_identical(s, o, &out, &oracle, "--fresh over a version 1 journal");
+    report(s, "--fresh over that journal", "completed identically");
+
+    // A journal of another study's record type (fig6's, in fig3's place) is refused.
+    let out = path("other-type");
+    let other = Header {
+        fingerprint: 0x5eed,
+        n: s.points as u64,
+        record: "fig6.SpeedPoint".into(),
+        schema: 1,
+    }
+    .to_bytes();
+    std::fs::write(journal_of(&out), other).unwrap();
+    let o = s.command(&out, 2).output().unwrap();
+    assert_refused_because(
+        s,
+        &o,
+        &out,
+        &other,
+        "a journal of fig6's records",
+        "holds records of type fig6.SpeedPoint",
+    );
+    report(
+        s,
+        "journal of another study's record type (fig6.SpeedPoint)",
+        "refused with a clear message, nothing written",
+    );
+
     // A directory where the journal goes.
     let out = path("dir");
     let journal = journal_of(&out);
@@ -571,6 +633,34 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
     );
 }
 
+/// The bytes of a journal of format version 1, as older versions of the program wrote
+/// it: a 48-byte header (magic, version 1, fingerprint, `n`, row width 8, checksum) and
+/// one record of one row of 8 floats ("REC1", index 0, 1 row).
+fn old_journal(fingerprint: u64, n: u64) -> Vec<u8> {
+    let mut b = Vec::new();
+    b.extend_from_slice(b"ROTORJNL");
+    b.extend_from_slice(&1u32.to_le_bytes());
+    b.extend_from_slice(&0u32.to_le_bytes());
+    b.extend_from_slice(&fingerprint.to_le_bytes());
+    b.extend_from_slice(&n.to_le_bytes());
+    b.extend_from_slice(&8u64.to_le_bytes());
+    let sum = journal::fnv1a(&b);
+    b.extend_from_slice(&sum.to_le_bytes());
+    let start = b.len();
+    b.extend_from_slice(b"REC1");
+    b.extend_from_slice(&0u32.to_le_bytes());
+    b.extend_from_slice(&0u64.to_le_bytes());
+    b.extend_from_slice(&1u64.to_le_bytes());
+    let head = journal::fnv1a(&b[start..]);
+    b.extend_from_slice(&head.to_le_bytes());
+    for v in [2.0f64, 1.0, 0.0, 0.5, 0.25, 0.125, 0.0, 0.5] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    let sum = journal::fnv1a(&b[start..]);
+    b.extend_from_slice(&sum.to_le_bytes());
+    b
+}
+
 /// A journal of four points with payloads of several sizes (no rows, NaNs with
 /// payloads, infinities, signed zeros), written through [`Journal`]; returns the
 /// header, the payloads by index and the byte ranges of the records.
@@ -578,7 +668,8 @@ fn small_journal(path: &Path) -> (Header, Payloads, Vec<(usize, usize)>) {
     let header = Header {
         fingerprint: 0x0123_4567_89ab_cdef,
         n: 6,
-        row_width: 3,
+        record: "test.Floats".into(),
+        schema: 1,
     };
     let mut done: Payloads = vec![None; 6];
     done[3] = Some(vec![1.5, -0.0, f64::INFINITY, 2.0, 3.0, 4.0]);
@@ -587,13 +678,14 @@ fn small_journal(path: &Path) -> (Header, Payloads, Vec<(usize, usize)>) {
     done[1] = Some((0..12).map(|v| v as f64 / 3.0).collect());
     let mut ranges = Vec::new();
     let mut at = journal::HEADER_LEN;
-    let opened = Journal::open(path, header, false).unwrap();
+    let opened = Journal::open::<Vec<f64>>(path, &header, false).unwrap();
     assert!(opened.done.iter().all(Option::is_none));
     let mut j = opened.journal;
     for i in [3, 0, 5, 1] {
         let p = done[i].as_ref().unwrap();
         j.append(i, p).unwrap();
-        let len = journal::RECORD_HEAD_LEN + 8 * p.len() + journal::RECORD_TAIL_LEN;
+        // postcard: the length as one varint byte (< 128), then each value's 8 bytes.
+        let len = journal::RECORD_HEAD_LEN + 1 + 8 * p.len() + journal::RECORD_TAIL_LEN;
         ranges.push((at, at + len));
         at += len;
     }
@@ -617,10 +709,10 @@ fn a_journal_reads_back_bit_for_bit() {
     let (header, done, ranges) = small_journal(&path);
     let bytes = std::fs::read(&path).unwrap();
     assert_eq!(bytes.len(), ranges.last().unwrap().1);
-    let (read, whole) = journal::read(&bytes, &header).unwrap();
+    let (read, whole) = journal::read::<Vec<f64>>(&bytes, &header).unwrap();
     assert_eq!(whole, bytes.len());
     assert!(same_bits(&read, &done));
-    let opened = Journal::open(&path, header, false).unwrap();
+    let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
     assert!(same_bits(&opened.done, &done));
     assert_eq!(opened.torn_bytes, 0);
 }
@@ -638,7 +730,7 @@ fn every_single_byte_change_of_a_journal_is_refused() {
         for mask in [0x01, 0x80, 0xff, rng.mask()] {
             let mut b = bytes.clone();
             b[at] ^= mask;
-            match journal::read(&b, &header) {
+            match journal::read::<Vec<f64>>(&b, &header) {
                 Err(journal::Refusal::Corrupt(_)) => {}
                 Err(journal::Refusal::NotAJournal) => assert!(at < 8, "byte {at}"),
                 other => panic!("byte {at} ^ {mask:#x}: {other:?}"),
@@ -648,7 +740,9 @@ fn every_single_byte_change_of_a_journal_is_refused() {
             let mut b = bytes.clone();
             b[at] ^= rng.mask();
             std::fs::write(&path, &b).unwrap();
-            let e = Journal::open(&path, header, false).unwrap_err().to_string();
+            let e = Journal::open::<Vec<f64>>(&path, &header, false)
+                .unwrap_err()
+                .to_string();
             assert!(
                 e.contains(&path.display().to_string()) && e.contains("corrupt"),
                 "{e}"
@@ -669,7 +763,7 @@ fn every_truncation_keeps_the_records_before_the_cut() {
     let order = [3usize, 0, 5, 1];
     for len in 0..=bytes.len() {
         std::fs::write(&path, &bytes[..len]).unwrap();
-        let opened = Journal::open(&path, header, false).unwrap();
+        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
         let mut expected: Payloads = vec![None; 6];
         let mut keep = journal::HEADER_LEN;
         for (r, &(_, end)) in ranges.iter().enumerate() {
@@ -696,7 +790,7 @@ fn every_truncation_keeps_the_records_before_the_cut() {
             }
         }
         drop(j);
-        let again = Journal::open(&path, header, false).unwrap();
+        let again = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
         assert!(same_bits(&again.done, &done), "cut at {len}, resumed");
     }
 }
@@ -713,7 +807,7 @@ fn a_zero_filled_tail_is_dropped_and_zeros_inside_are_refused() {
         let mut b = bytes.clone();
         b.resize(bytes.len() + zeros, 0);
         std::fs::write(&path, &b).unwrap();
-        let opened = Journal::open(&path, header, false).unwrap();
+        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
         assert!(same_bits(&opened.done, &done), "{zeros} zeros");
         assert_eq!(opened.torn_bytes as usize, zeros);
         assert_eq!(std::fs::read(&path).unwrap(), bytes);
@@ -723,7 +817,9 @@ fn a_zero_filled_tail_is_dropped_and_zeros_inside_are_refused() {
     let mut z = bytes.clone();
     z[a..b].fill(0);
     std::fs::write(&path, &z).unwrap();
-    let e = Journal::open(&path, header, false).unwrap_err().to_string();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("corrupt") && e.contains("record 1"), "{e}");
     assert_eq!(std::fs::read(&path).unwrap(), z);
 }
@@ -737,37 +833,89 @@ fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
     for other in [
         Header {
             fingerprint: header.fingerprint ^ 1,
-            ..header
+            ..header.clone()
         },
-        Header { n: 7, ..header },
         Header {
-            row_width: 2,
-            ..header
+            n: 7,
+            ..header.clone()
         },
     ] {
-        let e = Journal::open(&path, other, false).unwrap_err().to_string();
+        let e = Journal::open::<Vec<f64>>(&path, &other, false)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("belongs to a different sweep"), "{e}");
         assert_eq!(std::fs::read(&path).unwrap(), bytes);
     }
-    // Version 2 with a valid header checksum.
-    let mut v2 = bytes.clone();
-    v2[8] = 2;
-    let sum = journal::fnv1a(&v2[0..40]);
-    v2[40..48].copy_from_slice(&sum.to_le_bytes());
+    // Another record type, or another schema version of the same type.
+    for other in [
+        Header {
+            record: "fig6.SpeedPoint".into(),
+            ..header.clone()
+        },
+        Header {
+            schema: 2,
+            ..header.clone()
+        },
+    ] {
+        assert_eq!(
+            journal::read::<Vec<f64>>(&bytes, &other),
+            Err(journal::Refusal::RecordType {
+                record: "test.Floats".into(),
+                schema: 1
+            })
+        );
+        let e = Journal::open::<Vec<f64>>(&path, &other, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("holds records of type test.Floats (schema 1)")
+                && e.contains(&format!(
+                    "writes {} (schema {})",
+                    other.record, other.schema
+                ))
+                && e.contains("delete it, or pass --fresh"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+    }
+    // A newer format version with a valid header checksum.
+    let mut v3 = bytes.clone();
+    v3[8] = 3;
+    let sum = journal::fnv1a(&v3[0..72]);
+    v3[72..80].copy_from_slice(&sum.to_le_bytes());
     assert_eq!(
-        journal::read(&v2, &header),
-        Err(journal::Refusal::Version(2))
+        journal::read::<Vec<f64>>(&v3, &header),
+        Err(journal::Refusal::Version(3))
     );
-    std::fs::write(&path, &v2).unwrap();
-    let e = Journal::open(&path, header, false).unwrap_err().to_string();
-    assert!(e.contains("format version 2"), "{e}");
+    std::fs::write(&path, &v3).unwrap();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("format version 3"), "{e}");
+    // A journal of format version 1 (rows of floats), as older versions wrote it.
+    let v1 = old_journal(header.fingerprint, header.n);
+    assert_eq!(
+        journal::read::<Vec<f64>>(&v1, &header),
+        Err(journal::Refusal::Old)
+    );
+    std::fs::write(&path, &v1).unwrap();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("written by an older version") && e.contains("delete it, or pass --fresh"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(&path).unwrap(), v1);
     // --fresh discards it.
-    let opened = Journal::open(&path, header, true).unwrap();
+    let opened = Journal::open::<Vec<f64>>(&path, &header, true).unwrap();
     assert!(opened.done.iter().all(Option::is_none));
     assert_eq!(std::fs::read(&path).unwrap(), header.to_bytes());
     // In use: a second open is refused while the first holds the journal.
-    let e = Journal::open(&path, header, false).unwrap_err().to_string();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("in use by another run"), "{e}");
     drop(opened);
-    assert!(Journal::open(&path, header, false).is_ok());
+    assert!(Journal::open::<Vec<f64>>(&path, &header, false).is_ok());
 }

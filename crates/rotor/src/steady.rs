@@ -71,7 +71,7 @@ impl Default for SteadyCriteria {
 }
 
 /// One impact of the steady regime: a contact interval and its peak normal force.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Impact {
     /// Time of the force peak.
     pub time: f64,

@@ -1,19 +1,23 @@
 //! The journal of a resumable sweep: an append-only binary file of checksummed records.
 //!
 //! ```text
-//!     header (48 bytes):  magic "ROTORJNL" | version u32 | 0 u32 | fingerprint u64
-//!                         | n u64 | row width u64 | FNV-1a 64 of the 40 bytes before
-//!     record (per point): "REC1" | 0 u32 | index u64 | rows u64
+//!     header (80 bytes):  magic "ROTORJNL" | version u32 | 0 u32 | fingerprint u64
+//!                         | n u64 | record schema u32 | 0 u32
+//!                         | record type name (32 bytes, UTF-8, zero padded)
+//!                         | FNV-1a 64 of the 72 bytes before
+//!     record (per point): "REC2" | 0 u32 | index u64 | payload length u64 (bytes)
 //!                         | FNV-1a 64 of these 24 bytes                   (frame head)
-//!                         | rows x row width f64                           (payload)
+//!                         | the point's record, serialized with postcard   (payload)
 //!                         | FNV-1a 64 of the frame head and the payload    (frame tail)
 //! ```
 //!
-//! Every integer and float is little-endian, so a journal holds each payload bit for
-//! bit. The fingerprint hashes everything that determines the sweep's results; `n` is
-//! the number of points. FNV-1a detects every change confined to one byte (each step of
-//! the hash is a bijection of its state), and a random change of several bytes with
-//! probability 1 - 2^-64.
+//! Every integer of the frame is little-endian. The payload is the point's typed record
+//! (a serde struct of the study, named in the header with its own schema version) in
+//! postcard's format, which writes every `f64` as its 8 little-endian bytes, so a
+//! journal holds each value bit for bit, NaNs included. The fingerprint hashes
+//! everything that determines the sweep's results; `n` is the number of points. FNV-1a
+//! detects every change confined to one byte (each step of the hash is a bijection of
+//! its state), and a random change of several bytes with probability 1 - 2^-64.
 //!
 //! A record is written with one `write` as soon as its point is computed, so a run
 //! killed at any moment leaves whole records followed by at most one partial record
@@ -25,10 +29,13 @@
 //!   leave the unflushed end of a file) is dropped: the file is cut back to its last
 //!   whole record and the points after it are computed again;
 //! - a whole record or header whose checksum fails, a record head without its marker, an
-//!   index out of range, a point recorded twice, an unknown format version or a file
-//!   that is not a journal is corruption: the sweep refuses to run, naming the journal
-//!   and the record, and nothing is changed;
-//! - a journal of another sweep (fingerprint, `n` or row width) is refused as such.
+//!   index out of range, a point recorded twice, a payload that does not decode as the
+//!   header's record type or a file that is not a journal is corruption: the sweep
+//!   refuses to run, naming the journal and the record, and nothing is changed;
+//! - a journal of format version 1 (rows of floats, written by an older version of this
+//!   program) or of a newer format version is refused as such;
+//! - a journal of another record type or record schema version is refused as such;
+//! - a journal of another sweep (fingerprint or `n`) is refused as such.
 //!
 //! While a sweep runs it holds an exclusive lock on its journal, so a second run of the
 //! same sweep into the same output refuses to start instead of interleaving records.
@@ -39,16 +46,24 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
 /// First bytes of every journal.
 pub const MAGIC: [u8; 8] = *b"ROTORJNL";
 /// The format version this program writes and reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
+/// The format version of journals of rows of floats, written by older versions.
+pub const OLD_VERSION: u32 = 1;
+/// Bytes of a header of [`OLD_VERSION`].
+pub const OLD_HEADER_LEN: usize = 48;
 /// Bytes of the header.
-pub const HEADER_LEN: usize = 48;
+pub const HEADER_LEN: usize = 80;
+/// Longest record type name, in bytes.
+pub const NAME_LEN: usize = 32;
 /// First bytes of every record.
-pub const RECORD_MAGIC: [u8; 4] = *b"REC1";
-/// Bytes of a record's head (marker, index, row count, head checksum).
+pub const RECORD_MAGIC: [u8; 4] = *b"REC2";
+/// Bytes of a record's head (marker, index, payload length, head checksum).
 pub const RECORD_HEAD_LEN: usize = 32;
 /// Bytes of a record's tail (the frame checksum).
 pub const RECORD_TAIL_LEN: usize = 8;
@@ -80,28 +95,38 @@ fn u64_at(b: &[u8], at: usize) -> u64 {
     u64::from_le_bytes(a)
 }
 
-/// What a journal's header says: the sweep it belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What a journal's header says: the sweep it belongs to and the type of its records.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Header {
     /// Hash of everything that determines the results.
     pub fingerprint: u64,
     /// Number of points of the sweep.
     pub n: u64,
-    /// Width of every payload row.
-    pub row_width: u64,
+    /// Name of the record type (at most [`NAME_LEN`] bytes, no NUL).
+    pub record: String,
+    /// Schema version of the record type.
+    pub schema: u32,
 }
 
 impl Header {
-    /// The header's bytes, checksum included.
+    /// The header's bytes, checksum included. Panics if the record name is longer than
+    /// [`NAME_LEN`] bytes or holds a NUL (a programming error: the names are constants).
     pub fn to_bytes(&self) -> [u8; HEADER_LEN] {
+        let name = self.record.as_bytes();
+        assert!(
+            name.len() <= NAME_LEN && !name.contains(&0),
+            "record type name {:?} is not at most {NAME_LEN} bytes without NUL",
+            self.record
+        );
         let mut b = [0u8; HEADER_LEN];
         b[0..8].copy_from_slice(&MAGIC);
         b[8..12].copy_from_slice(&VERSION.to_le_bytes());
         b[16..24].copy_from_slice(&self.fingerprint.to_le_bytes());
         b[24..32].copy_from_slice(&self.n.to_le_bytes());
-        b[32..40].copy_from_slice(&self.row_width.to_le_bytes());
-        let sum = fnv1a(&b[0..40]);
-        b[40..48].copy_from_slice(&sum.to_le_bytes());
+        b[32..36].copy_from_slice(&self.schema.to_le_bytes());
+        b[40..40 + name.len()].copy_from_slice(name);
+        let sum = fnv1a(&b[0..72]);
+        b[72..80].copy_from_slice(&sum.to_le_bytes());
         b
     }
 }
@@ -111,8 +136,8 @@ impl Header {
 pub struct Frame {
     /// The point's index.
     pub index: u64,
-    /// Number of payload rows.
-    pub rows: u64,
+    /// Bytes of the payload.
+    pub len: u64,
     /// Byte offset of the record in the file.
     pub start: usize,
     /// Byte offset just past the record.
@@ -121,7 +146,7 @@ pub struct Frame {
 
 impl Frame {
     /// The payload's bytes within the journal's bytes.
-    fn payload<'a>(&self, bytes: &'a [u8]) -> &'a [u8] {
+    pub fn payload<'a>(&self, bytes: &'a [u8]) -> &'a [u8] {
         &bytes[self.start + RECORD_HEAD_LEN..self.end - RECORD_TAIL_LEN]
     }
 }
@@ -144,15 +169,36 @@ pub enum Refusal {
     Corrupt(String),
     /// The file is not a journal of this format.
     NotAJournal,
-    /// A journal of another format version.
+    /// A journal of [`OLD_VERSION`], written by an older version of this program.
+    Old,
+    /// A journal of another (newer) format version.
     Version(u32),
+    /// A journal of another record type or schema version: what it holds.
+    RecordType {
+        /// The record type name the journal holds.
+        record: String,
+        /// Its schema version.
+        schema: u32,
+    },
     /// A journal of another sweep.
     DifferentSweep,
 }
 
+/// Whether `bytes` start with a whole, intact header of [`OLD_VERSION`].
+fn is_old(bytes: &[u8]) -> bool {
+    bytes.len() >= OLD_HEADER_LEN
+        && bytes[0..8] == MAGIC
+        && u32_at(bytes, 8) == OLD_VERSION
+        && u64_at(bytes, 40) == fnv1a(&bytes[0..40])
+}
+
 /// The header and whole records of a journal's bytes, or why they are not a journal.
-/// The bytes must hold at least a whole header ([`HEADER_LEN`]).
+/// The bytes must hold at least a whole header ([`HEADER_LEN`]), or a whole header of an
+/// older version.
 pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
+    if is_old(bytes) {
+        return Err(Refusal::Old);
+    }
     if bytes.len() < HEADER_LEN {
         return Err(if bytes.starts_with(&MAGIC[..bytes.len().min(8)]) {
             Refusal::Corrupt(format!(
@@ -166,20 +212,27 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
     if bytes[0..8] != MAGIC {
         return Err(Refusal::NotAJournal);
     }
-    if u64_at(bytes, 40) != fnv1a(&bytes[0..40]) {
+    if u64_at(bytes, 72) != fnv1a(&bytes[0..72]) {
         return Err(Refusal::Corrupt("header checksum mismatch".into()));
     }
     let version = u32_at(bytes, 8);
     if version != VERSION {
         return Err(Refusal::Version(version));
     }
-    if u32_at(bytes, 12) != 0 {
+    let name = &bytes[40..72];
+    let name_len = name.iter().position(|b| *b == 0).unwrap_or(NAME_LEN);
+    if u32_at(bytes, 12) != 0 || u32_at(bytes, 36) != 0 || name[name_len..].iter().any(|b| *b != 0)
+    {
         return Err(Refusal::Corrupt("unknown header flags".into()));
     }
+    let Ok(record) = std::str::from_utf8(&name[..name_len]) else {
+        return Err(Refusal::Corrupt("record type name is not UTF-8".into()));
+    };
     let header = Header {
         fingerprint: u64_at(bytes, 16),
         n: u64_at(bytes, 24),
-        row_width: u64_at(bytes, 32),
+        record: record.to_string(),
+        schema: u32_at(bytes, 32),
     };
     let mut frames = Vec::new();
     let mut pos = HEADER_LEN;
@@ -200,21 +253,19 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
                 "record {record} at byte {pos}: damaged record head"
             )));
         }
-        let (index, rows) = (u64_at(head, 8), u64_at(head, 16));
+        let (index, payload_len) = (u64_at(head, 8), u64_at(head, 16));
         if index >= header.n {
             return Err(Refusal::Corrupt(format!(
                 "record {record} at byte {pos}: point {index} out of range (the sweep has {} points)",
                 header.n
             )));
         }
-        let Some(len) = rows
-            .checked_mul(header.row_width)
-            .and_then(|v| v.checked_mul(8))
-            .and_then(|v| v.checked_add((RECORD_HEAD_LEN + RECORD_TAIL_LEN) as u64))
+        let Some(len) = payload_len
+            .checked_add((RECORD_HEAD_LEN + RECORD_TAIL_LEN) as u64)
             .and_then(|v| usize::try_from(v).ok())
         else {
             return Err(Refusal::Corrupt(format!(
-                "record {record} at byte {pos}: impossible row count {rows}"
+                "record {record} at byte {pos}: impossible payload length {payload_len}"
             )));
         };
         if len > left {
@@ -229,7 +280,7 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
         }
         frames.push(Frame {
             index,
-            rows,
+            len: payload_len,
             start: pos,
             end,
         });
@@ -242,18 +293,27 @@ pub fn scan(bytes: &[u8]) -> std::result::Result<Scan, Refusal> {
     })
 }
 
-/// The payload of every point of a sweep, by index (`None` where not yet computed).
-pub type Payloads = Vec<Option<Vec<f64>>>;
+/// The record of every point of a sweep, by index (`None` where not yet computed).
+pub type Records<R> = Vec<Option<R>>;
 
-/// The payloads a journal's bytes hold for the sweep `expected`, by index, and the
+/// The records a journal's bytes hold for the sweep `expected`, by index, and the
 /// length of their whole part; or why they cannot be used.
-pub fn read(bytes: &[u8], expected: &Header) -> std::result::Result<(Payloads, usize), Refusal> {
+pub fn read<R: DeserializeOwned>(
+    bytes: &[u8],
+    expected: &Header,
+) -> std::result::Result<(Records<R>, usize), Refusal> {
     let s = scan(bytes)?;
+    if s.header.record != expected.record || s.header.schema != expected.schema {
+        return Err(Refusal::RecordType {
+            record: s.header.record,
+            schema: s.header.schema,
+        });
+    }
     if s.header != *expected {
         return Err(Refusal::DifferentSweep);
     }
     let n = usize::try_from(expected.n).map_err(|_| Refusal::DifferentSweep)?;
-    let mut done: Payloads = vec![None; n];
+    let mut done: Records<R> = (0..n).map(|_| None).collect();
     for (record, f) in s.frames.iter().enumerate() {
         let slot = &mut done[f.index as usize];
         if slot.is_some() {
@@ -262,30 +322,46 @@ pub fn read(bytes: &[u8], expected: &Header) -> std::result::Result<(Payloads, u
                 f.start, f.index
             )));
         }
-        let payload = f
-            .payload(bytes)
-            .chunks_exact(8)
-            .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
-            .collect();
-        *slot = Some(payload);
+        let value = match postcard::take_from_bytes::<R>(f.payload(bytes)) {
+            Ok((v, rest)) if rest.is_empty() => v,
+            Ok((_, rest)) => {
+                return Err(Refusal::Corrupt(format!(
+                    "record {record} (point {}) at byte {}: {} bytes past the end of its {} record",
+                    f.index,
+                    f.start,
+                    rest.len(),
+                    expected.record
+                )));
+            }
+            Err(e) => {
+                return Err(Refusal::Corrupt(format!(
+                    "record {record} (point {}) at byte {}: not a {} record ({e})",
+                    f.index, f.start, expected.record
+                )));
+            }
+        };
+        *slot = Some(value);
     }
     Ok((done, s.whole_len))
 }
 
-/// The bytes of the record of point `index` with `payload` (`rows` rows).
-pub fn record_bytes(index: u64, rows: u64, payload: &[f64], out: &mut Vec<u8>) {
+/// The bytes of the record of point `index` whose serialized payload is `payload`.
+pub fn record_bytes(index: u64, payload: &[u8], out: &mut Vec<u8>) {
     out.clear();
     out.extend_from_slice(&RECORD_MAGIC);
     out.extend_from_slice(&0u32.to_le_bytes());
     out.extend_from_slice(&index.to_le_bytes());
-    out.extend_from_slice(&rows.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     let head = fnv1a(&out[0..24]);
     out.extend_from_slice(&head.to_le_bytes());
-    for v in payload {
-        out.extend_from_slice(&v.to_le_bytes());
-    }
+    out.extend_from_slice(payload);
     let sum = fnv1a(out);
     out.extend_from_slice(&sum.to_le_bytes());
+}
+
+/// The serialized payload of a record.
+pub fn payload_bytes<R: Serialize>(record: &R) -> Result<Vec<u8>> {
+    postcard::to_allocvec(record).map_err(|e| anyhow::anyhow!("cannot serialize a record: {e}"))
 }
 
 /// A journal open for appending, locked against other runs.
@@ -293,7 +369,7 @@ pub fn record_bytes(index: u64, rows: u64, payload: &[f64], out: &mut Vec<u8>) {
 pub struct Journal {
     path: PathBuf,
     file: File,
-    header: Header,
+    n: u64,
     frame: Vec<u8>,
     last_sync: Instant,
     unsynced: bool,
@@ -301,16 +377,16 @@ pub struct Journal {
 
 /// What [`Journal::open`] found.
 #[derive(Debug)]
-pub struct Opened {
+pub struct Opened<R> {
     /// The journal, ready for new records.
     pub journal: Journal,
-    /// The payloads already there, by index.
-    pub done: Payloads,
+    /// The records already there, by index.
+    pub done: Records<R>,
     /// Bytes of a torn tail dropped from the end of the file (0 if none).
     pub torn_bytes: u64,
 }
 
-fn refusal_message(path: &Path, r: &Refusal) -> String {
+fn refusal_message(path: &Path, r: &Refusal, expected: &Header) -> String {
     let p = path.display();
     match r {
         Refusal::DifferentSweep => format!(
@@ -322,8 +398,15 @@ fn refusal_message(path: &Path, r: &Refusal) -> String {
         Refusal::NotAJournal => format!(
             "journal {p} is corrupt or not a journal of this program (no journal signature; perhaps one written by an earlier version): delete it, or pass --fresh to start the sweep over"
         ),
+        Refusal::Old => format!(
+            "journal {p} was written by an older version of this program (format version {OLD_VERSION}, rows of floats; this one reads typed records, version {VERSION}): delete it, or pass --fresh to start the sweep over"
+        ),
         Refusal::Version(v) => format!(
             "journal {p} is in format version {v}, this program reads version {VERSION}: delete it, or pass --fresh to start the sweep over"
+        ),
+        Refusal::RecordType { record, schema } => format!(
+            "journal {p} holds records of type {record} (schema {schema}), this sweep writes {} (schema {}): delete it, or pass --fresh to start the sweep over",
+            expected.record, expected.schema
         ),
     }
 }
@@ -334,7 +417,11 @@ impl Journal {
     /// A torn tail is cut off; any other damage, a journal of another sweep or a journal
     /// in use by another run is refused with one line naming the file, and the file is
     /// left as it was.
-    pub fn open(path: &Path, header: Header, fresh: bool) -> Result<Opened> {
+    pub fn open<R: DeserializeOwned>(
+        path: &Path,
+        header: &Header,
+        fresh: bool,
+    ) -> Result<Opened<R>> {
         let p = path.display();
         let mut file = match OpenOptions::new()
             .read(true)
@@ -363,11 +450,11 @@ impl Journal {
         let (done, keep, torn_bytes) =
             if bytes.is_empty() || (bytes.len() < HEADER_LEN && expected.starts_with(&bytes)) {
                 // New, discarded, or torn while its header was written: start afresh.
-                (vec![None; n], 0, bytes.len() as u64)
+                ((0..n).map(|_| None).collect(), 0, bytes.len() as u64)
             } else {
-                match read(&bytes, &header) {
+                match read(&bytes, header) {
                     Ok((done, whole)) => (done, whole, (bytes.len() - whole) as u64),
-                    Err(r) => bail!("{}", refusal_message(path, &r)),
+                    Err(r) => bail!("{}", refusal_message(path, &r, header)),
                 }
             };
         let io = |what: &str, e: std::io::Error| anyhow::anyhow!("cannot {what} journal {p}: {e}");
@@ -387,7 +474,7 @@ impl Journal {
             journal: Journal {
                 path: path.to_path_buf(),
                 file,
-                header,
+                n: header.n,
                 frame: Vec::new(),
                 last_sync: Instant::now(),
                 unsynced: false,
@@ -397,21 +484,16 @@ impl Journal {
         })
     }
 
-    /// Appends the record of point `index` (its payload a whole number of rows), in one
-    /// write; flushes to disk if the last flush is older than [`SYNC_INTERVAL`].
-    pub fn append(&mut self, index: usize, payload: &[f64]) -> Result<()> {
-        let w = self.header.row_width as usize;
+    /// Appends the record of point `index`, in one write; flushes to disk if the last
+    /// flush is older than [`SYNC_INTERVAL`].
+    pub fn append<R: Serialize>(&mut self, index: usize, record: &R) -> Result<()> {
         anyhow::ensure!(
-            (index as u64) < self.header.n && w > 0 && payload.len().is_multiple_of(w),
-            "point {index}: payload of {} values is not whole rows of {w}",
-            payload.len()
+            (index as u64) < self.n,
+            "point {index} is out of range (the sweep has {} points)",
+            self.n
         );
-        record_bytes(
-            index as u64,
-            (payload.len() / w) as u64,
-            payload,
-            &mut self.frame,
-        );
+        let payload = payload_bytes(record)?;
+        record_bytes(index as u64, &payload, &mut self.frame);
         if let Err(e) = self.file.write_all(&self.frame) {
             bail!("cannot write journal {}: {e}", self.path.display());
         }

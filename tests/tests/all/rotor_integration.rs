@@ -135,6 +135,14 @@ fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_or
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::time::{Duration, Instant};
 
+    /// A point's values as a journal record.
+    #[derive(serde::Serialize, serde::Deserialize)]
+    struct Row(Vec<f64>);
+    impl studies::sweep::Record for Row {
+        const NAME: &'static str = "test.Row";
+        const SCHEMA: u32 = 1;
+    }
+
     // sweep::run evaluates on the caller's pool: a pool of three threads installed here
     // (not the global one), checked inside the work.
     let pool = rayon::ThreadPoolBuilder::new()
@@ -144,14 +152,12 @@ fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_or
     let torques = [5.0, 14.45, 20.0, 3.0, 8.0, 26.0];
     let n = torques.len();
     let expected: Vec<Vec<f64>> = torques.iter().map(|&r| sweep_point(r)).collect();
-    let width = expected[0].len();
 
     let dir = std::env::temp_dir().join(format!("sweep-order-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let spec = studies::sweep::SweepSpec {
         journal: dir.join("out.h5.journal"),
         fingerprint: studies::sweep::fingerprint("sweep order test"),
-        row_width: width,
         label: "order".into(),
         fresh: true,
         stop_after: None,
@@ -178,7 +184,7 @@ fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_or
                 let v = sweep_point(torques[i]);
                 order.lock().unwrap().push(i);
                 done.fetch_add(1, Ordering::SeqCst);
-                v
+                Row(v)
             })
         })
         .unwrap();
@@ -190,7 +196,7 @@ fn a_parallel_sweep_returns_its_points_in_index_order_whatever_the_completion_or
         "point 0 should complete last: {order:?}"
     );
     assert_eq!(got.len(), n);
-    for (i, (a, b)) in expected.iter().zip(&got).enumerate() {
+    for (i, (a, Row(b))) in expected.iter().zip(&got).enumerate() {
         assert_eq!(
             a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
             b.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
