@@ -16,9 +16,6 @@ use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec};
 use integrator::{Method, Settings};
 
-/// Width of a journal payload row.
-const WIDTH: usize = 8;
-
 /// The enum mapping of `/basins/status`.
 pub const STATUS_MAPPING: &str = "2=cycled,1=steady,0=unresolved,-1=failed";
 
@@ -73,48 +70,61 @@ impl GapParam {
     }
 }
 
-/// The journal payload of an endpoint: a header row (status, `t_end`, mean speed,
-/// impacts per revolution, period, contacts, largest radius, spread), then one row per
-/// section point (padded to [`WIDTH`]).
-fn encode(e: &Endpoint) -> Vec<f64> {
-    let mut v = vec![
-        e.status as i64 as f64,
-        e.t_end,
-        e.mean_speed,
-        e.impacts_per_revolution,
-        e.period as f64,
-        e.contacts as f64,
-        e.max_radius,
-        e.spread,
-    ];
-    for p in &e.points {
-        v.extend_from_slice(p);
-        v.extend_from_slice(&[0.0; WIDTH - POINT_DIM]);
-    }
-    v
+/// One run of the study as its journal holds it: an [`Endpoint`] in serde's terms.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndpointRecord {
+    /// [`PointStatus`] code.
+    pub status: i64,
+    /// Time the run stopped.
+    pub t_end: f64,
+    /// Mean speed over the attractor's points.
+    pub mean_speed: f64,
+    /// Contact onsets per revolution.
+    pub impacts_per_revolution: f64,
+    /// Cycle period in section returns (0: none found).
+    pub period: u64,
+    /// Contacts touched: bit 0 the ring, bit `1 + i` pin `i`.
+    pub contacts: i64,
+    /// Largest `|B|`.
+    pub max_radius: f64,
+    /// Spread of the points.
+    pub spread: f64,
+    /// The attractor's section points.
+    pub points: Vec<[f64; POINT_DIM]>,
 }
 
-/// The endpoint of a journal payload written by [`encode`].
-fn decode(payload: &[f64]) -> Endpoint {
-    let h = &payload[..WIDTH];
-    let points = payload[WIDTH..]
-        .chunks(WIDTH)
-        .map(|r| {
-            let mut p = [0.0; POINT_DIM];
-            p.copy_from_slice(&r[..POINT_DIM]);
-            p
-        })
-        .collect();
+impl sweep::Record for EndpointRecord {
+    const NAME: &'static str = "basins.Endpoint";
+    const SCHEMA: u32 = 1;
+}
+
+/// The journal record of an endpoint.
+fn encode(e: &Endpoint) -> EndpointRecord {
+    EndpointRecord {
+        status: e.status as i64,
+        t_end: e.t_end,
+        mean_speed: e.mean_speed,
+        impacts_per_revolution: e.impacts_per_revolution,
+        period: e.period as u64,
+        contacts: e.contacts,
+        max_radius: e.max_radius,
+        spread: e.spread,
+        points: e.points.clone(),
+    }
+}
+
+/// The endpoint of a journal record.
+fn decode(r: EndpointRecord) -> Endpoint {
     Endpoint {
-        status: PointStatus::from_code(h[0] as i64),
-        t_end: h[1],
-        mean_speed: h[2],
-        impacts_per_revolution: h[3],
-        period: h[4] as usize,
-        contacts: h[5] as i64,
-        max_radius: h[6],
-        spread: h[7],
-        points,
+        status: PointStatus::from_code(r.status),
+        t_end: r.t_end,
+        mean_speed: r.mean_speed,
+        impacts_per_revolution: r.impacts_per_revolution,
+        period: r.period as usize,
+        contacts: r.contacts,
+        max_radius: r.max_radius,
+        spread: r.spread,
+        points: r.points,
     }
 }
 
@@ -177,7 +187,7 @@ impl BasinConfig {
         stop_after: Option<usize>,
     ) -> SweepSpec {
         let description = self.description(loaded);
-        SweepSpec::new("basins", &description, WIDTH, out, fresh, stop_after, true)
+        SweepSpec::new("basins", &description, out, fresh, stop_after, true)
     }
 
     /// Checks the grids and the criteria; errors name the bad value.
@@ -221,7 +231,7 @@ pub fn run(
     let total = offsets[stages.len()];
     let mut spec = cfg.spec(loaded, out, fresh, stop_after);
     spec.progress = progress;
-    let payloads = sweep::run(&spec, total, |i| {
+    let records = sweep::run(&spec, total, |i| {
         let s = offsets.partition_point(|&o| o <= i) - 1;
         let (q, g) = &stages[s];
         let k = i - offsets[s];
@@ -240,7 +250,7 @@ pub fn run(
             }
         }
     })?;
-    let mut ends: Vec<Endpoint> = payloads.iter().map(|p| decode(p)).collect();
+    let mut ends: Vec<Endpoint> = records.into_iter().map(decode).collect();
     let mut stage_ends: Vec<Vec<Endpoint>> = Vec::new();
     for s in (0..stages.len()).rev() {
         stage_ends.push(ends.split_off(offsets[s]));
