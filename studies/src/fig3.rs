@@ -125,21 +125,34 @@ pub const REGIME_LABELS: [&str; 5] = [
     "analysis failed",
 ];
 
-/// The regime of the steady part of a run, analysed from the run's own hybrid state at
-/// its settle time (the trajectory continues; the transient is not integrated again).
+/// The regime of the steady part of a run at `p`: from the hybrid state at the settle
+/// time of a steady run with the regime analysis's own tolerance (`1e-10`, tighter than
+/// the sweep's), integrated once; the analysis continues that trajectory. (When the
+/// sweep's run has the same method and tolerance, its own state is that state.)
 fn classify(
     p: &model::Params,
+    c: &Fig3Config,
     run: &Result<(SteadyResult, rotor::steady::HybridState)>,
 ) -> RegimeInfo {
     let settings = rotor::regime::RegimeSettings {
+        transient: rotor::regime::Transient::Steady(c.criteria),
         clone_estimate: false,
         ..Default::default()
     };
+    // A steady run integrates without dense output whatever the settings say.
+    let plain = |s: &integrator::Settings| integrator::Settings {
+        dense_output: false,
+        ..s.clone()
+    };
+    let same_run =
+        c.method == settings.method && plain(&c.settings) == plain(&settings.integrator());
     let analysed = match run {
-        Ok((r, at)) => {
+        Ok((r, at)) if same_run => {
             rotor::regime::analyse_from(at.t, &at.x, at.system.clone(), r.settled, &settings)
         }
-        Err(e) => Err(anyhow::anyhow!("the steady run failed: {e:#}")),
+        _ => rotor::regime::end_of_transient(p, &settings).and_then(|(t0, x0, sys, settled)| {
+            rotor::regime::analyse_from(t0, &x0, sys, settled, &settings)
+        }),
     };
     match analysed {
         Ok(rep) => {
@@ -293,7 +306,7 @@ pub fn run(
         if let Err(e) = &run {
             eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
         }
-        let regime = regimes.then(|| classify(&p, &run));
+        let regime = regimes.then(|| classify(&p, c, &run));
         let res = run.map(|(r, _)| r);
         point(grid[i], &res, regime)
     })?;

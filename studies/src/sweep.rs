@@ -254,13 +254,6 @@ impl TorqueSweep {
             self.settings,
             self.criteria
         );
-        SweepSpec::new(
-            label,
-            &description,
-            out,
-            fresh,
-            stop_after,
-            self.progress,
-        )
+        SweepSpec::new(label, &description, out, fresh, stop_after, self.progress)
     }
 }

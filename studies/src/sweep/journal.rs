@@ -323,7 +323,7 @@ pub fn read<R: DeserializeOwned>(
             )));
         }
         let value = match postcard::take_from_bytes::<R>(f.payload(bytes)) {
-            Ok((v, rest)) if rest.is_empty() => v,
+            Ok((v, [])) => v,
             Ok((_, rest)) => {
                 return Err(Refusal::Corrupt(format!(
                     "record {record} (point {}) at byte {}: {} bytes past the end of its {} record",
