@@ -720,69 +720,7 @@ pub fn find_threshold(
     })
 }
 
-/// The drag torque of the steady whirl at constant speed `eta`,
-///
-/// ```text
-///     D(eta) = -k Im((z + 2 zeta z') e^{-i phi}) = 2 zeta k eta^5 / ((1 - eta^2)^2 + 4 zeta^2 eta^2),
-/// ```
-///
-/// from the exact steady solution `z = eta^2 e^{i phi} / (1 - eta^2 + 2 i zeta eta)`.
-pub fn steady_drag(kappa: f64, zeta: f64, eta: f64) -> f64 {
-    let e2 = eta * eta;
-    2.0 * zeta * kappa * kappa * e2 * e2 * eta / ((1.0 - e2).powi(2) + 4.0 * zeta * zeta * e2)
-}
-
-/// The saddle-node of the damped steady whirl: the largest drag torque near resonance.
-/// Below it the rotor has a steady state at resonance (a capture); above it there is none,
-/// and the rotor passes after a delay that diverges at the saddle-node.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SaddleNode {
-    /// `T_sn = max D(eta)` near `eta = 1`.
-    pub torque: f64,
-    /// The speed of the maximum.
-    pub speed: f64,
-    /// `|D''(eta)|` at the maximum.
-    pub curvature: f64,
-}
-
-/// The saddle-node torque of `(kappa, zeta)` (`None` without damping: no bound).
-/// As `kappa -> 0`, `T_sn kappa^(-4/3) -> 1 / (2 zeta_hat)`.
-pub fn saddle_node(kappa: f64, zeta: f64) -> Option<SaddleNode> {
-    if zeta.is_nan() || zeta <= 0.0 {
-        return None;
-    }
-    let d = |e: f64| steady_drag(kappa, zeta, e);
-    // Coarse scan of [0.5, 1.5] (the peak sits at 1 + O(zeta^2), width zeta), then golden
-    // section around the best sample.
-    let n = 20_000;
-    let h = 1.0 / n as f64;
-    let best = (0..=n)
-        .map(|i| 0.5 + i as f64 * h)
-        .fold((1.0, f64::NEG_INFINITY), |acc, e| {
-            let v = d(e);
-            if v > acc.1 { (e, v) } else { acc }
-        })
-        .0;
-    let (mut a, mut b) = (best - h, best + h);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    while b - a > 1e-13 {
-        let (c1, c2) = (b - g * (b - a), a + g * (b - a));
-        if d(c1) > d(c2) {
-            b = c2;
-        } else {
-            a = c1;
-        }
-    }
-    let speed = 0.5 * (a + b);
-    let torque = d(speed);
-    let dh = 1e-3 * zeta;
-    let curvature = ((d(speed + dh) - 2.0 * torque + d(speed - dh)) / (dh * dh)).abs();
-    Some(SaddleNode {
-        torque,
-        speed,
-        curvature,
-    })
-}
+pub use model::whirl::{SaddleNode, saddle_node, steady_drag};
 
 /// The slow time scale near the saddle-node torque, `pi / sqrt(|T - T_sn| |D''| / 2)`:
 /// above `T_sn` the time `eta' = T - D(eta)` takes through the ghost of the saddle-node;
