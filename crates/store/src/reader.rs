@@ -193,19 +193,24 @@ impl FileReader {
     /// Read a float dataset with its shape.
     pub fn read_f64(&self, path: &str) -> Result<Array<f64>> {
         let path = canon(path)?;
-        let (shape, data) =
-            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_f64(&path)?)))?;
-        check_len(&self.path, &path, &shape, data.len())?;
-        Ok(Array { shape, data })
+        self.checked(&path, self.guarded(&path, |r| r.read_f64(&path))?)
     }
 
     /// Read an integer dataset with its shape.
     pub fn read_i64(&self, path: &str) -> Result<Array<i64>> {
         let path = canon(path)?;
-        let (shape, data) =
-            self.guarded(&path, |r| Ok((r.info(&path)?.shape, r.read_i64(&path)?)))?;
-        check_len(&self.path, &path, &shape, data.len())?;
-        Ok(Array { shape, data })
+        self.checked(&path, self.guarded(&path, |r| r.read_i64(&path))?)
+    }
+
+    /// A dataset read from a damaged file may hold fewer or more values than its shape
+    /// says.
+    fn checked<T>(&self, object: &str, a: Array<T>) -> Result<Array<T>> {
+        let shape = format!("{:?}", a.shape);
+        let len = a.data.len();
+        Array::new(a.shape, a.data).ok_or_else(|| StoreError::Corrupt {
+            file: self.path.clone(),
+            what: format!("dataset `{object}` has shape {shape} but {len} values were read"),
+        })
     }
 
     /// Read an integer-coded enum dataset and its mapping attribute.
@@ -242,19 +247,6 @@ impl FileReader {
             });
         }
         Ok(out)
-    }
-}
-
-/// A dataset read from a damaged file may hold fewer or more values than its shape says.
-fn check_len(file: &Path, object: &str, shape: &[usize], len: usize) -> Result<()> {
-    let expected = shape.iter().try_fold(1usize, |a, &n| a.checked_mul(n));
-    if expected == Some(len) {
-        Ok(())
-    } else {
-        Err(StoreError::Corrupt {
-            file: file.to_path_buf(),
-            what: format!("dataset `{object}` has shape {shape:?} but {len} values were read"),
-        })
     }
 }
 

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 
 use crate::error::{Result, StoreError};
-use crate::value::AttrValue;
+use crate::value::{Array, AttrValue};
 
 /// Split an object path (`/a/b`, `a/b`; `/` or empty for the root) into components.
 pub(crate) fn split_path(path: &str) -> Result<Vec<&str>> {
@@ -52,18 +52,27 @@ pub(crate) fn check_name(name: &str, context: &str) -> Result<()> {
     })
 }
 
-/// Data of a dataset.
+/// Data of a dataset, with its shape.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Data {
-    F64(Vec<f64>),
-    I64(Vec<i64>),
+    F64(Array<f64>),
+    I64(Array<i64>),
+}
+
+impl Data {
+    /// Shape, slowest-varying dimension first.
+    pub fn shape(&self) -> &[usize] {
+        match self {
+            Data::F64(a) => &a.shape,
+            Data::I64(a) => &a.shape,
+        }
+    }
 }
 
 /// A dataset under construction.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct DatasetNode {
     pub data: Data,
-    pub shape: Vec<usize>,
     pub attrs: BTreeMap<String, AttrValue>,
 }
 

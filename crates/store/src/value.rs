@@ -142,6 +142,11 @@ pub struct DatasetInfo {
 }
 
 /// An n-dimensional array in row-major (C) order, as read from a dataset.
+///
+/// The n-D indexing is [`ndarray`]'s: [`Array::view`] and [`Array::into_ndarray`] give
+/// the values as an `ndarray` array without copying, and any `ndarray` array (of any
+/// memory layout) converts into an [`Array`] in its logical (row-major) order. The
+/// fields stay public: a study reads `.data` and `.shape` directly.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Array<T> {
     /// Shape, slowest-varying dimension first.
@@ -151,6 +156,12 @@ pub struct Array<T> {
 }
 
 impl<T> Array<T> {
+    /// An array of the given shape holding `data` in row-major order; `None` when
+    /// `data.len()` is not the product of `shape`.
+    pub fn new(shape: Vec<usize>, data: Vec<T>) -> Option<Self> {
+        let expected = shape.iter().try_fold(1usize, |acc, &n| acc.checked_mul(n));
+        (expected == Some(data.len())).then_some(Array { shape, data })
+    }
     /// Number of dimensions.
     pub fn ndim(&self) -> usize {
         self.shape.len()
@@ -163,21 +174,64 @@ impl<T> Array<T> {
     pub fn is_empty(&self) -> bool {
         self.data.is_empty()
     }
+    /// The values as an `ndarray` view of the array's shape (no copy); `None` if the
+    /// public fields were set to a shape that does not hold `data.len()` values.
+    pub fn view(&self) -> Option<ndarray::ArrayViewD<'_, T>> {
+        ndarray::ArrayViewD::from_shape(self.shape.as_slice(), &self.data).ok()
+    }
+    /// The values as an owned `ndarray` array (no copy); `None` as for [`Array::view`].
+    pub fn into_ndarray(self) -> Option<ndarray::ArrayD<T>> {
+        ndarray::ArrayD::from_shape_vec(self.shape, self.data).ok()
+    }
+}
+
+impl<T: Clone> Array<T> {
+    /// An owned `ndarray` array of any dimension: no copy when it is in row-major
+    /// (standard) layout, else its values copied in logical order.
+    pub fn from_ndarray<D: ndarray::Dimension>(a: ndarray::Array<T, D>) -> Self {
+        let shape = a.shape().to_vec();
+        let data = if a.is_standard_layout() {
+            // Row-major and contiguous: the values are `len` consecutive elements of the
+            // buffer from the first element's offset.
+            let len = a.len();
+            let (mut data, offset) = a.into_raw_vec_and_offset();
+            let start = offset.unwrap_or(0);
+            data.truncate(start + len);
+            data.drain(..start);
+            data
+        } else {
+            a.iter().cloned().collect()
+        };
+        Array { shape, data }
+    }
 }
 
 impl<T: Copy> Array<T> {
     /// Element at a multi-index (`None` if the index has the wrong rank or is out of range).
     pub fn get(&self, index: &[usize]) -> Option<T> {
-        if index.len() != self.shape.len() {
-            return None;
-        }
-        let mut flat = 0usize;
-        for (&i, &n) in index.iter().zip(&self.shape) {
-            if i >= n {
-                return None;
-            }
-            flat = flat * n + i;
-        }
-        self.data.get(flat).copied()
+        self.view()?.get(index).copied()
+    }
+}
+
+/// An `ndarray` array of any dimension and memory layout, its values in logical
+/// (row-major) order.
+impl<T: Clone, S: ndarray::Data<Elem = T>, D: ndarray::Dimension> From<ndarray::ArrayBase<S, D>>
+    for Array<T>
+{
+    fn from(a: ndarray::ArrayBase<S, D>) -> Self {
+        let shape = a.shape().to_vec();
+        let data = match a.as_slice() {
+            Some(row_major) => row_major.to_vec(),
+            None => a.iter().cloned().collect(),
+        };
+        Array { shape, data }
+    }
+}
+
+impl<T: Clone, S: ndarray::Data<Elem = T>, D: ndarray::Dimension> From<&ndarray::ArrayBase<S, D>>
+    for Array<T>
+{
+    fn from(a: &ndarray::ArrayBase<S, D>) -> Self {
+        Array::from(a.view())
     }
 }

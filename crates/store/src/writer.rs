@@ -10,7 +10,7 @@ use crate::params::Parameter;
 use crate::provenance::Provenance;
 use crate::schema::{self, EnumMapping};
 use crate::tree::{Data, DatasetNode, GroupNode, check_name, join_path, split_path};
-use crate::value::AttrValue;
+use crate::value::{Array, AttrValue};
 
 /// Builds one HDF5 file and publishes it atomically.
 ///
@@ -102,9 +102,10 @@ impl FileWriter {
         Ok(())
     }
 
-    fn insert(&mut self, path: &str, data: Data, len: usize, shape: &[usize]) -> Result<()> {
+    fn insert(&mut self, path: &str, data: Data, len: usize) -> Result<()> {
         let parts = split_path(path)?;
         let canonical = join_path(&parts);
+        let shape = data.shape();
         if shape.is_empty() {
             return Err(StoreError::EmptyShape { path: canonical });
         }
@@ -124,7 +125,6 @@ impl FileWriter {
             &parts,
             DatasetNode {
                 data,
-                shape: shape.to_vec(),
                 attrs: Default::default(),
             },
         )
@@ -133,12 +133,40 @@ impl FileWriter {
     /// Write an f64 dataset of the given shape (row-major `data`, product of
     /// `shape` elements; a 1-D dataset has `shape = [data.len()]`).
     pub fn write_f64(&mut self, path: &str, data: &[f64], shape: &[usize]) -> Result<()> {
-        self.insert(path, Data::F64(data.to_vec()), data.len(), shape)
+        self.write_array_f64(path, unchecked(shape, data))
     }
 
     /// Write an i64 dataset of the given shape (see [`FileWriter::write_f64`]).
     pub fn write_i64(&mut self, path: &str, data: &[i64], shape: &[usize]) -> Result<()> {
-        self.insert(path, Data::I64(data.to_vec()), data.len(), shape)
+        self.write_array_i64(path, unchecked(shape, data))
+    }
+
+    /// Write an f64 dataset from an [`Array`] or any `ndarray` array (of any dimension
+    /// at least one and any memory layout; the file holds it in row-major order):
+    ///
+    /// ```
+    /// # fn main() -> store::Result<()> {
+    /// # let dir = tempfile::tempdir().unwrap();
+    /// # let path = dir.path().join("grid.h5");
+    /// let grid = ndarray::Array2::from_shape_fn((2, 3), |(i, j)| (10 * i + j) as f64);
+    /// let mut w = store::FileWriter::create(&path)?;
+    /// w.write_array_f64("/grid", &grid.t())?; // the transpose, 3 x 2
+    /// let back = store::FileReader::open(w.commit()?)?.read_f64("/grid")?;
+    /// assert_eq!(back.view(), Some(grid.t().into_dyn()));
+    /// # Ok(()) }
+    /// ```
+    pub fn write_array_f64(&mut self, path: &str, array: impl Into<Array<f64>>) -> Result<()> {
+        let array = array.into();
+        let len = array.data.len();
+        self.insert(path, Data::F64(array), len)
+    }
+
+    /// Write an i64 dataset from an [`Array`] or any `ndarray` array (see
+    /// [`FileWriter::write_array_f64`]).
+    pub fn write_array_i64(&mut self, path: &str, array: impl Into<Array<i64>>) -> Result<()> {
+        let array = array.into();
+        let len = array.data.len();
+        self.insert(path, Data::I64(array), len)
     }
 
     /// Write an integer-coded enum dataset: i64 codes plus the
@@ -263,6 +291,14 @@ fn sync_file(path: &Path) -> Result<()> {
         source,
     };
     fs::File::open(path).map_err(io)?.sync_all().map_err(io)
+}
+
+/// `data` with a shape the writer checks against its length before anything is kept.
+fn unchecked<T: Clone>(shape: &[usize], data: &[T]) -> Array<T> {
+    Array {
+        shape: shape.to_vec(),
+        data: data.to_vec(),
+    }
 }
 
 /// Write bytes to `path` and flush them to disk.

@@ -9,7 +9,7 @@ use hdf5 as h5;
 
 use crate::error::{Result, StoreError};
 use crate::tree::{Data, GroupNode};
-use crate::value::{AttrValue, DType, DatasetInfo};
+use crate::value::{Array, AttrValue, DType, DatasetInfo};
 
 const NAME: &str = "libhdf5";
 
@@ -72,6 +72,27 @@ fn write_attr(loc: &h5::Location, at: &str, name: &str, value: &AttrValue) -> Re
     }
 }
 
+/// A dataset of `a`'s shape and element type holding `a`, written through `ndarray`.
+fn new_dataset<T: h5::H5Type>(
+    g: &h5::Group,
+    name: &str,
+    a: &Array<T>,
+    err: impl Fn(h5::Error) -> StoreError,
+) -> Result<h5::Dataset> {
+    let d = g
+        .new_dataset::<T>()
+        .shape(a.shape.as_slice())
+        .create(name)
+        .map_err(&err)?;
+    if !a.is_empty() {
+        let view = a
+            .view()
+            .ok_or_else(|| err(h5::Error::from("shape and data disagree")))?;
+        d.write(view).map_err(&err)?;
+    }
+    Ok(d)
+}
+
 fn fill(g: &h5::Group, at: &str, node: &GroupNode) -> Result<()> {
     for (name, value) in &node.attrs {
         write_attr(g, at, name, value)?;
@@ -80,30 +101,9 @@ fn fill(g: &h5::Group, at: &str, node: &GroupNode) -> Result<()> {
     for (name, ds) in &node.datasets {
         let path = format!("{prefix}/{name}");
         let err = |e: h5::Error| engine_err(path.as_str(), e);
-        let shape = ds.shape.clone();
         let d = match &ds.data {
-            Data::F64(v) => {
-                let d = g
-                    .new_dataset::<f64>()
-                    .shape(shape)
-                    .create(name.as_str())
-                    .map_err(err)?;
-                if !v.is_empty() {
-                    d.write_raw(v.as_slice()).map_err(err)?;
-                }
-                d
-            }
-            Data::I64(v) => {
-                let d = g
-                    .new_dataset::<i64>()
-                    .shape(shape)
-                    .create(name.as_str())
-                    .map_err(err)?;
-                if !v.is_empty() {
-                    d.write_raw(v.as_slice()).map_err(err)?;
-                }
-                d
-            }
+            Data::F64(a) => new_dataset(g, name, a, err)?,
+            Data::I64(a) => new_dataset(g, name, a, err)?,
         };
         for (aname, value) in &ds.attrs {
             write_attr(&d, &path, aname, value)?;
@@ -314,17 +314,19 @@ impl crate::engine::ReadBackend for Reader {
         })
     }
 
-    fn read_f64(&self, path: &str) -> Result<Vec<f64>> {
+    fn read_f64(&self, path: &str) -> Result<Array<f64>> {
         super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
         self.dataset(path)?
-            .read_raw::<f64>()
+            .read_dyn::<f64>()
+            .map(Array::from_ndarray)
             .map_err(|e| engine_err(path, e))
     }
 
-    fn read_i64(&self, path: &str) -> Result<Vec<i64>> {
+    fn read_i64(&self, path: &str) -> Result<Array<i64>> {
         super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
         self.dataset(path)?
-            .read_raw::<i64>()
+            .read_dyn::<i64>()
+            .map(Array::from_ndarray)
             .map_err(|e| engine_err(path, e))
     }
 }

@@ -5,18 +5,18 @@ use std::path::Path;
 
 use crate::error::{Result, StoreError};
 use crate::tree::GroupNode;
-use crate::value::{AttrValue, DType, DatasetInfo};
+use crate::value::{Array, AttrValue, DType, DatasetInfo};
 
 /// The check every engine makes before reading a dataset as `requested`: its stored
-/// type must be `expected`.
+/// type must be `expected`. Gives the dataset's shape.
 pub(crate) fn expect_dtype(
     path: &str,
     info: &DatasetInfo,
     expected: DType,
     requested: &'static str,
-) -> Result<()> {
+) -> Result<Vec<usize>> {
     if info.dtype == expected {
-        Ok(())
+        Ok(info.shape.clone())
     } else {
         Err(StoreError::TypeMismatch {
             path: path.to_owned(),
@@ -105,8 +105,9 @@ pub(crate) trait ReadBackend {
     fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>>;
     /// Type and shape of the dataset at `path`.
     fn info(&self, path: &str) -> Result<DatasetInfo>;
-    /// Values of the dataset at `path` as f64, row-major.
-    fn read_f64(&self, path: &str) -> Result<Vec<f64>>;
-    /// Values of the dataset at `path` as i64, row-major.
-    fn read_i64(&self, path: &str) -> Result<Vec<i64>>;
+    /// The dataset at `path` as f64, with the shape the file gives it (a damaged file's
+    /// may not hold as many values; the reader checks).
+    fn read_f64(&self, path: &str) -> Result<Array<f64>>;
+    /// The dataset at `path` as i64 (see [`ReadBackend::read_f64`]).
+    fn read_i64(&self, path: &str) -> Result<Array<i64>>;
 }

@@ -7,7 +7,7 @@ use hdf5_pure as h5;
 
 use crate::error::{Result, StoreError};
 use crate::tree::{Data, DatasetNode, GroupNode};
-use crate::value::{AttrValue, DType, DatasetInfo};
+use crate::value::{Array, AttrValue, DType, DatasetInfo};
 
 const NAME: &str = "hdf5-pure";
 
@@ -81,10 +81,10 @@ macro_rules! fill {
 
 fn dataset(db: &mut h5::DatasetBuilder, ds: &DatasetNode) {
     match &ds.data {
-        Data::F64(v) => db.with_f64_data(v),
-        Data::I64(v) => db.with_i64_data(v),
+        Data::F64(a) => db.with_f64_data(&a.data),
+        Data::I64(a) => db.with_i64_data(&a.data),
     };
-    let shape: Vec<u64> = ds.shape.iter().map(|&n| n as u64).collect();
+    let shape: Vec<u64> = ds.data.shape().iter().map(|&n| n as u64).collect();
     db.with_shape(&shape);
     for (name, value) in &ds.attrs {
         db.set_attr(name, to_h5(value));
@@ -221,17 +221,21 @@ impl crate::engine::ReadBackend for Reader {
         })
     }
 
-    fn read_f64(&self, path: &str) -> Result<Vec<f64>> {
-        super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
-        self.dataset(path)?
+    fn read_f64(&self, path: &str) -> Result<Array<f64>> {
+        let shape = super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
+        let data = self
+            .dataset(path)?
             .read_f64()
-            .map_err(|e| engine_err(path, e))
+            .map_err(|e| engine_err(path, e))?;
+        Ok(Array { shape, data })
     }
 
-    fn read_i64(&self, path: &str) -> Result<Vec<i64>> {
-        super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
-        self.dataset(path)?
+    fn read_i64(&self, path: &str) -> Result<Array<i64>> {
+        let shape = super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
+        let data = self
+            .dataset(path)?
             .read_i64()
-            .map_err(|e| engine_err(path, e))
+            .map_err(|e| engine_err(path, e))?;
+        Ok(Array { shape, data })
     }
 }
