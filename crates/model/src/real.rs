@@ -17,8 +17,17 @@ use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// A real scalar: `f64`, or a dual number over a real scalar.
+///
+/// `'static`, `PartialEq` and [`num_traits::Zero`] make every `Real` a `nalgebra`
+/// scalar with its vector arithmetic (sums, scaling, dot products, `zeros`), which the
+/// contact geometry and the stick solve are written with. Not `nalgebra`'s `RealField`:
+/// that would ask a dual number for every transcendental function and SIMD trait, so
+/// norms and factorisations stay written out here, in the model's order.
 pub trait Real:
     Copy
+    + 'static
+    + PartialEq
+    + num_traits::Zero
     + Debug
     + Send
     + Sync
@@ -52,10 +61,6 @@ pub trait Real:
     /// Square.
     fn sq(self) -> Self {
         self * self
-    }
-    /// Zero.
-    fn zero() -> Self {
-        Self::cst(0.0)
     }
 }
 
@@ -100,6 +105,18 @@ impl<R: Real> Dual<R> {
     #[inline]
     pub fn new(re: R, du: R) -> Self {
         Self { re, du }
+    }
+}
+
+/// Zero: value and derivative `+0`, the same as `Dual::cst(0.0)`.
+impl<R: Real> num_traits::Zero for Dual<R> {
+    #[inline]
+    fn zero() -> Self {
+        Self::new(R::zero(), R::zero())
+    }
+    #[inline]
+    fn is_zero(&self) -> bool {
+        self.re.is_zero() && self.du.is_zero()
     }
 }
 

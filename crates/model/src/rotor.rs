@@ -35,6 +35,7 @@ use crate::drive::{Drive, DriveLaw};
 use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, Real};
 use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V};
+use nalgebra::{SMatrix, SVector};
 
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
@@ -334,31 +335,39 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         let m = stick.n;
         let mut f0 = [R::zero(); MAX_DIM];
         self.rates(x, trig, w0, &mut f0[..n]);
-        let mut a = [[R::zero(); MAX_STICK]; MAX_STICK];
-        let mut b = [R::zero(); MAX_STICK];
+        let mut a = SMatrix::<R, MAX_STICK, MAX_STICK>::zeros();
+        let mut b = SVector::<R, MAX_STICK>::zeros();
         let mut resp = [R::zero(); MAX_DIM];
         for s in 0..m {
             let kin = stick.kin[s].as_ref().expect("filled");
             self.unit_response(stick.index[s], trig, kin, &mut resp[..n]);
             for i in 0..m {
-                a[i][s] = self.slip_rate(stick.index[i], x, &resp[..n]);
+                a[(i, s)] = self.slip_rate(stick.index[i], x, &resp[..n]);
             }
         }
         for i in 0..m {
             b[i] = -self.slip_rate(stick.index[i], x, &f0[..n]);
         }
-        // Gaussian elimination with partial pivoting on the m x m system.
+        // Gaussian elimination with partial pivoting on the m x m system, written out:
+        // nalgebra's LU asks for a `ComplexField` scalar, which the dual numbers are not,
+        // and its pivot and update order are not this one (the results would move in
+        // their last bits).
         for col in 0..m {
             let piv = (col..m)
-                .max_by(|&p, &q| a[p][col].value().abs().total_cmp(&a[q][col].value().abs()))
+                .max_by(|&p, &q| {
+                    a[(p, col)]
+                        .value()
+                        .abs()
+                        .total_cmp(&a[(q, col)].value().abs())
+                })
                 .unwrap_or(col);
-            a.swap(col, piv);
-            b.swap(col, piv);
+            a.swap_rows(col, piv);
+            b.swap_rows(col, piv);
             for r in col + 1..m {
-                let factor = a[r][col] / a[col][col];
+                let factor = a[(r, col)] / a[(col, col)];
                 for cc in col..m {
-                    let t = a[col][cc];
-                    a[r][cc] -= factor * t;
+                    let t = a[(col, cc)];
+                    a[(r, cc)] -= factor * t;
                 }
                 let t = b[col];
                 b[r] -= factor * t;
@@ -368,9 +377,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         for r in (0..m).rev() {
             let mut acc = b[r];
             for cc in r + 1..m {
-                acc -= a[r][cc] * lambda[cc];
+                acc -= a[(r, cc)] * lambda[cc];
             }
-            lambda[r] = acc / a[r][r];
+            lambda[r] = acc / a[(r, r)];
         }
         lambda
     }

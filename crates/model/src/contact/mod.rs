@@ -20,6 +20,7 @@
 //! `bearing` key: the pinned bearing of the paper (pins, ring, both or neither) or the
 //! [`TurningRace`], a law with states of its own.
 
+mod geometry;
 mod pins;
 mod ring;
 pub mod turning_race;

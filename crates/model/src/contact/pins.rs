@@ -8,10 +8,12 @@
 //!     vt_i = B'.t_i + phi' |d_i|,   lever = |d_i|,   delta_i' = n_i . B'
 //! ```
 
-use super::{ContactLaw, Kinematics, Surface};
+use nalgebra::Vector2;
+
+use super::{ContactLaw, Kinematics, Surface, geometry};
 use crate::params::Params;
 use crate::real::Real;
-use crate::state::{DPHI, DU, DV, U, V};
+use crate::state::DPHI;
 
 /// A set of pins of equal stiffness and friction.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +47,14 @@ impl Pins {
     }
 }
 
+impl Pins {
+    /// `d_j = P_j - B`, from the disk centre to the tip of pin `j`.
+    #[inline]
+    fn to_tip<R: Real>(&self, j: usize, x: &[R]) -> Vector2<R> {
+        geometry::from_point_to(&geometry::centre(x), self.tips[j])
+    }
+}
+
 impl ContactLaw for Pins {
     fn n_contacts(&self) -> usize {
         self.tips.len()
@@ -57,27 +67,13 @@ impl ContactLaw for Pins {
     }
     #[inline]
     fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R> {
-        let [px, py] = self.tips[j];
-        let dx = -x[U] + px;
-        let dy = -x[V] + py;
-        let dist = (dx * dx + dy * dy).sqrt();
-        let n = [dx / dist, dy / dist];
-        let t = [-n[1], n[0]];
-        Kinematics {
-            gap: dist - self.rho,
-            normal: n,
-            tangent: t,
-            lever: dist,
-            slip: x[DU] * t[0] + x[DV] * t[1] + x[DPHI] * dist,
-            penetration_rate: n[0] * x[DU] + n[1] * x[DV],
-        }
+        let (dist, n) = geometry::length_and_direction(&self.to_tip(j, x));
+        geometry::kinematics(x, dist - self.rho, n, dist, x[DPHI] * dist)
     }
     #[inline]
     fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
-        let [px, py] = self.tips[j];
-        let dx = -x[U] + px;
-        let dy = -x[V] + py;
-        (dx * dx + dy * dy).sqrt() - self.rho
+        let d = self.to_tip(j, x);
+        d.dot(&d).sqrt() - self.rho
     }
     fn contact_point(&self, j: usize, _x: &[f64]) -> [f64; 2] {
         self.tips[j]

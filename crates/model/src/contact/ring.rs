@@ -9,10 +9,9 @@
 //! `(R0^2 - |B|^2) / (2 R0)`, which has the sign and zero set of `h_w` and no kink at
 //! `B = 0`. The ring alone is the "pins removed" bearing of the paper's Fig. 9.
 
-use super::{ContactLaw, Kinematics, Surface};
+use super::{ContactLaw, Kinematics, Surface, geometry};
 use crate::params::Params;
 use crate::real::Real;
-use crate::state::{DPHI, DU, DV, U, V};
 
 /// The bearing ring; `present = false` makes it a law with no contact point.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,35 +53,13 @@ impl ContactLaw for Ring {
     }
     #[inline]
     fn kinematics<R: Real>(&self, _j: usize, x: &[R]) -> Kinematics<R> {
-        let r2 = x[U] * x[U] + x[V] * x[V];
-        // The normal is undefined at the centre, where the ring is R0 away; any unit
-        // vector will do there.
-        let (r, n) = if r2.value() > 0.0 {
-            let r = r2.sqrt();
-            (r, [x[U] / r, x[V] / r])
-        } else {
-            (R::zero(), [R::cst(1.0), R::zero()])
-        };
-        let t = [-n[1], n[0]];
-        Kinematics {
-            gap: -r + self.clearance,
-            normal: n,
-            tangent: t,
-            lever: R::cst(self.rho),
-            slip: x[DU] * t[0] + x[DV] * t[1] + x[DPHI] * self.rho,
-            penetration_rate: n[0] * x[DU] + n[1] * x[DV],
-        }
+        geometry::circle_wall(self.clearance, self.rho, x)
     }
     #[inline]
     fn event_gap<R: Real>(&self, _j: usize, x: &[R]) -> R {
-        (-(x[U] * x[U] + x[V] * x[V]) + self.clearance * self.clearance) / (2.0 * self.clearance)
+        geometry::circle_wall_event_gap(self.clearance, x)
     }
     fn contact_point(&self, _j: usize, x: &[f64]) -> [f64; 2] {
-        let r = x[U].hypot(x[V]);
-        if r > 0.0 {
-            [x[U] + self.rho * x[U] / r, x[V] + self.rho * x[V] / r]
-        } else {
-            [self.rho, 0.0]
-        }
+        geometry::circle_wall_contact_point(self.rho, x)
     }
 }

@@ -30,10 +30,9 @@
 //! angular momentum about the axis `L = G x G' + phi'/k + race_inertia psi'/k` is
 //! conserved through impacts, slip and stick when drive and damping are off.
 
-use super::{ContactLaw, Kinematics, Surface};
+use super::{ContactLaw, Kinematics, Surface, geometry};
 use crate::params::{KeyInfo, Params};
 use crate::real::Real;
-use crate::state::{DPHI, DU, DV, U, V};
 
 /// Names of the race's states, after the rotor's six.
 pub const STATE_NAMES: [&str; 2] = ["psi", "dpsi"];
@@ -120,39 +119,17 @@ impl ContactLaw for TurningRace {
     }
     #[inline]
     fn kinematics<R: Real>(&self, _j: usize, x: &[R]) -> Kinematics<R> {
-        let r2 = x[U] * x[U] + x[V] * x[V];
-        // The normal is undefined at the centre, where the race is R0 away; any unit
-        // vector will do there.
-        let (r, n) = if r2.value() > 0.0 {
-            let r = r2.sqrt();
-            (r, [x[U] / r, x[V] / r])
-        } else {
-            (R::zero(), [R::cst(1.0), R::zero()])
-        };
-        let t = [-n[1], n[0]];
-        let gap = -r + self.clearance;
-        let w = x[crate::state::ROTOR_DIM + 1];
-        Kinematics {
-            gap,
-            normal: n,
-            tangent: t,
-            lever: R::cst(self.rho),
-            slip: x[DU] * t[0] + x[DV] * t[1] + x[DPHI] * self.rho - w * self.arm(gap),
-            penetration_rate: n[0] * x[DU] + n[1] * x[DV],
-        }
+        let mut kin = geometry::circle_wall(self.clearance, self.rho, x);
+        kin.slip -= x[crate::state::ROTOR_DIM + 1] * self.arm(kin.gap);
+        kin
     }
     /// The ring's smooth equivalent gap `(R0^2 - |B|^2) / (2 R0)`.
     #[inline]
     fn event_gap<R: Real>(&self, _j: usize, x: &[R]) -> R {
-        (-(x[U] * x[U] + x[V] * x[V]) + self.clearance * self.clearance) / (2.0 * self.clearance)
+        geometry::circle_wall_event_gap(self.clearance, x)
     }
     fn contact_point(&self, _j: usize, x: &[f64]) -> [f64; 2] {
-        let r = x[U].hypot(x[V]);
-        if r > 0.0 {
-            [x[U] + self.rho * x[U] / r, x[V] + self.rho * x[V] / r]
-        } else {
-            [self.rho, 0.0]
-        }
+        geometry::circle_wall_contact_point(self.rho, x)
     }
     fn extra_dim(&self) -> usize {
         2
