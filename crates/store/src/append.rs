@@ -35,13 +35,7 @@ use crate::value::Array;
 /// Attribute of the log dataset holding the row width.
 pub const ROW_LEN_ATTR: &str = "row_len";
 
-fn engine_err(path: impl Into<String>, e: impl std::fmt::Display) -> StoreError {
-    StoreError::Engine {
-        engine: "hdf5-pure",
-        path: path.into(),
-        message: e.to_string(),
-    }
-}
+use crate::engine::pure::engine_err;
 
 /// An append-only journal of fixed-width f64 rows in one HDF5 file.
 pub struct RowLog {

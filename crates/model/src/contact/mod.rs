@@ -144,52 +144,52 @@ impl ContactLaw for () {
     }
 }
 
+/// Contact `j` of a pair of laws: contact `j` of the first law, or contact `j - na` of
+/// the second (`na` the first law's count), with the offset of that law's own states.
+macro_rules! pick {
+    ($pair:ident, $j:expr, |$law:ident, $jj:ident| $e:expr) => {{
+        let na = $pair.0.n_contacts();
+        if $j < na {
+            let ($law, $jj) = (&$pair.0, $j);
+            $e
+        } else {
+            let ($law, $jj) = (&$pair.1, $j - na);
+            $e
+        }
+    }};
+    ($pair:ident, $j:expr, $offset:expr, |$law:ident, $jj:ident, $off:ident| $e:expr) => {{
+        let na = $pair.0.n_contacts();
+        if $j < na {
+            let ($law, $jj, $off) = (&$pair.0, $j, $offset);
+            $e
+        } else {
+            let ($law, $jj, $off) = (&$pair.1, $j - na, $offset + $pair.0.extra_dim());
+            $e
+        }
+    }};
+}
+
 /// Two laws side by side: contacts of `A` first, then those of `B`.
 impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
     fn n_contacts(&self) -> usize {
         self.0.n_contacts() + self.1.n_contacts()
     }
     fn id(&self, j: usize) -> i64 {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.id(j)
-        } else {
-            self.1.id(j - na)
-        }
+        pick!(self, j, |law, j| law.id(j))
     }
     fn surface(&self, j: usize) -> Surface {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.surface(j)
-        } else {
-            self.1.surface(j - na)
-        }
+        pick!(self, j, |law, j| law.surface(j))
     }
     #[inline]
     fn kinematics<R: Real>(&self, j: usize, x: &[R]) -> Kinematics<R> {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.kinematics(j, x)
-        } else {
-            self.1.kinematics(j - na, x)
-        }
+        pick!(self, j, |law, j| law.kinematics(j, x))
     }
     #[inline]
     fn event_gap<R: Real>(&self, j: usize, x: &[R]) -> R {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.event_gap(j, x)
-        } else {
-            self.1.event_gap(j - na, x)
-        }
+        pick!(self, j, |law, j| law.event_gap(j, x))
     }
     fn contact_point(&self, j: usize, x: &[f64]) -> [f64; 2] {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.contact_point(j, x)
-        } else {
-            self.1.contact_point(j - na, x)
-        }
+        pick!(self, j, |law, j| law.contact_point(j, x))
     }
     fn extra_dim(&self) -> usize {
         self.0.extra_dim() + self.1.extra_dim()
@@ -212,13 +212,8 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
         t: R,
         dx: &mut [R],
     ) {
-        let na = self.0.n_contacts();
-        if j < na {
-            self.0.add_reaction(offset, j, kin, f, t, dx)
-        } else {
-            self.1
-                .add_reaction(offset + self.0.extra_dim(), j - na, kin, f, t, dx)
-        }
+        pick!(self, j, offset, |law, j, offset| law
+            .add_reaction(offset, j, kin, f, t, dx))
     }
     fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
         self.0.extra_energy(offset, x) + self.1.extra_energy(offset + self.0.extra_dim(), x)

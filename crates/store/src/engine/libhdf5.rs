@@ -7,6 +7,7 @@ use std::path::Path;
 use h5::types::{FixedAscii, FixedUnicode, TypeDescriptor, VarLenAscii, VarLenUnicode};
 use hdf5 as h5;
 
+use super::missing;
 use crate::error::{Result, StoreError};
 use crate::tree::{Data, GroupNode};
 use crate::value::{Array, AttrValue, DType, DatasetInfo};
@@ -14,62 +15,45 @@ use crate::value::{Array, AttrValue, DType, DatasetInfo};
 const NAME: &str = "libhdf5";
 
 fn engine_err(path: impl Into<String>, e: impl std::fmt::Display) -> StoreError {
-    StoreError::Engine {
-        engine: NAME,
-        path: path.into(),
-        message: e.to_string(),
-    }
+    super::engine_error(NAME, path, e)
 }
 
 fn vlen(s: &str, at: &str) -> Result<VarLenUnicode> {
     s.parse::<VarLenUnicode>().map_err(|e| engine_err(at, e))
 }
 
+/// A scalar attribute.
+fn scalar_attr<T: h5::H5Type>(loc: &h5::Location, name: &str, v: &T) -> h5::Result<()> {
+    loc.new_attr::<T>()
+        .create(name)
+        .and_then(|a| a.write_scalar(v))
+}
+
+/// A 1-D array attribute.
+fn array_attr<T: h5::H5Type>(loc: &h5::Location, name: &str, v: &[T]) -> h5::Result<()> {
+    loc.new_attr::<T>()
+        .shape([v.len()])
+        .create(name)
+        .and_then(|a| a.write_raw(v))
+}
+
 fn write_attr(loc: &h5::Location, at: &str, name: &str, value: &AttrValue) -> Result<()> {
     let ctx = format!("{at}@{name}");
-    let err = |e: h5::Error| engine_err(ctx.as_str(), e);
-    match value {
-        AttrValue::Str(s) => {
-            let v = vlen(s, &ctx)?;
-            loc.new_attr::<VarLenUnicode>()
-                .create(name)
-                .and_then(|a| a.write_scalar(&v))
-                .map_err(err)
-        }
-        AttrValue::F64(v) => loc
-            .new_attr::<f64>()
-            .create(name)
-            .and_then(|a| a.write_scalar(v))
-            .map_err(err),
-        AttrValue::I64(v) => loc
-            .new_attr::<i64>()
-            .create(name)
-            .and_then(|a| a.write_scalar(v))
-            .map_err(err),
-        AttrValue::F64Array(v) => loc
-            .new_attr::<f64>()
-            .shape([v.len()])
-            .create(name)
-            .and_then(|a| a.write_raw(v.as_slice()))
-            .map_err(err),
-        AttrValue::I64Array(v) => loc
-            .new_attr::<i64>()
-            .shape([v.len()])
-            .create(name)
-            .and_then(|a| a.write_raw(v.as_slice()))
-            .map_err(err),
+    let written = match value {
+        AttrValue::Str(s) => scalar_attr(loc, name, &vlen(s, &ctx)?),
+        AttrValue::F64(v) => scalar_attr(loc, name, v),
+        AttrValue::I64(v) => scalar_attr(loc, name, v),
+        AttrValue::F64Array(v) => array_attr(loc, name, v),
+        AttrValue::I64Array(v) => array_attr(loc, name, v),
         AttrValue::StrArray(v) => {
             let vals = v
                 .iter()
                 .map(|s| vlen(s, &ctx))
                 .collect::<Result<Vec<_>>>()?;
-            loc.new_attr::<VarLenUnicode>()
-                .shape([vals.len()])
-                .create(name)
-                .and_then(|a| a.write_raw(vals.as_slice()))
-                .map_err(err)
+            array_attr(loc, name, &vals)
         }
-    }
+    };
+    written.map_err(|e| engine_err(ctx.as_str(), e))
 }
 
 /// A dataset of `a`'s shape and element type holding `a`, written through `ndarray`.
@@ -150,18 +134,20 @@ impl Reader {
             other => Err(missing(path, other, "dataset")),
         }
     }
-}
 
-fn missing(path: &str, kind: Option<bool>, expected: &'static str) -> StoreError {
-    match kind {
-        None => StoreError::NotFound {
-            path: path.to_owned(),
-        },
-        Some(is_ds) => StoreError::WrongKind {
-            path: path.to_owned(),
-            found: if is_ds { "dataset" } else { "group" },
-            expected,
-        },
+    /// The dataset at `path`, stored as `expected`, as an n-D array of `T`.
+    fn read<T: h5::H5Type + Clone>(
+        &self,
+        path: &str,
+        expected: DType,
+        requested: &'static str,
+    ) -> Result<Array<T>> {
+        use crate::engine::ReadBackend;
+        super::expect_dtype(path, &self.info(path)?, expected, requested)?;
+        self.dataset(path)?
+            .read_dyn::<T>()
+            .map(Array::from_ndarray)
+            .map_err(|e| engine_err(path, e))
     }
 }
 
@@ -202,40 +188,48 @@ fn read_strings(a: &h5::Attribute, t: &TypeDescriptor) -> h5::Result<Vec<String>
     })
 }
 
+/// A scalar attribute's one value, or an array attribute's values.
+fn one_or_many<T>(
+    scalar: bool,
+    mut values: Vec<T>,
+    one: fn(T) -> AttrValue,
+    many: fn(Vec<T>) -> AttrValue,
+) -> AttrValue {
+    if scalar {
+        one(values.swap_remove(0))
+    } else {
+        many(values)
+    }
+}
+
 fn read_attr(a: &h5::Attribute, ctx: &str) -> Result<AttrValue> {
     let err = |e: h5::Error| engine_err(ctx, e);
     let t = a.dtype().and_then(|d| d.to_descriptor()).map_err(err)?;
     let scalar = a.shape().is_empty();
     Ok(match dtype(&t) {
-        DType::Float => {
-            let v = a.read_raw::<f64>().map_err(err)?;
-            if scalar {
-                AttrValue::F64(v[0])
-            } else {
-                AttrValue::F64Array(v)
-            }
-        }
-        DType::Integer => {
-            let v = a.read_raw::<i64>().map_err(err)?;
-            if scalar {
-                AttrValue::I64(v[0])
-            } else {
-                AttrValue::I64Array(v)
-            }
-        }
-        DType::String => {
-            let mut v = read_strings(a, &t).map_err(err)?;
-            if scalar {
-                AttrValue::Str(v.swap_remove(0))
-            } else {
-                AttrValue::StrArray(v)
-            }
-        }
+        DType::Float => one_or_many(
+            scalar,
+            a.read_raw::<f64>().map_err(err)?,
+            AttrValue::F64,
+            AttrValue::F64Array,
+        ),
+        DType::Integer => one_or_many(
+            scalar,
+            a.read_raw::<i64>().map_err(err)?,
+            AttrValue::I64,
+            AttrValue::I64Array,
+        ),
+        DType::String => one_or_many(
+            scalar,
+            read_strings(a, &t).map_err(err)?,
+            AttrValue::Str,
+            AttrValue::StrArray,
+        ),
         DType::Other(found) => {
             return Err(StoreError::TypeMismatch {
                 path: ctx.to_owned(),
                 found,
-                requested: "string, f64, i64 or a 1-D array of them",
+                requested: super::MODELLED_ATTRIBUTES,
             });
         }
     })
@@ -315,18 +309,10 @@ impl crate::engine::ReadBackend for Reader {
     }
 
     fn read_f64(&self, path: &str) -> Result<Array<f64>> {
-        super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
-        self.dataset(path)?
-            .read_dyn::<f64>()
-            .map(Array::from_ndarray)
-            .map_err(|e| engine_err(path, e))
+        self.read(path, DType::Float, "f64")
     }
 
     fn read_i64(&self, path: &str) -> Result<Array<i64>> {
-        super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
-        self.dataset(path)?
-            .read_dyn::<i64>()
-            .map(Array::from_ndarray)
-            .map_err(|e| engine_err(path, e))
+        self.read(path, DType::Integer, "i64")
     }
 }

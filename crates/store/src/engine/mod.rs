@@ -26,6 +26,37 @@ pub(crate) fn expect_dtype(
     }
 }
 
+/// An error of engine `engine` on the object at `path`.
+pub(crate) fn engine_error(
+    engine: &'static str,
+    path: impl Into<String>,
+    e: impl std::fmt::Display,
+) -> StoreError {
+    StoreError::Engine {
+        engine,
+        path: path.into(),
+        message: e.to_string(),
+    }
+}
+
+/// The error for an object that is not the `expected` kind: absent (`kind` `None`), or
+/// a dataset (`Some(true)`) or group (`Some(false)`) where the other was asked for.
+pub(crate) fn missing(path: &str, kind: Option<bool>, expected: &'static str) -> StoreError {
+    match kind {
+        None => StoreError::NotFound {
+            path: path.to_owned(),
+        },
+        Some(is_ds) => StoreError::WrongKind {
+            path: path.to_owned(),
+            found: if is_ds { "dataset" } else { "group" },
+            expected,
+        },
+    }
+}
+
+/// What the store can hold of an attribute, for the error on any other type.
+pub(crate) const MODELLED_ATTRIBUTES: &str = "string, f64, i64 or a 1-D array of them";
+
 pub(crate) mod guard;
 pub(crate) mod pure;
 

@@ -11,12 +11,8 @@ use crate::value::{Array, AttrValue, DType, DatasetInfo};
 
 const NAME: &str = "hdf5-pure";
 
-fn engine_err(path: impl Into<String>, e: impl std::fmt::Display) -> StoreError {
-    StoreError::Engine {
-        engine: NAME,
-        path: path.into(),
-        message: e.to_string(),
-    }
+pub(crate) fn engine_err(path: impl Into<String>, e: impl std::fmt::Display) -> StoreError {
+    super::engine_error(NAME, path, e)
 }
 
 fn to_h5(value: &AttrValue) -> h5::AttrValue {
@@ -135,16 +131,22 @@ impl Reader {
     }
 
     fn missing(&self, path: &str, expected: &'static str) -> StoreError {
-        match crate::engine::ReadBackend::kind(self, path) {
-            None => StoreError::NotFound {
-                path: path.to_owned(),
-            },
-            Some(is_ds) => StoreError::WrongKind {
-                path: path.to_owned(),
-                found: if is_ds { "dataset" } else { "group" },
-                expected,
-            },
-        }
+        super::missing(path, crate::engine::ReadBackend::kind(self, path), expected)
+    }
+
+    /// The dataset at `path`, stored as `expected`, read by `values` with the shape the
+    /// file gives it.
+    fn read<T>(
+        &self,
+        path: &str,
+        expected: DType,
+        requested: &'static str,
+        values: fn(&h5::Dataset) -> std::result::Result<Vec<T>, h5::Error>,
+    ) -> Result<Array<T>> {
+        use crate::engine::ReadBackend;
+        let shape = super::expect_dtype(path, &self.info(path)?, expected, requested)?;
+        let data = values(&self.dataset(path)?).map_err(|e| engine_err(path, e))?;
+        Ok(Array { shape, data })
     }
 }
 
@@ -157,7 +159,7 @@ fn map_attrs(
         let v = from_h5(&value).ok_or_else(|| StoreError::TypeMismatch {
             path: format!("{path}@{name}"),
             found: value.type_name().to_owned(),
-            requested: "string, f64, i64 or a 1-D array of them",
+            requested: super::MODELLED_ATTRIBUTES,
         })?;
         out.insert(name, v);
     }
@@ -222,20 +224,10 @@ impl crate::engine::ReadBackend for Reader {
     }
 
     fn read_f64(&self, path: &str) -> Result<Array<f64>> {
-        let shape = super::expect_dtype(path, &self.info(path)?, DType::Float, "f64")?;
-        let data = self
-            .dataset(path)?
-            .read_f64()
-            .map_err(|e| engine_err(path, e))?;
-        Ok(Array { shape, data })
+        self.read(path, DType::Float, "f64", h5::Dataset::read_f64)
     }
 
     fn read_i64(&self, path: &str) -> Result<Array<i64>> {
-        let shape = super::expect_dtype(path, &self.info(path)?, DType::Integer, "i64")?;
-        let data = self
-            .dataset(path)?
-            .read_i64()
-            .map_err(|e| engine_err(path, e))?;
-        Ok(Array { shape, data })
+        self.read(path, DType::Integer, "i64", h5::Dataset::read_i64)
     }
 }
