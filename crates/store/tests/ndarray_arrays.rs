@@ -3,7 +3,7 @@
 //! same file as the slice API writes for the same values.
 
 use ndarray::{Array2, Array3, ArrayD, Axis, Dimension, IxDyn, Slice};
-use store::{Array, Engine, FileReader, FileWriter};
+use store::{Array, Engine, FileReader, FileWriter, StoreError};
 
 /// The value at a logical index: each digit one index, so a misplaced value shows.
 fn f(i: usize, j: usize, k: usize) -> f64 {
@@ -142,4 +142,19 @@ fn inconsistent_shapes_and_indices_are_refused() {
         empty,
         "from ndarray"
     );
+}
+
+#[test]
+fn a_zero_dimensional_array_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scalar.h5");
+    let mut w = FileWriter::create(&path).unwrap();
+    let scalar = ndarray::arr0(1.5);
+    match w.write_array_f64("/s", &scalar) {
+        Err(StoreError::EmptyShape { path }) => assert_eq!(path, "/s"),
+        other => panic!("a 0-d array must be refused with EmptyShape: {other:?}"),
+    }
+    drop(w);
+    assert!(!path.exists());
+    assert!(!dir.path().join("scalar.h5.tmp").exists());
 }
