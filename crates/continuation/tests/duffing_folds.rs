@@ -3,20 +3,10 @@
 
 use continuation::continuation::continue_branch;
 use continuation::problems::Duffing;
-use continuation::{BifurcationKind, ContSettings, Family, Section};
-use integrator::Direction;
+use continuation::{BifurcationKind, ContSettings};
 
-struct InOmega(Duffing);
-
-impl Family for InOmega {
-    type System = Duffing;
-    fn build(&self, p: f64) -> Duffing {
-        Duffing {
-            omega: p,
-            ..self.0.clone()
-        }
-    }
-}
+mod common;
+use common::{DuffingIn, duffing_section, parameters_of};
 
 /// Local extrema of `omega(a)` on the harmonic-balance curve (both branches).
 fn hb_folds(d: &Duffing) -> Vec<f64> {
@@ -67,11 +57,7 @@ fn folds_match_harmonic_balance() {
     let hb = hb_folds(&d);
     println!("harmonic-balance folds: {hb:?}");
     assert_eq!(hb.len(), 2);
-    let sec = Section::Angle {
-        index: 2,
-        phase: 0.0,
-        direction: Direction::Rising,
-    };
+    let sec = duffing_section();
     let x0 = [d.force / (d.k - d.omega * d.omega), 0.0, 0.0];
     let set = ContSettings {
         h0: 0.01,
@@ -80,13 +66,8 @@ fn folds_match_harmonic_balance() {
         p_max: 1.1,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InOmega(d.clone()), &sec, &x0, d.omega, 1.0, &set).unwrap();
-    let mut folds: Vec<f64> = br
-        .bifurcations
-        .iter()
-        .filter(|b| b.kind == BifurcationKind::Fold)
-        .map(|b| b.point.p)
-        .collect();
+    let br = continue_branch(&DuffingIn::omega(d.clone()), &sec, &x0, d.omega, 1.0, &set).unwrap();
+    let mut folds = parameters_of(&br, BifurcationKind::Fold);
     folds.sort_by(f64::total_cmp);
     println!(
         "continuation folds: {folds:?} ({} points, last omega {})",

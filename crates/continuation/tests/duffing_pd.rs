@@ -3,22 +3,11 @@
 
 use continuation::continuation::continue_branch;
 use continuation::problems::Duffing;
-use continuation::section::Section;
 use continuation::shooting::{ShootSettings, find_orbit, section_map};
 use continuation::{BifurcationKind, ContSettings, Family};
-use integrator::Direction;
 
-struct InForce(Duffing);
-
-impl Family for InForce {
-    type System = Duffing;
-    fn build(&self, p: f64) -> Duffing {
-        Duffing {
-            force: p,
-            ..self.0.clone()
-        }
-    }
-}
+mod common;
+use common::{DuffingIn, duffing_section, first_of};
 
 fn base() -> Duffing {
     Duffing {
@@ -33,11 +22,7 @@ fn base() -> Duffing {
 /// Brute force: iterate the stroboscopic map 600 times from `x`, report whether the
 /// last points repeat with period one (returns the final point too).
 fn period_one_after(sys: &Duffing, x: &[f64]) -> (bool, Vec<f64>) {
-    let sec = Section::Angle {
-        index: 2,
-        phase: 0.0,
-        direction: Direction::Rising,
-    };
+    let sec = duffing_section();
     let set = ShootSettings {
         returns: 600,
         ..ShootSettings::default()
@@ -52,11 +37,7 @@ fn period_one_after(sys: &Duffing, x: &[f64]) -> (bool, Vec<f64>) {
 
 #[test]
 fn period_doubling_matches_sweep() {
-    let sec = Section::Angle {
-        index: 2,
-        phase: 0.0,
-        direction: Direction::Rising,
-    };
+    let sec = duffing_section();
     let d = base();
     let orbit = find_orbit(&d, &sec, &[1.0, 0.0, 0.0], &ShootSettings::default()).unwrap();
     let set = ContSettings {
@@ -66,27 +47,29 @@ fn period_doubling_matches_sweep() {
         p_max: 0.4,
         ..ContSettings::default()
     };
-    let br = continue_branch(&InForce(d.clone()), &sec, &orbit.x, d.force, 1.0, &set).unwrap();
+    let br = continue_branch(
+        &DuffingIn::force(d.clone()),
+        &sec,
+        &orbit.x,
+        d.force,
+        1.0,
+        &set,
+    )
+    .unwrap();
     for b in &br.bifurcations {
         println!(
             "{:?} at F = {:.10}, multipliers {:?}",
             b.kind, b.point.p, b.point.multipliers
         );
     }
-    let pd = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
-        .expect("a period doubling")
-        .point
-        .p;
+    let pd = first_of(&br, BifurcationKind::PeriodDoubling).point.p;
     // Sweep F upwards with the attractor followed (start from the previous end point).
     let mut x = orbit.x.clone();
     let df = 1e-3;
     let mut f = pd - 0.01;
     let mut last_one = None;
     while f < pd + 0.01 {
-        let (one, end) = period_one_after(&InForce(d.clone()).build(f), &x);
+        let (one, end) = period_one_after(&DuffingIn::force(d.clone()).build(f), &x);
         x = end;
         if one {
             last_one = Some(f);

@@ -8,20 +8,11 @@
 //! ```
 
 use continuation::continuation::continue_branch;
-use continuation::problems::{InOmega, ShawHolmes};
+use continuation::problems::ShawHolmes;
 use continuation::{BifurcationKind, Branch, ContSettings};
 
-const ZETA: f64 = 0.05;
-const E: f64 = 0.8;
-
-/// The oscillator with its stop at `d`, in the forcing frequency.
-fn in_omega(d: f64) -> InOmega {
-    InOmega {
-        zeta: ZETA,
-        restitution: E,
-        d,
-    }
-}
+mod common;
+use common::{E, ZETA, impacting_orbit, in_omega, parameters_of};
 
 /// The free-flight (non-impacting) period-one orbit at phase 0 and its least gap.
 fn free_orbit(w: f64, d: f64) -> ([f64; 3], f64) {
@@ -29,11 +20,7 @@ fn free_orbit(w: f64, d: f64) -> ([f64; 3], f64) {
 }
 
 fn grazings(br: &Branch) -> Vec<f64> {
-    br.bifurcations
-        .iter()
-        .filter(|b| b.kind == BifurcationKind::Grazing)
-        .map(|b| b.point.p)
-        .collect()
+    parameters_of(br, BifurcationKind::Grazing)
 }
 
 /// Checks every free-flight point of the branch against the closed form; returns how many.
@@ -58,10 +45,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
     let d = 0.5;
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 1.7;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
+    let x0 = impacting_orbit(w0, d);
     let set = ContSettings {
         h0: 0.02,
         h_max: 0.02,

@@ -2,22 +2,14 @@
 //! period-two branch, checked against brute force: the attractor reached by a long
 //! simulation at a parameter of the doubled branch is that branch's orbit.
 
-use continuation::continuation::continue_branch;
-use continuation::problems::{InOmega, ShawHolmes};
+use continuation::problems::ShawHolmes;
 use continuation::section::Shot;
 use continuation::switching::continue_doubled;
 use continuation::{BifurcationKind, ContSettings};
 use integrator::{Integrator, Method, Settings};
 
-const ZETA: f64 = 0.05;
-const E: f64 = 0.8;
-
-/// The oscillator with its stop at the equilibrium, in the forcing frequency.
-const IN_OMEGA: InOmega = InOmega {
-    zeta: ZETA,
-    restitution: E,
-    d: 0.0,
-};
+mod common;
+use common::{E, ZETA, branch_through_period_doubling, first_of, impacting_orbit, in_omega};
 
 /// The last `keep` stroboscopic points of a simulation over `returns` forcing periods.
 fn simulate(w: f64, x0: &[f64], returns: usize, keep: usize) -> Vec<Vec<f64>> {
@@ -39,24 +31,8 @@ fn simulate(w: f64, x0: &[f64], returns: usize, keep: usize) -> Vec<Vec<f64>> {
 
 #[test]
 fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
-    let w0 = 2.5;
-    let x0 = ShawHolmes::new(ZETA, w0, E, 0.0)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
-    let set = ContSettings {
-        h0: 0.02,
-        h_max: 0.05,
-        steps: 20,
-        p_max: 2.8,
-        ..ContSettings::default()
-    };
-    let br = continue_branch(&IN_OMEGA, &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    let pd = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
-        .expect("period doubling");
+    let br = branch_through_period_doubling();
+    let pd = first_of(&br, BifurcationKind::PeriodDoubling);
     let dset = ContSettings {
         h0: 0.005,
         h_max: 0.01,
@@ -66,7 +42,7 @@ fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
         ..ContSettings::default()
     };
     let (start, doubled) =
-        continue_doubled(&IN_OMEGA, &ShawHolmes::section(), pd, 1e-3, &dset).unwrap();
+        continue_doubled(&in_omega(0.0), &ShawHolmes::section(), pd, 1e-3, &dset).unwrap();
     println!(
         "PD at {:.10}; doubled start at p = {:.10} (split {:.2e}, {} returns)",
         pd.point.p, start.p, start.split, start.returns
@@ -85,8 +61,7 @@ fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
             continue;
         }
         // Start the simulation off the orbit, near the unstable period-one orbit.
-        let one = ShawHolmes::new(ZETA, pt.p, E, 0.0).period_one(1.0).unwrap();
-        let mut s0 = one.state_at_zero_phase.to_vec();
+        let mut s0 = impacting_orbit(pt.p, 0.0).to_vec();
         s0[0] += 1e-3;
         let pts = simulate(pt.p, &s0, 3000, 2);
         let err = pts

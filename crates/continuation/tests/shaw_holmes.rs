@@ -2,22 +2,14 @@
 //! and grazing against the closed form.
 
 use continuation::continuation::continue_branch;
-use continuation::problems::{InOmega, ShawHolmes};
+use continuation::problems::ShawHolmes;
 use continuation::{BifurcationKind, ContSettings, ShootSettings, find_orbit, multipliers};
 
 mod common;
-use common::bisect;
-
-const ZETA: f64 = 0.05;
-const E: f64 = 0.8;
-
-fn in_omega(d: f64) -> InOmega {
-    InOmega {
-        zeta: ZETA,
-        restitution: E,
-        d,
-    }
-}
+use common::{
+    E, ZETA, bisect, branch_through_period_doubling, first_of, impacting_orbit, in_omega,
+    period_doubling_residual,
+};
 
 #[test]
 fn orbit_and_multipliers_match_closed_form() {
@@ -54,31 +46,9 @@ fn orbit_and_multipliers_match_closed_form() {
 #[test]
 fn period_doubling_matches_closed_form() {
     // d = 0: the stable branch loses stability through -1 near omega = 2.67.
-    let d = 0.0;
-    let pd = |w: f64| {
-        let o = ShawHolmes::new(ZETA, w, E, d).period_one(1.0).unwrap();
-        let j = o.jacobian;
-        1.0 + j[0][0] + j[1][1] + (j[0][0] * j[1][1] - j[0][1] * j[1][0])
-    };
-    let w_pd = bisect(pd, 2.6, 2.75);
-    let w0 = 2.5;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
-    let set = ContSettings {
-        h0: 0.02,
-        h_max: 0.05,
-        steps: 20,
-        p_max: 2.8,
-        ..ContSettings::default()
-    };
-    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    let b = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
-        .expect("period doubling detected");
+    let w_pd = bisect(|w| period_doubling_residual(w, 0.0), 2.6, 2.75);
+    let br = branch_through_period_doubling();
+    let b = first_of(&br, BifurcationKind::PeriodDoubling);
     println!(
         "PD: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}, multipliers {:?}",
         b.point.p,
@@ -97,10 +67,7 @@ fn fold_matches_closed_form() {
     let c = |w: f64| ShawHolmes::new(ZETA, w, E, d).existence_cosine().abs() - 1.0;
     let w_fold = bisect(c, 1.85, 1.9);
     let w0 = 1.7;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
+    let x0 = impacting_orbit(w0, d);
     let set = ContSettings {
         h0: 0.02,
         steps: 400,
@@ -110,11 +77,7 @@ fn fold_matches_closed_form() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    let fold = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::Fold)
-        .expect("fold detected");
+    let fold = first_of(&br, BifurcationKind::Fold);
     println!(
         "fold: continuation omega = {:.12}, closed form {:.12}, diff {:.1e}",
         fold.point.p,

@@ -4,15 +4,14 @@
 //! `det(J + I) = 0` of the closed-form impact map.
 
 use continuation::continuation::continue_branch;
-use continuation::problems::{InOmega, ShawHolmes};
+use continuation::problems::ShawHolmes;
 use continuation::two_param::{CurveSettings, Family2, follow_curve};
 use continuation::{BifurcationKind, ContSettings};
 
 mod common;
-use common::bisect;
-
-const ZETA: f64 = 0.05;
-const E: f64 = 0.8;
+use common::{
+    E, ZETA, bisect, branch_through_period_doubling, first_of, in_omega, period_doubling_residual,
+};
 
 /// `p` the forcing frequency, `q` the stop position.
 struct Plane;
@@ -21,15 +20,6 @@ impl Family2 for Plane {
     type System = ShawHolmes;
     fn build(&self, p: f64, q: f64) -> ShawHolmes {
         ShawHolmes::new(ZETA, p, E, q)
-    }
-}
-
-/// The slice `d = const` in the forcing frequency.
-fn at_d(d: f64) -> InOmega {
-    InOmega {
-        zeta: ZETA,
-        restitution: E,
-        d,
     }
 }
 
@@ -47,12 +37,8 @@ fn grazing_curve_matches_closed_form() {
         p_max: 2.7,
         ..ContSettings::default()
     };
-    let br = continue_branch(&at_d(d0), &ShawHolmes::section(), &x0, w0, -1.0, &cont).unwrap();
-    let start = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::Grazing)
-        .expect("grazing at d0");
+    let br = continue_branch(&in_omega(d0), &ShawHolmes::section(), &x0, w0, -1.0, &cont).unwrap();
+    let start = first_of(&br, BifurcationKind::Grazing);
     let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
     let set = CurveSettings {
         cont: ContSettings {
@@ -86,30 +72,9 @@ fn grazing_curve_matches_closed_form() {
 #[test]
 fn period_doubling_curve_matches_closed_form() {
     // The stable impacting branch loses stability through -1 near omega = 2.67 at d = 0.
-    let pd = |w: f64, d: f64| {
-        let o = ShawHolmes::new(ZETA, w, E, d).period_one(1.0).unwrap();
-        let j = o.jacobian;
-        1.0 + j[0][0] + j[1][1] + (j[0][0] * j[1][1] - j[0][1] * j[1][0])
-    };
     let d0 = 0.0;
-    let w0 = 2.5;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d0)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
-    let cont = ContSettings {
-        h0: 0.02,
-        h_max: 0.05,
-        steps: 20,
-        p_max: 2.8,
-        ..ContSettings::default()
-    };
-    let br = continue_branch(&at_d(d0), &ShawHolmes::section(), &x0, w0, 1.0, &cont).unwrap();
-    let start = br
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
-        .expect("period doubling at d0");
+    let br = branch_through_period_doubling();
+    let start = first_of(&br, BifurcationKind::PeriodDoubling);
     let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
     let set = CurveSettings {
         cont: ContSettings {
@@ -126,7 +91,11 @@ fn period_doubling_curve_matches_closed_form() {
     let mut worst = 0.0f64;
     let mut prev = start.point.p;
     for cp in &curve.points {
-        let exact = bisect(|w| pd(w, cp.q), prev - 0.2, prev + 0.2);
+        let exact = bisect(
+            |w| period_doubling_residual(w, cp.q),
+            prev - 0.2,
+            prev + 0.2,
+        );
         prev = exact;
         println!(
             "d = {:.2}: omega_PD = {:.12} (closed form {:.12}, diff {:.1e}), multipliers {:?}",
