@@ -1,18 +1,11 @@
-//! The rotor's circular whirl and its grazing of the pins, in one and two parameters.
+//! The rotor's circular whirl and its grazing of the bearing, in one and two parameters.
 //!
-//! Without contact and at constant speed `phi' = s` the disk centre whirls on a circle,
-//! `z = u + i v = s^2 e^{i phi} / (1 - s^2 + 2 i zeta s)` (radius `a = s^2 / sqrt(D)`,
-//! `D = (1 - s^2)^2 + (2 zeta s)^2`), and the rotation equation (MODEL.md §2) balances
-//! when, for the quadratic drag drive,
-//!
-//! ```text
-//!     r = T0/Ta = cq_hat s^2 + 2 k zeta s^5 / (D Ta).
-//! ```
-//!
-//! The pins' tips sit at `rho + g` from the bearing centre, `g = R0 - lp`, so the whirl
-//! grazes all of them at once when `a = g`: `(a^2 - 1) S^2 - 2 a^2 (1 - 2 zeta^2) S + a^2 = 0`
-//! with `S = s^2` (the supercritical root is the larger). This closed form is the oracle
-//! of the continuation's grazing location on the rotor ([`whirl_grazing`]), and
+//! The contact-free whirl and its closed-form grazing are [`model::whirl`]'s (re-exported
+//! here: [`whirl`], [`whirl_at`], [`whirl_grazing`]): at constant speed `phi' = s` the disk
+//! centre whirls on a circle of radius `a = s^2 / sqrt(D)`, `D = (1 - s^2)^2 + (2 zeta s)^2`,
+//! sustained by the torque ratio of the drive law, and grazes the nearest obstacle (the
+//! pins' tips at `g = R0 - lp`) when `a = g`. This closed form is the oracle of the
+//! continuation's grazing location on the rotor ([`locate_whirl_grazing`]), and
 //! [`grazing_curve`] follows the grazing in the (`T/Ta`, gap) plane.
 
 use anyhow::{Context, Result, bail};
@@ -26,6 +19,8 @@ use model::params::Value;
 use model::{Params, RotorSystem};
 
 use crate::run::rotor_system;
+
+pub use model::whirl::{whirl, whirl_at, whirl_grazing};
 
 /// The rotor-angle section `phi = 0 mod 2 pi` (state index 4).
 pub const ANGLE_SECTION: Section = Section::Angle {
@@ -73,34 +68,14 @@ impl Family2 for InTorqueAndGap {
     }
 }
 
-/// The circular whirl at speed `s`: its section state `(u, u', v, v', 0, s)` and the
-/// torque ratio that sustains it.
-pub fn whirl(p: &Params, s: f64) -> ([f64; 6], f64) {
-    let z = p.zeta;
-    let d = (1.0 - s * s).powi(2) + (2.0 * z * s).powi(2);
-    let (ac, as_) = (s * s * (1.0 - s * s) / d, 2.0 * z * s.powi(3) / d);
-    let r = p.cq_hat * s * s + 2.0 * p.k() * z * s.powi(5) / (d * p.ta());
-    ([ac, s * as_, -as_, s * ac, 0.0, s], r)
-}
-
-/// The closed-form grazing of the pins by the supercritical whirl: `(speed, T/Ta)`.
-pub fn whirl_grazing(p: &Params) -> Result<(f64, f64)> {
-    if p.drive != model::params::DriveKind::QuadraticDrag {
-        bail!("the closed-form whirl needs drive = \"quadratic\"");
+/// The value in `p` of the gap parameter `key` (`lp` or `R0`); any other key is an error
+/// that names it.
+fn gap_value(p: &Params, key: &str) -> Result<f64> {
+    match key {
+        "lp" => Ok(p.lp),
+        "R0" => Ok(p.r0),
+        _ => bail!("gap parameter must be lp or R0, got {key:?}"),
     }
-    let a = p.pin_gap();
-    if a <= 1.0 {
-        bail!("pin gap R0 - lp = {a} <= 1: no supercritical whirl reaches it");
-    }
-    let z = p.zeta;
-    let (qa, qb, qc) = (a * a - 1.0, -2.0 * a * a * (1.0 - 2.0 * z * z), a * a);
-    let disc = qb * qb - 4.0 * qa * qc;
-    if disc < 0.0 {
-        bail!("no whirl of radius {a} (damping ratio {z})");
-    }
-    let s2 = (-qb + disc.sqrt()) / (2.0 * qa);
-    let s = s2.sqrt();
-    Ok((s, whirl(p, s).1))
 }
 
 /// Continuation settings for the rotor's periodic orbits on the angle section.
@@ -154,11 +129,7 @@ pub fn grazing_curve(
     qs: &[f64],
     cont: &ContSettings,
 ) -> Result<Curve> {
-    let q0 = match key {
-        "lp" => p.lp,
-        "R0" => p.r0,
-        _ => bail!("gap parameter must be lp or R0, got {key:?}"),
-    };
+    let q0 = gap_value(p, key)?;
     let (s_g, _) = whirl_grazing(p)?;
     let start = locate_whirl_grazing(p, s_g + 0.2, cont)?;
     let fam = InTorqueAndGap {
@@ -215,11 +186,7 @@ pub fn grazing_curve_through(
     qs: &[f64],
     cont: &ContSettings,
 ) -> Result<GrazingCurve> {
-    let q0 = match key {
-        "lp" => p.lp,
-        "R0" => p.r0,
-        _ => bail!("gap parameter must be lp or R0, got {key:?}"),
-    };
+    let q0 = gap_value(p, key)?;
     // Outwards from q0 on each side, through every requested value, in steps of at most
     // MAX_GAP_STEP (a slice restarts from the previous slice's whirl, which must still
     // clear the pins).
@@ -277,33 +244,4 @@ pub fn grazing_curve_through(
         out.speed.push(s);
     }
     Ok(out)
-}
-
-/// The supercritical whirl sustained by `T/Ta = r` when it clears every pin: its section
-/// state (by bisection on the speed of [`whirl`], whose torque grows with the speed past
-/// the critical one), or `None`.
-pub fn whirl_at(p: &Params, r: f64) -> Option<[f64; 6]> {
-    if p.drive != model::params::DriveKind::QuadraticDrag || !r.is_finite() {
-        return None;
-    }
-    let (mut a, mut b) = (1.0 + 1e-9, 1.0);
-    while whirl(p, b).1 < r {
-        b *= 2.0;
-        if b > 1e3 {
-            return None;
-        }
-    }
-    if whirl(p, a).1 > r {
-        return None;
-    }
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if whirl(p, m).1 < r {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    let (x, _) = whirl(p, 0.5 * (a + b));
-    (x[0].hypot(x[2]) < p.pin_gap()).then_some(x)
 }
