@@ -3,13 +3,15 @@
 //! period-one orbit (periodic, period 1), two incommensurate oscillators (quasi-periodic);
 //! and a forced disagreement that must be reported, not hidden.
 
-use integrator::{Direction, EventAction, HybridSystem, Method, Settings, TangentSystem};
-use poincare::problems::{Lorenz, TableBall, VanDerPol};
+use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
+use poincare::problems::{Lorenz, VanDerPol};
 use poincare::{
     ClassifySettings, Indicator, Indicators, LyapunovEvidence, LyapunovSettings, PeriodSettings,
-    Regime, ReturnMap, Section, ZeroOneSettings, classify, detect_period, lyapunov_spectrum,
-    sample_states, zero_one_test,
+    Regime, Section, ZeroOneSettings, classify, detect_period, lyapunov_spectrum, zero_one_test,
 };
+
+mod common;
+use common::{return_map, sampled, table_ball};
 
 /// Two uncoupled oscillators of frequencies 1 and the golden mean: a 2-torus.
 #[derive(Clone, Copy, Debug)]
@@ -62,29 +64,10 @@ fn indicators<S: TangentSystem + Clone>(
         ..Default::default()
     };
     let spec = lyapunov_spectrum(sys.clone(), 0.0, x0, &ls).unwrap();
-    let (xs, _) = sample_states(
-        sys.clone(),
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        x0,
-        100.0,
-        dt,
-        2000,
-    )
-    .unwrap();
+    let xs = sampled(sys.clone(), x0, dt, 2000);
     let phi: Vec<f64> = xs.iter().map(|x| observable(x)).collect();
     let k = zero_one_test(&phi, &ZeroOneSettings::default()).unwrap().k;
-    let map = ReturnMap::new(
-        sys,
-        section,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        x0,
-        t_map,
-    )
-    .unwrap();
+    let map = return_map(sys, section, x0, t_map);
     let pts: Vec<Vec<f64>> = map
         .map(|p| p.unwrap())
         .filter(|p| p.t > t_skip)
@@ -136,7 +119,7 @@ fn known_regimes() {
     assert_eq!(c.regime, Regime::Periodic(1));
     assert!(c.unanimous() && c.support == 3);
 
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let tp = orbit.period;
     let bi = indicators(

@@ -4,10 +4,13 @@
 //! with saltation (right) and without (measurably wrong).
 
 use integrator::{EventAction, HybridSystem, Integrator, Method, Settings};
-use poincare::problems::{Lorenz, TableBall, VanDerPol};
+use poincare::problems::{Lorenz, VanDerPol};
 use poincare::{
     CloneSettings, LyapunovSettings, NoSaltation, largest_exponent_clone, lyapunov_spectrum,
 };
+
+mod common;
+use common::table_ball;
 
 /// Sprott's value of the largest exponent at (10, 28, 8/3) (Chaos and Time-Series
 /// Analysis, 2003): 0.9056; the spectrum is (0.9056, 0, -14.5723).
@@ -74,15 +77,11 @@ fn lorenz_spectrum_and_clone() {
     assert_eq!(e.postponed, 0);
 }
 
-fn ball() -> TableBall {
-    TableBall::new(1.0, 0.5, 1.4829, 1.0)
-}
-
 /// The period-one orbit of the ball on the vibrating table: exponents
 /// `ln |mu_i| / T` from the closed-form impact-map Jacobian, and `0` along the flow.
 #[test]
 fn table_ball_floquet_exponents_with_and_without_saltation() {
-    let orbit = ball().period_one_orbit(true).unwrap();
+    let orbit = table_ball().period_one_orbit(true).unwrap();
     println!("period-one orbit: {orbit:?}");
     assert!(orbit.real_multipliers && orbit.multiplier_moduli[0] < 1.0);
     // 60 periods of transient align the frame (0.8^60 ~ 1e-6), then 200 periods.
@@ -92,7 +91,7 @@ fn table_ball_floquet_exponents_with_and_without_saltation() {
         t_renorm: orbit.period,
         ..Default::default()
     };
-    let r = lyapunov_spectrum(ball(), 0.0, &orbit.state, &s).unwrap();
+    let r = lyapunov_spectrum(table_ball(), 0.0, &orbit.state, &s).unwrap();
     println!(
         "ball QR: {:?} (closed form {:?} and 0), std errors {:?}, {} impacts",
         r.exponents, orbit.exponents, r.std_error, r.events
@@ -120,7 +119,7 @@ fn table_ball_floquet_exponents_with_and_without_saltation() {
     );
     // Without saltation the tangent flow is the free flight's shear: every exponent 0,
     // the orbit's stability is lost entirely.
-    let wrong = lyapunov_spectrum(NoSaltation(ball()), 0.0, &orbit.state, &s).unwrap();
+    let wrong = lyapunov_spectrum(NoSaltation(table_ball()), 0.0, &orbit.state, &s).unwrap();
     println!("ball QR without saltation: {:?}", wrong.exponents);
     assert!(
         wrong.exponents.iter().all(|e| e.abs() < 0.01),
@@ -138,7 +137,7 @@ fn table_ball_floquet_exponents_with_and_without_saltation() {
         t_renorm: orbit.period,
         ..Default::default()
     };
-    let e = largest_exponent_clone(ball(), 0.0, &orbit.state, &c).unwrap();
+    let e = largest_exponent_clone(table_ball(), 0.0, &orbit.state, &c).unwrap();
     println!(
         "ball clone: {} (postponed {}, mismatched {})",
         e.exponent, e.postponed, e.mismatched

@@ -5,11 +5,12 @@
 
 use std::f64::consts::PI;
 
-use integrator::{Direction, Method, Settings};
-use poincare::problems::{Lorenz, TableBall, VanDerPol};
-use poincare::{
-    Error, PeriodSettings, ReturnMap, Section, detect_period, rotation_number, winding_number,
-};
+use integrator::Direction;
+use poincare::problems::{Lorenz, VanDerPol};
+use poincare::{Error, PeriodSettings, Section, detect_period, rotation_number, winding_number};
+
+mod common;
+use common::{return_map, table_ball};
 
 #[test]
 fn synthetic_period_three() {
@@ -70,16 +71,7 @@ fn logistic_period_four() {
 #[test]
 fn limit_cycle_and_impact_orbit_on_their_sections() {
     let sec = Section::coordinate(0, 0.0, 2, Direction::Rising).unwrap();
-    let map = ReturnMap::new(
-        VanDerPol { mu: 1.0 },
-        sec,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &[2.0, 0.0],
-        250.0,
-    )
-    .unwrap();
+    let map = return_map(VanDerPol { mu: 1.0 }, sec, &[2.0, 0.0], 250.0);
     let pts: Vec<Vec<f64>> = map
         .map(|p| p.unwrap())
         .filter(|p| p.t > 100.0)
@@ -96,19 +88,10 @@ fn limit_cycle_and_impact_orbit_on_their_sections() {
     assert_eq!(p.k, 1);
 
     // The ball on its angle section theta = 0 mod 2 pi, the phase compared modulo 2 pi.
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let sec = Section::angle(2, 0.0, Direction::Rising).unwrap();
-    let map = ReturnMap::new(
-        ball,
-        sec,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &orbit.state,
-        40.0 * orbit.period,
-    )
-    .unwrap();
+    let map = return_map(ball, sec, &orbit.state, 40.0 * orbit.period);
     let pts: Vec<Vec<f64>> = map.map(|p| p.unwrap().x).collect();
     assert_eq!(pts.len(), 40);
     let s = PeriodSettings {
@@ -123,16 +106,7 @@ fn limit_cycle_and_impact_orbit_on_their_sections() {
 #[test]
 fn lorenz_has_no_period() {
     let sec = Section::coordinate(2, 27.0, 3, Direction::Falling).unwrap();
-    let map = ReturnMap::new(
-        Lorenz::default(),
-        sec,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &[1.0, 1.0, 1.0],
-        400.0,
-    )
-    .unwrap();
+    let map = return_map(Lorenz::default(), sec, &[1.0, 1.0, 1.0], 400.0);
     let pts: Vec<Vec<f64>> = map
         .map(|p| p.unwrap())
         .filter(|p| p.t > 50.0)

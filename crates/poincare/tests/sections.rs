@@ -6,8 +6,10 @@ use std::f64::consts::PI;
 
 use integrator::problems::HarmonicLevel;
 use integrator::{Direction, Integrator, Method, Settings, Variational};
-use poincare::problems::TableBall;
 use poincare::{Error, ImpactMap, ReturnMap, Section, Sectioned};
+
+mod common;
+use common::{return_map, table_ball};
 
 /// `x = cos(w t)`, `v = -w sin(w t)` crossing the line `x = c` downwards: the crossings
 /// are `t = (acos(c) + 2 pi k) / w`. The inner system's own level event (at 0.5) fires
@@ -81,20 +83,11 @@ fn inner_events_still_fire_and_are_recorded() {
 /// `t = (phi0 - theta_0 + 2 pi k) / w` exactly.
 #[test]
 fn angle_section_on_table_phase() {
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let phi0 = 2.0;
     let section = Section::angle(2, phi0, Direction::Rising).unwrap();
-    let map = ReturnMap::new(
-        ball,
-        section,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &orbit.state,
-        40.0,
-    )
-    .unwrap();
+    let map = return_map(ball, section, &orbit.state, 40.0);
     let mut n = 0;
     for (k, p) in map.enumerate() {
         let p = p.unwrap();
@@ -109,23 +102,14 @@ fn angle_section_on_table_phase() {
     assert_eq!(n, 7);
     // Falling direction on an increasing angle: no crossing at all.
     let section = Section::angle(2, phi0, Direction::Falling).unwrap();
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
-    let map = ReturnMap::new(
-        ball,
-        section,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &orbit.state,
-        40.0,
-    )
-    .unwrap();
+    let ball = table_ball();
+    let map = return_map(ball, section, &orbit.state, 40.0);
     assert_eq!(map.count(), 0);
 }
 
 #[test]
 fn impact_map_of_the_period_one_orbit() {
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let map = ImpactMap::new(
         ball,
@@ -196,19 +180,10 @@ fn section_errors_name_values() {
 /// linear event functions find them all.
 #[test]
 fn angle_section_in_long_polynomial_steps() {
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let sec = Section::angle(2, 0.0, Direction::Rising).unwrap();
-    let map = ReturnMap::new(
-        ball,
-        sec,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &orbit.state,
-        40.0 * orbit.period,
-    )
-    .unwrap();
+    let map = return_map(ball, sec, &orbit.state, 40.0 * orbit.period);
     let ts: Vec<f64> = map.map(|p| p.unwrap().t).collect();
     assert_eq!(ts.len(), 40);
     for (k, t) in ts.iter().enumerate() {
@@ -247,16 +222,7 @@ fn angle_section_both_directions() {
         (Direction::Falling, &exact_down),
     ] {
         let sec = Section::angle(0, 0.0, dir).unwrap();
-        let map = ReturnMap::new(
-            HarmonicLevel::new(1.0, 100.0),
-            sec,
-            Method::Dop853,
-            Settings::default(),
-            0.0,
-            &[0.0, amp],
-            t_end,
-        )
-        .unwrap();
+        let map = return_map(HarmonicLevel::new(1.0, 100.0), sec, &[0.0, amp], t_end);
         let ts: Vec<f64> = map.map(|p| p.unwrap().t).collect();
         assert_eq!(ts.len(), exact.len(), "{dir:?}: {ts:?} vs {exact:?}");
         for (t, e) in ts.iter().zip(exact.iter()) {
@@ -264,16 +230,7 @@ fn angle_section_both_directions() {
         }
     }
     let sec = Section::angle(0, 0.0, Direction::Either).unwrap();
-    let map = ReturnMap::new(
-        HarmonicLevel::new(1.0, 100.0),
-        sec,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        &[0.0, amp],
-        t_end,
-    )
-    .unwrap();
+    let map = return_map(HarmonicLevel::new(1.0, 100.0), sec, &[0.0, amp], t_end);
     assert_eq!(map.count(), exact_up.len() + exact_down.len());
 }
 
@@ -282,7 +239,7 @@ fn angle_section_both_directions() {
 /// section's two slots and a hyperplane's one, through the ball's impacts.
 #[test]
 fn sectioned_event_shortcuts_agree_with_full_passes() {
-    let ball = TableBall::new(1.0, 0.5, 1.4829, 1.0);
+    let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let sections = vec![
         Section::angle(2, 0.0, Direction::Rising).unwrap(),

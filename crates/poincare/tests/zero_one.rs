@@ -2,22 +2,14 @@
 //! cycle (periodic, K -> 0), a two-frequency quasi-periodic series (K -> 0) and the
 //! logistic map at r = 4 (chaotic, conjugate to the tent map) and r = 3.5 (period 4).
 
-use integrator::{Method, Settings};
 use poincare::problems::{Lorenz, VanDerPol};
-use poincare::{Error, ZeroOneSettings, sample_states, zero_one_test};
+use poincare::{Error, ZeroOneSettings, zero_one_test};
+
+mod common;
+use common::sampled;
 
 fn x_series<S: integrator::HybridSystem>(sys: S, x0: &[f64], dt: f64, n: usize) -> Vec<f64> {
-    let (xs, _) = sample_states(
-        sys,
-        Method::Dop853,
-        Settings::default(),
-        0.0,
-        x0,
-        100.0,
-        dt,
-        n,
-    )
-    .unwrap();
+    let xs = sampled(sys, x0, dt, n);
     xs.iter().map(|x| x[0]).collect()
 }
 
