@@ -28,14 +28,22 @@ const H0: f64 = 1.0;
 const G: f64 = 9.81;
 const E: f64 = 0.8;
 
+/// The ball dropped from `H0` with the rest speed `rest`, run by `method` (default
+/// settings) to one time unit past its accumulation time: the integrator, the log of its
+/// impacts and the accumulation time.
+fn drop_ball(method: Method, rest: f64) -> (Integrator<BouncingBall>, Log, f64) {
+    let ball = BouncingBall::new(G, E, rest);
+    let t_inf = ball.accumulation_time(H0);
+    let mut it = Integrator::new(ball, method, Settings::default(), 0.0, &[H0, 0.0]).unwrap();
+    let mut log = Log::default();
+    it.integrate(t_inf + 1.0, &mut log).unwrap();
+    (it, log, t_inf)
+}
+
 #[test]
 fn impact_times_and_rest_event() {
     for method in Method::ALL {
-        let ball = BouncingBall::new(G, E, 1e-3);
-        let t_inf = ball.accumulation_time(H0);
-        let mut it = Integrator::new(ball, method, Settings::default(), 0.0, &[H0, 0.0]).unwrap();
-        let mut log = Log::default();
-        it.integrate(t_inf + 1.0, &mut log).unwrap();
+        let (it, log, t_inf) = drop_ball(method, 1e-3);
         let exact = it.system().impact_times(H0, log.0.len());
         // Each impact time against the closed form. The trajectory is quadratic, so the
         // steppers are exact and the only error is event location: each impact is placed
@@ -83,11 +91,7 @@ fn accumulation_point_reached_without_hanging() {
     // With a tiny rest speed the impacts crowd towards t_inf; the last impact lies
     // within the closed-form tail sum of t_inf.
     for method in Method::ALL {
-        let ball = BouncingBall::new(G, E, 1e-7);
-        let t_inf = ball.accumulation_time(H0);
-        let mut it = Integrator::new(ball, method, Settings::default(), 0.0, &[H0, 0.0]).unwrap();
-        let mut log = Log::default();
-        it.integrate(t_inf + 1.0, &mut log).unwrap();
+        let (it, log, t_inf) = drop_ball(method, 1e-7);
         let last = log.0.last().unwrap();
         assert_eq!(last.mode, BallMode::Resting);
         // Remaining flight time after the last impact: 2 e v / (g (1 - e)) with v the last

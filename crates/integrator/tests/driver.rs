@@ -103,6 +103,19 @@ fn wrong_state_length() {
     );
 }
 
+/// The error of an integrator of the harmonic oscillator (state `[1, 0]`) with settings
+/// `s`, which must be refused.
+fn harmonic_error(s: Settings) -> Error {
+    Integrator::new(
+        HarmonicLevel::new(1.0, 0.0),
+        Method::Dopri5,
+        s,
+        0.0,
+        &[1.0, 0.0],
+    )
+    .unwrap_err()
+}
+
 #[test]
 fn non_positive_tolerances_are_rejected_with_their_value() {
     let s = Settings::with_tolerances(-1e-3, 1e-12);
@@ -112,14 +125,7 @@ fn non_positive_tolerances_are_rejected_with_their_value() {
         atol: Tolerance::PerComponent(vec![1e-12, 0.0]),
         ..Settings::default()
     };
-    let err = Integrator::new(
-        HarmonicLevel::new(1.0, 0.0),
-        Method::Dopri5,
-        s,
-        0.0,
-        &[1.0, 0.0],
-    )
-    .unwrap_err();
+    let err = harmonic_error(s);
     assert_eq!(
         err,
         Error::NonPositiveTolerance {
@@ -132,14 +138,7 @@ fn non_positive_tolerances_are_rejected_with_their_value() {
         atol: Tolerance::PerComponent(vec![1e-12]),
         ..Settings::default()
     };
-    let err = Integrator::new(
-        HarmonicLevel::new(1.0, 0.0),
-        Method::Dopri5,
-        s,
-        0.0,
-        &[1.0, 0.0],
-    )
-    .unwrap_err();
+    let err = harmonic_error(s);
     assert_eq!(
         err,
         Error::ToleranceLength {

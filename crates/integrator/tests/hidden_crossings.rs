@@ -37,6 +37,28 @@ fn sign_only() -> Settings {
     }
 }
 
+/// The parabola `g = w^2 - (t - 5)^2` (roots `5 -+ w`) run over `[0, 10]`.
+fn parabola(w: f64, method: Method, settings: Settings) -> Log {
+    run(ParabolaLevel::new(5.0, w), method, settings, &[0.0], 10.0)
+}
+
+/// Asserts that the run found exactly the events `roots`, in order, each within `tol`.
+fn assert_found(log: &Log, roots: &[f64], tol: f64, method: Method) {
+    assert_eq!(
+        log.events.len(),
+        roots.len(),
+        "{method:?}: {:?}",
+        log.events
+    );
+    for (t, r) in log.events.iter().zip(roots) {
+        assert!(
+            (t - r).abs() <= tol,
+            "{method:?}: {t} vs {r} in {:?}",
+            log.events
+        );
+    }
+}
+
 /// Whether one logged step contains the whole interval `[a, b]`.
 fn one_step_spans(log: &Log, a: f64, b: f64) -> bool {
     log.steps.iter().any(|&(s, e)| s < a && e > b)
@@ -46,13 +68,7 @@ fn one_step_spans(log: &Log, a: f64, b: f64) -> bool {
 fn grazing_double_crossing() {
     // g = 0.1^2 - (t - 5)^2: positive on (4.9, 5.1), far inside one long step.
     for method in Method::ALL {
-        let missed = run(
-            ParabolaLevel::new(5.0, 0.1),
-            method,
-            sign_only(),
-            &[0.0],
-            10.0,
-        );
+        let missed = parabola(0.1, method, sign_only());
         assert!(
             missed.events.is_empty(),
             "{method:?}: sign test found {:?}",
@@ -64,24 +80,8 @@ fn grazing_double_crossing() {
             missed.steps
         );
 
-        let found = run(
-            ParabolaLevel::new(5.0, 0.1),
-            method,
-            Settings::default(),
-            &[0.0],
-            10.0,
-        );
-        assert_eq!(found.events.len(), 2, "{method:?}: {:?}", found.events);
-        assert!(
-            (found.events[0] - 4.9).abs() <= 1e-11,
-            "{method:?}: {:?}",
-            found.events
-        );
-        assert!(
-            (found.events[1] - 5.1).abs() <= 1e-11,
-            "{method:?}: {:?}",
-            found.events
-        );
+        let found = parabola(0.1, method, Settings::default());
+        assert_found(&found, &[4.9, 5.1], 1e-11, method);
     }
 }
 
@@ -90,34 +90,12 @@ fn tangency_touch() {
     // g = (1e-5)^2 - (t - 5)^2: touches zero from below, with a maximum of 1e-10 above it,
     // i.e. a grazing excursion of 2e-5 in time, far more than the event tolerance.
     for method in Method::ALL {
-        let missed = run(
-            ParabolaLevel::new(5.0, 1e-5),
-            method,
-            sign_only(),
-            &[0.0],
-            10.0,
-        );
+        let missed = parabola(1e-5, method, sign_only());
         assert!(missed.events.is_empty(), "{method:?}");
         assert!(one_step_spans(&missed, 5.0 - 1e-5, 5.0 + 1e-5));
 
-        let found = run(
-            ParabolaLevel::new(5.0, 1e-5),
-            method,
-            Settings::default(),
-            &[0.0],
-            10.0,
-        );
-        assert_eq!(found.events.len(), 2, "{method:?}: {:?}", found.events);
-        assert!(
-            (found.events[0] - (5.0 - 1e-5)).abs() <= 1e-11,
-            "{method:?}: {:?}",
-            found.events
-        );
-        assert!(
-            (found.events[1] - (5.0 + 1e-5)).abs() <= 1e-11,
-            "{method:?}: {:?}",
-            found.events
-        );
+        let found = parabola(1e-5, method, Settings::default());
+        assert_found(&found, &[5.0 - 1e-5, 5.0 + 1e-5], 1e-11, method);
     }
 }
 
@@ -182,10 +160,7 @@ fn three_roots_in_one_step_earliest_first() {
         );
 
         let found = run(CubicLevel::new(roots), method, one_step(true), &[0.0], 10.0);
-        assert_eq!(found.events.len(), 3, "{method:?}: {:?}", found.events);
-        for (t, r) in found.events.iter().zip(roots) {
-            assert!((t - r).abs() <= 1e-11, "{method:?}: {:?}", found.events);
-        }
+        assert_found(&found, &roots, 1e-11, method);
     }
 }
 

@@ -67,6 +67,33 @@ fn stm<S: TangentSystem>(
     (phi, it.into_system().into_inner())
 }
 
+/// For every method: the STM of the system `make(x0)` over `[0, t_end]`, with and without
+/// `error_dim`, agrees with the finite differences to `1e-6` after exactly one switch
+/// (`switches` of the system afterwards), and the finite differences are at least `1e-2`
+/// from `smooth`, the STM without the switch (the switch matters for the test).
+fn check_one_switch<S: TangentSystem>(
+    make: &dyn Fn(&[f64]) -> S,
+    x0: &[f64],
+    t_end: f64,
+    switches: fn(&S) -> usize,
+    smooth: &[Vec<f64>],
+) {
+    for method in Method::ALL {
+        let fd = finite_differences(make, method, x0, t_end);
+        for error_dim in [None, Some(2)] {
+            let (phi, sys) = stm(make(x0), method, x0, t_end, error_dim);
+            assert_eq!(switches(&sys), 1, "{method:?}");
+            let diff = max_diff(&phi, &fd);
+            eprintln!("{method:?} error_dim {error_dim:?}: |Phi - FD| = {diff:e}");
+            assert!(diff < 1e-6, "{method:?}: Phi {phi:?} FD {fd:?}");
+        }
+        assert!(
+            max_diff(&fd, smooth) > 1e-2,
+            "the switch must matter for this test"
+        );
+    }
+}
+
 fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     a.iter()
         .flatten()
@@ -79,25 +106,12 @@ fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 fn saltation_across_friction_reversal() {
     let mu = 0.5;
     let x0 = [2.0, 1.0];
-    let t_end = 2.0; // one reversal, at t = atan(1/2.5) ~ 0.38
+    let t_end: f64 = 2.0; // one reversal, at t = atan(1/2.5) ~ 0.38
     let make = |x: &[f64]| FrictionOscillator::new(mu, x[1]);
-    for method in Method::ALL {
-        let fd = finite_differences(&make, method, &x0, t_end);
-        for error_dim in [None, Some(2)] {
-            let (phi, sys) = stm(make(&x0), method, &x0, t_end, error_dim);
-            assert_eq!(sys.reversals, 1);
-            let diff = max_diff(&phi, &fd);
-            eprintln!("{method:?} error_dim {error_dim:?}: |Phi - FD| = {diff:e}");
-            assert!(diff < 1e-6, "{method:?}: Phi {phi:?} FD {fd:?}");
-        }
-        // Without the saltation the STM would be the rotation by t_end.
-        let (s, c) = t_end.sin_cos();
-        let smooth = vec![vec![c, s], vec![-s, c]];
-        assert!(
-            max_diff(&fd, &smooth) > 1e-2,
-            "the switch must matter for this test"
-        );
-    }
+    // Without the saltation the STM would be the rotation by t_end.
+    let (s, c) = t_end.sin_cos();
+    let smooth = vec![vec![c, s], vec![-s, c]];
+    check_one_switch(&make, &x0, t_end, |sys| sys.reversals, &smooth);
 }
 
 #[test]
@@ -105,18 +119,8 @@ fn saltation_across_impact_with_reset() {
     let x0 = [1.0, 0.3];
     let t_end = 0.8; // first impact at ~0.48, apex after it at ~0.8 + ...
     let make = |_: &[f64]| BouncingBall::new(9.81, 0.7, 0.0);
-    for method in Method::ALL {
-        let fd = finite_differences(&make, method, &x0, t_end);
-        for error_dim in [None, Some(2)] {
-            let (phi, sys) = stm(make(&x0), method, &x0, t_end, error_dim);
-            assert_eq!(sys.impacts, 1);
-            let diff = max_diff(&phi, &fd);
-            eprintln!("{method:?} error_dim {error_dim:?}: |Phi - FD| = {diff:e}");
-            assert!(diff < 1e-6, "{method:?}: Phi {phi:?} FD {fd:?}");
-        }
-        let smooth = vec![vec![1.0, t_end], vec![0.0, 1.0]];
-        assert!(max_diff(&fd, &smooth) > 1e-2);
-    }
+    let smooth = vec![vec![1.0, t_end], vec![0.0, 1.0]];
+    check_one_switch(&make, &x0, t_end, |sys| sys.impacts, &smooth);
 }
 
 /// Two uncoupled friction oscillators, state `[x1, v1, x2, v2]`, event `i` = slip of
