@@ -19,7 +19,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{Rng, set_rotor_state};
 use integrator::{EventLog, Integrator, Method, Observer, Settings};
 use model::real::{Dual, seed};
 use model::state::{DPHI, DU, DV, PHI, U, V};
@@ -79,12 +79,7 @@ fn pressing(p: &Params, rng: &mut Rng) -> [f64; 8] {
         rng.uniform(0.0, std::f64::consts::TAU),
     );
     let mut x = [0.0; 8];
-    x[U] = r * a.cos();
-    x[V] = r * a.sin();
-    x[DU] = rng.uniform(-2.0, 2.0);
-    x[DV] = rng.uniform(-2.0, 2.0);
-    x[PHI] = rng.uniform(-10.0, 10.0);
-    x[DPHI] = rng.uniform(-1.0, 3.0);
+    set_rotor_state(&mut x, r, a, &mut *rng);
     x[THETA] = rng.uniform(-3.0, 3.0);
     x[W] = rng.uniform(-1.0, 1.0);
     x
@@ -192,14 +187,7 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
     let (sys, x0) = RotorSystem::from_params(&p);
     assert_eq!(x0.len(), 8);
     let l0 = angular_momentum(p.k(), inertia, &x0);
-    let mut it = Integrator::new(
-        sys,
-        Method::Dop853,
-        Settings::with_tolerances(1e-12, 1e-14),
-        0.0,
-        &x0,
-    )
-    .unwrap();
+    let mut it = tight_integrator(sys, &x0);
     let mut watch = Watch {
         k: p.k(),
         inertia,
@@ -231,17 +219,22 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
     );
 }
 
-/// Event times and fired events of a run of `p`'s system up to `t_end`.
-fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
-    let (sys, x0) = RotorSystem::from_params(p);
-    let mut it = Integrator::new(
+/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
+fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
+    Integrator::new(
         sys,
         Method::Dop853,
         Settings::with_tolerances(1e-12, 1e-14),
         0.0,
-        &x0,
+        x0,
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// Event times and fired events of a run of `p`'s system up to `t_end`.
+fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
+    let (sys, x0) = RotorSystem::from_params(p);
+    let mut it = tight_integrator(sys, &x0);
     let mut log = EventLog::default();
     it.integrate(t_end, &mut log).unwrap();
     log.records.into_iter().map(|r| (r.t, r.fired)).collect()

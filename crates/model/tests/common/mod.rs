@@ -47,6 +47,18 @@ pub const CASES: [Case; 7] = [
     Case::RingStick,
 ];
 
+/// Sets the rotor's six states of `x`: the disk centre at radius `r` and polar angle
+/// `angle`, then (drawn in this order) `u', v'` in `[-2, 2]`, `phi` in `[-10, 10]` and
+/// `phi'` in `[-1, 3]`.
+pub fn set_rotor_state(x: &mut [f64], r: f64, angle: f64, rng: &mut Rng) {
+    x[U] = r * angle.cos();
+    x[V] = r * angle.sin();
+    x[DU] = rng.uniform(-2.0, 2.0);
+    x[DV] = rng.uniform(-2.0, 2.0);
+    x[PHI] = rng.uniform(-10.0, 10.0);
+    x[DPHI] = rng.uniform(-1.0, 3.0);
+}
+
 /// A random state of the baseline rotor in a configuration, with its modes.
 /// Contacts: pins 0..3 at angles 0, pi/2, pi, 3pi/2, then the ring (index 4).
 pub fn random_state(
@@ -77,12 +89,7 @@ pub fn random_state(
         ),
     };
     let mut x = [0.0; 6];
-    x[U] = r * angle.cos();
-    x[V] = r * angle.sin();
-    x[DU] = rng.uniform(-2.0, 2.0);
-    x[DV] = rng.uniform(-2.0, 2.0);
-    x[PHI] = rng.uniform(-10.0, 10.0);
-    x[DPHI] = rng.uniform(-1.0, 3.0);
+    set_rotor_state(&mut x, r, angle, rng);
     let slip = |j: usize| {
         let k = model::ContactLaw::kinematics(&rotor.contacts, j, &x[..]);
         assert!(
