@@ -149,31 +149,25 @@ fn a_cut_file_is_corrupt_not_missing_its_objects() {
     }
 }
 
+/// Asserts that opening `path` fails with an error naming `name`, whose cause says
+/// `cause`.
+fn assert_open_fails(path: &Path, name: &str, cause: &str) {
+    let e = FileReader::open(path).unwrap_err();
+    assert!(e.to_string().contains(name), "{e}");
+    assert!(
+        std::error::Error::source(&e)
+            .unwrap()
+            .to_string()
+            .contains(cause),
+        "{e}"
+    );
+}
+
 #[test]
 fn a_directory_or_a_missing_file_is_named_as_such() {
     let dir = tempfile::tempdir().unwrap();
-    let e = FileReader::open(dir.path()).unwrap_err();
-    assert!(
-        e.to_string().contains(&dir.path().display().to_string()),
-        "{e}"
-    );
-    assert!(
-        std::error::Error::source(&e)
-            .unwrap()
-            .to_string()
-            .contains("directory"),
-        "{e}"
-    );
-    let missing = dir.path().join("missing.h5");
-    let e = FileReader::open(&missing).unwrap_err();
-    assert!(e.to_string().contains("missing.h5"), "{e}");
-    assert!(
-        std::error::Error::source(&e)
-            .unwrap()
-            .to_string()
-            .contains("not found"),
-        "{e}"
-    );
+    assert_open_fails(dir.path(), &dir.path().display().to_string(), "directory");
+    assert_open_fails(&dir.path().join("missing.h5"), "missing.h5", "not found");
 }
 
 /// One edit of a valid file.

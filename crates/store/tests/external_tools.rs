@@ -38,20 +38,31 @@ fn write_for(engine: Engine, dir: &Path) -> PathBuf {
     common::write_sample(&dir.join(format!("sample-{engine:?}.h5")), engine)
 }
 
+/// `h5dump` of the file at `path`. Read-only inspection needs no file locks; HDF5 1.10's
+/// locking is known to refuse files spuriously on some file systems and under load.
+fn h5dump(path: &Path) -> std::process::Output {
+    Command::new("h5dump")
+        .env("HDF5_USE_FILE_LOCKING", "FALSE")
+        .arg(path)
+        .output()
+        .unwrap()
+}
+
+/// Calls `check` with each engine and the sample file it wrote in `dir`.
+fn for_each_engine_file(dir: &Path, mut check: impl FnMut(Engine, &Path)) {
+    for &engine in Engine::all() {
+        let path = write_for(engine, dir);
+        check(engine, &path);
+    }
+}
+
 #[test]
 #[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn h5dump_reads_every_engine_file() {
     require_h5dump();
     let dir = tempfile::tempdir().unwrap();
-    for &engine in Engine::all() {
-        let path = write_for(engine, dir.path());
-        // Read-only inspection needs no file locks; HDF5 1.10's locking is known to refuse
-        // files spuriously on some file systems and under load.
-        let out = Command::new("h5dump")
-            .env("HDF5_USE_FILE_LOCKING", "FALSE")
-            .arg(&path)
-            .output()
-            .unwrap();
+    for_each_engine_file(dir.path(), |engine, path| {
+        let out = h5dump(path);
         let stdout = String::from_utf8_lossy(&out.stdout);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(
@@ -74,7 +85,7 @@ fn h5dump_reads_every_engine_file() {
             );
         }
         println!("h5dump OK on {engine:?} file");
-    }
+    });
 }
 
 #[test]
@@ -82,10 +93,9 @@ fn h5dump_reads_every_engine_file() {
 fn h5py_reads_every_dataset_and_attribute() {
     require_h5py();
     let dir = tempfile::tempdir().unwrap();
-    for &engine in Engine::all() {
-        let path = write_for(engine, dir.path());
+    for_each_engine_file(dir.path(), |engine, path| {
         let mut cmd = Command::new("python3");
-        cmd.arg(script()).arg(&path);
+        cmd.arg(script()).arg(path);
         for d in common::SAMPLE_DATASETS {
             cmd.args(["--expect-dataset", d]);
         }
@@ -109,7 +119,7 @@ fn h5py_reads_every_dataset_and_attribute() {
             "{stdout}"
         );
         println!("h5py OK on {engine:?} file");
-    }
+    });
     // and the script fails on a missing dataset
     let path = write_for(Engine::Pure, dir.path());
     let out = Command::new("python3")
@@ -135,13 +145,7 @@ fn appended_row_log_opens_in_tools() {
     drop(log);
     // h5dump sees the unlimited dimension and the rows appended.
     {
-        // Read-only inspection needs no file locks; HDF5 1.10's locking is known to refuse
-        // files spuriously on some file systems and under load.
-        let out = Command::new("h5dump")
-            .env("HDF5_USE_FILE_LOCKING", "FALSE")
-            .arg(&path)
-            .output()
-            .unwrap();
+        let out = h5dump(&path);
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{stdout}");
         assert!(stdout.contains("( 14 ) / ( H5S_UNLIMITED )"), "{stdout}");
