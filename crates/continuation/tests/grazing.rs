@@ -19,8 +19,23 @@ fn free_orbit(w: f64, d: f64) -> ([f64; 3], f64) {
     ShawHolmes::new(ZETA, w, E, d).free_flight()
 }
 
-fn grazings(br: &Branch) -> Vec<f64> {
-    parameters_of(br, BifurcationKind::Grazing)
+/// Asserts that the branch has exactly one grazing, within `1e-8` of the closed form's
+/// frequency `w_graze`.
+fn assert_one_grazing_at(br: &Branch, w_graze: f64) {
+    let g = parameters_of(br, BifurcationKind::Grazing);
+    println!(
+        "grazings located at {g:?}; closed form {w_graze:.12}; bifurcations {:?}",
+        br.bifurcations
+            .iter()
+            .map(|b| (b.kind, b.point.p))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(g.len(), 1, "one grazing");
+    println!(
+        "grazing: |omega - closed form| = {:.1e}",
+        (g[0] - w_graze).abs()
+    );
+    assert!((g[0] - w_graze).abs() < 1e-8);
 }
 
 /// Checks every free-flight point of the branch against the closed form; returns how many.
@@ -54,20 +69,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    let g = grazings(&br);
-    println!(
-        "grazings located at {g:?}; closed form {w_graze:.12}; bifurcations {:?}",
-        br.bifurcations
-            .iter()
-            .map(|b| (b.kind, b.point.p))
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(g.len(), 1, "one grazing");
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     let bif = &br.bifurcations.last().unwrap();
     assert_eq!(bif.events, vec![0]);
     // Beyond it: free flight, the signature updated, up to p_max.
@@ -98,20 +100,7 @@ fn free_flight_branch_grazes_and_continues_on_impacting_orbits() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    let g = grazings(&br);
-    println!(
-        "bifurcations {:?}; grazing closed form {w_graze:.12}",
-        br.bifurcations
-            .iter()
-            .map(|b| (b.kind, b.point.p))
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(g.len(), 1, "one grazing");
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     assert!(check_free_points(&br, d) >= 5);
     // Beyond it: impacting orbits matching the closed form, down to p_min.
     let impacting: Vec<_> = br.points.iter().filter(|p| p.gaps[0].fired > 0).collect();
@@ -156,12 +145,6 @@ fn grazing_into_a_nonsmooth_fold_ends_the_branch_there() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    let g = grazings(&br);
-    assert_eq!(g.len(), 1);
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     assert!(br.points.iter().all(|p| p.gaps[0].fired == 0));
 }
