@@ -30,12 +30,13 @@ use continuation::multishoot::find_multi_orbit;
 use continuation::section::Shot;
 use continuation::shooting::{SectionReturn, residual, section_map};
 use continuation::{BifurcationKind, ContSettings, Family, Section, ShootSettings};
-use integrator::{IntegrateOutcome, Integrator, Method, Observer, Settings};
+use integrator::{IntegrateOutcome, Integrator, Method, Settings};
 use model::state::PHI;
-use model::{ContactLaw, EventKind, Params, Rotor, RotorSystem};
+use model::{ContactLaw, EventKind, Params, Rotor, RotorSystem, Transition};
 use poincare::PeriodSettings;
 
 use crate::regime::{RegimeSettings, Transient, end_of_transient};
+use crate::run::{ContactRecorder, contact_observer};
 use crate::steady::SteadyCriteria;
 
 /// The continuation parameter.
@@ -56,6 +57,15 @@ impl BranchParameter {
             BranchParameter::TorqueRatio => "torque_ratio",
             BranchParameter::R0 => "R0",
             BranchParameter::Lp => "lp",
+        }
+    }
+
+    /// Sets the parameter in `p` to `v` (not validated).
+    pub fn set(self, p: &mut Params, v: f64) {
+        match self {
+            BranchParameter::TorqueRatio => p.torque_ratio = v,
+            BranchParameter::R0 => p.r0 = v,
+            BranchParameter::Lp => p.lp = v,
         }
     }
 
@@ -96,11 +106,7 @@ impl RotorFamily {
     /// The parameters at `p` (not validated).
     pub fn params_at(&self, p: f64) -> Params {
         let mut q = self.base.clone();
-        match self.parameter {
-            BranchParameter::TorqueRatio => q.torque_ratio = p,
-            BranchParameter::R0 => q.r0 = p,
-            BranchParameter::Lp => q.lp = p,
-        }
+        self.parameter.set(&mut q, p);
         q
     }
 
@@ -181,58 +187,33 @@ struct IntervalObserver {
     t0: f64,
 }
 
-impl IntervalObserver {
-    fn take(&mut self, t: f64, x: &[f64], sys: &RotorSystem) {
+impl ContactRecorder for IntervalObserver {
+    fn switching(&mut self, _t: f64, _x_after: &[f64], sys: &RotorSystem) {
         if self.onset_phi.len() < sys.modes().len() {
             self.onset_phi.resize(sys.modes().len(), f64::NAN);
         }
-        for tr in sys.last_transitions() {
-            match tr.kind {
-                EventKind::Onset => self.onset_phi[tr.index] = x[PHI],
-                EventKind::Release => {
-                    self.peaks.push(Peak {
-                        contact: tr.contact,
-                        force: tr.interval_peak,
-                        release_time: t - self.t0,
-                        phi_onset: self.onset_phi[tr.index],
-                        phi_release: x[PHI],
-                    });
-                    self.onset_phi[tr.index] = f64::NAN;
-                }
-                EventKind::Stick => self.sticks += 1,
-                _ => {}
+    }
+
+    fn transition(&mut self, t: f64, x: &[f64], tr: &Transition) {
+        match tr.kind {
+            EventKind::Onset => self.onset_phi[tr.index] = x[PHI],
+            EventKind::Release => {
+                self.peaks.push(Peak {
+                    contact: tr.contact,
+                    force: tr.interval_peak,
+                    release_time: t - self.t0,
+                    phi_onset: self.onset_phi[tr.index],
+                    phi_release: x[PHI],
+                });
+                self.onset_phi[tr.index] = f64::NAN;
             }
+            EventKind::Stick => self.sticks += 1,
+            _ => {}
         }
     }
 }
 
-impl Observer<Shot<RotorSystem>> for IntervalObserver {
-    fn on_event(
-        &mut self,
-        t: f64,
-        _x_before: &[f64],
-        x_after: &[f64],
-        fired: &[usize],
-        system: &Shot<RotorSystem>,
-    ) {
-        // The rotor's transitions are fresh only when one of its own events fired.
-        let m = system.inner().n_contacts_events();
-        if fired.iter().any(|&i| i < m) {
-            self.take(t, x_after, system.inner());
-        }
-    }
-}
-
-/// The number of the rotor's own events (three per contact).
-trait ContactEvents {
-    fn n_contacts_events(&self) -> usize;
-}
-
-impl ContactEvents for RotorSystem {
-    fn n_contacts_events(&self) -> usize {
-        3 * self.modes().len()
-    }
-}
+contact_observer!(IntervalObserver);
 
 /// What one period of an orbit does at the contacts.
 #[derive(Clone, Debug, PartialEq)]

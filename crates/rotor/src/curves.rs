@@ -13,7 +13,7 @@ use continuation::continuation::{
     Bifurcation, BifurcationKind, ContSettings, Family, continue_branch,
 };
 use continuation::two_param::{Curve, CurveSettings, Family2, follow_curve};
-use continuation::{Section, ShootSettings, find_orbit};
+use continuation::{PeriodicOrbit, Section, ShootSettings, find_orbit};
 use integrator::Settings;
 use model::params::Value;
 use model::{Params, RotorSystem};
@@ -95,13 +95,20 @@ pub fn rotor_cont_settings(p: &Params, rtol: f64) -> ContSettings {
     }
 }
 
+/// The closed-form whirl at speed `s` ([`whirl`]) refined by Newton on [`ANGLE_SECTION`]
+/// at the torque ratio that sustains it: the periodic orbit and that `T/Ta`.
+pub fn whirl_orbit(p: &Params, s: f64, shoot: &ShootSettings) -> Result<(PeriodicOrbit, f64)> {
+    let (x0, r0) = whirl(p, s);
+    let orbit = find_orbit(&InTorque(p.clone()).build(r0), &ANGLE_SECTION, &x0, shoot)
+        .with_context(|| format!("no whirl at speed {s} (T/Ta = {r0})"))?;
+    Ok((orbit, r0))
+}
+
 /// Follows the whirl from speed `s0` toward decreasing torque until it grazes the pins;
 /// returns the located grazing.
 pub fn locate_whirl_grazing(p: &Params, s0: f64, set: &ContSettings) -> Result<Bifurcation> {
-    let (x0, r0) = whirl(p, s0);
+    let (orbit, r0) = whirl_orbit(p, s0, &set.shoot)?;
     let fam = InTorque(p.clone());
-    let orbit = find_orbit(&fam.build(r0), &ANGLE_SECTION, &x0, &set.shoot)
-        .with_context(|| format!("no whirl at speed {s0} (T/Ta = {r0})"))?;
     // Stop where a branch going round the grazing corner comes back to the start.
     let set = ContSettings {
         p_max: set.p_max.min(r0),

@@ -21,11 +21,11 @@
 
 use anyhow::Result;
 use integrator::hermite::CubicHermite;
-use integrator::{Method, Observer, Settings};
+use integrator::{Method, Settings};
 use model::state::{DU, DV, PHI, U, V};
-use model::{EventKind, Params, RotorSystem};
+use model::{EventKind, Params, RotorSystem, Transition};
 
-use crate::run::rotor_integrator;
+use crate::run::{ContactRecorder, contact_observer, radius, rotor_integrator};
 
 /// The criterion that ends the transient, and how much steady motion to record.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -178,53 +178,49 @@ impl WindowObserver {
     }
 }
 
-impl Observer<RotorSystem> for WindowObserver {
-    fn on_accepted(&mut self, t0: f64, x0: &[f64], t1: f64, x1: &[f64], _system: &RotorSystem) {
+impl ContactRecorder for WindowObserver {
+    fn step(&mut self, t0: f64, x0: &[f64], t1: f64, x1: &[f64]) {
         let r = hermite_max_radius(x0, x1, t1 - t0);
         self.max_radius = self.max_radius.max(r);
     }
 
-    fn on_event(
-        &mut self,
-        t: f64,
-        _x_before: &[f64],
-        x_after: &[f64],
-        _fired: &[usize],
-        system: &RotorSystem,
-    ) {
+    fn switching(&mut self, _t: f64, x_after: &[f64], system: &RotorSystem) {
         if self.open_peak.len() < system.modes().len() {
             self.open_peak.resize(system.modes().len(), None);
         }
-        self.max_radius = self.max_radius.max(x_after[U].hypot(x_after[V]));
-        for tr in system.last_transitions() {
-            match tr.kind {
-                EventKind::Onset => {
-                    self.touched = true;
-                    self.open_peak[tr.index] = None;
-                }
-                EventKind::ForcePeak => {
-                    let better = self.open_peak[tr.index].is_none_or(|p| tr.normal_force > p.force);
-                    if better {
-                        self.open_peak[tr.index] = Some(Impact {
-                            time: t,
-                            force: tr.normal_force,
-                            u: x_after[U],
-                            v: x_after[V],
-                            contact: tr.contact,
-                        });
-                    }
-                }
-                EventKind::Release => {
-                    if let Some(imp) = self.open_peak[tr.index].take() {
-                        self.force_sum += imp.force;
-                        self.impacts.push(imp);
-                    }
-                }
-                _ => {}
+        self.max_radius = self.max_radius.max(radius(x_after));
+    }
+
+    fn transition(&mut self, t: f64, x_after: &[f64], tr: &Transition) {
+        match tr.kind {
+            EventKind::Onset => {
+                self.touched = true;
+                self.open_peak[tr.index] = None;
             }
+            EventKind::ForcePeak => {
+                let better = self.open_peak[tr.index].is_none_or(|p| tr.normal_force > p.force);
+                if better {
+                    self.open_peak[tr.index] = Some(Impact {
+                        time: t,
+                        force: tr.normal_force,
+                        u: x_after[U],
+                        v: x_after[V],
+                        contact: tr.contact,
+                    });
+                }
+            }
+            EventKind::Release => {
+                if let Some(imp) = self.open_peak[tr.index].take() {
+                    self.force_sum += imp.force;
+                    self.impacts.push(imp);
+                }
+            }
+            _ => {}
         }
     }
 }
+
+contact_observer!(WindowObserver);
 
 /// The hybrid state of a run at one time: what an analysis needs to continue the run.
 #[derive(Clone, Debug)]

@@ -50,15 +50,15 @@
 pub mod attractor;
 
 use anyhow::{Context, Result};
-use integrator::{
-    Direction, HybridSystem, IntegrateOutcome, Integrator, Method, Observer, Settings,
-};
+use integrator::{Direction, IntegrateOutcome, Integrator, Method, Settings};
 use model::state::{DPHI, DU, DV, PHI, U, V};
-use model::{EventKind, Params, RotorSystem};
+use model::{EventKind, Params, Transition};
 use poincare::{Section, Sectioned};
 
 use continuation::basins::cell_centre;
 
+use crate::branches::BranchParameter;
+use crate::run::{ContactRecorder, contact_observer, radius};
 use crate::steady::{SteadyCriteria, WindowStats};
 pub use attractor::{Basins, IMPACT_TOL, classify, same_attractor};
 use attractor::{converging, cycle, least_period, lex, spread};
@@ -406,44 +406,24 @@ struct Watch {
     radius: Vec<(f64, f64)>,
 }
 
-impl Observer<Sectioned<RotorSystem>> for Watch {
-    fn on_accepted(
-        &mut self,
-        _t0: f64,
-        _x0: &[f64],
-        t1: f64,
-        x1: &[f64],
-        _system: &Sectioned<RotorSystem>,
-    ) {
-        self.radius.push((t1, x1[U].hypot(x1[V])));
+impl ContactRecorder for Watch {
+    fn step(&mut self, _t0: f64, _x0: &[f64], t1: f64, x1: &[f64]) {
+        self.radius.push((t1, radius(x1)));
     }
 
-    fn on_event(
-        &mut self,
-        t: f64,
-        _x_before: &[f64],
-        _x_after: &[f64],
-        fired: &[usize],
-        system: &Sectioned<RotorSystem>,
-    ) {
-        // The rotor's transitions are fresh only when one of its own events fired (a
-        // section crossing alone leaves those of its last contact event in place).
-        let m = system.inner().n_events();
-        if !fired.iter().any(|&i| i < m) {
-            return;
-        }
-        for tr in system.inner().last_transitions() {
-            if tr.kind == EventKind::Onset {
-                let bit = if tr.contact < 0 {
-                    1
-                } else {
-                    1i64 << (1 + tr.contact.clamp(0, 61))
-                };
-                self.onsets.push((t, bit));
-            }
+    fn transition(&mut self, t: f64, _x_after: &[f64], tr: &Transition) {
+        if tr.kind == EventKind::Onset {
+            let bit = if tr.contact < 0 {
+                1
+            } else {
+                1i64 << (1 + tr.contact.clamp(0, 61))
+            };
+            self.onsets.push((t, bit));
         }
     }
 }
+
+contact_observer!(Watch);
 
 impl Watch {
     /// Onsets, contacts and largest radius over `[a, b]`.
@@ -657,10 +637,7 @@ pub enum GapParam {
 impl GapParam {
     /// The parameter key.
     pub fn key(self) -> &'static str {
-        match self {
-            GapParam::Lp => "lp",
-            GapParam::R0 => "R0",
-        }
+        Continued::Gap(self).parameter().key()
     }
 }
 
@@ -671,6 +648,17 @@ pub enum Continued {
     Torque,
     /// The gap (`lp` or `R0`).
     Gap(GapParam),
+}
+
+impl Continued {
+    /// The parameter, as the continuation of branches names and sets it.
+    pub fn parameter(self) -> BranchParameter {
+        match self {
+            Continued::Torque => BranchParameter::TorqueRatio,
+            Continued::Gap(GapParam::Lp) => BranchParameter::Lp,
+            Continued::Gap(GapParam::R0) => BranchParameter::R0,
+        }
+    }
 }
 
 /// One continuation: `steps` values of a parameter over `range`, basins on `grid`
@@ -696,10 +684,7 @@ impl Continuation {
     /// The parameters at value `v` (`p` with the parameter set and validated).
     pub fn params_at(&self, p: &Params, v: f64) -> Result<Params> {
         let mut q = p.clone();
-        match self.what {
-            Continued::Torque => q.torque_ratio = v,
-            Continued::Gap(g) => q.set(g.key(), model::params::Value::Number(v))?,
-        }
+        self.what.parameter().set(&mut q, v);
         q.validate()
             .with_context(|| format!("{} = {v}", self.key()))?;
         Ok(q)
@@ -707,9 +692,6 @@ impl Continuation {
 
     /// The key of the continued parameter.
     pub fn key(&self) -> &'static str {
-        match self.what {
-            Continued::Torque => "torque_ratio",
-            Continued::Gap(g) => g.key(),
-        }
+        self.what.parameter().key()
     }
 }
