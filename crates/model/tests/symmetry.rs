@@ -4,19 +4,14 @@ mod common;
 
 use std::f64::consts::TAU;
 
-use common::{CASES, Rng, random_state};
-use model::state::{DPHI, DU, DV, PHI, U, V};
+use common::{CASES, Rng, random_state, turn_plane};
+use model::state::PHI;
 use model::{ContactMode, Params, Rotor};
 
+/// The rotation by `a` of the whole problem: the plane turned, and the rotor angle with it.
 fn rotate(x: &[f64; 6], a: f64) -> [f64; 6] {
-    let (s, c) = a.sin_cos();
-    let mut y = *x;
-    y[U] = c * x[U] - s * x[V];
-    y[V] = s * x[U] + c * x[V];
-    y[DU] = c * x[DU] - s * x[DV];
-    y[DV] = s * x[DU] + c * x[DV];
+    let mut y = turn_plane(x, a);
     y[PHI] = x[PHI] + a;
-    y[DPHI] = x[DPHI];
     y
 }
 

@@ -4,6 +4,9 @@
 //! either drive, the drag is the field's own torque, and the grazing whirl's radius is the
 //! clearance of the nearest obstacle.
 
+mod common;
+
+use common::turn_plane;
 use model::params::DriveKind;
 use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::whirl::{
@@ -19,12 +22,7 @@ fn params(overrides: &[&str]) -> Params {
 
 /// The whirl's state at angle `phi` (the section state turned by `phi`).
 fn turned(x: &[f64; 6], phi: f64) -> [f64; 6] {
-    let (s, c) = phi.sin_cos();
-    let mut y = *x;
-    y[U] = c * x[U] - s * x[V];
-    y[V] = s * x[U] + c * x[V];
-    y[DU] = c * x[DU] - s * x[DV];
-    y[DV] = s * x[DU] + c * x[DV];
+    let mut y = turn_plane(x, phi);
     y[PHI] = phi;
     y
 }

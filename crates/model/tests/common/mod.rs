@@ -47,6 +47,18 @@ pub const CASES: [Case; 7] = [
     Case::RingStick,
 ];
 
+/// `x` with the disk centre's position and velocity `(u, v)`, `(u', v')` turned by the
+/// angle `a` about the bearing axis; the rotor angle and speed as in `x`.
+pub fn turn_plane(x: &[f64; 6], a: f64) -> [f64; 6] {
+    let (s, c) = a.sin_cos();
+    let mut y = *x;
+    y[U] = c * x[U] - s * x[V];
+    y[V] = s * x[U] + c * x[V];
+    y[DU] = c * x[DU] - s * x[DV];
+    y[DV] = s * x[DU] + c * x[DV];
+    y
+}
+
 /// Sets the rotor's six states of `x`: the disk centre at radius `r` and polar angle
 /// `angle`, then (drawn in this order) `u', v'` in `[-2, 2]`, `phi` in `[-10, 10]` and
 /// `phi'` in `[-1, 3]`.
