@@ -8,6 +8,16 @@ use model::state::{DPHI, PHI};
 use model::{EventKind, Params, Rotor, RotorSystem};
 use rotor::run::{ContactLog, rotor_integrator};
 
+/// The rotor of `p` from its initial state to `t_end` (DOP853, tolerances `1e-10`,
+/// `1e-12`): the integrator there and the contact log of the run.
+fn logged_run(p: &Params, t_end: f64) -> (Integrator<RotorSystem>, ContactLog) {
+    let mut it =
+        rotor_integrator(p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
+    let mut log = ContactLog::default();
+    it.integrate(t_end, &mut log).unwrap();
+    (it, log)
+}
+
 fn params(overrides: &[&str]) -> Params {
     let mut p = Params::baseline();
     p.apply_overrides(overrides).expect("valid overrides");
@@ -47,10 +57,7 @@ fn integrated_energy_balance_through_contacts() {
 #[test]
 fn baseline_r5_completes_through_stalls_and_slip_reversals() {
     let p = params(&["torque_ratio=5"]);
-    let mut it =
-        rotor_integrator(&p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
-    let mut log = ContactLog::default();
-    it.integrate(2000.0, &mut log).unwrap();
+    let (it, log) = logged_run(&p, 2000.0);
     assert_eq!(it.t(), 2000.0);
     let sticks = log.count(EventKind::Stick);
     let unsticks = log.count(EventKind::Unstick);
@@ -114,10 +121,7 @@ fn first_impact_agrees_between_dp5_and_dop853() {
 /// `r`, then the onset count.
 fn sweep_point(r: f64) -> Vec<f64> {
     let p = params(&[&format!("torque_ratio={r}")]);
-    let mut it =
-        rotor_integrator(&p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
-    let mut log = ContactLog::default();
-    it.integrate(60.0, &mut log).unwrap();
+    let (it, log) = logged_run(&p, 60.0);
     let mut v = it.state().to_vec();
     v.push(log.count(EventKind::Onset) as f64);
     v
@@ -302,10 +306,7 @@ fn saltation_across_friction_reversal_matches_finite_differences() {
 #[test]
 fn one_force_peak_per_contact_interval() {
     let p = params(&["torque_ratio=14.45"]);
-    let mut it =
-        rotor_integrator(&p, Method::Dop853, Settings::with_tolerances(1e-10, 1e-12)).unwrap();
-    let mut log = ContactLog::default();
-    it.integrate(300.0, &mut log).unwrap();
+    let (_, log) = logged_run(&p, 300.0);
     let (onset, release, peak) = (
         EventKind::Onset.code(),
         EventKind::Release.code(),
