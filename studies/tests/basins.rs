@@ -4,37 +4,17 @@
 
 mod common;
 
-use std::path::Path;
-
 use rotor::basins;
 use rotor::steady::{SteadyCriteria, steady_run};
-use store::FileReader;
 
 use common::workspace_root;
 
-fn quick(out: &Path, threads: &str) {
-    common::run_ok(
-        common::study(env!("CARGO_BIN_EXE_basins"))
-            .args([
-                "--quick",
-                "--no-plot",
-                "--no-progress",
-                "--threads",
-                threads,
-                "--out",
-            ])
-            .arg(out),
-    );
-}
+const ARGS: &[&str] = &["--quick", "--no-plot", "--no-progress"];
 
 #[test]
 fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced() {
     let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("one.h5"), dir.path().join("two.h5"));
-    quick(&a, "1");
-    quick(&b, "2");
-    let (ra, rb) = (FileReader::open(&a).unwrap(), FileReader::open(&b).unwrap());
-    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
+    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_basins"), ARGS, dir.path());
     for attr in ["entropy", "boundary_entropy"] {
         assert_eq!(
             ra.attr_f64("/basins", attr).unwrap().to_bits(),

@@ -11,39 +11,22 @@
 
 mod common;
 
-use std::path::Path;
-
-use store::FileReader;
-
-fn bubble(out: &Path, threads: &str) {
-    common::run_ok(
-        common::study(env!("CARGO_BIN_EXE_branches"))
-            .args([
-                "--seeds",
-                "5",
-                "--range",
-                "4.9:6.8",
-                "--doublings",
-                "1",
-                "--max-points",
-                "18",
-                "--no-plot",
-                "--threads",
-                threads,
-                "--out",
-            ])
-            .arg(out),
-    );
-}
+const ARGS: &[&str] = &[
+    "--seeds",
+    "5",
+    "--range",
+    "4.9:6.8",
+    "--doublings",
+    "1",
+    "--max-points",
+    "18",
+    "--no-plot",
+];
 
 #[test]
 fn doublings_are_the_same_for_one_and_two_threads_and_start_at_their_period_doublings() {
     let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("one.h5"), dir.path().join("two.h5"));
-    bubble(&a, "1");
-    bubble(&b, "2");
-    let (ra, rb) = (FileReader::open(&a).unwrap(), FileReader::open(&b).unwrap());
-    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
+    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_branches"), ARGS, dir.path());
     let (groups, _) = ra.children("/branches").unwrap();
     assert_eq!(
         groups.len(),

@@ -4,7 +4,7 @@
 use model::Params;
 use rotor::curves::{
     ANGLE_SECTION, InTorque, grazing_curve, locate_whirl_grazing, rotor_cont_settings, whirl,
-    whirl_grazing,
+    whirl_grazing, whirl_orbit,
 };
 
 fn params() -> Params {
@@ -31,15 +31,8 @@ fn whirl_is_a_fixed_point_of_the_section_map() {
     let p = params();
     for s in [1.4, 1.8, 2.5] {
         let (x, r) = whirl(&p, s);
-        let fam = InTorque(p.clone());
         let set = rotor_cont_settings(&p, 1e-11);
-        let o = continuation::find_orbit(
-            &continuation::Family::build(&fam, r),
-            &ANGLE_SECTION,
-            &x,
-            &set.shoot,
-        )
-        .unwrap();
+        let (o, _) = whirl_orbit(&p, s, &set.shoot).unwrap();
         let err =
             o.x.iter()
                 .zip(&x)
@@ -123,15 +116,8 @@ fn whirl_continues_past_grazing_onto_the_impacting_whirl() {
     let mut set = rotor_cont_settings(&p, 1e-11);
     set.p_max = 3.6;
     set.steps = 60;
-    let (x0, r0) = whirl(&p, s_g + 0.1);
+    let (o, r0) = whirl_orbit(&p, s_g + 0.1, &set.shoot).unwrap();
     let fam = InTorque(p.clone());
-    let o = continuation::find_orbit(
-        &continuation::Family::build(&fam, r0),
-        &ANGLE_SECTION,
-        &x0,
-        &set.shoot,
-    )
-    .unwrap();
     let br =
         continuation::continuation::continue_branch(&fam, &ANGLE_SECTION, &o.x, r0, -1.0, &set)
             .unwrap();

@@ -38,31 +38,27 @@ fn bearing_outline_geometry() {
 /// whirl (T/Ta = 19.5) has no impacts and the label says so.
 #[test]
 fn steady_orbit_statistics() {
+    // 600 time units of transient, then `samples` points over 100 (DOP853, rtol 1e-9).
+    let orbit = |p: &Params, samples| {
+        steady_orbit(
+            p,
+            Method::Dop853,
+            1e-9,
+            &Transient::Fixed(600.0),
+            100.0,
+            samples,
+        )
+        .expect("runs")
+    };
     let mut p = Params::baseline();
     p.apply_overrides(&["torque_ratio=4"]).expect("override");
-    let o = steady_orbit(
-        &p,
-        Method::Dop853,
-        1e-9,
-        &Transient::Fixed(600.0),
-        100.0,
-        500,
-    )
-    .expect("runs");
+    let o = orbit(&p, 500);
     println!("T/Ta = 4: {} ({} revolutions)", o.label(), o.revolutions);
     assert_eq!(o.path.len(), 501);
     assert!(o.impacts > 0 && o.impacts_per_revolution() > 0.0);
     assert!(o.contacts_hit.iter().all(|&c| (-1..4).contains(&c)));
     p.apply_overrides(&["torque_ratio=19.5"]).expect("override");
-    let o = steady_orbit(
-        &p,
-        Method::Dop853,
-        1e-9,
-        &Transient::Fixed(600.0),
-        100.0,
-        100,
-    )
-    .expect("runs");
+    let o = orbit(&p, 100);
     assert_eq!(o.impacts, 0);
     assert_eq!(o.label(), "no contact");
 }

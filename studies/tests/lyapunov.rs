@@ -23,16 +23,22 @@ fn params(r: f64) -> Params {
     p
 }
 
+/// The default regime settings with a fixed transient, total averaging time and
+/// alignment time.
+fn settings(transient: f64, t_total: f64, t_align: f64) -> RegimeSettings {
+    RegimeSettings {
+        transient: Transient::Fixed(transient),
+        t_total,
+        t_align,
+        ..RegimeSettings::default()
+    }
+}
+
 /// Baseline, `T/Ta = 3`: a rubbing chaotic regime below the critical speed (0-1 test
 /// `K ~ 0.99`, `lambda_1 ~ 0.12`).
 #[test]
 fn chaotic_spectrum_and_clone_agree() {
-    let s = RegimeSettings {
-        transient: Transient::Fixed(600.0),
-        t_total: 2000.0,
-        t_align: 100.0,
-        ..RegimeSettings::default()
-    };
+    let s = settings(600.0, 2000.0, 100.0);
     let r = analyse(&params(3.0), &s).expect("analysis runs");
     let clone = r
         .clone
@@ -68,12 +74,7 @@ fn chaotic_spectrum_and_clone_agree() {
 /// about `-zeta = -0.01` and the speed perturbation at about `-0.15`.
 #[test]
 fn circular_whirl_has_zero_flow_exponent() {
-    let s = RegimeSettings {
-        transient: Transient::Fixed(1500.0),
-        t_total: 3000.0,
-        t_align: 1000.0,
-        ..RegimeSettings::default()
-    };
+    let s = settings(1500.0, 3000.0, 1000.0);
     let r = analyse(&params(10.0), &s).expect("analysis runs");
     let sp = &r.spectrum;
     let flow = sp.flow_index.expect("autonomous");
@@ -180,12 +181,7 @@ impl HybridSystem for Contraction {
 /// `(sum of exponents, mean divergence, mean ln |det S|, tangent events, stick events)`
 /// at torque ratio `ratio` over `[600 + 100, 1600]`.
 fn contraction(ratio: f64) -> (f64, f64, f64, u64, usize) {
-    let s = RegimeSettings {
-        transient: Transient::Fixed(600.0),
-        t_total: 1000.0,
-        t_align: 100.0,
-        ..RegimeSettings::default()
-    };
+    let s = settings(600.0, 1000.0, 100.0);
     let p = params(ratio);
     let (t0, x0, sys, _) = end_of_transient(&p, &s).expect("transient");
     let r = rotor::regime::analyse_from(t0, &x0, sys.clone(), true, &s).expect("analysis");

@@ -3,47 +3,31 @@
 
 mod common;
 
-use std::path::Path;
-
 use rotor::steady::{SteadyCriteria, steady_run};
-use store::FileReader;
 
 use common::workspace_root;
 
 /// Two torques (one of them impacting) at one pin length.
-fn tiny(out: &Path, threads: &str) {
-    common::run_ok(
-        common::study(env!("CARGO_BIN_EXE_regimes"))
-            .args([
-                "--torque-range",
-                "6.8:30",
-                "--n-torque",
-                "2",
-                "--gap-range",
-                "1:2",
-                "--n-gap",
-                "1",
-                "--no-plot",
-                "--no-progress",
-                "--threads",
-                threads,
-                "--out",
-            ])
-            .arg(out),
-    );
-}
+const ARGS: &[&str] = &[
+    "--torque-range",
+    "6.8:30",
+    "--n-torque",
+    "2",
+    "--gap-range",
+    "1:2",
+    "--n-gap",
+    "1",
+    "--no-plot",
+    "--no-progress",
+];
 
 #[test]
 fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("one.h5"), dir.path().join("two.h5"));
-    tiny(&a, "1");
-    tiny(&b, "2");
-    let (ra, rb) = (FileReader::open(&a).unwrap(), FileReader::open(&b).unwrap());
+    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_regimes"), ARGS, dir.path());
     let names = ra.datasets().unwrap();
     assert_eq!(names, rb.datasets().unwrap());
     assert!(names.len() >= 12, "{names:?}");
-    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
     // Each cell against an independent steady run at its parameters.
     let torques = ra.read_f64("/regimes/torque_ratio").unwrap().data;
     let gaps = ra.read_f64("/regimes/gap").unwrap().data;

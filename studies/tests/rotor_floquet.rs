@@ -8,7 +8,7 @@
 
 use continuation::Family;
 use continuation::shooting::{multipliers, section_map};
-use rotor::curves::{ANGLE_SECTION, InTorque, rotor_cont_settings, whirl, whirl_grazing};
+use rotor::curves::{ANGLE_SECTION, InTorque, rotor_cont_settings, whirl_grazing, whirl_orbit};
 
 #[test]
 fn impact_orbit_multipliers_match_finite_differences() {
@@ -23,9 +23,8 @@ fn impact_orbit_multipliers_match_finite_differences() {
     let mut set = rotor_cont_settings(&p, 1e-12);
     set.steps = 60;
     set.p_max = 3.6;
-    let (x0, r0) = whirl(&p, s_g + 0.1);
+    let (o, r0) = whirl_orbit(&p, s_g + 0.1, &set.shoot).unwrap();
     let fam = InTorque(p.clone());
-    let o = continuation::find_orbit(&fam.build(r0), &ANGLE_SECTION, &x0, &set.shoot).unwrap();
     let br =
         continuation::continuation::continue_branch(&fam, &ANGLE_SECTION, &o.x, r0, -1.0, &set)
             .unwrap();

@@ -6,6 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use store::FileReader;
+
 /// The workspace root, where the studies find `data/params/`.
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -40,4 +42,23 @@ pub fn run_ok(cmd: &mut Command) -> Output {
         text(&out)
     );
     out
+}
+
+/// Runs the study at `bin` with `args`, then `--threads N --out FILE`, on one and on two
+/// threads (`one.h5` and `two.h5` in `dir`); asserts that the two files hold the same
+/// datasets bit for bit and returns their readers, one thread's first.
+pub fn one_and_two_threads(bin: &str, args: &[&str], dir: &Path) -> (FileReader, FileReader) {
+    let run = |threads: &str, name: &str| {
+        let out = dir.join(name);
+        run_ok(
+            study(bin)
+                .args(args)
+                .args(["--threads", threads, "--out"])
+                .arg(&out),
+        );
+        FileReader::open(&out).unwrap()
+    };
+    let (ra, rb) = (run("1", "one.h5"), run("2", "two.h5"));
+    assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
+    (ra, rb)
 }
