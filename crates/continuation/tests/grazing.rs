@@ -8,32 +8,34 @@
 //! ```
 
 use continuation::continuation::continue_branch;
-use continuation::problems::{InOmega, ShawHolmes};
+use continuation::problems::ShawHolmes;
 use continuation::{BifurcationKind, Branch, ContSettings};
 
-const ZETA: f64 = 0.05;
-const E: f64 = 0.8;
-
-/// The oscillator with its stop at `d`, in the forcing frequency.
-fn in_omega(d: f64) -> InOmega {
-    InOmega {
-        zeta: ZETA,
-        restitution: E,
-        d,
-    }
-}
+mod common;
+use common::{E, ZETA, impacting_orbit, in_omega, parameters_of};
 
 /// The free-flight (non-impacting) period-one orbit at phase 0 and its least gap.
 fn free_orbit(w: f64, d: f64) -> ([f64; 3], f64) {
     ShawHolmes::new(ZETA, w, E, d).free_flight()
 }
 
-fn grazings(br: &Branch) -> Vec<f64> {
-    br.bifurcations
-        .iter()
-        .filter(|b| b.kind == BifurcationKind::Grazing)
-        .map(|b| b.point.p)
-        .collect()
+/// Asserts that the branch has exactly one grazing, within `1e-8` of the closed form's
+/// frequency `w_graze`.
+fn assert_one_grazing_at(br: &Branch, w_graze: f64) {
+    let g = parameters_of(br, BifurcationKind::Grazing);
+    println!(
+        "grazings located at {g:?}; closed form {w_graze:.12}; bifurcations {:?}",
+        br.bifurcations
+            .iter()
+            .map(|b| (b.kind, b.point.p))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(g.len(), 1, "one grazing");
+    println!(
+        "grazing: |omega - closed form| = {:.1e}",
+        (g[0] - w_graze).abs()
+    );
+    assert!((g[0] - w_graze).abs() < 1e-8);
 }
 
 /// Checks every free-flight point of the branch against the closed form; returns how many.
@@ -58,10 +60,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
     let d = 0.5;
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 1.7;
-    let x0 = ShawHolmes::new(ZETA, w0, E, d)
-        .period_one(1.0)
-        .unwrap()
-        .state_at_zero_phase;
+    let x0 = impacting_orbit(w0, d);
     let set = ContSettings {
         h0: 0.02,
         h_max: 0.02,
@@ -70,20 +69,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    let g = grazings(&br);
-    println!(
-        "grazings located at {g:?}; closed form {w_graze:.12}; bifurcations {:?}",
-        br.bifurcations
-            .iter()
-            .map(|b| (b.kind, b.point.p))
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(g.len(), 1, "one grazing");
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     let bif = &br.bifurcations.last().unwrap();
     assert_eq!(bif.events, vec![0]);
     // Beyond it: free flight, the signature updated, up to p_max.
@@ -114,20 +100,7 @@ fn free_flight_branch_grazes_and_continues_on_impacting_orbits() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    let g = grazings(&br);
-    println!(
-        "bifurcations {:?}; grazing closed form {w_graze:.12}",
-        br.bifurcations
-            .iter()
-            .map(|b| (b.kind, b.point.p))
-            .collect::<Vec<_>>()
-    );
-    assert_eq!(g.len(), 1, "one grazing");
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     assert!(check_free_points(&br, d) >= 5);
     // Beyond it: impacting orbits matching the closed form, down to p_min.
     let impacting: Vec<_> = br.points.iter().filter(|p| p.gaps[0].fired > 0).collect();
@@ -172,12 +145,6 @@ fn grazing_into_a_nonsmooth_fold_ends_the_branch_there() {
         ..ContSettings::default()
     };
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    let g = grazings(&br);
-    assert_eq!(g.len(), 1);
-    println!(
-        "grazing: |omega - closed form| = {:.1e}",
-        (g[0] - w_graze).abs()
-    );
-    assert!((g[0] - w_graze).abs() < 1e-8);
+    assert_one_grazing_at(&br, w_graze);
     assert!(br.points.iter().all(|p| p.gaps[0].fired == 0));
 }
