@@ -1,6 +1,8 @@
 //! Engine on the reference C library via `hdf5-metno` (feature `libhdf5`).
 //!
 //! libhdf5 serialises every call behind a global lock: write from one thread.
+//!
+//! Files are opened and created with libhdf5's advisory file locking off (see [`options`]).
 
 use std::path::Path;
 
@@ -103,9 +105,29 @@ fn fill(g: &h5::Group, at: &str, node: &GroupNode) -> Result<()> {
     Ok(())
 }
 
+/// The file options of every open and create: libhdf5's file locking off.
+///
+/// libhdf5 opens a file without close-on-exec and takes a `flock` on it, and a `flock`
+/// belongs to the open file description, which every child process spawned meanwhile by
+/// any thread (the provenance's `git`, a plotting tool) inherits and keeps until it exits.
+/// With locking on, such a child still holding the exclusive lock of a file this engine
+/// wrote made the next open of the published file fail ("unable to lock file, errno 11"),
+/// and a leftover temporary file could not be rewritten. The lock guards nothing here:
+/// a file is written under a temporary name only its writer uses and appears under its
+/// final name by an atomic rename once complete, so a reader never sees a file being
+/// written, and nothing opens a published file for writing. (The `HDF5_USE_FILE_LOCKING`
+/// environment variable, when set, still overrides this.)
+fn options() -> h5::FileBuilder {
+    let mut b = h5::File::with_options();
+    b.with_fapl(|p| p.file_locking(false));
+    b
+}
+
 pub(crate) fn write(tree: &GroupNode, path: &Path) -> Result<()> {
     let shown = path.display().to_string();
-    let f = h5::File::create(path).map_err(|e| engine_err(shown.as_str(), e))?;
+    let f = options()
+        .create(path)
+        .map_err(|e| engine_err(shown.as_str(), e))?;
     fill(&f, "/", tree)?;
     f.close().map_err(|e| engine_err(shown.as_str(), e))
 }
@@ -117,7 +139,9 @@ pub(crate) struct Reader {
 
 impl Reader {
     pub(crate) fn open(path: &Path) -> Result<Self> {
-        let file = h5::File::open(path).map_err(|e| engine_err(path.display().to_string(), e))?;
+        let file = options()
+            .open(path)
+            .map_err(|e| engine_err(path.display().to_string(), e))?;
         Ok(Reader { file })
     }
 
