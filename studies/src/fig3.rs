@@ -10,7 +10,8 @@ use anyhow::{Context, Result};
 use store::FileWriter;
 
 use crate::cli::LoadedParams;
-use crate::sweep::{self, Record, SweepSpec, TorqueSweep};
+use crate::run::TorqueSweep;
+use crate::sweep::{self, Record, SweepSpec};
 use rotor::steady::{Impact, SteadyResult, steady_run_settled};
 use serde::{Deserialize, Serialize};
 

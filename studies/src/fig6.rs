@@ -9,7 +9,8 @@ use anyhow::Result;
 use model::Params;
 
 use crate::cli::LoadedParams;
-use crate::sweep::{self, Record, TorqueSweep};
+use crate::run::TorqueSweep;
+use crate::sweep::{self, Record};
 use rotor::steady::steady_run;
 use serde::{Deserialize, Serialize};
 

@@ -2,8 +2,8 @@
 //!
 //! The rotor's analysis is the `rotor` crate; this crate drives it. Plumbing: [`cli`]
 //! (command-line conventions), [`run`] (the solver options), [`output`] (provenance,
-//! parameters and shared writers), [`sweep`] (parallel, resumable, deterministic
-//! sweeps). Studies: [`fig3`], [`fig6`], [`basins`] (basins of attraction over initial
+//! parameters and shared writers), [`sweep`] (the `sweep` crate: parallel, resumable,
+//! deterministic sweeps). Studies: [`fig3`], [`fig6`], [`basins`] (basins of attraction over initial
 //! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`].
 
 pub mod basins;
@@ -14,4 +14,5 @@ pub mod output;
 pub mod regimes;
 pub mod run;
 pub mod runup;
-pub mod sweep;
+/// The sweep machinery (the `sweep` crate), under the name the studies have used.
+pub use ::sweep;

@@ -1,7 +1,15 @@
-//! The solver options every study takes (`--method`, `--rtol`, `--atol`).
+//! The solver options every study takes (`--method`, `--rtol`, `--atol`), and the sweep
+//! of runs from rest over torque ratios that `fig3`, `fig6` and the studies built on them
+//! journal.
+
+use std::path::Path;
 
 use clap::{Args, ValueEnum};
 use integrator::{Method, Settings};
+use rotor::steady::SteadyCriteria;
+use sweep::SweepSpec;
+
+use crate::cli::LoadedParams;
 
 /// The embedded Runge-Kutta pair.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -52,5 +60,55 @@ impl SolverArgs {
     /// The integrator settings for a single trajectory (default rtol 1e-10).
     pub fn settings(&self) -> anyhow::Result<Settings> {
         self.settings_or(1e-10)
+    }
+}
+
+/// A sweep of runs from rest over an evenly spaced grid of torque ratios, each to its
+/// steady regime: what `fig3`, `fig6` and the studies built on them compute.
+#[derive(Clone, Debug)]
+pub struct TorqueSweep {
+    /// Lowest torque ratio.
+    pub lo: f64,
+    /// Highest torque ratio.
+    pub hi: f64,
+    /// Number of torque values.
+    pub n: usize,
+    /// Runge-Kutta pair.
+    pub method: Method,
+    /// Integrator settings.
+    pub settings: Settings,
+    /// Transient criterion and steady recording.
+    pub criteria: SteadyCriteria,
+    /// Show a progress bar (not part of the sweep's fingerprint).
+    pub progress: bool,
+}
+
+impl TorqueSweep {
+    /// The torque ratios `lo + (hi - lo) i / (n - 1)`.
+    pub fn grid(&self) -> Vec<f64> {
+        rotor::linspace((self.lo, self.hi), self.n)
+    }
+
+    /// The journal specification of this sweep (study `label`) writing to `out`: its
+    /// fingerprint covers the parameters, the grid, the solver and the criteria.
+    pub fn spec(
+        &self,
+        label: &str,
+        loaded: &LoadedParams,
+        out: &Path,
+        fresh: bool,
+        stop_after: Option<usize>,
+    ) -> SweepSpec {
+        let description = format!(
+            "{label} v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
+            loaded.params.to_toml(),
+            self.lo,
+            self.hi,
+            self.n,
+            self.method,
+            self.settings,
+            self.criteria
+        );
+        SweepSpec::new(label, &description, out, fresh, stop_after, self.progress)
     }
 }

@@ -1,15 +1,21 @@
 //! Parallel, resumable, deterministic sweeps over indexed points.
 //!
 //! A sweep evaluates `work(i)` for `i in 0..n` on the rayon pool. Each result is a typed
-//! [`Record`] of the study (a serde struct, named and versioned). Each result is
-//! written, as soon as it is computed, as one checksummed record of a journal next to the output file
-//! (`<out>.journal`, see [`journal`] for its format and how it survives a kill, a torn
-//! write or a damaged byte): an interrupted sweep resumes from the points already
-//! journaled, and a damaged journal is refused rather than trusted. The journal's header
-//! carries a fingerprint hashing everything that determines the results (parameters,
-//! grid, settings), so a journal is never resumed into a different sweep. Results are
-//! returned in index order whatever the completion order, so the output is identical
-//! for any number of threads.
+//! [`Record`] of the caller (a serde struct, named and versioned). Each result is
+//! written, as soon as it is computed, as one checksummed record of a journal next to
+//! the output file (`<out>.journal`, see [`journal`] for its format and how it survives
+//! a kill, a torn write or a damaged byte): an interrupted sweep resumes from the points
+//! already journaled, and a damaged journal is refused rather than trusted. The
+//! journal's header carries a fingerprint hashing everything that determines the
+//! results (parameters, grid, settings), so a journal is never resumed into a different
+//! sweep. Results are returned in index order whatever the completion order, so the
+//! output is identical for any number of threads.
+//!
+//! The crate has no command line and draws nothing itself: what a sweep tells its user
+//! (a resume, a dropped torn record, each point done) goes through a [`Progress`]
+//! reporter. [`run`] uses [`Bar`] (an indicatif bar on standard error, feature `bar`,
+//! on by default) when [`SweepSpec::progress`] is set and [`Notes`] otherwise; pass your
+//! own reporter to [`run_with`].
 
 pub mod journal;
 
@@ -21,11 +27,6 @@ use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
-
-use integrator::{Method, Settings};
-
-use crate::cli::LoadedParams;
-use rotor::steady::SteadyCriteria;
 
 use journal::{Header, Journal};
 
@@ -54,14 +55,14 @@ pub struct SweepSpec {
     pub journal: PathBuf,
     /// Hash of everything that determines the results.
     pub fingerprint: u64,
-    /// Progress bar label.
+    /// Label of the sweep in what it reports.
     pub label: String,
     /// Discard an existing journal instead of resuming it.
     pub fresh: bool,
     /// Stop after this many newly computed points (simulates an interruption; the
     /// sweep then returns an error after journaling them).
     pub stop_after: Option<usize>,
-    /// Show a progress bar on stderr.
+    /// Show a progress bar on stderr (with [`run`]).
     pub progress: bool,
 }
 
@@ -94,10 +95,103 @@ impl SweepSpec {
     }
 }
 
-/// Evaluate `work(i)` for every `i < n` not already journaled, in parallel; return every
-/// record in index order. The journal is left in place (delete it with
-/// [`finish`] once the output is written).
+/// What a sweep tells its user while it runs. Called from the thread that journals the
+/// points, never concurrently.
+pub trait Progress: Sync {
+    /// The sweep `label` of `total` points starts, `done` of them already journaled.
+    fn start(&self, label: &str, total: usize, done: usize);
+    /// A note for the user (a resume, a dropped torn record), one line.
+    fn note(&self, line: &str);
+    /// One more point is journaled.
+    fn advance(&self);
+    /// The sweep has ended (completed or not).
+    fn finish(&self);
+}
+
+/// A reporter that prints its notes on standard error and draws nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Notes;
+
+impl Progress for Notes {
+    fn start(&self, _label: &str, _total: usize, _done: usize) {}
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
+    }
+    fn advance(&self) {}
+    fn finish(&self) {}
+}
+
+/// A progress bar on standard error (hidden when it is not a terminal), and the notes
+/// printed above it.
+#[cfg(feature = "bar")]
+#[derive(Debug)]
+pub struct Bar(indicatif::ProgressBar);
+
+#[cfg(feature = "bar")]
+impl Bar {
+    /// The bar's template (indicatif's syntax).
+    pub const TEMPLATE: &'static str =
+        "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} ({eta} left)";
+
+    /// A new bar; it appears when the sweep starts.
+    pub fn new() -> Bar {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(Bar::TEMPLATE)
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Bar(bar)
+    }
+}
+
+#[cfg(feature = "bar")]
+impl Default for Bar {
+    fn default() -> Bar {
+        Bar::new()
+    }
+}
+
+#[cfg(feature = "bar")]
+impl Progress for Bar {
+    fn start(&self, label: &str, total: usize, done: usize) {
+        self.0.set_prefix(label.to_string());
+        self.0.set_length(total as u64);
+        self.0.set_position(done as u64);
+    }
+    fn note(&self, line: &str) {
+        self.0.suspend(|| eprintln!("{line}"));
+    }
+    fn advance(&self) {
+        self.0.inc(1);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// [`run_with`] reporting through a [`Bar`] when `spec.progress` (and the feature `bar`
+/// is on), else through [`Notes`].
 pub fn run<R, F>(spec: &SweepSpec, n: usize, work: F) -> Result<Vec<R>>
+where
+    R: Record,
+    F: Fn(usize) -> R + Sync,
+{
+    #[cfg(feature = "bar")]
+    if spec.progress {
+        return run_with(spec, n, &Bar::new(), work);
+    }
+    run_with(spec, n, &Notes, work)
+}
+
+/// Evaluate `work(i)` for every `i < n` not already journaled, in parallel on the
+/// calling thread's rayon pool; return every record in index order. The journal is left
+/// in place (delete it with [`finish`] once the output is written).
+pub fn run_with<R, F>(
+    spec: &SweepSpec,
+    n: usize,
+    progress: &dyn Progress,
+    work: F,
+) -> Result<Vec<R>>
 where
     R: Record,
     F: Fn(usize) -> R + Sync,
@@ -110,29 +204,23 @@ where
     };
     let opened = Journal::open::<R>(&spec.journal, &header, spec.fresh)?;
     let (mut log, mut done) = (opened.journal, opened.done);
+    let resumed = done.iter().filter(|d| d.is_some()).count();
+    let pending: Vec<usize> = (0..n).filter(|&i| done[i].is_none()).collect();
+    progress.start(&spec.label, n, resumed);
     if opened.torn_bytes > 0 {
-        eprintln!(
+        progress.note(&format!(
             "{}: {} ended in a partial record ({} bytes, from an interrupted write): dropped, its point is computed again",
             spec.label,
             spec.journal.display(),
             opened.torn_bytes
-        );
+        ));
     }
-    let resumed = done.iter().filter(|d| d.is_some()).count();
-    let pending: Vec<usize> = (0..n).filter(|&i| done[i].is_none()).collect();
-    let bar = crate::cli::progress_bar(
-        n as u64,
-        "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} ({eta} left)",
-        spec.progress,
-    );
-    bar.set_prefix(spec.label.clone());
-    bar.set_position(resumed as u64);
     if resumed > 0 {
-        eprintln!(
+        progress.note(&format!(
             "{}: resuming, {resumed} of {n} points already in {}",
             spec.label,
             spec.journal.display()
-        );
+        ));
     }
 
     let stop = AtomicBool::new(false);
@@ -141,7 +229,6 @@ where
     // the one a caller `install`ed); a scoped thread journals them as they complete.
     let (log, done, write_error) = std::thread::scope(|scope| {
         let stop = &stop;
-        let bar = &bar;
         let writer = scope.spawn(move || {
             let mut new_points = 0usize;
             let mut write_error: Option<anyhow::Error> = None;
@@ -157,7 +244,7 @@ where
                 }
                 done[i] = Some(payload);
                 new_points += 1;
-                bar.inc(1);
+                progress.advance();
                 if spec.stop_after.is_some_and(|s| new_points >= s) {
                     stop.store(true, Ordering::Relaxed);
                 }
@@ -180,7 +267,7 @@ where
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
     });
-    bar.finish_and_clear();
+    progress.finish();
     drop(log);
     if let Some(e) = write_error {
         return Err(e);
@@ -206,54 +293,4 @@ pub fn finish(spec: &SweepSpec) -> Result<()> {
             .with_context(|| format!("removing {}", spec.journal.display()))?;
     }
     Ok(())
-}
-
-/// A sweep of runs from rest over an evenly spaced grid of torque ratios, each to its
-/// steady regime: what `fig3`, `fig6` and the studies built on them compute.
-#[derive(Clone, Debug)]
-pub struct TorqueSweep {
-    /// Lowest torque ratio.
-    pub lo: f64,
-    /// Highest torque ratio.
-    pub hi: f64,
-    /// Number of torque values.
-    pub n: usize,
-    /// Runge-Kutta pair.
-    pub method: Method,
-    /// Integrator settings.
-    pub settings: Settings,
-    /// Transient criterion and steady recording.
-    pub criteria: SteadyCriteria,
-    /// Show a progress bar (not part of the sweep's fingerprint).
-    pub progress: bool,
-}
-
-impl TorqueSweep {
-    /// The torque ratios `lo + (hi - lo) i / (n - 1)`.
-    pub fn grid(&self) -> Vec<f64> {
-        rotor::linspace((self.lo, self.hi), self.n)
-    }
-
-    /// The journal specification of this sweep (study `label`) writing to `out`: its
-    /// fingerprint covers the parameters, the grid, the solver and the criteria.
-    pub fn spec(
-        &self,
-        label: &str,
-        loaded: &LoadedParams,
-        out: &Path,
-        fresh: bool,
-        stop_after: Option<usize>,
-    ) -> SweepSpec {
-        let description = format!(
-            "{label} v1\n{}\nlo={:?} hi={:?} n={}\nmethod={:?}\nsettings={:?}\ncriteria={:?}",
-            loaded.params.to_toml(),
-            self.lo,
-            self.hi,
-            self.n,
-            self.method,
-            self.settings,
-            self.criteria
-        );
-        SweepSpec::new(label, &description, out, fresh, stop_after, self.progress)
-    }
 }

@@ -1,0 +1,321 @@
+//! The journal, checked exhaustively: every single-byte change of a small journal is
+//! refused, every truncation keeps exactly the records wholly before the cut, a journal
+//! of another sweep, record type, format version or in use is refused. The random
+//! choices come from SplitMix64 seeded with [`SEED`], so a failure is reproducible.
+
+use std::path::Path;
+
+use sweep::journal::{self, Header, Journal};
+
+/// The records of the small journal of these tests: vectors of floats.
+type Payloads = journal::Records<Vec<f64>>;
+
+/// Seed of every random choice in this file.
+const SEED: u64 = 0x00fa_0175_eed5_2026;
+
+/// SplitMix64 (Steele, Lea and Flood 2014).
+struct Rng(u64);
+
+impl Rng {
+    fn new(stream: u64) -> Rng {
+        Rng(SEED ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15))
+    }
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// A byte mask with at least one bit set.
+    fn mask(&mut self) -> u8 {
+        (self.next() % 255) as u8 + 1
+    }
+}
+
+/// The bytes of a journal of format version 1, as older versions of the program wrote
+/// it: a 48-byte header (magic, version 1, fingerprint, `n`, row width 8, checksum) and
+/// one record of one row of 8 floats ("REC1", index 0, 1 row).
+fn old_journal(fingerprint: u64, n: u64) -> Vec<u8> {
+    let mut b = Vec::new();
+    b.extend_from_slice(b"ROTORJNL");
+    b.extend_from_slice(&1u32.to_le_bytes());
+    b.extend_from_slice(&0u32.to_le_bytes());
+    b.extend_from_slice(&fingerprint.to_le_bytes());
+    b.extend_from_slice(&n.to_le_bytes());
+    b.extend_from_slice(&8u64.to_le_bytes());
+    let sum = journal::fnv1a(&b);
+    b.extend_from_slice(&sum.to_le_bytes());
+    let start = b.len();
+    b.extend_from_slice(b"REC1");
+    b.extend_from_slice(&0u32.to_le_bytes());
+    b.extend_from_slice(&0u64.to_le_bytes());
+    b.extend_from_slice(&1u64.to_le_bytes());
+    let head = journal::fnv1a(&b[start..]);
+    b.extend_from_slice(&head.to_le_bytes());
+    for v in [2.0f64, 1.0, 0.0, 0.5, 0.25, 0.125, 0.0, 0.5] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    let sum = journal::fnv1a(&b[start..]);
+    b.extend_from_slice(&sum.to_le_bytes());
+    b
+}
+
+/// A journal of four points with payloads of several sizes (no rows, NaNs with
+/// payloads, infinities, signed zeros), written through [`Journal`]; returns the
+/// header, the payloads by index and the byte ranges of the records.
+fn small_journal(path: &Path) -> (Header, Payloads, Vec<(usize, usize)>) {
+    let header = Header {
+        fingerprint: 0x0123_4567_89ab_cdef,
+        n: 6,
+        record: "test.Floats".into(),
+        schema: 1,
+    };
+    let mut done: Payloads = vec![None; 6];
+    done[3] = Some(vec![1.5, -0.0, f64::INFINITY, 2.0, 3.0, 4.0]);
+    done[0] = Some(vec![]);
+    done[5] = Some(vec![f64::from_bits(0x7ff8_0000_dead_beef), 1e-300, -7.25]);
+    done[1] = Some((0..12).map(|v| v as f64 / 3.0).collect());
+    let mut ranges = Vec::new();
+    let mut at = journal::HEADER_LEN;
+    let opened = Journal::open::<Vec<f64>>(path, &header, false).unwrap();
+    assert!(opened.done.iter().all(Option::is_none));
+    let mut j = opened.journal;
+    for i in [3, 0, 5, 1] {
+        let p = done[i].as_ref().unwrap();
+        j.append(i, p).unwrap();
+        // postcard: the length as one varint byte (< 128), then each value's 8 bytes.
+        let len = journal::RECORD_HEAD_LEN + 1 + 8 * p.len() + journal::RECORD_TAIL_LEN;
+        ranges.push((at, at + len));
+        at += len;
+    }
+    j.sync().unwrap();
+    (header, done, ranges)
+}
+
+fn same_bits(a: &Payloads, b: &Payloads) -> bool {
+    let bits = |v: &Payloads| -> Vec<Option<Vec<u64>>> {
+        v.iter()
+            .map(|p| p.as_ref().map(|p| p.iter().map(|x| x.to_bits()).collect()))
+            .collect()
+    };
+    bits(a) == bits(b)
+}
+
+#[test]
+fn a_journal_reads_back_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, done, ranges) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(bytes.len(), ranges.last().unwrap().1);
+    let (read, whole) = journal::read::<Vec<f64>>(&bytes, &header).unwrap();
+    assert_eq!(whole, bytes.len());
+    assert!(same_bits(&read, &done));
+    let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
+    assert!(same_bits(&opened.done, &done));
+    assert_eq!(opened.torn_bytes, 0);
+}
+
+/// Every change confined to one byte, anywhere in the file, is refused as corruption
+/// (FNV-1a detects every one), and the file is left as it was.
+#[test]
+fn every_single_byte_change_of_a_journal_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, _, _) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    let mut rng = Rng::new(1);
+    for at in 0..bytes.len() {
+        for mask in [0x01, 0x80, 0xff, rng.mask()] {
+            let mut b = bytes.clone();
+            b[at] ^= mask;
+            match journal::read::<Vec<f64>>(&b, &header) {
+                Err(journal::Refusal::Corrupt(_)) => {}
+                Err(journal::Refusal::NotAJournal) => assert!(at < 8, "byte {at}"),
+                other => panic!("byte {at} ^ {mask:#x}: {other:?}"),
+            }
+        }
+        if at % 5 == 0 {
+            let mut b = bytes.clone();
+            b[at] ^= rng.mask();
+            std::fs::write(&path, &b).unwrap();
+            let e = Journal::open::<Vec<f64>>(&path, &header, false)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains(&path.display().to_string()) && e.contains("corrupt"),
+                "{e}"
+            );
+            assert_eq!(std::fs::read(&path).unwrap(), b, "byte {at}: file changed");
+        }
+    }
+}
+
+/// Every truncation keeps exactly the records wholly before the cut, cuts the file back
+/// to them, and further records append after them.
+#[test]
+fn every_truncation_keeps_the_records_before_the_cut() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, done, ranges) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    let order = [3usize, 0, 5, 1];
+    for len in 0..=bytes.len() {
+        std::fs::write(&path, &bytes[..len]).unwrap();
+        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
+        let mut expected: Payloads = vec![None; 6];
+        let mut keep = journal::HEADER_LEN;
+        for (r, &(_, end)) in ranges.iter().enumerate() {
+            if end <= len {
+                expected[order[r]] = done[order[r]].clone();
+                keep = end;
+            }
+        }
+        assert!(same_bits(&opened.done, &expected), "cut at {len}");
+        let torn = if len < journal::HEADER_LEN {
+            0
+        } else {
+            len - keep
+        };
+        assert_eq!(opened.torn_bytes as usize, torn, "cut at {len}");
+        assert_eq!(std::fs::read(&path).unwrap(), bytes[..keep], "cut at {len}");
+        // Resume: the missing points append after the kept ones.
+        let mut j = opened.journal;
+        for i in 0..6 {
+            if expected[i].is_none()
+                && let Some(p) = &done[i]
+            {
+                j.append(i, p).unwrap();
+            }
+        }
+        drop(j);
+        let again = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
+        assert!(same_bits(&again.done, &done), "cut at {len}, resumed");
+    }
+}
+
+/// Zeros from the last whole record on (what a machine crash can leave of unflushed
+/// appends) are a torn tail; zeros followed by records are corruption.
+#[test]
+fn a_zero_filled_tail_is_dropped_and_zeros_inside_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, done, ranges) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    for zeros in [1, 8, journal::RECORD_HEAD_LEN, 4096] {
+        let mut b = bytes.clone();
+        b.resize(bytes.len() + zeros, 0);
+        std::fs::write(&path, &b).unwrap();
+        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
+        assert!(same_bits(&opened.done, &done), "{zeros} zeros");
+        assert_eq!(opened.torn_bytes as usize, zeros);
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+    }
+    // A zeroed record before the last one.
+    let (a, b) = ranges[1];
+    let mut z = bytes.clone();
+    z[a..b].fill(0);
+    std::fs::write(&path, &z).unwrap();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("corrupt") && e.contains("record 1"), "{e}");
+    assert_eq!(std::fs::read(&path).unwrap(), z);
+}
+
+#[test]
+fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, _, _) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    for other in [
+        Header {
+            fingerprint: header.fingerprint ^ 1,
+            ..header.clone()
+        },
+        Header {
+            n: 7,
+            ..header.clone()
+        },
+    ] {
+        let e = Journal::open::<Vec<f64>>(&path, &other, false)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("belongs to a different sweep"), "{e}");
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+    }
+    // Another record type, or another schema version of the same type.
+    for other in [
+        Header {
+            record: "fig6.SpeedPoint".into(),
+            ..header.clone()
+        },
+        Header {
+            schema: 2,
+            ..header.clone()
+        },
+    ] {
+        assert_eq!(
+            journal::read::<Vec<f64>>(&bytes, &other),
+            Err(journal::Refusal::RecordType {
+                record: "test.Floats".into(),
+                schema: 1
+            })
+        );
+        let e = Journal::open::<Vec<f64>>(&path, &other, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("holds records of type test.Floats (schema 1)")
+                && e.contains(&format!(
+                    "writes {} (schema {})",
+                    other.record, other.schema
+                ))
+                && e.contains("delete it, or pass --fresh"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+    }
+    // A newer format version with a valid header checksum.
+    let mut v3 = bytes.clone();
+    v3[8] = 3;
+    let sum = journal::fnv1a(&v3[0..72]);
+    v3[72..80].copy_from_slice(&sum.to_le_bytes());
+    assert_eq!(
+        journal::read::<Vec<f64>>(&v3, &header),
+        Err(journal::Refusal::Version(3))
+    );
+    std::fs::write(&path, &v3).unwrap();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("format version 3"), "{e}");
+    // A journal of format version 1 (rows of floats), as older versions wrote it.
+    let v1 = old_journal(header.fingerprint, header.n);
+    assert_eq!(
+        journal::read::<Vec<f64>>(&v1, &header),
+        Err(journal::Refusal::Old)
+    );
+    std::fs::write(&path, &v1).unwrap();
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("written by an older version") && e.contains("delete it, or pass --fresh"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(&path).unwrap(), v1);
+    // --fresh discards it.
+    let opened = Journal::open::<Vec<f64>>(&path, &header, true).unwrap();
+    assert!(opened.done.iter().all(Option::is_none));
+    assert_eq!(std::fs::read(&path).unwrap(), header.to_bytes());
+    // In use: a second open is refused while the first holds the journal.
+    let e = Journal::open::<Vec<f64>>(&path, &header, false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("in use by another run"), "{e}");
+    drop(opened);
+    assert!(Journal::open::<Vec<f64>>(&path, &header, false).is_ok());
+}
