@@ -1,9 +1,12 @@
 //! Command-line conventions shared by every study binary.
 //!
-//! Every study takes `--params FILE` (default: `data/params/calibrated.toml` if it exists,
-//! else `data/params/baseline.toml`, else the built-in baseline), any number of
-//! `--set key=value` overrides (keys of MODEL.md §4), `--threads N`, `--no-progress`, and
-//! `--out FILE`.
+//! Every study takes the options of [`CommonArgs`]: `--params FILE` (default:
+//! `data/params/calibrated.toml` if it exists, else `data/params/baseline.toml`, else the
+//! built-in baseline), any number of `--set key=value` overrides (keys of MODEL.md §4),
+//! `--threads N`, `--no-progress`, `--out FILE`, `--quick`, `--no-plot`, `--fresh` and
+//! `--range lo:hi`. A study states what `--quick` and `--range` mean for it in its own
+//! help, and refuses, before anything is written, those that have no meaning for it
+//! ([`CommonArgs::refuse`]).
 //!
 //! Every binary's `main` is `studies::cli::main(run)`: an error ends the program with one
 //! line on standard error, `error: ` and the chain of causes, and a non-zero status; never
@@ -36,6 +39,26 @@ pub struct CommonArgs {
     /// No progress bars (they also hide themselves when stderr is not a terminal).
     #[arg(long)]
     pub no_progress: bool,
+
+    /// Output file (default data/out/<study>.h5).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+
+    /// A small, fast form of the study, for checks.
+    #[arg(long)]
+    pub quick: bool,
+
+    /// Do not draw the figure.
+    #[arg(long)]
+    pub no_plot: bool,
+
+    /// Discard a journal left by an interrupted run instead of resuming it.
+    #[arg(long)]
+    pub fresh: bool,
+
+    /// The range `lo:hi` of the study's parameter.
+    #[arg(long)]
+    pub range: Option<String>,
 }
 
 /// The largest `--threads` accepted: each thread reserves a stack, and far more threads
@@ -71,6 +94,28 @@ impl CommonArgs {
             .apply_overrides(&self.set)
             .with_context(|| format!("--set, on the parameters of {source}"))?;
         Ok(LoadedParams { params, source })
+    }
+
+    /// Refuses, naming the option, any of `options` (spelled as on the command line,
+    /// `--range`) that was given: those that have no meaning for `study`.
+    pub fn refuse(&self, study: &str, options: &[&str]) -> Result<()> {
+        for &option in options {
+            let given = match option {
+                "--out" => self.out.is_some(),
+                "--quick" => self.quick,
+                "--no-plot" => self.no_plot,
+                "--fresh" => self.fresh,
+                "--range" => self.range.is_some(),
+                other => anyhow::bail!("{study}: {other} is not an option every study shares"),
+            };
+            anyhow::ensure!(!given, "{study}: {option} does not apply to this study");
+        }
+        Ok(())
+    }
+
+    /// The range `lo:hi` of `--range` (the study's default where it has one).
+    pub fn range(&self) -> Result<(f64, f64)> {
+        parse_range(self.range.as_deref().unwrap_or_default())
     }
 
     /// Whether to show progress bars (`--no-progress` not given).

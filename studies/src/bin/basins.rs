@@ -11,7 +11,7 @@
 //! Writes `basins.h5` (datasets documented in `store::schema`) and `basins.png`/`.svg`
 //! beside it. An interrupted run resumes from its journal (`basins.h5.journal`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -31,6 +31,8 @@ const SECONDS_PER_CELL: f64 = 0.026;
 /// Basins of attraction of the rotor's steady regimes over initial conditions.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("quick", |a| a.help("A small grid (10 x 10, continuations 3 values of 5 x 5) for checks; overrides --n, --steps and --coarse")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/basins.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -69,19 +71,6 @@ struct Cli {
     /// Cells per side of the grid at each continuation value.
     #[arg(long, default_value_t = 20)]
     coarse: usize,
-    /// A small grid (10 x 10, continuations 3 values of 5 x 5) for checks; overrides
-    /// --n, --steps and --coarse.
-    #[arg(long)]
-    quick: bool,
-    /// Output file (default data/out/basins.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Discard a journal left by an interrupted run instead of resuming it.
-    #[arg(long)]
-    fresh: bool,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
     /// Stop after this many new points (simulates an interruption, for tests).
     #[arg(long, hide = true)]
     stop_after: Option<usize>,
@@ -93,6 +82,7 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.refuse("basins", &["--range"])?;
     cli.common.init_threads()?;
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     if let Some(k) = cli.stop_after {
@@ -103,7 +93,7 @@ fn run() -> Result<()> {
         .params
         .set("torque_ratio", Value::Number(cli.torque_ratio))?;
     loaded.params.validate()?;
-    let (n, steps, coarse) = if cli.quick {
+    let (n, steps, coarse) = if cli.common.quick {
         (10, 3, 5)
     } else {
         (cli.n, cli.steps, cli.coarse)
@@ -167,20 +157,20 @@ fn run() -> Result<()> {
     };
     cfg.check(&loaded.params)?;
     studies::cli::warn_if_long(&format!("basins --n {n}"), cells * SECONDS_PER_CELL, true);
-    let path = output_path(cli.out.as_deref(), "basins")?;
+    let path = output_path(cli.common.out.as_deref(), "basins")?;
     let start = std::time::Instant::now();
     let study = basins::run(
         &loaded,
         &cfg,
         &path,
-        cli.fresh,
+        cli.common.fresh,
         cli.stop_after,
         cli.common.progress(),
     )?;
     let wall = start.elapsed().as_secs_f64();
     let written = basins::write(&path, &loaded, &cfg, &study)?;
     studies::sweep::finish(&cfg.spec(&loaded, &path, false, None))?;
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&study, &loaded.params, &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;

@@ -41,6 +41,9 @@ const BYTES_PER_POINT: f64 = 128.0;
 /// Periodic orbits of the rotor and their branches over the range of Figure 3.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("range", |a| a.help("Parameter range `lo:hi` of the continuation").default_value("1:30")))]
+#[command(mut_arg("quick", |a| a.help("A small run for checks: 6 seeds, 40 points per branch")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/branches.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -54,9 +57,6 @@ struct Cli {
     /// The continuation parameter: torque_ratio, R0 or lp.
     #[arg(long, default_value = "torque_ratio")]
     parameter: String,
-    /// Parameter range `lo:hi` of the continuation.
-    #[arg(long, default_value = "1:30")]
-    range: String,
     /// Largest number of points per branch.
     #[arg(long, default_value_t = 300)]
     max_points: usize,
@@ -66,18 +66,9 @@ struct Cli {
     /// Levels of period doubling followed (0: none).
     #[arg(long, default_value_t = 2)]
     doublings: usize,
-    /// A small run for checks: 6 seeds, 40 points per branch.
-    #[arg(long)]
-    quick: bool,
     /// A fig3 output file whose dots are drawn under the branches.
     #[arg(long, value_name = "FILE")]
     fig3: Option<PathBuf>,
-    /// Output file (default data/out/branches.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 fn main() -> std::process::ExitCode {
@@ -86,10 +77,11 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.refuse("branches", &["--fresh"])?;
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
     let parameter = BranchParameter::parse(&cli.parameter)?;
-    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
+    let (lo, hi) = cli.common.range()?;
     studies::cli::ensure_positive("--h-max", cli.h_max)?;
     studies::cli::ensure_at_least("--max-points", cli.max_points, 2)?;
     anyhow::ensure!(
@@ -98,7 +90,7 @@ fn run() -> Result<()> {
         cli.doublings
     );
     let n_branches = if cli.seeds.is_empty() {
-        if cli.quick { 6 } else { cli.n_seeds }
+        if cli.common.quick { 6 } else { cli.n_seeds }
     } else {
         cli.seeds.len()
     } as f64;
@@ -113,7 +105,7 @@ fn run() -> Result<()> {
     let seeds: Vec<f64> = if !cli.seeds.is_empty() {
         cli.seeds.clone()
     } else {
-        let n = if cli.quick { 6 } else { cli.n_seeds };
+        let n = if cli.common.quick { 6 } else { cli.n_seeds };
         studies::cli::ensure_at_least("--n-seeds", n, 1)?;
         (0..n)
             .map(|i| continuation::basins::cell_centre((lo, hi), n, i))
@@ -127,7 +119,7 @@ fn run() -> Result<()> {
         );
         fam.checked_params_at(s)?;
     }
-    let max_points = if cli.quick {
+    let max_points = if cli.common.quick {
         cli.max_points.min(40)
     } else {
         cli.max_points
@@ -145,7 +137,7 @@ fn run() -> Result<()> {
         Some(f) => Some(studies::fig3::read(f).with_context(|| format!("--fig3 {}", f.display()))?),
         None => None,
     };
-    let path = output_path(cli.out.as_deref(), "branches")?;
+    let path = output_path(cli.common.out.as_deref(), "branches")?;
 
     let start = std::time::Instant::now();
     let show = cli.common.progress();
@@ -294,7 +286,7 @@ fn run() -> Result<()> {
     let wall = start.elapsed().as_secs_f64();
 
     let written = write(&path, &loaded, &fam, &oset, &branches, &seeds)?;
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&branches, dots.as_ref(), lo, hi, parameter, &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;

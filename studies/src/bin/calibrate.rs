@@ -40,14 +40,13 @@ const SECONDS_PER_EVALUATION: f64 = 1.6;
 /// Fit kappa, cq_hat (and optionally kp, mu, zeta) to the paper's two thresholds.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("quick", |a| a.help("Small grids and few iterations (CI)")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/calibrate.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
     #[command(flatten)]
     solver: SolverArgs,
-    /// Small grids and few iterations (CI).
-    #[arg(long)]
-    quick: bool,
     /// Seed of the initial simplex.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -69,9 +68,6 @@ struct Cli {
     /// Skip the sensitivity study.
     #[arg(long)]
     no_sensitivity: bool,
-    /// Output file (default data/out/calibrate.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
     /// Where to write the fitted parameters.
     #[arg(
         long,
@@ -82,9 +78,6 @@ struct Cli {
     /// Do not write the fitted parameters file.
     #[arg(long)]
     no_write_params: bool,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 fn load(cli: &Cli) -> Result<LoadedParams> {
@@ -111,11 +104,12 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.refuse("calibrate", &["--fresh", "--range"])?;
     cli.common.init_threads()?;
     let loaded = load(&cli)?;
     let method: Method = cli.solver.method.into();
     let settings = cli.solver.settings_or(calibrate::DEFAULT_RTOL)?;
-    let options = if cli.quick {
+    let options = if cli.common.quick {
         ThresholdOptions::quick()
     } else {
         ThresholdOptions::default()
@@ -126,8 +120,12 @@ fn run() -> Result<()> {
         .map(|k| FreeParam::default_for(k.trim()))
         .collect::<Result<Vec<_>>>()?;
     anyhow::ensure!(!free.is_empty(), "--free: no free parameters");
-    let n_land = cli.landscape.unwrap_or(if cli.quick { 3 } else { 24 });
-    let max_iters = cli.max_iters.unwrap_or(if cli.quick { 4 } else { 100 });
+    let n_land = cli
+        .landscape
+        .unwrap_or(if cli.common.quick { 3 } else { 24 });
+    let max_iters = cli
+        .max_iters
+        .unwrap_or(if cli.common.quick { 4 } else { 100 });
     studies::cli::ensure_positive("--sd-tol", cli.sd_tol)?;
     studies::cli::ensure_positive("--step", cli.step)?;
     anyhow::ensure!(
@@ -153,7 +151,7 @@ fn run() -> Result<()> {
             cli.write_params.display()
         );
     }
-    let path = output_path(cli.out.as_deref(), "calibrate")?;
+    let path = output_path(cli.common.out.as_deref(), "calibrate")?;
     let cal = Calibration::new(loaded.params.clone(), free, method, settings, options);
     let start_time = std::time::Instant::now();
 
@@ -274,7 +272,7 @@ fn run() -> Result<()> {
         &path, &loaded, &cal, &evals, &landscape, &land_axes, &result, &best_eval, &sens_rows,
         cli.seed,
     )?;
-    if !cli.no_plot && !landscape.is_empty() {
+    if !cli.common.no_plot && !landscape.is_empty() {
         let stem = written.with_extension("");
         draw(&landscape, &evals, &best_eval, &cal, &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;
@@ -286,7 +284,7 @@ fn run() -> Result<()> {
             &result,
             &cal,
             cli.seed,
-            cli.quick,
+            cli.common.quick,
             &cli.common.set,
         );
         // Check it reads back to the same parameters before publishing it.

@@ -9,8 +9,6 @@
 //! Writes `fig3.h5` (datasets documented in `store::schema`) and `fig3.png`/`fig3.svg`
 //! beside it. An interrupted run resumes from its journal (`fig3.h5.journal`).
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use integrator::Method;
@@ -30,6 +28,9 @@ const SECONDS_PER_RUN_WITH_REGIMES: f64 = 0.7;
 /// Peak impact force against T/Ta, each run from rest to its steady regime.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("range", |a| a.help("Torque-ratio range `lo:hi`").default_value("1:30")))]
+#[command(mut_arg("quick", |a| a.help("A coarse grid (80 values) for checks; overrides --n")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/fig3.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -38,24 +39,9 @@ struct Cli {
     /// Number of torque values.
     #[arg(long, default_value_t = 2000)]
     n: usize,
-    /// Torque-ratio range `lo:hi`.
-    #[arg(long, default_value = "1:30")]
-    range: String,
-    /// A coarse grid (80 values) for checks; overrides --n.
-    #[arg(long)]
-    quick: bool,
     /// The three enlarged regions `lo:hi,lo:hi,lo:hi` of T/Ta.
     #[arg(long, default_value = fig3::DEFAULT_ZOOM)]
     zoom: String,
-    /// Output file (default data/out/fig3.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Discard a journal left by an interrupted run instead of resuming it.
-    #[arg(long)]
-    fresh: bool,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
     /// Also classify every run (Lyapunov spectrum with saltation, 0-1 test, period):
     /// records `/sweep/regime`, `/sweep/largest_exponent`, ...; several times slower.
     #[arg(long)]
@@ -86,8 +72,8 @@ fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
-    let n = if cli.quick { 80 } else { cli.n };
+    let (lo, hi) = cli.common.range()?;
+    let n = if cli.common.quick { 80 } else { cli.n };
     studies::cli::ensure_at_least("--n", n, 2)?;
     studies::cli::ensure_fits(&format!("--n {n}"), n as f64, BYTES_PER_RUN)?;
     let zoom = Zoom::parse(&cli.zoom)?;
@@ -117,7 +103,7 @@ fn run() -> Result<()> {
             },
         true,
     );
-    let path = output_path(cli.out.as_deref(), "fig3")?;
+    let path = output_path(cli.common.out.as_deref(), "fig3")?;
     let config = Fig3Config {
         lo,
         hi,
@@ -133,7 +119,7 @@ fn run() -> Result<()> {
         &loaded,
         &config,
         &path,
-        cli.fresh,
+        cli.common.fresh,
         cli.stop_after,
         cli.regimes,
     )?;
@@ -146,7 +132,7 @@ fn run() -> Result<()> {
     };
     studies::sweep::finish(&spec)?;
 
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&sweep, &zoom, &stem, cli.colour)
             .with_context(|| format!("drawing {}", stem.display()))?;

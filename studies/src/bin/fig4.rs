@@ -29,6 +29,8 @@ use studies::run::SolverArgs;
 /// Impact points of the fig3 sweep in (T/Ta, u, v) and the orbits at chosen torques.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("quick", |a| a.help("Run a small sweep (40 torque values over [1, 30]) instead of reading --from")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/fig4.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -37,9 +39,6 @@ struct Cli {
     /// The fig3 file to read the impact points from.
     #[arg(long, value_name = "FILE", default_value = "data/out/fig3.h5")]
     from: PathBuf,
-    /// Run a small sweep (40 torque values over [1, 30]) instead of reading --from.
-    #[arg(long)]
-    quick: bool,
     /// Torque ratios of the orbit panels, comma-separated.
     #[arg(
         long,
@@ -51,9 +50,6 @@ struct Cli {
     /// Length of the steady part of each orbit (unit 1/omega).
     #[arg(long, value_name = "T", default_value_t = 150.0)]
     duration: f64,
-    /// Output file (default data/out/fig4.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
 }
 
 /// `(T/Ta, u, v)` and the contact of every steady impact.
@@ -114,6 +110,8 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common
+        .refuse("fig4", &["--no-plot", "--fresh", "--range"])?;
     cli.common.init_threads()?;
     studies::cli::ensure_positive("--duration", cli.duration)?;
     for &r in &cli.orbits {
@@ -135,12 +133,12 @@ fn run() -> Result<()> {
     let method = cli.solver.method.into();
     let settings = cli.solver.settings()?;
     let loaded = cli.common.load_params()?;
-    let read = if cli.quick {
+    let read = if cli.common.quick {
         None
     } else {
         Some(read_points(&cli.from).with_context(|| format!("--from {}", cli.from.display()))?)
     };
-    let path = output_path(cli.out.as_deref(), "fig4")?;
+    let path = output_path(cli.common.out.as_deref(), "fig4")?;
     let (points, contact) = match read {
         Some(r) => r,
         None => quick_points(&loaded, &cli, &path)?,
@@ -169,7 +167,7 @@ fn run() -> Result<()> {
     w.set_attr(
         "/impacts/points",
         "source",
-        if cli.quick {
+        if cli.common.quick {
             "quick sweep (40 torque values over [1, 30])".to_string()
         } else {
             cli.from.display().to_string()

@@ -12,8 +12,6 @@
 //! `impacts`, `revolutions`, `impacts_per_revolution`, `mean_speed`, `t_start`, `u0`;
 //! `/bearing/curve_<i>` `[n, 2]` (ring, then the pin arcs). PNG and SVG beside the file.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
@@ -27,6 +25,7 @@ use studies::run::SolverArgs;
 /// default) and from a displaced disk `u(0) = u0`.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/fig5.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -41,9 +40,6 @@ struct Cli {
     /// Length of the steady part drawn (unit 1/omega).
     #[arg(long, value_name = "T", default_value_t = 200.0)]
     duration: f64,
-    /// Output file (default data/out/fig5.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -52,6 +48,8 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common
+        .refuse("fig5", &["--quick", "--no-plot", "--fresh", "--range"])?;
     cli.common.init_threads()?;
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     studies::cli::ensure_finite("--u0", cli.u0)?;
@@ -79,7 +77,7 @@ fn run() -> Result<()> {
         .with_context(|| format!("--u0 {}", studies::cli::show(cli.u0)))?;
     let method = cli.solver.method.into();
     let settings = cli.solver.settings()?;
-    let path = output_path(cli.out.as_deref(), "fig5")?;
+    let path = output_path(cli.common.out.as_deref(), "fig5")?;
     let rtol = settings.rtol.get(0);
     let transient = Transient::Steady(SteadyCriteria::default());
     let samples = (cli.duration * 20.0).ceil() as usize;

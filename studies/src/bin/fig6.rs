@@ -5,8 +5,6 @@
 //! cargo run --release -p studies --bin fig6 -- [--n 300] [--range 1:30] [--quick] [--out data/out/fig6.h5]
 //! ```
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use integrator::Method;
@@ -24,6 +22,9 @@ const SECONDS_PER_RUN: f64 = 0.016;
 /// Final mean speed with pins, with the ring only, and without any bearing.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("range", |a| a.help("Torque-ratio range `lo:hi`").default_value("1:30")))]
+#[command(mut_arg("quick", |a| a.help("A coarse grid (40 values); overrides --n")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/fig6.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -32,21 +33,6 @@ struct Cli {
     /// Number of torque values.
     #[arg(long, default_value_t = 300)]
     n: usize,
-    /// Torque-ratio range `lo:hi`.
-    #[arg(long, default_value = "1:30")]
-    range: String,
-    /// A coarse grid (40 values); overrides --n.
-    #[arg(long)]
-    quick: bool,
-    /// Output file (default data/out/fig6.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Discard a journal left by an interrupted run instead of resuming it.
-    #[arg(long)]
-    fresh: bool,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 fn main() -> std::process::ExitCode {
@@ -57,8 +43,8 @@ fn run() -> Result<()> {
     let cli = Cli::parse();
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
-    let (lo, hi) = studies::cli::parse_range_named("--range", &cli.range)?;
-    let n = if cli.quick { 40 } else { cli.n };
+    let (lo, hi) = cli.common.range()?;
+    let n = if cli.common.quick { 40 } else { cli.n };
     studies::cli::ensure_at_least("--n", n, 2)?;
     studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;
     let method: Method = cli.solver.method.into();
@@ -68,7 +54,7 @@ fn run() -> Result<()> {
         3.0 * n as f64 * SECONDS_PER_RUN,
         true,
     );
-    let path = output_path(cli.out.as_deref(), "fig6")?;
+    let path = output_path(cli.common.out.as_deref(), "fig6")?;
     let config = Fig6Config {
         lo,
         hi,
@@ -79,9 +65,9 @@ fn run() -> Result<()> {
         progress: cli.common.progress(),
     };
     let start = std::time::Instant::now();
-    let f = fig6::run(&loaded, &config, &path, cli.fresh)?;
+    let f = fig6::run(&loaded, &config, &path, cli.common.fresh)?;
     let written = fig6::write(&path, &loaded, &config, &f)?;
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         let style = [
             (

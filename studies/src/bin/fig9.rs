@@ -12,8 +12,6 @@
 //! `late_mean_speed`, `passage_time` ([`studies::runup::write`]); `torque_ratio` and
 //! `t_end` on the root. PNG and SVG beside the file.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
@@ -26,6 +24,8 @@ use studies::runup::{self, RunUp, RunUpConfig};
 /// Run-ups from rest with the pins, with the ring alone and with no bearing.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/fig9.h5)")))]
+#[command(mut_arg("no_plot", |a| a.help("Write the data only, no figure")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -41,12 +41,6 @@ struct Cli {
     /// Samples per run (evenly spaced, plus the start).
     #[arg(long, value_name = "N", default_value_t = 4000)]
     samples: usize,
-    /// Output file (default data/out/fig9.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Write the data only, no figure.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 fn main() -> std::process::ExitCode {
@@ -55,6 +49,8 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common
+        .refuse("fig9", &["--quick", "--fresh", "--range"])?;
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     studies::cli::ensure_at_least("--samples", cli.samples, 1)?;
@@ -75,7 +71,7 @@ fn run() -> Result<()> {
         .params
         .set("torque_ratio", Value::Number(cli.torque_ratio))?;
     loaded.params.validate()?;
-    let path = output_path(cli.out.as_deref(), "fig9")?;
+    let path = output_path(cli.common.out.as_deref(), "fig9")?;
     let method = cli.solver.method.into();
     let settings = cli.solver.settings()?;
     let config = RunUpConfig {
@@ -93,7 +89,7 @@ fn run() -> Result<()> {
     w.set_attr("/", "t_end", cli.t_end)?;
     runup::write(&mut w, &runs)?;
     let written = w.commit()?;
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&runs, cli.torque_ratio, cli.t_end)
             .save(&stem)
@@ -116,7 +112,11 @@ fn run() -> Result<()> {
             }
         );
     }
-    let plot = if cli.no_plot { "" } else { " (+ .png, .svg)" };
+    let plot = if cli.common.no_plot {
+        ""
+    } else {
+        " (+ .png, .svg)"
+    };
     println!(
         "fig9: T/Ta = {}, three run-ups to tau = {} in {wall:.1} s -> {}{plot}",
         cli.torque_ratio,

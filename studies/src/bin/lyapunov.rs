@@ -14,8 +14,6 @@
 //! `phi = 0 mod 2 pi`), `/period` `[1]` (0: none found, -1: not tested); root attribute
 //! `regime`.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use rotor::regime::{RegimeSettings, Transient, analyse};
@@ -26,6 +24,7 @@ use studies::run::SolverArgs;
 /// Lyapunov spectrum, clone estimate, 0-1 test, period and regime of one run.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/lyapunov.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -50,9 +49,6 @@ struct Cli {
     /// Separation of the clone trajectory (Euclidean, all components).
     #[arg(long, value_name = "D", default_value_t = 1e-8)]
     clone_d0: f64,
-    /// Output file (default data/out/lyapunov.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
 }
 
 fn main() -> std::process::ExitCode {
@@ -61,6 +57,8 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common
+        .refuse("lyapunov", &["--quick", "--no-plot", "--fresh", "--range"])?;
     cli.common.init_threads()?;
     studies::cli::ensure_non_negative("--transient", cli.transient)?;
     studies::cli::ensure_positive("--t-total", cli.t_total)?;
@@ -101,7 +99,7 @@ fn run() -> Result<()> {
     );
     let loaded = cli.common.load_params()?;
     let settings = cli.solver.settings()?;
-    let path = output_path(cli.out.as_deref(), "lyapunov")?;
+    let path = output_path(cli.common.out.as_deref(), "lyapunov")?;
     let rs = RegimeSettings {
         transient: if cli.steady {
             Transient::Steady(SteadyCriteria::default())

@@ -8,8 +8,6 @@
 //! With `--samples`, a figure beside the file (PNG and SVG): the disk centre's path in
 //! the bearing with the contact onsets, and `|B|` and `phi'` against time.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use integrator::observers::Sampler;
@@ -25,6 +23,8 @@ use studies::run::SolverArgs;
 /// contact onset, release, slip reversal, stick, unstick and force peak.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/orbit.h5)")))]
+#[command(mut_arg("no_plot", |a| a.help("No figure, even with --samples")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -33,15 +33,9 @@ struct Cli {
     /// End time tau (unit 1/omega).
     #[arg(long, value_name = "T")]
     t_end: f64,
-    /// Output file (default data/out/orbit.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
     /// Also store N + 1 evenly spaced samples of the state in /samples (and draw them).
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
-    /// No figure, even with --samples.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 fn main() -> std::process::ExitCode {
@@ -50,12 +44,12 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common
+        .refuse("orbit", &["--quick", "--fresh", "--range"])?;
     cli.common.init_threads()?;
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     if let Some(n) = cli.samples {
         studies::cli::ensure_at_least("--samples", n, 1)?;
-        // Each sample: its time (also kept apart) and the state components.
-        studies::cli::ensure_fits(&format!("--samples {n}"), n as f64 + 1.0, 64.0)?;
     }
     studies::cli::warn_if_long(
         &format!("orbit --t-end {}", studies::cli::show(cli.t_end)),
@@ -69,11 +63,15 @@ fn run() -> Result<()> {
         dense_output: cli.samples.is_some(),
         ..cli.solver.settings()?
     };
-    let path = output_path(cli.out.as_deref(), "orbit")?;
-
     let mut it = rotor_integrator(&loaded.params, method, settings.clone())
         .context("setting up the integrator")?;
     let dim = it.state().len();
+    if let Some(n) = cli.samples {
+        // Each sample: its time (also kept apart) and the system's state components.
+        let bytes = 8.0 * (dim as f64 + 2.0);
+        studies::cli::ensure_fits(&format!("--samples {n}"), n as f64 + 1.0, bytes)?;
+    }
+    let path = output_path(cli.common.out.as_deref(), "orbit")?;
     let names = it.system().state_names();
     let times: Vec<f64> = match cli.samples {
         Some(n) => (0..=n).map(|i| cli.t_end * i as f64 / n as f64).collect(),
@@ -149,7 +147,7 @@ fn run() -> Result<()> {
     w.set_attr("/", "rejected_steps", stats.rejected_steps as i64)?;
     let written = w.commit()?;
     let mut drawn = "";
-    if cli.samples.is_some() && !cli.no_plot {
+    if cli.samples.is_some() && !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&loaded.params, &rec.1.samples, ev)
             .save(&stem)

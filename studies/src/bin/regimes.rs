@@ -11,7 +11,7 @@
 //! Writes `regimes.h5` (datasets documented in `store::schema`) and `regimes.png`/`.svg`
 //! beside it. An interrupted run resumes from its journal (`regimes.h5.journal`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -30,6 +30,8 @@ const SECONDS_PER_CELL: f64 = 0.67;
 /// Regime map over T/Ta and the gap, each cell a run from rest to its steady regime.
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("quick", |a| a.help("A coarse grid (6 x 2) for checks, without the grazing curve; overrides --n-torque and --n-gap")))]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/regimes.h5)")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
@@ -51,19 +53,6 @@ struct Cli {
     /// Number of gap values.
     #[arg(long, default_value_t = 12)]
     n_gap: usize,
-    /// A coarse grid (6 x 2) for checks, without the grazing curve; overrides --n-torque
-    /// and --n-gap.
-    #[arg(long)]
-    quick: bool,
-    /// Output file (default data/out/regimes.h5).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Discard a journal left by an interrupted run instead of resuming it.
-    #[arg(long)]
-    fresh: bool,
-    /// Do not draw the figure.
-    #[arg(long)]
-    no_plot: bool,
     /// Skip the whirl's grazing curve (continuation of the grazing of the pins through
     /// the map's gap values, drawn over the map; a few seconds). `--quick` skips
     /// it too.
@@ -77,6 +66,7 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.refuse("regimes", &["--range"])?;
     cli.common.init_threads()?;
     let loaded = cli.common.load_params()?;
     let torque = studies::cli::parse_range_named("--torque-range", &cli.torque_range)?;
@@ -85,7 +75,7 @@ fn run() -> Result<()> {
         (None, GapParam::Lp) => (1.0, 2.1),
         (None, GapParam::R0) => (3.9, 5.0),
     };
-    let (nr, ng) = if cli.quick {
+    let (nr, ng) = if cli.common.quick {
         (6, 2)
     } else {
         (cli.n_torque, cli.n_gap)
@@ -114,11 +104,17 @@ fn run() -> Result<()> {
         cells * SECONDS_PER_CELL,
         true,
     );
-    let path = output_path(cli.out.as_deref(), "regimes")?;
+    let path = output_path(cli.common.out.as_deref(), "regimes")?;
     let start = std::time::Instant::now();
-    let map = regimes::run(&loaded, &cfg, &path, cli.fresh, cli.common.progress())?;
+    let map = regimes::run(
+        &loaded,
+        &cfg,
+        &path,
+        cli.common.fresh,
+        cli.common.progress(),
+    )?;
     let wall = start.elapsed().as_secs_f64();
-    let grazing = if cli.no_grazing_curve || cli.quick {
+    let grazing = if cli.no_grazing_curve || cli.common.quick {
         None
     } else {
         let t = std::time::Instant::now();
@@ -144,7 +140,7 @@ fn run() -> Result<()> {
     };
     let written = regimes::write(&path, &loaded, &cfg, &map, grazing.as_ref())?;
     studies::sweep::finish(&cfg.spec(&loaded, &path, false))?;
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         draw(&map, &cfg, grazing.as_ref(), &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;

@@ -20,7 +20,7 @@
 //! The passage criterion, the time limit and the bisection checks are documented in
 //! [`rotor::ta`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -38,21 +38,15 @@ use studies::cli::{CommonArgs, LoadedParams, output_path};
 /// Least passing torque of the contact-free rotor (paper, Eq. 7).
 #[derive(Parser, Debug)]
 #[command(version, about)]
+#[command(mut_arg("out", |a| a.help("Output file (default data/out/ta.h5; the figure goes beside it in full mode)")))]
+#[command(mut_arg("quick", |a| a.help("Coarser zeta_hat grid (step 0.25 instead of 0.1)")))]
+#[command(mut_arg("no_plot", |a| a.help("Do not render the figure")))]
 struct Cli {
     #[command(flatten)]
     common: CommonArgs,
-    /// Output file (default data/out/ta.h5; the figure goes beside it in full mode).
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-    /// Coarser zeta_hat grid (step 0.25 instead of 0.1).
-    #[arg(long)]
-    quick: bool,
     /// Relative tolerance of the bisection on r = T/Ta.
     #[arg(long, default_value_t = 1e-4, value_name = "TOL")]
     rel_tol: f64,
-    /// Do not render the figure.
-    #[arg(long)]
-    no_plot: bool,
 }
 
 /// Eccentricity ratios of the undamped sweep.
@@ -70,6 +64,7 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
+    cli.common.refuse("ta", &["--fresh", "--range"])?;
     cli.common.init_threads()?;
     anyhow::ensure!(
         cli.rel_tol.is_finite() && cli.rel_tol > 0.0 && cli.rel_tol < 0.1,
@@ -131,7 +126,7 @@ fn single(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
     let (kappa, zeta) = (loaded.params.kappa, loaded.params.zeta);
     let guess = guess_for(kappa, zeta)?;
     let th = find_threshold(kappa, zeta, guess, crit, bis)?;
-    let path = output_path(cli.out.as_deref(), "ta")?;
+    let path = output_path(cli.common.out.as_deref(), "ta")?;
     let mut w = open(&path, &loaded, crit, bis)?;
     w.set_attr("/", "mode", "single")?;
     w.set_attr("/", "threshold_coefficient", th.coefficient())?;
@@ -333,7 +328,7 @@ fn write_thresholds(
 
 fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
     let loaded = study_params(&cli.common)?;
-    let step = if cli.quick { 0.25 } else { 0.1 };
+    let step = if cli.common.quick { 0.25 } else { 0.1 };
     let n_zh = (ZETA_HAT_MAX / step).round() as usize + 1;
     let zeta_hats: Vec<f64> = (0..n_zh).map(|i| i as f64 * step).collect();
 
@@ -385,7 +380,7 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
         }
     }
 
-    let path = output_path(cli.out.as_deref(), "ta")?;
+    let path = output_path(cli.common.out.as_deref(), "ta")?;
     let mut w = open(&path, &loaded, crit, bis)?;
     w.set_attr("/", "mode", "full")?;
     w.write_f64("/kappa_sweep/kappa", &KAPPAS, &[KAPPAS.len()])?;
@@ -415,7 +410,7 @@ fn full(cli: &Cli, crit: &Criterion, bis: &Bisection) -> Result<()> {
     write_runs(&mut w, &ths)?;
     let written = w.commit()?;
 
-    if !cli.no_plot {
+    if !cli.common.no_plot {
         let stem = written.with_extension("");
         figure(&sweep, &damped, &zeta_hats, &reduced, &stem)?;
     }
