@@ -21,7 +21,7 @@ use clap::Args;
 use model::Params;
 
 /// Arguments every study shares.
-#[derive(Args, Debug, Clone)]
+#[derive(Args, Debug, Clone, Default)]
 pub struct CommonArgs {
     /// Parameters file (TOML). Default: data/params/calibrated.toml if present, else
     /// data/params/baseline.toml, else the built-in baseline.

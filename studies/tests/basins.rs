@@ -57,6 +57,7 @@ fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced(
         set: vec![format!("torque_ratio={}", basins::DEFAULT_TORQUE_RATIO)],
         threads: None,
         no_progress: true,
+        ..Default::default()
     }
     .load_params()
     .unwrap();

@@ -61,6 +61,7 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
             set: vec![format!("torque_ratio={r}"), format!("lp={}", gaps[0])],
             threads: None,
             no_progress: true,
+            ..Default::default()
         }
         .load_params()
         .unwrap()

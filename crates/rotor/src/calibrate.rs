@@ -59,6 +59,7 @@ use model::state::{DPHI, PHI, U, V};
 use model::{EventKind, Params, RotorSystem};
 use rayon::prelude::*;
 
+use crate::bisect::{Midpoint, bisect};
 use crate::run::rotor_integrator;
 
 /// The paper's upper threshold: above it a run from rest never touches a pin.
@@ -377,7 +378,7 @@ fn scan_and_bisect(
     let flags: Vec<bool> = runs.iter().map(pred).collect();
     let changes = flags.windows(2).filter(|w| w[0] != w[1]).count();
     let n = grid.len();
-    let (mut a, mut b) = if upper {
+    let (a, b) = if upper {
         match flags.iter().rposition(|&f| f) {
             None => {
                 return Threshold {
@@ -423,22 +424,33 @@ fn scan_and_bisect(
         }
     };
     let mut runs = runs;
-    for _ in 0..o.bisections {
-        let m = if upper { (a * b).sqrt() } else { 0.5 * (a + b) };
-        let t = run_at(m);
-        let failed = t.outcome == Outcome::Failed;
-        let f = pred(&t);
-        runs.push(t);
-        if failed {
-            return fail(runs);
-        }
-        // Upper: a touches, b does not. Lower: a quiet, b not (f is "not quiet").
-        if f == upper {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
+    let midpoint = if upper {
+        Midpoint::Geometric
+    } else {
+        Midpoint::Arithmetic
+    };
+    // Upper: a touches, b does not. Lower: a quiet, b not (the predicate is "not quiet").
+    let ends = bisect(
+        (a, ()),
+        (b, ()),
+        midpoint,
+        |k, _, _| k >= o.bisections,
+        |m| {
+            let t = run_at(m);
+            let failed = t.outcome == Outcome::Failed;
+            let f = pred(&t);
+            runs.push(t);
+            if failed {
+                Err(())
+            } else {
+                Ok((f == upper, ()))
+            }
+        },
+    );
+    let ((a, ()), (b, ())) = match ends {
+        Ok(ends) => ends,
+        Err(()) => return fail(runs),
+    };
     Threshold {
         value: 0.5 * (a + b),
         bracket: (a, b),

@@ -15,6 +15,7 @@
 //! and draw them.
 
 pub mod basins;
+pub mod bisect;
 pub mod branches;
 pub mod calibrate;
 pub mod curves;

@@ -652,14 +652,22 @@ pub fn find_threshold(
             hi = run(guess * (1.0 + w), &mut runs)?;
         }
     }
-    while hi.r - lo.r >= bis.rel_tol * hi.r {
-        let mid = 0.5 * (lo.r + hi.r);
-        let p = run(mid, &mut runs)?;
-        match p.verdict {
-            Verdict::Passed => hi = p,
-            _ => lo = p,
-        }
-    }
+    let ((_, lo), (_, hi)) = crate::bisect::bisect(
+        (lo.r, lo),
+        (hi.r, hi),
+        crate::bisect::Midpoint::Arithmetic,
+        // Until the width is below the tolerance (or not comparable to it).
+        |_, lo, hi| {
+            !matches!(
+                (hi - lo).partial_cmp(&(bis.rel_tol * hi)),
+                Some(std::cmp::Ordering::Greater | std::cmp::Ordering::Equal)
+            )
+        },
+        |mid| {
+            let p = run(mid, &mut runs)?;
+            Ok::<_, TaError>((p.verdict != Verdict::Passed, p))
+        },
+    )?;
     // Checks: bracket, verdicts, and that the limit left room for a slow passage.
     let check = |ok: bool, message: String| -> Result<(), TaError> {
         if ok {
