@@ -158,6 +158,19 @@ pub trait TangentSystem: HybridSystem {
     /// Jacobian-vector product of the current mode's vector field: `out = (df/dx)(t, x) v`.
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]);
 
+    /// Jacobian-vector products of several directions at once: `vs` holds column-major
+    /// columns of length `dim`, and column `j` of `out` becomes `(df/dx)(t, x) v_j`.
+    ///
+    /// The default calls [`TangentSystem::jvp`] once per column. An override (sharing the
+    /// evaluation of the field's value between the columns) must give every column bit
+    /// for bit what `jvp` gives it: [`Variational`](crate::Variational) calls this one.
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        let n = x.len();
+        for (v, o) in vs.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
+            self.jvp(t, x, v, o);
+        }
+    }
+
     /// Gradient of event function `i` with respect to the state: `grad = dg_i/dx (t, x)`.
     fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]);
 

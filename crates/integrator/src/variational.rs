@@ -187,9 +187,7 @@ impl<S: TangentSystem> HybridSystem for Variational<S> {
         let (x, phi) = z.split_at(n);
         let (dx, dphi) = dz.split_at_mut(n);
         self.inner.rhs(t, x, dx);
-        for (col, dcol) in phi.chunks_exact(n).zip(dphi.chunks_exact_mut(n)) {
-            self.inner.jvp(t, x, col, dcol);
-        }
+        self.inner.jvp_columns(t, x, phi, dphi);
     }
 
     fn events(&self, t: f64, z: &[f64], g: &mut [f64]) {

@@ -19,7 +19,7 @@ use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
 use crate::contact::{Bearing, ContactLaw};
 use crate::drive::{Drive, DriveLaw};
 use crate::params::{FrictionLaw, Params};
-use crate::real::{Dual, seed};
+use crate::real::{Dual, Duals, Real, seed};
 use crate::rotor::{ContactMode, Rotor, SlipDir};
 use crate::state::MAX_DIM;
 
@@ -349,6 +349,30 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
     }
 }
 
+impl<C: ContactLaw, D: DriveLaw> RotorSystem<C, D> {
+    /// The Jacobian-vector products of the first `K` columns of `vs` (column-major, length
+    /// `n` each) into `out`, in one evaluation of the field over [`Duals<K>`]; returns the
+    /// number of entries written, `K n`.
+    fn jvp_lanes<const K: usize>(&self, x: &[f64], vs: &[f64], out: &mut [f64]) -> usize {
+        let n = self.rotor.dim();
+        let mut xd = [Duals::<K>::cst(0.0); MAX_DIM];
+        let mut fd = [Duals::<K>::cst(0.0); MAX_DIM];
+        for (i, d) in xd[..n].iter_mut().enumerate() {
+            d.re = x[i];
+            for (k, du) in d.du.iter_mut().enumerate() {
+                *du = vs[k * n + i];
+            }
+        }
+        self.rotor.field(&xd[..n], &self.modes, &mut fd[..n]);
+        for (i, f) in fd[..n].iter().enumerate() {
+            for (k, du) in f.du.iter().enumerate() {
+                out[k * n + i] = *du;
+            }
+        }
+        K * n
+    }
+}
+
 impl<C: ContactLaw, D: DriveLaw> TangentSystem for RotorSystem<C, D> {
     fn jvp(&self, _t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
         let n = self.rotor.dim();
@@ -358,6 +382,26 @@ impl<C: ContactLaw, D: DriveLaw> TangentSystem for RotorSystem<C, D> {
         self.rotor.field(&xd[..n], &self.modes, &mut fd[..n]);
         for (o, f) in out.iter_mut().zip(&fd[..n]) {
             *o = f.du;
+        }
+    }
+
+    /// Six or eight columns at a time in one evaluation of the field over [`Duals`]
+    /// (bit for bit [`TangentSystem::jvp`] per column), the rest one by one.
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        let n = self.rotor.dim();
+        let (mut vs, mut out) = (vs, out);
+        while vs.len() >= n && n > 0 {
+            let k = vs.len() / n;
+            let done = if k >= 8 {
+                self.jvp_lanes::<8>(x, vs, out)
+            } else if k >= 6 {
+                self.jvp_lanes::<6>(x, vs, out)
+            } else {
+                self.jvp(t, x, &vs[..n], &mut out[..n]);
+                n
+            };
+            vs = &vs[done..];
+            out = &mut out[done..];
         }
     }
 

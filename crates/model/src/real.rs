@@ -212,6 +212,163 @@ impl<R: Real> Real for Dual<R> {
     }
 }
 
+/// A forward-mode dual number with `K` directional derivatives, `re + sum_k du_k e_k`
+/// (`e_j e_k = 0`): `K` [`Dual`] numbers sharing their value.
+///
+/// Every operation computes the value once and each derivative lane with exactly the
+/// operations [`Dual`] applies to its one derivative, so lane `k` of a result is bit for
+/// bit the `du` of the same expression evaluated on `Dual<f64>` along direction `k`:
+/// one evaluation of the field gives `K` Jacobian-vector products at the cost of one
+/// value and `K` derivative parts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Duals<const K: usize> {
+    /// The value.
+    pub re: f64,
+    /// The directional derivatives.
+    pub du: [f64; K],
+}
+
+impl<const K: usize> Duals<K> {
+    /// A multi-dual number with value `re` and derivatives `du`.
+    #[inline]
+    pub fn new(re: f64, du: [f64; K]) -> Self {
+        Self { re, du }
+    }
+
+    #[inline]
+    fn map(re: f64, du: [f64; K], f: impl Fn(f64) -> f64) -> Self {
+        Self::new(re, du.map(f))
+    }
+}
+
+impl<const K: usize> Add for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        let mut du = self.du;
+        for (d, e) in du.iter_mut().zip(o.du) {
+            *d = *d + e;
+        }
+        Self::new(self.re + o.re, du)
+    }
+}
+impl<const K: usize> Sub for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        let mut du = self.du;
+        for (d, e) in du.iter_mut().zip(o.du) {
+            *d = *d - e;
+        }
+        Self::new(self.re - o.re, du)
+    }
+}
+impl<const K: usize> Mul for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut du = self.du;
+        for (d, e) in du.iter_mut().zip(o.du) {
+            *d = *d * o.re + self.re * e;
+        }
+        Self::new(self.re * o.re, du)
+    }
+}
+impl<const K: usize> Div for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let q = self.re / o.re;
+        let mut du = self.du;
+        for (d, e) in du.iter_mut().zip(o.du) {
+            *d = (*d - q * e) / o.re;
+        }
+        Self::new(q, du)
+    }
+}
+impl<const K: usize> Neg for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self::map(-self.re, self.du, |d| -d)
+    }
+}
+impl<const K: usize> AddAssign for Duals<K> {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+impl<const K: usize> SubAssign for Duals<K> {
+    #[inline]
+    fn sub_assign(&mut self, o: Self) {
+        *self = *self - o;
+    }
+}
+impl<const K: usize> MulAssign for Duals<K> {
+    #[inline]
+    fn mul_assign(&mut self, o: Self) {
+        *self = *self * o;
+    }
+}
+impl<const K: usize> Add<f64> for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn add(self, c: f64) -> Self {
+        Self::new(self.re + c, self.du)
+    }
+}
+impl<const K: usize> Sub<f64> for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, c: f64) -> Self {
+        Self::new(self.re - c, self.du)
+    }
+}
+impl<const K: usize> Mul<f64> for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, c: f64) -> Self {
+        Self::map(self.re * c, self.du, |d| d * c)
+    }
+}
+impl<const K: usize> Div<f64> for Duals<K> {
+    type Output = Self;
+    #[inline]
+    fn div(self, c: f64) -> Self {
+        Self::map(self.re / c, self.du, |d| d / c)
+    }
+}
+
+impl<const K: usize> Real for Duals<K> {
+    #[inline]
+    fn cst(c: f64) -> Self {
+        Self::new(c, [0.0; K])
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self.re
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.re.sin_cos();
+        (
+            Self::map(s, self.du, |d| c * d),
+            Self::map(c, self.du, |d| -(s * d)),
+        )
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let r = self.re.sqrt();
+        Self::map(r, self.du, |d| d / (r * 2.0))
+    }
+    #[inline]
+    fn tanh(self) -> Self {
+        let t = self.re.tanh();
+        Self::map(t, self.du, |d| d * (-(t * t) + 1.0))
+    }
+}
+
 /// Lift a real state to dual numbers seeded along direction `v`: `out[i] = x[i] + v[i] e`.
 #[inline]
 pub fn seed<R: Real>(x: &[R], v: &[R], out: &mut [Dual<R>]) {

@@ -59,6 +59,9 @@ impl<S: TangentSystem> TangentSystem for NoSaltation<S> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
         self.0.jvp(t, x, v, out);
     }
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        self.0.jvp_columns(t, x, vs, out);
+    }
     fn event_gradient(&self, _i: usize, _t: f64, _x: &[f64], grad: &mut [f64]) {
         grad.fill(0.0);
     }
