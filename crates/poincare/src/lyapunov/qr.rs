@@ -156,7 +156,15 @@ pub fn lyapunov_spectrum<S: TangentSystem>(
     }
     let var = Variational::new(system);
     let mut z = var.initial_state(x0)?;
-    let mut it = Integrator::new(var, settings.method, settings.integrator.clone(), t0, &z)?;
+    // Nothing here observes the steps, so the dense output (DOP853's three extra stages
+    // and the interpolant, for all n + n^2 components) is built only where an event may
+    // lie inside a step, as the event location needs: the steps, and so the exponents,
+    // are the same bit for bit.
+    let int_settings = Settings {
+        dense_output: false,
+        ..settings.integrator.clone()
+    };
+    let mut it = Integrator::new(var, settings.method, int_settings, t0, &z)?;
     let tr = settings.t_renorm;
     let n_tr = (settings.t_transient / tr).ceil() as usize;
     let n_avg = ((settings.t_total / tr).round() as usize).max(1);
