@@ -247,7 +247,7 @@ impl<const K: usize> Add for Duals<K> {
     fn add(self, o: Self) -> Self {
         let mut du = self.du;
         for (d, e) in du.iter_mut().zip(o.du) {
-            *d = *d + e;
+            *d += e;
         }
         Self::new(self.re + o.re, du)
     }
@@ -258,7 +258,7 @@ impl<const K: usize> Sub for Duals<K> {
     fn sub(self, o: Self) -> Self {
         let mut du = self.du;
         for (d, e) in du.iter_mut().zip(o.du) {
-            *d = *d - e;
+            *d -= e;
         }
         Self::new(self.re - o.re, du)
     }
