@@ -151,7 +151,15 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn main() -> Result<()> {
+fn main() {
+    // A bad argument is one line on stderr and exit status 2, never a backtrace.
+    if let Err(e) = run() {
+        eprintln!("lyapunov_path: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let torque: f64 = match args.first() {
         Some(a) => a
