@@ -357,6 +357,18 @@ impl<const K: usize> Div<f64> for Duals<K> {
     }
 }
 
+/// Zero: value and every derivative `+0`, the same as `Duals::cst(0.0)`.
+impl<const K: usize> num_traits::Zero for Duals<K> {
+    #[inline]
+    fn zero() -> Self {
+        Self::new(0.0, [0.0; K])
+    }
+    #[inline]
+    fn is_zero(&self) -> bool {
+        self.re == 0.0 && self.du.iter().all(|d| *d == 0.0)
+    }
+}
+
 impl<const K: usize> Real for Duals<K> {
     #[inline]
     fn cst(c: f64) -> Self {
