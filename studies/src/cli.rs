@@ -40,7 +40,7 @@ pub struct CommonArgs {
     #[arg(long)]
     pub no_progress: bool,
 
-    /// Output file (default data/out/<study>.h5).
+    /// Output file (default data/out/STUDY.h5, STUDY the study's name).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
 

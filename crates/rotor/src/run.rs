@@ -2,7 +2,7 @@
 //!
 //! Every observer of the rotor's contact transitions (the [`ContactLog`] of a run, the
 //! steady windows of [`crate::steady`], the contact intervals of [`crate::branches`], the
-//! onsets of [`crate::basins`]) is a [`ContactRecorder`]: [`contact_observer!`] makes it
+//! onsets of [`crate::basins`]) is a [`ContactRecorder`]: `contact_observer!` (crate-internal) makes it
 //! an integrator observer of the rotor alone or wrapped ([`HostsRotor`]), and
 //! [`record_contacts`] is the one place that decides which transitions are fresh.
 
