@@ -141,6 +141,35 @@ impl FileWriter {
         self.write_array_i64(path, unchecked(shape, data))
     }
 
+    /// Write an f64 dataset with its [`UNIT_ATTR`](crate::schema::UNIT_ATTR) and
+    /// [`DESCRIPTION_ATTR`](crate::schema::DESCRIPTION_ATTR) attributes in one call:
+    /// [`FileWriter::write_f64`] then [`FileWriter::set_unit`].
+    pub fn put_f64(
+        &mut self,
+        path: &str,
+        data: &[f64],
+        shape: &[usize],
+        unit: &str,
+        description: &str,
+    ) -> Result<()> {
+        self.write_f64(path, data, shape)?;
+        self.set_unit(path, unit, description)
+    }
+
+    /// Write an i64 dataset with its unit and description in one call (see
+    /// [`FileWriter::put_f64`]).
+    pub fn put_i64(
+        &mut self,
+        path: &str,
+        data: &[i64],
+        shape: &[usize],
+        unit: &str,
+        description: &str,
+    ) -> Result<()> {
+        self.write_i64(path, data, shape)?;
+        self.set_unit(path, unit, description)
+    }
+
     /// Write an f64 dataset from an [`Array`] or any `ndarray` array (of any dimension
     /// at least one and any memory layout; the file holds it in row-major order):
     ///

@@ -108,6 +108,14 @@ pub trait Progress: Sync {
     fn finish(&self);
 }
 
+/// No reporter: a sweep that reports nothing.
+impl Progress for () {
+    fn start(&self, _label: &str, _total: usize, _done: usize) {}
+    fn note(&self, _line: &str) {}
+    fn advance(&self) {}
+    fn finish(&self) {}
+}
+
 /// A reporter that prints its notes on standard error and draws nothing.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Notes;
