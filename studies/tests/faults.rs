@@ -20,6 +20,7 @@ use std::time::{Duration, Instant};
 
 use store::FileReader;
 use studies::sweep::journal::{self, Header};
+use studies::sweep::legacy::v1_bytes;
 
 use common::{run_ok, text};
 
@@ -567,7 +568,7 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
     // A journal of format version 1 (rows of floats, written by an older version of
     // the program) is refused as such; --fresh starts over.
     let out = path("v1");
-    let v1 = old_journal(0x5eed, s.points as u64);
+    let v1 = v1_bytes(0x5eed, s.points as u64);
     std::fs::write(journal_of(&out), &v1).unwrap();
     let o = s.command(&out, 2).output().unwrap();
     assert_refused_because(
@@ -627,32 +628,4 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
         "a directory in the journal's place",
         "refused with a clear message, nothing written",
     );
-}
-
-/// The bytes of a journal of format version 1, as older versions of the program wrote
-/// it: a 48-byte header (magic, version 1, fingerprint, `n`, row width 8, checksum) and
-/// one record of one row of 8 floats ("REC1", index 0, 1 row).
-fn old_journal(fingerprint: u64, n: u64) -> Vec<u8> {
-    let mut b = Vec::new();
-    b.extend_from_slice(b"ROTORJNL");
-    b.extend_from_slice(&1u32.to_le_bytes());
-    b.extend_from_slice(&0u32.to_le_bytes());
-    b.extend_from_slice(&fingerprint.to_le_bytes());
-    b.extend_from_slice(&n.to_le_bytes());
-    b.extend_from_slice(&8u64.to_le_bytes());
-    let sum = journal::fnv1a(&b);
-    b.extend_from_slice(&sum.to_le_bytes());
-    let start = b.len();
-    b.extend_from_slice(b"REC1");
-    b.extend_from_slice(&0u32.to_le_bytes());
-    b.extend_from_slice(&0u64.to_le_bytes());
-    b.extend_from_slice(&1u64.to_le_bytes());
-    let head = journal::fnv1a(&b[start..]);
-    b.extend_from_slice(&head.to_le_bytes());
-    for v in [2.0f64, 1.0, 0.0, 0.5, 0.25, 0.125, 0.0, 0.5] {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    let sum = journal::fnv1a(&b[start..]);
-    b.extend_from_slice(&sum.to_le_bytes());
-    b
 }

@@ -10,12 +10,17 @@ fn a_file_is_checked_against_the_registry() {
     let mut w = FileWriter::create(&path).unwrap();
     // Documented: the axis by its placeholder row, the labels by their own row (i64,
     // although the placeholder row `/basins/<x>` says f64 and matches the path too).
-    w.put_f64("/basins/u0", &[0.1, 0.2], &[2], "eps", "axis").unwrap();
-    w.write_i64("/basins/labels", &[0, 1, 1, 0], &[2, 2]).unwrap();
+    w.put_f64("/basins/u0", &[0.1, 0.2], &[2], "eps", "axis")
+        .unwrap();
+    w.write_i64("/basins/labels", &[0, 1, 1, 0], &[2, 2])
+        .unwrap();
     // Wrong unit, wrong type, undocumented.
-    w.put_f64("/basins/t_end", &[1.0; 4], &[2, 2], "s", "end").unwrap();
-    w.put_f64("/basins/status", &[1.0; 4], &[2, 2], "1", "status").unwrap();
-    w.put_f64("/extra", &[1.0], &[1], "1", "not documented").unwrap();
+    w.put_f64("/basins/t_end", &[1.0; 4], &[2, 2], "s", "end")
+        .unwrap();
+    w.put_f64("/basins/status", &[1.0; 4], &[2, 2], "1", "status")
+        .unwrap();
+    w.put_f64("/extra", &[1.0], &[1], "1", "not documented")
+        .unwrap();
     let r = FileReader::open(w.commit().unwrap()).unwrap();
 
     let report = schema::check_file("basins", &r).unwrap();
@@ -24,8 +29,18 @@ fn a_file_is_checked_against_the_registry() {
     assert!(report.mismatched[0].starts_with("/basins/status: type Float"));
     assert!(report.mismatched[1].starts_with("/basins/t_end: unit"));
     assert!(!report.is_consistent());
-    assert!(report.missing.iter().any(|m| m.starts_with("/basins/fractions")));
-    assert!(!report.missing.iter().any(|m| m.starts_with("/basins/labels")));
+    assert!(
+        report
+            .missing
+            .iter()
+            .any(|m| m.starts_with("/basins/fractions"))
+    );
+    assert!(
+        !report
+            .missing
+            .iter()
+            .any(|m| m.starts_with("/basins/labels"))
+    );
 
     // Another study documents none of these.
     let other = schema::check_file("fig3", &r).unwrap();

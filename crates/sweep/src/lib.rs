@@ -18,6 +18,7 @@
 //! own reporter to [`run_with`].
 
 pub mod journal;
+pub mod legacy;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use sweep::journal::{self, Header, Journal};
+use sweep::legacy::v1_bytes;
 
 /// The records of the small journal of these tests: vectors of floats.
 type Payloads = journal::Records<Vec<f64>>;
@@ -31,34 +32,6 @@ impl Rng {
     fn mask(&mut self) -> u8 {
         (self.next() % 255) as u8 + 1
     }
-}
-
-/// The bytes of a journal of format version 1, as older versions of the program wrote
-/// it: a 48-byte header (magic, version 1, fingerprint, `n`, row width 8, checksum) and
-/// one record of one row of 8 floats ("REC1", index 0, 1 row).
-fn old_journal(fingerprint: u64, n: u64) -> Vec<u8> {
-    let mut b = Vec::new();
-    b.extend_from_slice(b"ROTORJNL");
-    b.extend_from_slice(&1u32.to_le_bytes());
-    b.extend_from_slice(&0u32.to_le_bytes());
-    b.extend_from_slice(&fingerprint.to_le_bytes());
-    b.extend_from_slice(&n.to_le_bytes());
-    b.extend_from_slice(&8u64.to_le_bytes());
-    let sum = journal::fnv1a(&b);
-    b.extend_from_slice(&sum.to_le_bytes());
-    let start = b.len();
-    b.extend_from_slice(b"REC1");
-    b.extend_from_slice(&0u32.to_le_bytes());
-    b.extend_from_slice(&0u64.to_le_bytes());
-    b.extend_from_slice(&1u64.to_le_bytes());
-    let head = journal::fnv1a(&b[start..]);
-    b.extend_from_slice(&head.to_le_bytes());
-    for v in [2.0f64, 1.0, 0.0, 0.5, 0.25, 0.125, 0.0, 0.5] {
-        b.extend_from_slice(&v.to_le_bytes());
-    }
-    let sum = journal::fnv1a(&b[start..]);
-    b.extend_from_slice(&sum.to_le_bytes());
-    b
 }
 
 /// A journal of four points with payloads of several sizes (no rows, NaNs with
@@ -293,7 +266,7 @@ fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
         .to_string();
     assert!(e.contains("format version 3"), "{e}");
     // A journal of format version 1 (rows of floats), as older versions wrote it.
-    let v1 = old_journal(header.fingerprint, header.n);
+    let v1 = v1_bytes(header.fingerprint, header.n);
     assert_eq!(
         journal::read::<Vec<f64>>(&v1, &header),
         Err(journal::Refusal::Old)
