@@ -62,365 +62,153 @@ fn refuses(bin: &str, name: &str, args: &[&str], needles: &[&str]) {
     assert_nothing_written(&what, dir.path());
 }
 
-macro_rules! bin {
-    ($name:literal) => {
-        (env!(concat!("CARGO_BIN_EXE_", $name)), $name)
-    };
+/// The path of a study's binary, by its name.
+fn bin(name: &str) -> &'static str {
+    match name {
+        "basins" => env!("CARGO_BIN_EXE_basins"),
+        "branches" => env!("CARGO_BIN_EXE_branches"),
+        "calibrate" => env!("CARGO_BIN_EXE_calibrate"),
+        "fig3" => env!("CARGO_BIN_EXE_fig3"),
+        "fig4" => env!("CARGO_BIN_EXE_fig4"),
+        "fig5" => env!("CARGO_BIN_EXE_fig5"),
+        "fig6" => env!("CARGO_BIN_EXE_fig6"),
+        "fig9" => env!("CARGO_BIN_EXE_fig9"),
+        "lyapunov" => env!("CARGO_BIN_EXE_lyapunov"),
+        "orbit" => env!("CARGO_BIN_EXE_orbit"),
+        "regimes" => env!("CARGO_BIN_EXE_regimes"),
+        "ta" => env!("CARGO_BIN_EXE_ta"),
+        other => panic!("no study `{other}`"),
+    }
 }
 
-/// A refusal case: the binary and its name, the arguments, what the error must say.
-type Case = (
-    (&'static str, &'static str),
-    &'static [&'static str],
-    &'static [&'static str],
-);
-
-const HUGE: &str = "1000000000000000";
+/// Refusal cases, one a line: the study, its arguments (none holds a space), then after
+/// ` => ` what the error must say, the parts separated by ` | `.
+const CASES: &str = r#"
+# Every study: threads, overrides, the parameters file.
+fig3      --threads 0                            => --threads | 0
+fig3      --threads 100000                       => --threads 100000
+orbit     --t-end 1 --threads 0                  => --threads | 0
+fig5      --threads 0                            => --threads | 0
+lyapunov  --threads 0                            => --threads | 0
+fig3      --set kapa=0.03                        => --set, on the parameters of data/params/calibrated.toml: unknown parameter key `kapa`
+fig6      --set kappa=nan                        => kappa = NaN
+orbit     --t-end 1 --set kappa                  => override `kappa`
+fig9      --params no/such.toml                  => no/such.toml
+# fig3
+fig3      --n 1                                  => --n | at least 2 | got 1
+fig3      --n 1000000000000000                   => --n 1000000000000000 | memory
+fig3      --range 5                              => --range | lo:hi | "5"
+fig3      --range a:3                            => --range | "a" | not a number
+fig3      --range 3:1                            => --range "3:1" | lo must be less than hi
+fig3      --range nan:3                          => --range "nan:3" | finite
+fig3      --range 1:inf                          => --range "1:inf" | finite
+fig3      --zoom 1:inf,2:3,4:5                   => --zoom | finite
+fig3      --zoom 3:2                             => --zoom | lo < hi
+fig3      --rtol 0                               => --rtol | got 0
+fig3      --rtol nan                             => --rtol | NaN
+fig3      --atol=-1                              => --atol | got -1
+fig3      --stop-after 0                         => --stop-after | got 0
+# fig6
+fig6      --n 1                                  => --n | got 1
+fig6      --n 1000000000000000                   => --n 1000000000000000 | memory
+fig6      --range 3:3                            => --range "3:3"
+# fig9
+fig9      --t-end 0                              => --t-end | got 0
+fig9      --t-end nan                            => --t-end | NaN
+fig9      --t-end inf                            => --t-end | inf
+fig9      --t-end=-5                             => --t-end | got -5
+fig9      --samples 0                            => --samples | got 0
+fig9      --samples 1000000000000000             => --samples 1000000000000000 | memory
+fig9      --torque-ratio=-1                      => --torque-ratio | got -1
+fig9      --torque-ratio nan                     => --torque-ratio | NaN
+# fig4
+fig4      --duration 0                           => --duration | got 0
+fig4      --duration inf                         => --duration | inf
+fig4      --duration 1e15                        => --duration 1000000000000000 | memory
+fig4      --orbits 5,nan                         => --orbits | NaN
+fig4      --orbits=-1                            => --orbits | got -1
+fig4      --from no/such/fig3.h5                 => no/such/fig3.h5
+# fig5
+fig5      --torque-ratio 0                       => --torque-ratio | got 0
+fig5      --u0 nan                               => --u0 | NaN
+fig5      --u0 10                                => --u0 10 | u0 = 10 | outside the ring clearance
+fig5      --duration=-1                          => --duration | got -1
+fig5      --duration 1e300                       => --duration | memory
+# orbit
+orbit     --t-end 0                              => --t-end | got 0
+orbit     --t-end=-1                             => --t-end | got -1
+orbit     --t-end nan                            => --t-end | NaN
+orbit     --t-end inf                            => --t-end | inf
+orbit     --t-end 1 --samples 0                  => --samples | got 0
+orbit     --t-end 1 --samples 1000000000000000   => --samples 1000000000000000 | memory
+# lyapunov
+lyapunov  --t-total 0                            => --t-total | got 0
+lyapunov  --t-renorm 0                           => --t-renorm | got 0
+lyapunov  --transient=-1                         => --transient | got -1
+lyapunov  --transient nan                        => --transient | NaN
+lyapunov  --t-align inf                          => --t-align | inf
+lyapunov  --clone-d0 0                           => --clone-d0 | got 0
+lyapunov  --t-total 1                            => --t-total 1 | twice --t-renorm 1
+lyapunov  --t-align 1000                         => --t-align 1000 | --t-total 1000
+lyapunov  --t-renorm 1e-300                      => --t-renorm 1e-300 | memory
+# basins
+basins    --n 0                                  => --n | got 0
+basins    --coarse 0                             => --coarse | got 0
+basins    --steps 0 --torque-range 1:2           => --steps | got 0
+basins    --x-range 1:1                          => --x-range "1:1"
+basins    --y-range nan:1                        => --y-range "nan:1"
+basins    --torque-range x                       => --torque-range | "x"
+basins    --gap-range 2:1                        => --gap-range "2:1"
+basins    --torque-ratio 0                       => --torque-ratio | got 0
+basins    --n 1000000000                         => --n 1000000000 | memory
+basins    --x-axis v0 --y-axis v0                => axes must differ
+basins    --stop-after 0                         => --stop-after | got 0
+# regimes
+regimes   --n-torque 0                           => --n-torque | got 0
+regimes   --n-gap 0                              => --n-gap | got 0
+regimes   --torque-range 1                       => --torque-range | lo:hi
+regimes   --gap-range inf:2                      => --gap-range "inf:2" | finite
+regimes   --n-torque 100000000 --n-gap 100000000 => --n-torque 100000000 x --n-gap 100000000 | memory
+regimes   --gap-param R0 --gap-range 0.5:1       => lp = 1.56 | shorter than the clearance
+# branches
+branches  --range 1:1                            => --range "1:1"
+branches  --h-max 0                              => --h-max | got 0
+branches  --max-points 1                         => --max-points | got 1
+branches  --n-seeds 0                            => --n-seeds | got 0
+branches  --seeds 100                            => 100 | outside --range 1:30
+branches  --doublings 50                         => --doublings 50
+branches  --parameter foo                        => foo
+branches  --max-points 1000000000000000          => --max-points 1000000000000000 | memory
+# calibrate
+calibrate --landscape 1                          => --landscape 1
+calibrate --landscape 1000000000                 => --landscape 1000000000 | memory
+calibrate --max-iters 0                          => --max-iters | got 0
+calibrate --sd-tol 0                             => --sd-tol | got 0
+calibrate --step nan                             => --step | NaN
+calibrate --free foo                             => foo
+calibrate --write-params data/params             => --write-params data/params | directory
+# ta
+ta        --rel-tol 0                            => --rel-tol | got 0
+ta        --rel-tol 0.5                          => --rel-tol | got 0.5
+ta        --set cq_hat=1                         => cq_hat must be 0
+"#;
 
 #[test]
 fn bad_option_values_are_refused_in_one_line_naming_them() {
-    let cases: &[Case] = &[
-        // Every study: threads, overrides, the parameters file.
-        (bin!("fig3"), &["--threads", "0"], &["--threads", "0"]),
-        (
-            bin!("fig3"),
-            &["--threads", "100000"],
-            &["--threads 100000"],
-        ),
-        (
-            bin!("orbit"),
-            &["--t-end", "1", "--threads", "0"],
-            &["--threads", "0"],
-        ),
-        (bin!("fig5"), &["--threads", "0"], &["--threads", "0"]),
-        (bin!("lyapunov"), &["--threads", "0"], &["--threads", "0"]),
-        (
-            bin!("fig3"),
-            &["--set", "kapa=0.03"],
-            &[
-                "--set, on the parameters of data/params/calibrated.toml: unknown parameter key `kapa`",
-            ],
-        ),
-        (bin!("fig6"), &["--set", "kappa=nan"], &["kappa = NaN"]),
-        (
-            bin!("orbit"),
-            &["--t-end", "1", "--set", "kappa"],
-            &["override `kappa`"],
-        ),
-        (
-            bin!("fig9"),
-            &["--params", "no/such.toml"],
-            &["no/such.toml"],
-        ),
-        // fig3
-        (bin!("fig3"), &["--n", "1"], &["--n", "at least 2", "got 1"]),
-        (
-            bin!("fig3"),
-            &["--n", HUGE],
-            &["--n 1000000000000000", "memory"],
-        ),
-        (
-            bin!("fig3"),
-            &["--range", "5"],
-            &["--range", "lo:hi", "\"5\""],
-        ),
-        (
-            bin!("fig3"),
-            &["--range", "a:3"],
-            &["--range", "\"a\"", "not a number"],
-        ),
-        (
-            bin!("fig3"),
-            &["--range", "3:1"],
-            &["--range \"3:1\"", "lo must be less than hi"],
-        ),
-        (
-            bin!("fig3"),
-            &["--range", "nan:3"],
-            &["--range \"nan:3\"", "finite"],
-        ),
-        (
-            bin!("fig3"),
-            &["--range", "1:inf"],
-            &["--range \"1:inf\"", "finite"],
-        ),
-        (
-            bin!("fig3"),
-            &["--zoom", "1:inf,2:3,4:5"],
-            &["--zoom", "finite"],
-        ),
-        (bin!("fig3"), &["--zoom", "3:2"], &["--zoom", "lo < hi"]),
-        (bin!("fig3"), &["--rtol", "0"], &["--rtol", "got 0"]),
-        (bin!("fig3"), &["--rtol", "nan"], &["--rtol", "NaN"]),
-        (bin!("fig3"), &["--atol=-1"], &["--atol", "got -1"]),
-        (
-            bin!("fig3"),
-            &["--stop-after", "0"],
-            &["--stop-after", "got 0"],
-        ),
-        // fig6
-        (bin!("fig6"), &["--n", "1"], &["--n", "got 1"]),
-        (
-            bin!("fig6"),
-            &["--n", HUGE],
-            &["--n 1000000000000000", "memory"],
-        ),
-        (bin!("fig6"), &["--range", "3:3"], &["--range \"3:3\""]),
-        // fig9
-        (bin!("fig9"), &["--t-end", "0"], &["--t-end", "got 0"]),
-        (bin!("fig9"), &["--t-end", "nan"], &["--t-end", "NaN"]),
-        (bin!("fig9"), &["--t-end", "inf"], &["--t-end", "inf"]),
-        (bin!("fig9"), &["--t-end=-5"], &["--t-end", "got -5"]),
-        (bin!("fig9"), &["--samples", "0"], &["--samples", "got 0"]),
-        (
-            bin!("fig9"),
-            &["--samples", HUGE],
-            &["--samples 1000000000000000", "memory"],
-        ),
-        (
-            bin!("fig9"),
-            &["--torque-ratio=-1"],
-            &["--torque-ratio", "got -1"],
-        ),
-        (
-            bin!("fig9"),
-            &["--torque-ratio", "nan"],
-            &["--torque-ratio", "NaN"],
-        ),
-        // fig4
-        (bin!("fig4"), &["--duration", "0"], &["--duration", "got 0"]),
-        (bin!("fig4"), &["--duration", "inf"], &["--duration", "inf"]),
-        (
-            bin!("fig4"),
-            &["--duration", "1e15"],
-            &["--duration 1000000000000000", "memory"],
-        ),
-        (bin!("fig4"), &["--orbits", "5,nan"], &["--orbits", "NaN"]),
-        (bin!("fig4"), &["--orbits=-1"], &["--orbits", "got -1"]),
-        (
-            bin!("fig4"),
-            &["--from", "no/such/fig3.h5"],
-            &["no/such/fig3.h5"],
-        ),
-        // fig5
-        (
-            bin!("fig5"),
-            &["--torque-ratio", "0"],
-            &["--torque-ratio", "got 0"],
-        ),
-        (bin!("fig5"), &["--u0", "nan"], &["--u0", "NaN"]),
-        (
-            bin!("fig5"),
-            &["--u0", "10"],
-            &["--u0 10", "u0 = 10", "outside the ring clearance"],
-        ),
-        (bin!("fig5"), &["--duration=-1"], &["--duration", "got -1"]),
-        (
-            bin!("fig5"),
-            &["--duration", "1e300"],
-            &["--duration", "memory"],
-        ),
-        // orbit
-        (bin!("orbit"), &["--t-end", "0"], &["--t-end", "got 0"]),
-        (bin!("orbit"), &["--t-end=-1"], &["--t-end", "got -1"]),
-        (bin!("orbit"), &["--t-end", "nan"], &["--t-end", "NaN"]),
-        (bin!("orbit"), &["--t-end", "inf"], &["--t-end", "inf"]),
-        (
-            bin!("orbit"),
-            &["--t-end", "1", "--samples", "0"],
-            &["--samples", "got 0"],
-        ),
-        (
-            bin!("orbit"),
-            &["--t-end", "1", "--samples", HUGE],
-            &["--samples 1000000000000000", "memory"],
-        ),
-        // lyapunov
-        (
-            bin!("lyapunov"),
-            &["--t-total", "0"],
-            &["--t-total", "got 0"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--t-renorm", "0"],
-            &["--t-renorm", "got 0"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--transient=-1"],
-            &["--transient", "got -1"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--transient", "nan"],
-            &["--transient", "NaN"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--t-align", "inf"],
-            &["--t-align", "inf"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--clone-d0", "0"],
-            &["--clone-d0", "got 0"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--t-total", "1"],
-            &["--t-total 1", "twice --t-renorm 1"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--t-align", "1000"],
-            &["--t-align 1000", "--t-total 1000"],
-        ),
-        (
-            bin!("lyapunov"),
-            &["--t-renorm", "1e-300"],
-            &["--t-renorm 1e-300", "memory"],
-        ),
-        // basins
-        (bin!("basins"), &["--n", "0"], &["--n", "got 0"]),
-        (bin!("basins"), &["--coarse", "0"], &["--coarse", "got 0"]),
-        (
-            bin!("basins"),
-            &["--steps", "0", "--torque-range", "1:2"],
-            &["--steps", "got 0"],
-        ),
-        (
-            bin!("basins"),
-            &["--x-range", "1:1"],
-            &["--x-range \"1:1\""],
-        ),
-        (
-            bin!("basins"),
-            &["--y-range", "nan:1"],
-            &["--y-range \"nan:1\""],
-        ),
-        (
-            bin!("basins"),
-            &["--torque-range", "x"],
-            &["--torque-range", "\"x\""],
-        ),
-        (
-            bin!("basins"),
-            &["--gap-range", "2:1"],
-            &["--gap-range \"2:1\""],
-        ),
-        (
-            bin!("basins"),
-            &["--torque-ratio", "0"],
-            &["--torque-ratio", "got 0"],
-        ),
-        (
-            bin!("basins"),
-            &["--n", "1000000000"],
-            &["--n 1000000000", "memory"],
-        ),
-        (
-            bin!("basins"),
-            &["--x-axis", "v0", "--y-axis", "v0"],
-            &["axes must differ"],
-        ),
-        (
-            bin!("basins"),
-            &["--stop-after", "0"],
-            &["--stop-after", "got 0"],
-        ),
-        // regimes
-        (
-            bin!("regimes"),
-            &["--n-torque", "0"],
-            &["--n-torque", "got 0"],
-        ),
-        (bin!("regimes"), &["--n-gap", "0"], &["--n-gap", "got 0"]),
-        (
-            bin!("regimes"),
-            &["--torque-range", "1"],
-            &["--torque-range", "lo:hi"],
-        ),
-        (
-            bin!("regimes"),
-            &["--gap-range", "inf:2"],
-            &["--gap-range \"inf:2\"", "finite"],
-        ),
-        (
-            bin!("regimes"),
-            &["--n-torque", "100000000", "--n-gap", "100000000"],
-            &["--n-torque 100000000 x --n-gap 100000000", "memory"],
-        ),
-        (
-            bin!("regimes"),
-            &["--gap-param", "R0", "--gap-range", "0.5:1"],
-            &["lp = 1.56", "shorter than the clearance"],
-        ),
-        // branches
-        (bin!("branches"), &["--range", "1:1"], &["--range \"1:1\""]),
-        (bin!("branches"), &["--h-max", "0"], &["--h-max", "got 0"]),
-        (
-            bin!("branches"),
-            &["--max-points", "1"],
-            &["--max-points", "got 1"],
-        ),
-        (
-            bin!("branches"),
-            &["--n-seeds", "0"],
-            &["--n-seeds", "got 0"],
-        ),
-        (
-            bin!("branches"),
-            &["--seeds", "100"],
-            &["100", "outside --range 1:30"],
-        ),
-        (
-            bin!("branches"),
-            &["--doublings", "50"],
-            &["--doublings 50"],
-        ),
-        (bin!("branches"), &["--parameter", "foo"], &["foo"]),
-        (
-            bin!("branches"),
-            &["--max-points", HUGE],
-            &["--max-points 1000000000000000", "memory"],
-        ),
-        // calibrate
-        (bin!("calibrate"), &["--landscape", "1"], &["--landscape 1"]),
-        (
-            bin!("calibrate"),
-            &["--landscape", "1000000000"],
-            &["--landscape 1000000000", "memory"],
-        ),
-        (
-            bin!("calibrate"),
-            &["--max-iters", "0"],
-            &["--max-iters", "got 0"],
-        ),
-        (
-            bin!("calibrate"),
-            &["--sd-tol", "0"],
-            &["--sd-tol", "got 0"],
-        ),
-        (bin!("calibrate"), &["--step", "nan"], &["--step", "NaN"]),
-        (bin!("calibrate"), &["--free", "foo"], &["foo"]),
-        (
-            bin!("calibrate"),
-            &["--write-params", "data/params"],
-            &["--write-params data/params", "directory"],
-        ),
-        // ta
-        (bin!("ta"), &["--rel-tol", "0"], &["--rel-tol", "got 0"]),
-        (bin!("ta"), &["--rel-tol", "0.5"], &["--rel-tol", "got 0.5"]),
-        (bin!("ta"), &["--set", "cq_hat=1"], &["cq_hat must be 0"]),
-    ];
     // Every case is tried; the failures are listed together.
-    let failed: Vec<String> = cases
-        .iter()
-        .filter(|&&((bin, name), args, needles)| {
-            std::panic::catch_unwind(|| refuses(bin, name, args, needles)).is_err()
+    let failed: Vec<String> = CASES
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .filter(|line| {
+            let (call, needles) = line.split_once(" => ").expect("`study args => needles`");
+            let mut words = call.split_whitespace();
+            let name = words.next().expect("a study");
+            let args: Vec<&str> = words.collect();
+            let needles: Vec<&str> = needles.split(" | ").collect();
+            std::panic::catch_unwind(|| refuses(bin(name), name, &args, &needles)).is_err()
         })
-        .map(|((_, name), args, _)| format!("{name} {}", args.join(" ")))
+        .map(String::from)
         .collect();
     assert!(
         failed.is_empty(),
