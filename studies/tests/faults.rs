@@ -435,24 +435,21 @@ fn exercise(s: &Study, stream: u64) {
     }
 }
 
-#[test]
-fn fig3_survives_kills_torn_records_and_flipped_bytes() {
-    exercise(&FIG3, 3);
+/// One test a study: kills, torn records and flipped bytes, each with its own seed.
+macro_rules! survives {
+    ($($test:ident: $study:ident, $seed:literal;)*) => {$(
+        #[test]
+        fn $test() {
+            exercise(&$study, $seed);
+        }
+    )*};
 }
 
-#[test]
-fn fig6_survives_kills_torn_records_and_flipped_bytes() {
-    exercise(&FIG6, 6);
-}
-
-#[test]
-fn regimes_survives_kills_torn_records_and_flipped_bytes() {
-    exercise(&REGIMES, 7);
-}
-
-#[test]
-fn basins_survives_kills_torn_records_and_flipped_bytes() {
-    exercise(&BASINS, 8);
+survives! {
+    fig3_survives_kills_torn_records_and_flipped_bytes: FIG3, 3;
+    fig6_survives_kills_torn_records_and_flipped_bytes: FIG6, 6;
+    regimes_survives_kills_torn_records_and_flipped_bytes: REGIMES, 7;
+    basins_survives_kills_torn_records_and_flipped_bytes: BASINS, 8;
 }
 
 /// Faults beyond the journal's bytes, on fig3: a second kill during the resume, a
