@@ -58,4 +58,4 @@ pub use provenance::{Provenance, format_utc, quote_command_line};
 pub use reader::FileReader;
 pub use schema::EnumMapping;
 pub use value::{Array, AttrValue, DType, DatasetInfo};
-pub use writer::FileWriter;
+pub use writer::{Element, FileWriter};

@@ -141,32 +141,19 @@ impl FileWriter {
         self.write_array_i64(path, unchecked(shape, data))
     }
 
-    /// Write an f64 dataset with its [`UNIT_ATTR`](crate::schema::UNIT_ATTR) and
-    /// [`DESCRIPTION_ATTR`](crate::schema::DESCRIPTION_ATTR) attributes in one call:
-    /// [`FileWriter::write_f64`] then [`FileWriter::set_unit`].
-    pub fn put_f64(
+    /// Write a dataset (`data` of `shape`, as [`FileWriter::write_f64`]) with its
+    /// [`UNIT_ATTR`](crate::schema::UNIT_ATTR) and
+    /// [`DESCRIPTION_ATTR`](crate::schema::DESCRIPTION_ATTR) attributes (as
+    /// [`FileWriter::set_unit`]) in one call; `f64` or `i64` elements.
+    pub fn put<T: Element>(
         &mut self,
         path: &str,
-        data: &[f64],
+        data: &[T],
         shape: &[usize],
         unit: &str,
         description: &str,
     ) -> Result<()> {
-        self.write_f64(path, data, shape)?;
-        self.set_unit(path, unit, description)
-    }
-
-    /// Write an i64 dataset with its unit and description in one call (see
-    /// [`FileWriter::put_f64`]).
-    pub fn put_i64(
-        &mut self,
-        path: &str,
-        data: &[i64],
-        shape: &[usize],
-        unit: &str,
-        description: &str,
-    ) -> Result<()> {
-        self.write_i64(path, data, shape)?;
+        T::write(self, path, data, shape)?;
         self.set_unit(path, unit, description)
     }
 
@@ -323,6 +310,32 @@ fn sync_file(path: &Path) -> Result<()> {
 }
 
 /// `data` with a shape the writer checks against its length before anything is kept.
+/// The element types of a dataset: `f64` and `i64` ([`FileWriter::put`]).
+pub trait Element: Clone + sealed::Sealed {
+    /// Writes `data` of `shape` at `path` (`write_f64` or `write_i64`).
+    fn write(w: &mut FileWriter, path: &str, data: &[Self], shape: &[usize]) -> Result<()>;
+}
+
+mod sealed {
+    /// Only the crate's element types are [`Element`](super::Element)s.
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for i64 {}
+}
+
+/// `Element` for a type, by the writer method of its elements.
+macro_rules! element {
+    ($t:ty, $write:ident) => {
+        impl Element for $t {
+            fn write(w: &mut FileWriter, path: &str, data: &[$t], shape: &[usize]) -> Result<()> {
+                w.$write(path, data, shape)
+            }
+        }
+    };
+}
+element!(f64, write_f64);
+element!(i64, write_i64);
+
 fn unchecked<T: Clone>(shape: &[usize], data: &[T]) -> Array<T> {
     Array {
         shape: shape.to_vec(),

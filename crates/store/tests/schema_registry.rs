@@ -10,16 +10,16 @@ fn a_file_is_checked_against_the_registry() {
     let mut w = FileWriter::create(&path).unwrap();
     // Documented: the axis by its placeholder row, the labels by their own row (i64,
     // although the placeholder row `/basins/<x>` says f64 and matches the path too).
-    w.put_f64("/basins/u0", &[0.1, 0.2], &[2], "eps", "axis")
+    w.put("/basins/u0", &[0.1, 0.2], &[2], "eps", "axis")
         .unwrap();
     w.write_i64("/basins/labels", &[0, 1, 1, 0], &[2, 2])
         .unwrap();
     // Wrong unit, wrong type, undocumented.
-    w.put_f64("/basins/t_end", &[1.0; 4], &[2, 2], "s", "end")
+    w.put("/basins/t_end", &[1.0; 4], &[2, 2], "s", "end")
         .unwrap();
-    w.put_f64("/basins/status", &[1.0; 4], &[2, 2], "1", "status")
+    w.put("/basins/status", &[1.0; 4], &[2, 2], "1", "status")
         .unwrap();
-    w.put_f64("/extra", &[1.0], &[1], "1", "not documented")
+    w.put("/extra", &[1.0], &[1], "1", "not documented")
         .unwrap();
     let r = FileReader::open(w.commit().unwrap()).unwrap();
 
