@@ -14,6 +14,7 @@
 
 mod common;
 
+use poincare::rng::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -27,29 +28,9 @@ use common::{run_ok, text};
 /// Seed of every random choice in this file.
 const SEED: u64 = 0x00fa_0175_eed5_2026;
 
-/// SplitMix64 (Steele, Lea and Flood 2014).
-struct Rng(u64);
-
-impl Rng {
-    fn new(stream: u64) -> Rng {
-        Rng(SEED ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15))
-    }
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `lo..hi` (`lo < hi`).
-    fn range(&mut self, lo: usize, hi: usize) -> usize {
-        assert!(lo < hi, "empty range {lo}..{hi}");
-        lo + (self.next() % (hi - lo) as u64) as usize
-    }
-    /// A byte mask with at least one bit set.
-    fn mask(&mut self) -> u8 {
-        (self.next() % 255) as u8 + 1
-    }
+/// The seeded generator of one stream of choices: SplitMix64 from [`SEED`].
+fn seeded(k: u64) -> SplitMix64 {
+    SplitMix64::new(SEED ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15))
 }
 
 /// A study on a grid small enough for a run of a second or two.
@@ -298,7 +279,7 @@ fn report(s: &Study, fault: &str, outcome: &str) {
 
 /// Every fault on one study, against its uninterrupted run.
 fn exercise(s: &Study, stream: u64) {
-    let mut rng = Rng::new(stream);
+    let mut rng = seeded(stream);
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(format!("{name}.h5"));
 
@@ -309,7 +290,7 @@ fn exercise(s: &Study, stream: u64) {
 
     // (b) SIGKILL after k records, k random in 1..=n/2; resumed on one thread.
     let killed = path("killed");
-    let k = rng.range(1, s.points / 2 + 1);
+    let k = rng.index(1, s.points / 2 + 1);
     let partial = kill_after(s, &killed, k);
     let scan = journal::scan(&partial).unwrap();
     let m = scan.frames.len();
@@ -330,7 +311,7 @@ fn exercise(s: &Study, stream: u64) {
 
     // (c) Torn records: the last record cut at a random byte.
     let last = scan.frames.last().unwrap();
-    let cut = rng.range(last.start + 1, last.end);
+    let cut = rng.index(last.start + 1, last.end);
     let out = with_journal("torn-last", &whole[..cut]);
     let o = resume_identically(s, &out, &oracle, 2, "last record cut");
     assert!(text(&o).contains("partial record"), "{}", text(&o));
@@ -358,7 +339,7 @@ fn exercise(s: &Study, stream: u64) {
         ("stray-payload", journal::RECORD_HEAD_LEN, stray.len()),
     ] {
         let mut bytes = whole.to_vec();
-        bytes.extend_from_slice(&stray[..rng.range(lo, hi)]);
+        bytes.extend_from_slice(&stray[..rng.index(lo, hi)]);
         let out = with_journal(name, &bytes);
         let o = resume_identically(s, &out, &oracle, 2, name);
         assert!(text(&o).contains("partial record"), "{}", text(&o));
@@ -375,7 +356,7 @@ fn exercise(s: &Study, stream: u64) {
     }
 
     // A journal cut inside its header (killed while creating it): a fresh start.
-    let kept = rng.range(1, journal::HEADER_LEN);
+    let kept = rng.index(1, journal::HEADER_LEN);
     let out = with_journal("torn-header", &whole[..kept]);
     let o = resume_identically(s, &out, &oracle, 2, "header cut");
     assert_resumed_from(s, &o, 0, "header cut");
@@ -390,30 +371,30 @@ fn exercise(s: &Study, stream: u64) {
 
     // (d) One flipped byte: in the header, in a record's head, in a payload, in a
     // record's checksum, and in the middle of the file.
-    let f = &scan.frames[rng.range(0, m)];
-    let payload_at = |f: &journal::Frame, r: &mut Rng| {
+    let f = &scan.frames[rng.index(0, m)];
+    let payload_at = |f: &journal::Frame, r: &mut SplitMix64| {
         let (a, b) = (
             f.start + journal::RECORD_HEAD_LEN,
             f.end - journal::RECORD_TAIL_LEN,
         );
-        if a < b { r.range(a, b) } else { a - 1 }
+        if a < b { r.index(a, b) } else { a - 1 }
     };
     let places = [
-        ("header", rng.range(0, journal::HEADER_LEN)),
+        ("header", rng.index(0, journal::HEADER_LEN)),
         (
             "record head",
-            rng.range(f.start, f.start + journal::RECORD_HEAD_LEN),
+            rng.index(f.start, f.start + journal::RECORD_HEAD_LEN),
         ),
         ("payload", payload_at(f, &mut rng)),
         (
             "record checksum",
-            rng.range(f.end - journal::RECORD_TAIL_LEN, f.end),
+            rng.index(f.end - journal::RECORD_TAIL_LEN, f.end),
         ),
         ("middle", whole.len() / 2),
     ];
     for (i, (place, at)) in places.into_iter().enumerate() {
         let mut bytes = whole.to_vec();
-        bytes[at] ^= rng.mask();
+        bytes[at] ^= rng.index(1, 256) as u8;
         let name = format!("flip-{i}");
         let out = with_journal(&name, &bytes);
         let what = format!("byte {at} ({place}) flipped");
@@ -459,7 +440,7 @@ survives! {
 #[test]
 fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
     let s = &FIG3;
-    let mut rng = Rng::new(33);
+    let mut rng = seeded(33);
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(format!("{name}.h5"));
     let oracle = path("oracle");
@@ -467,8 +448,8 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
 
     // Killed, killed again while resuming, resumed.
     let out = path("twice");
-    let first = whole_records(&kill_after(s, &out, rng.range(1, s.points / 3 + 1)));
-    let k2 = first + rng.range(1, (s.points - first) / 2 + 1);
+    let first = whole_records(&kill_after(s, &out, rng.index(1, s.points / 3 + 1)));
+    let k2 = first + rng.index(1, (s.points - first) / 2 + 1);
     let second = whole_records(&kill_after(s, &out, k2));
     assert!(second > first);
     let o = resume_identically(s, &out, &oracle, 1, "killed twice");
@@ -485,7 +466,7 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
     // Killed while writing the output: a partial journal and a half-written
     // `<out>.tmp` (here a truncated copy of the uninterrupted output).
     let out = path("stale");
-    let partial = kill_after(s, &out, rng.range(1, s.points / 2 + 1));
+    let partial = kill_after(s, &out, rng.index(1, s.points / 2 + 1));
     let mut tmp = out.clone().into_os_string();
     tmp.push(".tmp");
     let tmp = PathBuf::from(tmp);

@@ -30,6 +30,17 @@ impl SplitMix64 {
         z ^ (z >> 31)
     }
 
+    /// An integer in `lo..hi` (`lo < hi`), by reduction modulo `hi - lo` (its bias, below
+    /// `(hi - lo) / 2^64`, is far below anything a seeded test choice can notice).
+    ///
+    /// # Panics
+    ///
+    /// If the range is empty.
+    pub fn index(&mut self, lo: usize, hi: usize) -> usize {
+        assert!(lo < hi, "empty range {lo}..{hi}");
+        lo + (self.next_u64() % (hi - lo) as u64) as usize
+    }
+
     /// A uniform sample in `[0, 1)` with 53 random bits.
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)

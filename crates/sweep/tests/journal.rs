@@ -3,6 +3,7 @@
 //! of another sweep, record type, format version or in use is refused. The random
 //! choices come from SplitMix64 seeded with [`SEED`], so a failure is reproducible.
 
+use poincare::rng::SplitMix64;
 use std::path::Path;
 
 use sweep::journal::{self, Header, Journal};
@@ -14,24 +15,9 @@ type Payloads = journal::Records<Vec<f64>>;
 /// Seed of every random choice in this file.
 const SEED: u64 = 0x00fa_0175_eed5_2026;
 
-/// SplitMix64 (Steele, Lea and Flood 2014).
-struct Rng(u64);
-
-impl Rng {
-    fn new(stream: u64) -> Rng {
-        Rng(SEED ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15))
-    }
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// A byte mask with at least one bit set.
-    fn mask(&mut self) -> u8 {
-        (self.next() % 255) as u8 + 1
-    }
+/// The seeded generator of one stream of choices: SplitMix64 from [`SEED`].
+fn seeded(k: u64) -> SplitMix64 {
+    SplitMix64::new(SEED ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15))
 }
 
 /// A journal of four points with payloads of several sizes (no rows, NaNs with
@@ -98,9 +84,9 @@ fn every_single_byte_change_of_a_journal_is_refused() {
     let path = dir.path().join("j.journal");
     let (header, _, _) = small_journal(&path);
     let bytes = std::fs::read(&path).unwrap();
-    let mut rng = Rng::new(1);
+    let mut rng = seeded(1);
     for at in 0..bytes.len() {
-        for mask in [0x01, 0x80, 0xff, rng.mask()] {
+        for mask in [0x01, 0x80, 0xff, rng.index(1, 256) as u8] {
             let mut b = bytes.clone();
             b[at] ^= mask;
             match journal::read::<Vec<f64>>(&b, &header) {
@@ -111,7 +97,7 @@ fn every_single_byte_change_of_a_journal_is_refused() {
         }
         if at % 5 == 0 {
             let mut b = bytes.clone();
-            b[at] ^= rng.mask();
+            b[at] ^= rng.index(1, 256) as u8;
             std::fs::write(&path, &b).unwrap();
             let e = Journal::open::<Vec<f64>>(&path, &header, false)
                 .unwrap_err()

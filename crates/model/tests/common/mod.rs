@@ -5,25 +5,8 @@
 use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::{ContactMode, Params, Rotor, SlipDir};
 
-/// SplitMix64: a tiny seeded generator, so tests need no external crate.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [a, b).
-    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// The seeded generator of the tests (SplitMix64).
+pub use poincare::rng::SplitMix64 as Rng;
 
 /// The contact configurations every test runs through.
 #[derive(Clone, Copy, Debug, PartialEq)]
