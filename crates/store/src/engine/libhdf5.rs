@@ -260,7 +260,7 @@ fn read_attr(a: &h5::Attribute, ctx: &str) -> Result<AttrValue> {
 }
 
 impl crate::engine::ReadBackend for Reader {
-    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
+    fn members(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
         let g = self.group(path)?;
         let (mut groups, mut datasets) = (Vec::new(), Vec::new());
         for name in g.member_names().map_err(|e| engine_err(path, e))? {
@@ -270,15 +270,10 @@ impl crate::engine::ReadBackend for Reader {
                 _ => {}
             }
         }
-        groups.sort();
-        datasets.sort();
         Ok((groups, datasets))
     }
 
-    fn kind(&self, path: &str) -> Option<bool> {
-        if path == "/" {
-            return Some(false);
-        }
+    fn kind_below_root(&self, path: &str) -> Option<bool> {
         // Walk the path so that a missing parent is not an error inside libhdf5.
         let mut at = String::new();
         let parts: Vec<&str> = path.trim_start_matches('/').split('/').collect();

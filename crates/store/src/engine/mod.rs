@@ -128,10 +128,26 @@ impl Engine {
 
 /// What a reading engine provides. Paths are canonical (`/a/b`, `/` for the root).
 pub(crate) trait ReadBackend {
-    /// Names of the child groups and child datasets of the group at `path`.
-    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)>;
+    /// Names of the child groups and child datasets of the group at `path`, in any order.
+    fn members(&self, path: &str) -> Result<(Vec<String>, Vec<String>)>;
+    /// Names of the child groups and child datasets of the group at `path`, sorted.
+    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
+        let (mut groups, mut datasets) = self.members(path)?;
+        groups.sort();
+        datasets.sort();
+        Ok((groups, datasets))
+    }
+    /// Whether `path` (not the root) is a dataset (`Some(true)`), a group (`Some(false)`)
+    /// or absent.
+    fn kind_below_root(&self, path: &str) -> Option<bool>;
     /// Whether `path` is a dataset (`Some(true)`), a group (`Some(false)`) or absent.
-    fn kind(&self, path: &str) -> Option<bool>;
+    fn kind(&self, path: &str) -> Option<bool> {
+        if path == "/" {
+            Some(false)
+        } else {
+            self.kind_below_root(path)
+        }
+    }
     /// All attributes of the group or dataset at `path`, sorted by name.
     fn attrs(&self, path: &str) -> Result<Vec<(String, AttrValue)>>;
     /// Type and shape of the dataset at `path`.

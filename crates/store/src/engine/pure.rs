@@ -177,19 +177,14 @@ fn dtype(d: &h5::DType) -> DType {
 }
 
 impl crate::engine::ReadBackend for Reader {
-    fn children(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
+    fn members(&self, path: &str) -> Result<(Vec<String>, Vec<String>)> {
         let g = self.group(path)?;
-        let mut groups = g.groups().map_err(|e| engine_err(path, e))?;
-        let mut datasets = g.datasets().map_err(|e| engine_err(path, e))?;
-        groups.sort();
-        datasets.sort();
+        let groups = g.groups().map_err(|e| engine_err(path, e))?;
+        let datasets = g.datasets().map_err(|e| engine_err(path, e))?;
         Ok((groups, datasets))
     }
 
-    fn kind(&self, path: &str) -> Option<bool> {
-        if path == "/" {
-            return Some(false);
-        }
+    fn kind_below_root(&self, path: &str) -> Option<bool> {
         if self.file.dataset(path).is_ok() {
             Some(true)
         } else if self.file.group(path).is_ok() {
