@@ -65,11 +65,16 @@ impl fmt::Display for AttrValue {
             AttrValue::Str(s) => write!(f, "{s:?}"),
             AttrValue::F64(v) => write!(f, "{v:?}"),
             AttrValue::I64(v) => write!(f, "{v}"),
-            AttrValue::StrArray(v) => write!(f, "{v:?}"),
-            AttrValue::F64Array(v) => write!(f, "{v:?}"),
-            AttrValue::I64Array(v) => write!(f, "{v:?}"),
+            AttrValue::StrArray(v) => list(f, v),
+            AttrValue::F64Array(v) => list(f, v),
+            AttrValue::I64Array(v) => list(f, v),
         }
     }
+}
+
+/// A list as `[a, b, ...]`, each element as `Debug` shows it.
+fn list<T: fmt::Debug>(f: &mut fmt::Formatter<'_>, v: &[T]) -> fmt::Result {
+    write!(f, "{v:?}")
 }
 
 impl From<&str> for AttrValue {
@@ -77,36 +82,25 @@ impl From<&str> for AttrValue {
         AttrValue::Str(s.to_owned())
     }
 }
-impl From<String> for AttrValue {
-    fn from(s: String) -> Self {
-        AttrValue::Str(s)
-    }
+
+/// `From<$t> for AttrValue`, each value into its variant.
+macro_rules! attr_from {
+    ($($t:ty => $variant:ident),* $(,)?) => {$(
+        impl From<$t> for AttrValue {
+            fn from(v: $t) -> Self {
+                AttrValue::$variant(v)
+            }
+        }
+    )*};
 }
-impl From<f64> for AttrValue {
-    fn from(v: f64) -> Self {
-        AttrValue::F64(v)
-    }
-}
-impl From<i64> for AttrValue {
-    fn from(v: i64) -> Self {
-        AttrValue::I64(v)
-    }
-}
-impl From<Vec<f64>> for AttrValue {
-    fn from(v: Vec<f64>) -> Self {
-        AttrValue::F64Array(v)
-    }
-}
-impl From<Vec<i64>> for AttrValue {
-    fn from(v: Vec<i64>) -> Self {
-        AttrValue::I64Array(v)
-    }
-}
-impl From<Vec<String>> for AttrValue {
-    fn from(v: Vec<String>) -> Self {
-        AttrValue::StrArray(v)
-    }
-}
+attr_from!(
+    String => Str,
+    f64 => F64,
+    i64 => I64,
+    Vec<f64> => F64Array,
+    Vec<i64> => I64Array,
+    Vec<String> => StrArray,
+);
 
 /// Element type of a dataset as seen by the store.
 #[derive(Debug, Clone, PartialEq, Eq)]
