@@ -62,3 +62,28 @@ pub fn one_and_two_threads(bin: &str, args: &[&str], dir: &Path) -> (FileReader,
     assert_eq!(ra.dataset_difference(&rb).unwrap(), None);
     (ra, rb)
 }
+
+/// Checks a study's output file against the schema registry (`store::schema`): every
+/// dataset is documented with its type and unit, and every documented dataset of the
+/// study is written except those matching an `optional` prefix (a dataset of another
+/// option, `"/sweep/regime"` without `--regimes`).
+pub fn assert_schema(study: &str, path: &Path, optional: &[&str]) {
+    let f = FileReader::open(path).unwrap();
+    let report = store::schema::check_file(study, &f).unwrap();
+    assert!(
+        report.is_consistent(),
+        "{study}: {} against the schema: undocumented {:#?}, mismatched {:#?}",
+        path.display(),
+        report.undocumented,
+        report.mismatched
+    );
+    let missing: Vec<&String> = report
+        .missing
+        .iter()
+        .filter(|m| !optional.iter().any(|o| m.starts_with(o)))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "{study}: documented but not written: {missing:#?}"
+    );
+}
