@@ -1,9 +1,9 @@
 //! Forced Duffing oscillator: folds of the frequency response from pseudo-arclength
 //! continuation of the stroboscopic map against harmonic balance.
 
+use continuation::BifurcationKind;
 use continuation::continuation::continue_branch;
 use continuation::problems::Duffing;
-use continuation::{BifurcationKind, ContSettings};
 
 mod common;
 use common::{DuffingIn, duffing_section, parameters_of};
@@ -59,13 +59,7 @@ fn folds_match_harmonic_balance() {
     assert_eq!(hb.len(), 2);
     let sec = duffing_section();
     let x0 = [d.force / (d.k - d.omega * d.omega), 0.0, 0.0];
-    let set = ContSettings {
-        h0: 0.01,
-        h_max: 0.05,
-        steps: 600,
-        p_max: 1.1,
-        ..ContSettings::default()
-    };
+    let set = common::arclength(0.01, 0.05, 600, (f64::NEG_INFINITY, 1.1));
     let br = continue_branch(&DuffingIn::omega(d.clone()), &sec, &x0, d.omega, 1.0, &set).unwrap();
     let mut folds = parameters_of(&br, BifurcationKind::Fold);
     folds.sort_by(f64::total_cmp);

@@ -4,7 +4,7 @@
 use continuation::continuation::continue_branch;
 use continuation::problems::Duffing;
 use continuation::shooting::{ShootSettings, find_orbit, section_map};
-use continuation::{BifurcationKind, ContSettings, Family};
+use continuation::{BifurcationKind, Family};
 
 mod common;
 use common::{DuffingIn, duffing_section, first_of};
@@ -40,13 +40,7 @@ fn period_doubling_matches_sweep() {
     let sec = duffing_section();
     let d = base();
     let orbit = find_orbit(&d, &sec, &[1.0, 0.0, 0.0], &ShootSettings::default()).unwrap();
-    let set = ContSettings {
-        h0: 0.01,
-        h_max: 0.02,
-        steps: 300,
-        p_max: 0.4,
-        ..ContSettings::default()
-    };
+    let set = common::arclength(0.01, 0.02, 300, (f64::NEG_INFINITY, 0.4));
     let br = continue_branch(
         &DuffingIn::force(d.clone()),
         &sec,

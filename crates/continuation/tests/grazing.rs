@@ -9,7 +9,7 @@
 
 use continuation::continuation::continue_branch;
 use continuation::problems::ShawHolmes;
-use continuation::{BifurcationKind, Branch, ContSettings};
+use continuation::{BifurcationKind, Branch};
 
 mod common;
 use common::{E, ZETA, impacting_orbit, in_omega, parameters_of};
@@ -61,13 +61,7 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 1.7;
     let x0 = impacting_orbit(w0, d);
-    let set = ContSettings {
-        h0: 0.02,
-        h_max: 0.02,
-        steps: 400,
-        p_max: 2.1,
-        ..ContSettings::default()
-    };
+    let set = common::arclength(0.02, 0.02, 400, (f64::NEG_INFINITY, 2.1));
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
     assert_one_grazing_at(&br, w_graze);
     let bif = &br.bifurcations.last().unwrap();
@@ -91,14 +85,7 @@ fn free_flight_branch_grazes_and_continues_on_impacting_orbits() {
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 2.6;
     let (xf, _) = free_orbit(w0, d);
-    let set = ContSettings {
-        h0: 0.01,
-        h_max: 0.01,
-        steps: 60,
-        p_min: 2.3,
-        p_max: 2.7,
-        ..ContSettings::default()
-    };
+    let set = common::arclength(0.01, 0.01, 60, (2.3, 2.7));
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
     assert_one_grazing_at(&br, w_graze);
     assert!(check_free_points(&br, d) >= 5);
@@ -137,13 +124,7 @@ fn grazing_into_a_nonsmooth_fold_ends_the_branch_there() {
     let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
     let w0 = 2.0;
     let (xf, _) = free_orbit(w0, d);
-    let set = ContSettings {
-        h0: 0.02,
-        h_max: 0.02,
-        steps: 100,
-        p_min: 1.5,
-        ..ContSettings::default()
-    };
+    let set = common::arclength(0.02, 0.02, 100, (1.5, f64::INFINITY));
     let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
     assert_one_grazing_at(&br, w_graze);
     assert!(br.points.iter().all(|p| p.gaps[0].fired == 0));

@@ -2,10 +2,10 @@
 //! period-two branch, checked against brute force: the attractor reached by a long
 //! simulation at a parameter of the doubled branch is that branch's orbit.
 
+use continuation::BifurcationKind;
 use continuation::problems::ShawHolmes;
 use continuation::section::Shot;
 use continuation::switching::continue_doubled;
-use continuation::{BifurcationKind, ContSettings};
 use integrator::{Integrator, Method, Settings};
 
 mod common;
@@ -33,14 +33,7 @@ fn simulate(w: f64, x0: &[f64], returns: usize, keep: usize) -> Vec<Vec<f64>> {
 fn doubled_branch_is_the_attractor_beyond_the_period_doubling() {
     let br = branch_through_period_doubling();
     let pd = first_of(&br, BifurcationKind::PeriodDoubling);
-    let dset = ContSettings {
-        h0: 0.005,
-        h_max: 0.01,
-        steps: 30,
-        p_min: pd.point.p - 0.1,
-        p_max: pd.point.p + 0.05,
-        ..ContSettings::default()
-    };
+    let dset = common::arclength(0.005, 0.01, 30, (pd.point.p - 0.1, pd.point.p + 0.05));
     let (start, doubled) =
         continue_doubled(&in_omega(0.0), &ShawHolmes::section(), pd, 1e-3, &dset).unwrap();
     println!(

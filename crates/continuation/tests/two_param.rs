@@ -3,10 +3,10 @@
 //! `(1 - omega^2)^2 + (2 zeta omega)^2 = 1/d^2`, and the period-doubling curve
 //! `det(J + I) = 0` of the closed-form impact map.
 
+use continuation::BifurcationKind;
 use continuation::continuation::continue_branch;
 use continuation::problems::ShawHolmes;
 use continuation::two_param::{CurveSettings, Family2, follow_curve};
-use continuation::{BifurcationKind, ContSettings};
 
 mod common;
 use common::{
@@ -29,24 +29,12 @@ fn grazing_curve_matches_closed_form() {
     let d0 = 0.2;
     let w0: f64 = 2.6;
     let (x0, _) = ShawHolmes::new(ZETA, w0, E, d0).free_flight();
-    let cont = ContSettings {
-        h0: 0.01,
-        h_max: 0.01,
-        steps: 60,
-        p_min: 2.0,
-        p_max: 2.7,
-        ..ContSettings::default()
-    };
+    let cont = common::arclength(0.01, 0.01, 60, (2.0, 2.7));
     let br = continue_branch(&in_omega(d0), &ShawHolmes::section(), &x0, w0, -1.0, &cont).unwrap();
     let start = first_of(&br, BifurcationKind::Grazing);
     let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
     let set = CurveSettings {
-        cont: ContSettings {
-            h0: 0.005,
-            h_max: 0.01,
-            steps: 40,
-            ..ContSettings::default()
-        },
+        cont: common::arclength(0.005, 0.01, 40, (f64::NEG_INFINITY, f64::INFINITY)),
         backoff: 0.03,
         reach: 0.3,
     };
@@ -77,12 +65,7 @@ fn period_doubling_curve_matches_closed_form() {
     let start = first_of(&br, BifurcationKind::PeriodDoubling);
     let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
     let set = CurveSettings {
-        cont: ContSettings {
-            h0: 0.01,
-            h_max: 0.02,
-            steps: 200,
-            ..ContSettings::default()
-        },
+        cont: common::arclength(0.01, 0.02, 200, (f64::NEG_INFINITY, f64::INFINITY)),
         backoff: 0.1,
         reach: 0.3,
     };

@@ -56,13 +56,7 @@ pub fn period_doubling_residual(w: f64, d: f64) -> f64 {
 /// from `omega = 2.5` upwards to `2.8`, through its period doubling near `2.66`.
 pub fn branch_through_period_doubling() -> Branch {
     let (w0, d) = (2.5, 0.0);
-    let set = ContSettings {
-        h0: 0.02,
-        h_max: 0.05,
-        steps: 20,
-        p_max: 2.8,
-        ..ContSettings::default()
-    };
+    let set = arclength(0.02, 0.05, 20, (f64::NEG_INFINITY, 2.8));
     continue_branch(
         &in_omega(d),
         &ShawHolmes::section(),
@@ -131,5 +125,18 @@ impl Family for DuffingIn {
         let mut d = self.base.clone();
         (self.set)(&mut d, p);
         d
+    }
+}
+
+/// Continuation settings: a first step `h0`, steps up to `h_max`, at most `steps` of them,
+/// the parameter within `p_range`; the rest as [`ContSettings::default`].
+pub fn arclength(h0: f64, h_max: f64, steps: usize, p_range: (f64, f64)) -> ContSettings {
+    ContSettings {
+        h0,
+        h_max,
+        steps,
+        p_min: p_range.0,
+        p_max: p_range.1,
+        ..ContSettings::default()
     }
 }
