@@ -8,13 +8,20 @@ use std::path::Path;
 use anyhow::Result;
 use model::Params;
 use rotor::basins::{
-    AttractorCriteria, Basins, Continuation, Continued, Endpoint, GridSpec, IMPACT_TOL, POINT_DIM,
-    PointStatus, classify, contacts_text, endpoint,
+    AttractorCriteria, Basins, Continuation, Continued, Endpoint, GridSpec, IMPACT_TOL, classify,
+    contacts_text, endpoint,
 };
 
 use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec};
 use integrator::{Method, Settings};
+use plot::{Figure, LegendPosition, Panel, Scatter, palette};
+
+/// A lower bound on the memory one cell's result takes (attractor label, time, state).
+pub const BYTES_PER_CELL: f64 = 32.0;
+/// One cell, a run until its attractor is identified, on one core (measured: `basins
+/// --quick --threads 1 --no-plot`, 100 cells in 2.6 s).
+pub const SECONDS_PER_CELL: f64 = 0.026;
 
 /// The enum mapping of `/basins/status`.
 pub const STATUS_MAPPING: &str = "2=cycled,1=steady,0=unresolved,-1=failed";
@@ -70,64 +77,6 @@ impl GapParam {
     }
 }
 
-/// One run of the study as its journal holds it: an [`Endpoint`] in serde's terms.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct EndpointRecord {
-    /// [`PointStatus`] code.
-    pub status: i64,
-    /// Time the run stopped.
-    pub t_end: f64,
-    /// Mean speed over the attractor's points.
-    pub mean_speed: f64,
-    /// Contact onsets per revolution.
-    pub impacts_per_revolution: f64,
-    /// Cycle period in section returns (0: none found).
-    pub period: u64,
-    /// Contacts touched: bit 0 the ring, bit `1 + i` pin `i`.
-    pub contacts: i64,
-    /// Largest `|B|`.
-    pub max_radius: f64,
-    /// Spread of the points.
-    pub spread: f64,
-    /// The attractor's section points.
-    pub points: Vec<[f64; POINT_DIM]>,
-}
-
-impl sweep::Record for EndpointRecord {
-    const NAME: &'static str = "basins.Endpoint";
-    const SCHEMA: u32 = 1;
-}
-
-/// The journal record of an endpoint.
-fn encode(e: &Endpoint) -> EndpointRecord {
-    EndpointRecord {
-        status: e.status as i64,
-        t_end: e.t_end,
-        mean_speed: e.mean_speed,
-        impacts_per_revolution: e.impacts_per_revolution,
-        period: e.period as u64,
-        contacts: e.contacts,
-        max_radius: e.max_radius,
-        spread: e.spread,
-        points: e.points.clone(),
-    }
-}
-
-/// The endpoint of a journal record.
-fn decode(r: EndpointRecord) -> Endpoint {
-    Endpoint {
-        status: PointStatus::from_code(r.status),
-        t_end: r.t_end,
-        mean_speed: r.mean_speed,
-        impacts_per_revolution: r.impacts_per_revolution,
-        period: r.period as usize,
-        contacts: r.contacts,
-        max_radius: r.max_radius,
-        spread: r.spread,
-        points: r.points,
-    }
-}
-
 /// Everything the study computes.
 #[derive(Clone, Debug)]
 pub struct BasinConfig {
@@ -148,9 +97,7 @@ pub struct BasinConfig {
 pub struct ContinuedBasins {
     /// The continuation.
     pub spec: Continuation,
-    /// Its parameter values.
-    pub values: Vec<f64>,
-    /// Basins at each value.
+    /// Basins at each of its values ([`Continuation::values`]).
     pub basins: Vec<Basins>,
 }
 
@@ -237,7 +184,7 @@ pub fn run(
         let k = i - offsets[s];
         let q = g.params_at(q, k);
         match endpoint(&q, cfg.method, &cfg.settings, &cfg.criteria) {
-            Ok(e) => encode(&e),
+            Ok(e) => e,
             Err(err) => {
                 let (a, b) = g.point(k);
                 eprintln!(
@@ -246,11 +193,11 @@ pub fn run(
                     g.x_axis.key(),
                     g.y_axis.key()
                 );
-                encode(&Endpoint::failed(f64::NAN))
+                Endpoint::failed(f64::NAN)
             }
         }
     })?;
-    let mut ends: Vec<Endpoint> = records.into_iter().map(decode).collect();
+    let mut ends: Vec<Endpoint> = records;
     let mut stage_ends: Vec<Vec<Endpoint>> = Vec::new();
     for s in (0..stages.len()).rev() {
         stage_ends.push(ends.split_off(offsets[s]));
@@ -269,7 +216,6 @@ pub fn run(
                 .collect();
             ContinuedBasins {
                 spec: c.clone(),
-                values,
                 basins,
             }
         })
@@ -277,93 +223,182 @@ pub fn run(
     Ok(Study { main, continued })
 }
 
-fn put(
-    w: &mut store::FileWriter,
-    name: &str,
-    data: &[f64],
-    shape: &[usize],
-    unit: &str,
-    desc: &str,
-) -> Result<()> {
-    w.write_f64(name, data, shape)?;
-    w.set_unit(name, unit, desc)?;
-    Ok(())
-}
-
 fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {
     let (nx, ny) = (b.grid.nx, b.grid.ny);
     let (kx, ky) = (b.grid.x_axis.key(), b.grid.y_axis.key());
-    put(
-        w,
-        &format!("{g}/{kx}"),
-        &b.grid.xs(),
-        &[nx],
-        "1",
-        &format!("initial {kx} of the grid's columns (cell centres)"),
-    )?;
-    put(
-        w,
-        &format!("{g}/{ky}"),
-        &b.grid.ys(),
-        &[ny],
-        "1",
-        &format!("initial {ky} of the grid's rows (cell centres)"),
-    )?;
+    let at = |name: &str| format!("{g}/{name}");
+    for (k, v, n, what) in [
+        (kx, b.grid.xs(), nx, "columns"),
+        (ky, b.grid.ys(), ny, "rows"),
+    ] {
+        let desc = format!("initial {k} of the grid's {what} (cell centres)");
+        w.put_f64(&at(k), &v, &[n], "1", &desc)?;
+    }
     w.set_attr(g, "x_axis", kx)?;
     w.set_attr(g, "y_axis", ky)?;
-    w.write_i64(&format!("{g}/labels"), &b.labels, &[ny, nx])?;
-    w.set_attr(&format!("{g}/labels"), "description", "attractor of each initial condition (row = y axis, column = x axis); -1 unresolved or failed")?;
+    w.put_i64(&at("labels"), &b.labels, &[ny, nx], "1", "attractor of each initial condition (row = y axis, column = x axis); -1 unresolved or failed")?;
     let status: Vec<i64> = b.endpoints.iter().map(|e| e.status as i64).collect();
-    w.write_i64(&format!("{g}/status"), &status, &[ny, nx])?;
+    w.put_i64(&at("status"), &status, &[ny, nx], "1", "how each run ended: section points cycled, steady criterion met, neither by the time limit, integration failed")?;
     w.set_attr(
-        &format!("{g}/status"),
+        &at("status"),
         store::schema::ENUM_MAPPING_ATTR,
         STATUS_MAPPING,
     )?;
-    w.set_attr(&format!("{g}/status"), "description", "how each run ended: section points cycled, steady criterion met, neither by the time limit, integration failed")?;
-    let col = |f: &dyn Fn(&Endpoint) -> f64| b.endpoints.iter().map(f).collect::<Vec<f64>>();
-    put(
-        w,
-        &format!("{g}/t_end"),
-        &col(&|e| e.t_end),
-        &[ny, nx],
-        "1/omega",
-        "time each run stopped (attractor identified)",
-    )?;
-    put(
-        w,
-        &format!("{g}/mean_speed"),
-        &col(&|e| e.mean_speed),
-        &[ny, nx],
-        "omega",
-        "mean speed of each run on its attractor",
-    )?;
-    put(
-        w,
-        &format!("{g}/impacts_per_revolution"),
-        &col(&|e| e.impacts_per_revolution),
-        &[ny, nx],
-        "1",
-        "contact onsets per revolution of each run on its attractor",
-    )?;
-    put(
-        w,
-        &format!("{g}/fractions"),
-        &b.fractions,
-        &[b.fractions.len()],
-        "1",
+    let col = |f: fn(&Endpoint) -> f64| b.endpoints.iter().map(f).collect::<Vec<f64>>();
+    for (name, data, unit, desc) in [
+        (
+            "t_end",
+            col(|e| e.t_end),
+            "1/omega",
+            "time each run stopped (attractor identified)",
+        ),
+        (
+            "mean_speed",
+            col(|e| e.mean_speed),
+            "omega",
+            "mean speed of each run on its attractor",
+        ),
+        (
+            "impacts_per_revolution",
+            col(|e| e.impacts_per_revolution),
+            "1",
+            "contact onsets per revolution of each run on its attractor",
+        ),
+    ] {
+        w.put_f64(&at(name), &data, &[ny, nx], unit, desc)?;
+    }
+    let (nf, desc) = (
+        b.fractions.len(),
         "fraction of the grid in each attractor's basin",
-    )?;
+    );
+    w.put_f64(&at("fractions"), &b.fractions, &[nf], "1", desc)?;
     let counts: Vec<i64> = b.counts.iter().map(|&c| c as i64).collect();
-    w.write_i64(&format!("{g}/counts"), &counts, &[counts.len()])?;
-    w.set_attr(
-        &format!("{g}/counts"),
-        "description",
+    w.put_i64(
+        &at("counts"),
+        &counts,
+        &[nf],
+        "1",
         "cells in each attractor's basin",
     )?;
     w.set_attr(g, "entropy", b.entropy)?;
     w.set_attr(g, "boundary_entropy", b.boundary_entropy)?;
     w.set_attr(g, "unresolved_fraction", b.unresolved)?;
+    Ok(())
+}
+
+/// The unit of a section point's column: `u, v` in `eps`, their rates in `eps omega`,
+/// the angles' rates in `omega`.
+fn point_unit(column: &str) -> &'static str {
+    match column {
+        "u" | "v" => "eps",
+        "du" | "dv" => "eps omega",
+        _ => "omega",
+    }
+}
+
+/// Writes the attractors of the main grid under `/attractors/<i>`.
+fn write_attractors(w: &mut store::FileWriter, p: &Params, b: &Basins) -> Result<()> {
+    let columns = rotor::basins::point_columns(p);
+    let units: Vec<&str> = columns.iter().map(|c| point_unit(c)).collect();
+    for (i, a) in b.attractors.iter().enumerate() {
+        let g = format!("/attractors/{i}");
+        let ds = format!("{g}/section_points");
+        let flat: Vec<f64> = a.points.iter().flatten().copied().collect();
+        let desc = format!(
+            "points ({}) of the attractor on phi = 0 mod 2 pi (rising): the cycle, or the tail of its first run",
+            columns.join(", ")
+        );
+        let shape = [a.points.len(), columns.len()];
+        w.put_f64(&ds, &flat, &shape, &units.join(", "), &desc)?;
+        w.set_attr(&ds, "columns", columns.join(","))?;
+        w.set_attr(&g, "impacts_per_revolution", a.impacts_per_revolution)?;
+        w.set_attr(&g, "mean_speed", a.mean_speed)?;
+        w.set_attr(&g, "period", a.period as i64)?;
+        w.set_attr(&g, "contacts", contacts_text(a.contacts))?;
+        w.set_attr(&g, "max_radius", a.max_radius)?;
+        w.set_attr(&g, "fraction", b.fractions[i])?;
+        w.set_attr(&g, "label", a.describe())?;
+    }
+    Ok(())
+}
+
+/// Writes one continuation under `/continued/torque_ratio` or `/continued/gap`.
+fn write_continued(w: &mut store::FileWriter, c: &ContinuedBasins) -> Result<()> {
+    let (g, unit) = match c.spec.what {
+        Continued::Torque => ("/continued/torque_ratio", "Ta"),
+        Continued::Gap(_) => ("/continued/gap", "eps"),
+    };
+    let at = |name: &str| format!("{g}/{name}");
+    let values = c.spec.values();
+    let n = values.len();
+    let k = c
+        .basins
+        .iter()
+        .map(|b| b.attractors.len())
+        .max()
+        .unwrap_or(0)
+        .max(1);
+    let desc = format!("values of {} along the continuation", c.spec.key());
+    w.put_f64(&at("values"), &values, &[n], unit, &desc)?;
+    w.set_attr(g, "parameter", c.spec.key())?;
+    w.set_attr(
+        g,
+        "grid",
+        format!("{} x {}", c.spec.grid.nx, c.spec.grid.ny),
+    )?;
+    // Attractor j of each value, NaN where a value has fewer.
+    let pad = |f: &dyn Fn(&Basins, usize) -> f64| -> Vec<f64> {
+        let row = |b: &Basins| -> Vec<f64> {
+            (0..k)
+                .map(|j| {
+                    if j < b.attractors.len() {
+                        f(b, j)
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        };
+        c.basins.iter().flat_map(row).collect()
+    };
+    for (name, data, unit, desc) in [
+        (
+            "fractions",
+            pad(&|b, j| b.fractions[j]),
+            "1",
+            "basin fraction of each attractor at each value (attractors in canonical order; NaN padding)",
+        ),
+        (
+            "mean_speed",
+            pad(&|b, j| b.attractors[j].mean_speed),
+            "omega",
+            "mean speed of each attractor",
+        ),
+        (
+            "impacts_per_revolution",
+            pad(&|b, j| b.attractors[j].impacts_per_revolution),
+            "1",
+            "contact onsets per revolution of each attractor (0: contact-free)",
+        ),
+    ] {
+        w.put_f64(&at(name), &data, &[n, k], unit, desc)?;
+    }
+    let per_value = |f: fn(&Basins) -> f64| c.basins.iter().map(f).collect::<Vec<f64>>();
+    for (name, data, desc) in [
+        (
+            "unresolved",
+            per_value(|b| b.unresolved),
+            "fraction of unresolved or failed runs",
+        ),
+        ("entropy", per_value(|b| b.entropy), "basin entropy S_b"),
+        (
+            "boundary_entropy",
+            per_value(|b| b.boundary_entropy),
+            "boundary basin entropy S_bb",
+        ),
+    ] {
+        w.put_f64(&at(name), &data, &[n], "1", desc)?;
+    }
     Ok(())
 }
 
@@ -375,126 +410,12 @@ pub fn write(
     s: &Study,
 ) -> Result<std::path::PathBuf> {
     let mut w = crate::output::create(path, loaded, cfg.method, &cfg.settings)?;
-    let b = &s.main;
-    write_basins(&mut w, "/basins", b)?;
+    write_basins(&mut w, "/basins", &s.main)?;
     w.set_attr("/basins", "torque_ratio", loaded.params.torque_ratio)?;
     w.set_attr("/basins", "box_size", cfg.criteria.box_size as i64)?;
-    for (i, a) in b.attractors.iter().enumerate() {
-        let g = format!("/attractors/{i}");
-        let flat: Vec<f64> = a.points.iter().flatten().copied().collect();
-        put(
-            &mut w,
-            &format!("{g}/section_points"),
-            &flat,
-            &[a.points.len(), POINT_DIM],
-            "eps, eps omega, eps, eps omega, omega",
-            "points (u, u', v, v', phi') of the attractor on phi = 0 mod 2 pi (rising): the cycle, or the tail of its first run",
-        )?;
-        w.set_attr(&format!("{g}/section_points"), "columns", "u,du,v,dv,dphi")?;
-        w.set_attr(&g, "impacts_per_revolution", a.impacts_per_revolution)?;
-        w.set_attr(&g, "mean_speed", a.mean_speed)?;
-        w.set_attr(&g, "period", a.period as i64)?;
-        w.set_attr(&g, "contacts", contacts_text(a.contacts))?;
-        w.set_attr(&g, "max_radius", a.max_radius)?;
-        w.set_attr(&g, "fraction", b.fractions[i])?;
-        w.set_attr(&g, "label", a.describe())?;
-    }
+    write_attractors(&mut w, &loaded.params, &s.main)?;
     for c in &s.continued {
-        let g = match c.spec.what {
-            Continued::Torque => "/continued/torque_ratio".to_string(),
-            Continued::Gap(_) => "/continued/gap".to_string(),
-        };
-        let n = c.values.len();
-        let k = c
-            .basins
-            .iter()
-            .map(|b| b.attractors.len())
-            .max()
-            .unwrap_or(0)
-            .max(1);
-        put(
-            &mut w,
-            &format!("{g}/values"),
-            &c.values,
-            &[n],
-            if c.spec.what == Continued::Torque {
-                "Ta"
-            } else {
-                "eps"
-            },
-            &format!("values of {} along the continuation", c.spec.key()),
-        )?;
-        w.set_attr(&g, "parameter", c.spec.key())?;
-        w.set_attr(
-            &g,
-            "grid",
-            format!("{} x {}", c.spec.grid.nx, c.spec.grid.ny),
-        )?;
-        let pad = |f: &dyn Fn(&Basins, usize) -> f64| -> Vec<f64> {
-            c.basins
-                .iter()
-                .flat_map(|b| {
-                    (0..k).map(move |j| {
-                        if j < b.attractors.len() {
-                            f(b, j)
-                        } else {
-                            f64::NAN
-                        }
-                    })
-                })
-                .collect()
-        };
-        put(
-            &mut w,
-            &format!("{g}/fractions"),
-            &pad(&|b, j| b.fractions[j]),
-            &[n, k],
-            "1",
-            "basin fraction of each attractor at each value (attractors in canonical order; NaN padding)",
-        )?;
-        put(
-            &mut w,
-            &format!("{g}/mean_speed"),
-            &pad(&|b, j| b.attractors[j].mean_speed),
-            &[n, k],
-            "omega",
-            "mean speed of each attractor",
-        )?;
-        put(
-            &mut w,
-            &format!("{g}/impacts_per_revolution"),
-            &pad(&|b, j| b.attractors[j].impacts_per_revolution),
-            &[n, k],
-            "1",
-            "contact onsets per revolution of each attractor (0: contact-free)",
-        )?;
-        let un: Vec<f64> = c.basins.iter().map(|b| b.unresolved).collect();
-        put(
-            &mut w,
-            &format!("{g}/unresolved"),
-            &un,
-            &[n],
-            "1",
-            "fraction of unresolved or failed runs",
-        )?;
-        let e: Vec<f64> = c.basins.iter().map(|b| b.entropy).collect();
-        put(
-            &mut w,
-            &format!("{g}/entropy"),
-            &e,
-            &[n],
-            "1",
-            "basin entropy S_b",
-        )?;
-        let e: Vec<f64> = c.basins.iter().map(|b| b.boundary_entropy).collect();
-        put(
-            &mut w,
-            &format!("{g}/boundary_entropy"),
-            &e,
-            &[n],
-            "1",
-            "boundary basin entropy S_bb",
-        )?;
+        write_continued(&mut w, c)?;
     }
     let c = &cfg.criteria;
     w.set_attr("/", "attractor_criterion", format!(
@@ -502,4 +423,127 @@ pub fn write(
         c.repeats, c.max_period, c.cycle_tol, c.steady.min_time, c.steady.window, c.steady.speed_tol, c.steady.count_abs, c.steady.count_tol, c.steady.radius_tol, c.steady.min_time, c.tail_returns, c.steady.record_windows, c.steady.max_time, c.speed_tol, IMPACT_TOL, c.match_tol, c.match_tol
     ))?;
     Ok(w.commit()?)
+}
+
+/// What an attractor is: `"2.00 imp/rev"` (`unit`) or `"contact-free"`.
+fn kind(a: &Endpoint, unit: &str) -> String {
+    if a.touches() {
+        format!("{:.2} {unit}", a.impacts_per_revolution)
+    } else {
+        "contact-free".into()
+    }
+}
+
+/// The study's summary, one line per attractor and per continuation value.
+pub fn summary(s: &Study, torque_ratio: f64, wall: f64) -> String {
+    let b = &s.main;
+    let g = &b.grid;
+    let mut out = format!(
+        "basins: T/Ta = {torque_ratio}, {} x {} grid of ({}, {}) in {wall:.1} s; {} attractors, unresolved {:.4}; entropy S_b = {:.4}, S_bb = {:.4}\n",
+        g.nx,
+        g.ny,
+        g.x_axis.key(),
+        g.y_axis.key(),
+        b.attractors.len(),
+        b.unresolved,
+        b.entropy,
+        b.boundary_entropy
+    );
+    for (i, a) in b.attractors.iter().enumerate() {
+        let (f, n) = (b.fractions[i], b.counts[i]);
+        out += &format!(
+            "  attractor {i}: fraction {f:.4} ({n} cells): {}\n",
+            a.describe()
+        );
+    }
+    for c in &s.continued {
+        for (v, bb) in c.spec.values().iter().zip(&c.basins) {
+            let parts: Vec<String> = (bb.attractors.iter().zip(&bb.fractions))
+                .map(|(a, f)| format!("{f:.3} {} (speed {:.3})", kind(a, "imp/rev"), a.mean_speed))
+                .collect();
+            let (key, un) = (c.spec.key(), bb.unresolved);
+            out += &format!(
+                "  {key} = {v:.4}: {}; unresolved {un:.3}\n",
+                parts.join(", ")
+            );
+        }
+    }
+    out
+}
+
+/// Draws the basins of the main grid and the fractions of every continuation to
+/// `stem.png` and `stem.svg`.
+pub fn draw(s: &Study, p: &Params, stem: &Path) -> Result<()> {
+    let b = &s.main;
+    let na = b.attractors.len();
+    let mut labels: Vec<String> = (b.attractors.iter().zip(&b.fractions))
+        .map(|(a, f)| {
+            let what = kind(a, "impacts/rev");
+            format!("{what}, speed {:.3}, {:.1} %", a.mean_speed, 100.0 * f)
+        })
+        .collect();
+    labels.push(format!("unresolved, {:.1} %", 100.0 * b.unresolved));
+    let pts: Vec<(f64, f64)> = (0..b.grid.len()).map(|k| b.grid.point(k)).collect();
+    let cats: Vec<u16> = b
+        .labels
+        .iter()
+        .map(|&l| if l < 0 { na } else { l as usize } as u16)
+        .collect();
+    let size = (760.0 / b.grid.nx.max(b.grid.ny) as f64).max(1.0) * 1.3;
+    let main = Panel::new()
+        .title(format!(
+            "Basins at T/Ta = {}, rotor otherwise from rest ({} x {})",
+            p.torque_ratio, b.grid.nx, b.grid.ny
+        ))
+        .x_label(format!("initial {}", b.grid.x_axis.key()))
+        .y_label(format!("initial {}", b.grid.y_axis.key()))
+        .x_range(b.grid.x.0, b.grid.x.1)
+        .y_range(b.grid.y.0, b.grid.y.1)
+        .scatter(Scatter::new(pts).categories(cats, labels).size(size))
+        .legend(LegendPosition::TopRight);
+    let mut panels = vec![main];
+    for c in &s.continued {
+        let (mut free, mut touching, mut unresolved) = (Vec::new(), Vec::new(), Vec::new());
+        for (v, bb) in c.spec.values().iter().zip(&c.basins) {
+            for (a, f) in bb.attractors.iter().zip(&bb.fractions) {
+                if a.touches() {
+                    touching.push((*v, *f))
+                } else {
+                    free.push((*v, *f))
+                }
+            }
+            unresolved.push((*v, bb.unresolved));
+        }
+        let (g, key) = (&c.spec.grid, c.spec.key());
+        let mut panel = Panel::new()
+            .title(format!(
+                "Basin fractions along {key} ({} x {} grids)",
+                g.nx, g.ny
+            ))
+            .x_label(key)
+            .y_label("basin fraction")
+            .x_range(c.spec.range.0, c.spec.range.1.max(c.spec.range.0 + 1e-9))
+            .y_range(0.0, 1.05)
+            .legend(LegendPosition::TopRight);
+        for (pts, label, col) in [
+            (free, "contact-free attractor", 0),
+            (touching, "impacting attractor", 1),
+            (unresolved, "unresolved", 7),
+        ] {
+            if !pts.is_empty() {
+                panel = panel.scatter(Scatter::new(pts).color(palette(col)).size(6.0).label(label));
+            }
+        }
+        panels.push(panel);
+    }
+    let mut fig = if panels.len() == 1 {
+        Figure::new(1000, 900)
+    } else {
+        Figure::new(1000 + 700 * (panels.len() - 1) as u32, 900).grid(1, panels.len())
+    };
+    for p in panels {
+        fig.push(p);
+    }
+    fig.save(stem)?;
+    Ok(())
 }

@@ -185,11 +185,11 @@ fn basins_on_the_turning_race_label_every_cell() {
         let pts = f
             .read_f64(&format!("/attractors/{i}/section_points"))
             .unwrap();
-        assert_eq!(pts.shape[1], 5);
+        assert_eq!(pts.shape[1], 6);
         assert_eq!(
             f.attr_str(&format!("/attractors/{i}/section_points"), "columns")
                 .unwrap(),
-            "u,du,v,dv,dphi"
+            "u,du,v,dv,dphi,dpsi"
         );
     }
     assert!(

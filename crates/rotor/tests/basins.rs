@@ -97,3 +97,52 @@ fn linspace_includes_both_ends_and_is_evenly_spaced() {
     let v = rotor::linspace((-1.0, 1.0), 201);
     assert_eq!((v[0], v[100], v[200]), (-1.0, 0.0, 1.0));
 }
+
+/// A bearing with an angle of its own, the turning race: turning, its angle `psi` grows
+/// without bound, so it is no coordinate of an attractor, while its speed `psi'` is.
+/// Two runs from one disk state, the race turned by 1000 rad in one of them, are the
+/// same motion (the race is round: `psi` enters no force) and must be one attractor, a
+/// cycle of the section: here the disk rubs the race up to speed in the transient and
+/// then whirls just inside its bore with the race turning along.
+#[test]
+fn the_turning_race_angle_does_not_split_an_attractor() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/params/turning_race.toml");
+    let mut p = model::Params::from_toml_file(&path).unwrap();
+    p.set("u0", model::params::Value::Number(3.0)).unwrap();
+    p.validate().unwrap();
+    let columns = basins::point_columns(&p);
+    assert_eq!(columns.join(","), "u,du,v,dv,dphi,dpsi");
+    let settings =
+        integrator::Settings::with_tolerances(rotor::DEFAULT_RTOL, rotor::DEFAULT_RTOL * 1e-2);
+    let c = AttractorCriteria::default();
+    let end = |psi0: f64| {
+        let mut q = p.clone();
+        q.set("psi0", model::params::Value::Number(psi0)).unwrap();
+        q.validate().unwrap();
+        let e = basins::endpoint(&q, integrator::Method::Dop853, &settings, &c).unwrap();
+        assert!(e.status.resolved(), "{e:?}");
+        assert!(!e.points.is_empty() && e.points.iter().all(|x| x.len() == columns.len()));
+        // The race turns (psi grows without bound), and its speed is in the points;
+        // without psi they close into a cycle.
+        assert!(e.points.iter().all(|x| x[5] > 0.1), "{:?}", e.points);
+        assert_eq!(e.period, 1, "{}", e.describe());
+        e
+    };
+    let ends = vec![end(0.0), end(1000.0)];
+    let grid = GridSpec {
+        x_axis: Axis::U0,
+        y_axis: Axis::V0,
+        x: (2.0, 4.0),
+        y: (-1.0, 1.0),
+        nx: 2,
+        ny: 1,
+    };
+    let b = basins::classify(&grid, ends, &c);
+    assert_eq!(
+        b.attractors.len(),
+        1,
+        "psi split an attractor: {:?}",
+        b.attractors
+    );
+    assert_eq!(b.labels, vec![0, 0]);
+}

@@ -11,26 +11,17 @@
 //! Writes `basins.h5` (datasets documented in `store::schema`) and `basins.png`/`.svg`
 //! beside it. An interrupted run resumes from its journal (`basins.h5.journal`).
 
-use std::path::Path;
-
 use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
-use plot::{Figure, LegendPosition, Panel, Scatter, palette};
 use rotor::basins::{self as compute, Continuation, Continued, GridSpec};
-use studies::basins::{self, Axis, BasinConfig, GapParam, Study};
+use studies::basins::{self, Axis, BasinConfig, GapParam};
 use studies::cli::{CommonArgs, output_path};
 use studies::run::SolverArgs;
 
-/// A lower bound on the memory one cell's result takes (attractor label, time, state).
-const BYTES_PER_CELL: f64 = 32.0;
-/// One cell, a run until its attractor is identified, on one core (measured: `basins
-/// --quick --threads 1 --no-plot`, 100 cells in 2.6 s).
-const SECONDS_PER_CELL: f64 = 0.026;
-
 /// Basins of attraction of the rotor's steady regimes over initial conditions.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("quick", |a| a.help("A small grid (10 x 10, continuations 3 values of 5 x 5) for checks; overrides --n, --steps and --coarse")))]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/basins.h5)")))]
 struct Cli {
@@ -109,7 +100,7 @@ fn run() -> Result<()> {
     studies::cli::ensure_fits(
         &format!("--n {n}, --steps {steps}, --coarse {coarse}"),
         cells,
-        BYTES_PER_CELL,
+        basins::BYTES_PER_CELL,
     )?;
     let g = loaded.params.pin_gap();
     let range = |s: &Option<String>, name: &str| -> Result<(f64, f64)> {
@@ -156,7 +147,11 @@ fn run() -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
-    studies::cli::warn_if_long(&format!("basins --n {n}"), cells * SECONDS_PER_CELL, true);
+    studies::cli::warn_if_long(
+        &format!("basins --n {n}"),
+        cells * basins::SECONDS_PER_CELL,
+        true,
+    );
     let path = output_path(cli.common.out.as_deref(), "basins")?;
     let start = std::time::Instant::now();
     let study = basins::run(
@@ -172,145 +167,13 @@ fn run() -> Result<()> {
     studies::sweep::finish(&cfg.spec(&loaded, &path, false, None))?;
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        draw(&study, &loaded.params, &stem)
+        basins::draw(&study, &loaded.params, &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
-    let b = &study.main;
-    println!(
-        "basins: T/Ta = {}, {} x {} grid of ({}, {}) in {wall:.1} s; {} attractors, unresolved {:.4}; entropy S_b = {:.4}, S_bb = {:.4}",
-        loaded.params.torque_ratio,
-        b.grid.nx,
-        b.grid.ny,
-        b.grid.x_axis.key(),
-        b.grid.y_axis.key(),
-        b.attractors.len(),
-        b.unresolved,
-        b.entropy,
-        b.boundary_entropy
+    print!(
+        "{}",
+        basins::summary(&study, loaded.params.torque_ratio, wall)
     );
-    for (i, a) in b.attractors.iter().enumerate() {
-        println!(
-            "  attractor {i}: fraction {:.4} ({} cells): {}",
-            b.fractions[i],
-            b.counts[i],
-            a.describe()
-        );
-    }
-    for c in &study.continued {
-        for (v, bb) in c.values.iter().zip(&c.basins) {
-            let parts: Vec<String> = bb
-                .attractors
-                .iter()
-                .zip(&bb.fractions)
-                .map(|(a, f)| {
-                    let kind = if a.touches() {
-                        format!("{:.2} imp/rev", a.impacts_per_revolution)
-                    } else {
-                        "contact-free".into()
-                    };
-                    format!("{f:.3} {kind} (speed {:.3})", a.mean_speed)
-                })
-                .collect();
-            println!(
-                "  {} = {v:.4}: {}; unresolved {:.3}",
-                c.spec.key(),
-                parts.join(", "),
-                bb.unresolved
-            );
-        }
-    }
     println!("basins -> {} (+ .png, .svg)", written.display());
-    Ok(())
-}
-
-/// The attractor's legend text.
-fn legend(a: &compute::Endpoint, fraction: f64) -> String {
-    let what = if a.touches() {
-        format!("{:.2} impacts/rev", a.impacts_per_revolution)
-    } else {
-        "contact-free".into()
-    };
-    format!(
-        "{what}, speed {:.3}, {:.1} %",
-        a.mean_speed,
-        100.0 * fraction
-    )
-}
-
-fn draw(s: &Study, p: &model::Params, stem: &Path) -> Result<()> {
-    let b = &s.main;
-    let na = b.attractors.len();
-    let mut labels: Vec<String> = b
-        .attractors
-        .iter()
-        .zip(&b.fractions)
-        .map(|(a, f)| legend(a, *f))
-        .collect();
-    labels.push(format!("unresolved, {:.1} %", 100.0 * b.unresolved));
-    let pts: Vec<(f64, f64)> = (0..b.grid.len()).map(|k| b.grid.point(k)).collect();
-    let cats: Vec<u16> = b
-        .labels
-        .iter()
-        .map(|&l| if l < 0 { na as u16 } else { l as u16 })
-        .collect();
-    let size = (760.0 / b.grid.nx.max(b.grid.ny) as f64).max(1.0) * 1.3;
-    let main = Panel::new()
-        .title(format!(
-            "Basins at T/Ta = {}, rotor otherwise from rest ({} x {})",
-            p.torque_ratio, b.grid.nx, b.grid.ny
-        ))
-        .x_label(format!("initial {}", b.grid.x_axis.key()))
-        .y_label(format!("initial {}", b.grid.y_axis.key()))
-        .x_range(b.grid.x.0, b.grid.x.1)
-        .y_range(b.grid.y.0, b.grid.y.1)
-        .scatter(Scatter::new(pts).categories(cats, labels).size(size))
-        .legend(LegendPosition::TopRight);
-    let mut panels = vec![main];
-    for c in &s.continued {
-        let mut free = Vec::new();
-        let mut touching = Vec::new();
-        let mut unresolved = Vec::new();
-        for (v, bb) in c.values.iter().zip(&c.basins) {
-            for (a, f) in bb.attractors.iter().zip(&bb.fractions) {
-                if a.touches() {
-                    touching.push((*v, *f));
-                } else {
-                    free.push((*v, *f));
-                }
-            }
-            unresolved.push((*v, bb.unresolved));
-        }
-        let mut panel = Panel::new()
-            .title(format!(
-                "Basin fractions along {} ({} x {} grids)",
-                c.spec.key(),
-                c.spec.grid.nx,
-                c.spec.grid.ny
-            ))
-            .x_label(c.spec.key())
-            .y_label("basin fraction")
-            .x_range(c.spec.range.0, c.spec.range.1.max(c.spec.range.0 + 1e-9))
-            .y_range(0.0, 1.05)
-            .legend(LegendPosition::TopRight);
-        for (pts, label, col) in [
-            (free, "contact-free attractor", 0),
-            (touching, "impacting attractor", 1),
-            (unresolved, "unresolved", 7),
-        ] {
-            if !pts.is_empty() {
-                panel = panel.scatter(Scatter::new(pts).color(palette(col)).size(6.0).label(label));
-            }
-        }
-        panels.push(panel);
-    }
-    let mut fig = if panels.len() == 1 {
-        Figure::new(1000, 900)
-    } else {
-        Figure::new(1000 + 700 * (panels.len() - 1) as u32, 900).grid(1, panels.len())
-    };
-    for p in panels {
-        fig.push(p);
-    }
-    fig.save(stem)?;
     Ok(())
 }

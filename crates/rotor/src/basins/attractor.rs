@@ -6,9 +6,9 @@ use std::cmp::Ordering;
 
 use poincare::PeriodSettings;
 
-use super::{AttractorCriteria, Endpoint, GridSpec, POINT_DIM};
+use super::{AttractorCriteria, Endpoint, GridSpec};
 
-pub(super) fn dist(a: &[f64; POINT_DIM], b: &[f64; POINT_DIM]) -> f64 {
+pub(super) fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
@@ -24,8 +24,19 @@ pub(super) fn lex(a: &[f64], b: &[f64]) -> Ordering {
     Ordering::Equal
 }
 
+/// The mean of the points, summed in order (empty with no points).
+fn centroid(points: &[Vec<f64>]) -> Vec<f64> {
+    let mut m = vec![0.0; points.first().map_or(0, Vec::len)];
+    for p in points {
+        for (a, v) in m.iter_mut().zip(p) {
+            *a += v / points.len() as f64;
+        }
+    }
+    m
+}
+
 /// Mean distance of each point to its nearest other point (0 with fewer than 2).
-pub(super) fn spread(a: &[[f64; POINT_DIM]]) -> f64 {
+pub(super) fn spread(a: &[Vec<f64>]) -> f64 {
     if a.len() < 2 {
         return 0.0;
     }
@@ -41,7 +52,7 @@ pub(super) fn spread(a: &[[f64; POINT_DIM]]) -> f64 {
 }
 
 /// The cycle of the section points, if their tail repeats (see the module docs).
-pub fn cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> Option<usize> {
+pub fn cycle(points: &[Vec<f64>], c: &AttractorCriteria) -> Option<usize> {
     let need = 2 * (c.repeats + 1);
     if points.len() < need {
         return None;
@@ -62,7 +73,7 @@ pub fn cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> Option<usize
 /// The least divisor `d` of the cycle's length `k` under which the cycle repeats within
 /// `tol` (max norm): a slowly spiralling approach to a fixed point can pass the cycle test
 /// first at a multiple of the true period.
-pub fn least_period(cyc: &[[f64; POINT_DIM]], tol: f64) -> usize {
+pub fn least_period(cyc: &[Vec<f64>], tol: f64) -> usize {
     let k = cyc.len();
     (1..k)
         .filter(|&d| k.is_multiple_of(d))
@@ -83,11 +94,11 @@ pub fn least_period(cyc: &[[f64; POINT_DIM]], tol: f64) -> usize {
 ///
 /// an approach that is still shrinking, not the steady scatter of a chaotic or
 /// quasi-periodic tail (whose defects are of the size of the set for every `k`).
-pub fn converging(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
+pub fn converging(points: &[Vec<f64>], c: &AttractorCriteria) -> bool {
     converging_to_point(points, c) || converging_to_cycle(points, c)
 }
 
-fn converging_to_cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
+fn converging_to_cycle(points: &[Vec<f64>], c: &AttractorCriteria) -> bool {
     let b = c.max_period.max(2);
     let n = points.len();
     // Blocks after the first `k_max` points (each point needs its predecessor k back).
@@ -95,12 +106,7 @@ fn converging_to_cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bo
     if nb < 2 {
         return false;
     }
-    let mut mean = [0.0; POINT_DIM];
-    for p in points {
-        for (a, v) in mean.iter_mut().zip(p) {
-            *a += v / n as f64;
-        }
-    }
+    let mean = centroid(points);
     let size = points.iter().map(|p| dist(p, &mean)).fold(0.0f64, f64::max);
     let defect = |k: usize, from: usize| {
         (from..from + b)
@@ -114,19 +120,14 @@ fn converging_to_cycle(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bo
     })
 }
 
-fn converging_to_point(points: &[[f64; POINT_DIM]], c: &AttractorCriteria) -> bool {
+fn converging_to_point(points: &[Vec<f64>], c: &AttractorCriteria) -> bool {
     let b = c.max_period.max(2);
     let nb = points.len() / b;
     if nb < 3 {
         return false;
     }
-    let amp = |blk: &[[f64; POINT_DIM]]| {
-        let mut m = [0.0; POINT_DIM];
-        for p in blk {
-            for (a, v) in m.iter_mut().zip(p) {
-                *a += v / blk.len() as f64;
-            }
-        }
+    let amp = |blk: &[Vec<f64>]| {
+        let m = centroid(blk);
         blk.iter().map(|p| dist(p, &m)).fold(0.0f64, f64::max)
     };
     let n = points.len();
@@ -169,13 +170,8 @@ pub const IMPACT_TOL: f64 = 0.25;
 /// Whether the centroid of `a`'s section points lies in the box of `b`'s, widened by
 /// `tol` on every side.
 fn within_box(a: &Endpoint, b: &Endpoint, tol: f64) -> bool {
-    let mut m = [0.0; POINT_DIM];
-    for p in &a.points {
-        for (x, v) in m.iter_mut().zip(p) {
-            *x += v / a.points.len() as f64;
-        }
-    }
-    (0..POINT_DIM).all(|i| {
+    let m = centroid(&a.points);
+    (0..m.len()).all(|i| {
         let lo = b.points.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min);
         let hi = b
             .points
@@ -193,19 +189,23 @@ pub struct Basins {
     pub grid: GridSpec,
     /// Every run, in grid index order (`row * nx + col`).
     pub endpoints: Vec<Endpoint>,
-    /// Labels in grid index order; `-1` where unresolved or failed.
+    /// The attractor of each run, in grid index order: its index in `attractors`, or
+    /// `-1` where the run was unresolved or failed.
     pub labels: Vec<i64>,
-    /// The attractors (each the first run found on it), in canonical order.
+    /// The attractors (each the first run found on it), in canonical order: by mean
+    /// speed, then by the least section point, whatever the order the runs completed in.
     pub attractors: Vec<Endpoint>,
     /// Number of cells in each attractor's basin.
     pub counts: Vec<usize>,
-    /// Fraction of the grid in each attractor's basin.
+    /// Fraction `N_i / N` of the grid in each attractor's basin (unresolved cells
+    /// count in `N`).
     pub fractions: Vec<f64>,
     /// Fraction of unresolved or failed cells.
     pub unresolved: f64,
-    /// Basin entropy `S_b`.
+    /// Basin entropy `S_b` over the boxes of `box_size^2` cells (see the module docs).
     pub entropy: f64,
-    /// Boundary basin entropy `S_bb`.
+    /// Boundary basin entropy `S_bb`: the mean over the boxes with more than one
+    /// label only.
     pub boundary_entropy: f64,
 }
 
@@ -280,12 +280,12 @@ mod tests {
     use super::*;
 
     /// A period-2 cycle `a, b, a, b, ...` with a perturbation `eps q^m`.
-    fn approach(eps: f64, q: f64, n: usize) -> Vec<[f64; POINT_DIM]> {
+    fn approach(eps: f64, q: f64, n: usize) -> Vec<Vec<f64>> {
         (0..n)
             .map(|m| {
                 let base = if m % 2 == 0 { 1.0 } else { -1.0 };
                 let e = eps * q.powi(m as i32);
-                [base + e, 0.5 * base - e, 0.0, 0.2, 2.4]
+                vec![base + e, 0.5 * base - e, 0.0, 0.2, 2.4]
             })
             .collect()
     }
@@ -302,10 +302,10 @@ mod tests {
         // The logistic map at r = 4 (chaotic), embedded in the first coordinate: its
         // defects are of the size of the set for every k.
         let mut x = 0.3;
-        let chaos: Vec<[f64; POINT_DIM]> = (0..24)
+        let chaos: Vec<Vec<f64>> = (0..24)
             .map(|_| {
                 x = 4.0 * x * (1.0 - x);
-                [x, 0.0, 0.0, 0.0, 2.4]
+                vec![x, 0.0, 0.0, 0.0, 2.4]
             })
             .collect();
         assert!(!converging(&chaos, &c));

@@ -6,8 +6,13 @@
 //! rotor-angle section `phi = 0 (mod 2 pi)`, rising, through the points
 //!
 //! ```text
-//!     p_m = (u, u', v, v', phi')(t_m),       phi(t_m) = 2 pi m,
+//!     p_m = (u, u', v, v', phi', ...)(t_m),       phi(t_m) = 2 pi m,
 //! ```
+//!
+//! every state but the angles ([`ANGLES`]: `phi`, and a bearing's own angle such as the
+//! turning race's `psi`, which grows without bound on a turning attractor and would tell
+//! two runs on one attractor apart); a bearing's other states (the race's `psi'`) follow
+//! the rotor's five in the law's order ([`point_columns`]), and
 //!
 //! and stops as soon as its attractor is identified:
 //!
@@ -51,7 +56,7 @@ pub mod attractor;
 
 use anyhow::{Context, Result};
 use integrator::{Direction, IntegrateOutcome, Integrator, Method, Settings};
-use model::state::{DPHI, DU, DV, PHI, U, V};
+use model::state::{DU, DV, PHI, U, V};
 use model::{EventKind, Params, Transition};
 use poincare::{Section, Sectioned};
 
@@ -66,8 +71,27 @@ use attractor::{converging, cycle, least_period, lex, spread};
 /// Default torque ratio of the study (the paper's Figure 5).
 pub const DEFAULT_TORQUE_RATIO: f64 = 14.45;
 
-/// Dimension of a section point `(u, u', v, v', phi')`.
-pub const POINT_DIM: usize = 5;
+/// The angle states: cyclic coordinates, not part of a section point (see the module
+/// docs). A contact law whose own state is an angle names it here.
+pub const ANGLES: [&str; 2] = ["phi", "psi"];
+
+/// Indices and names of the states of a section point, in state order: every state of
+/// `names` (the system's [`model::RotorSystem::state_names`]) but the [`ANGLES`].
+pub fn point_states(names: &[String]) -> Vec<(usize, String)> {
+    names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| !ANGLES.contains(&n.as_str()))
+        .map(|(i, n)| (i, n.clone()))
+        .collect()
+}
+
+/// The names of the columns of the section points of the rotor of `p`
+/// (`u, du, v, dv, dphi`, then the bearing law's non-angle states).
+pub fn point_columns(p: &Params) -> Vec<String> {
+    let names = crate::run::rotor_system(p).0.state_names();
+    point_states(&names).into_iter().map(|(_, n)| n).collect()
+}
 
 /// An initial-state coordinate set by one axis of the grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -279,7 +303,7 @@ impl AttractorCriteria {
 }
 
 /// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum PointStatus {
     /// The section points cycled.
     Cycled = 2,
@@ -311,7 +335,7 @@ impl PointStatus {
 }
 
 /// Where one run ended: the identified attractor's description.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Endpoint {
     /// How the run ended.
     pub status: PointStatus,
@@ -330,9 +354,17 @@ pub struct Endpoint {
     /// Spread of the points: the mean distance of each to its nearest other point (zero
     /// for a cycle).
     pub spread: f64,
-    /// The attractor's section points `(u, u', v, v', phi')` (the cycle from its least
-    /// point, or the tail in time order).
-    pub points: Vec<[f64; POINT_DIM]>,
+    /// The attractor's section points ([`point_columns`]: `u, u', v, v', phi'` and the
+    /// bearing's non-angle states), the cycle from its least point, or the tail in time
+    /// order.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// An endpoint is the basins sweep's journal record (schema 2: section points of the
+/// law's dimension).
+impl sweep::Record for Endpoint {
+    const NAME: &'static str = "basins.Endpoint";
+    const SCHEMA: u32 = 2;
 }
 
 impl Endpoint {
@@ -458,10 +490,6 @@ impl Watch {
     }
 }
 
-fn point_of(x: &[f64]) -> [f64; POINT_DIM] {
-    [x[U], x[DU], x[V], x[DV], x[DPHI]]
-}
-
 /// Runs the rotor of `p` from its initial state until its attractor is identified (see
 /// the module docs).
 pub fn endpoint(
@@ -476,13 +504,17 @@ pub fn endpoint(
         ..settings.clone()
     };
     let (sys, x0) = crate::run::rotor_system(p);
+    let keep: Vec<usize> = point_states(&sys.state_names())
+        .into_iter()
+        .map(|(i, _)| i)
+        .collect();
     let section = Section::angle(PHI, 0.0, Direction::Rising)?;
     let sys = Sectioned::new(sys, vec![section], &x0)?;
     let mut it = Integrator::new(sys, method, settings, 0.0, &x0)?;
     let mut watch = Watch::default();
     // Section points and their times.
     let mut times: Vec<f64> = Vec::new();
-    let mut points: Vec<[f64; POINT_DIM]> = Vec::new();
+    let mut points: Vec<Vec<f64>> = Vec::new();
     let s = &c.steady;
     let chunk = s.window / 10.0;
     let mut windows: Vec<WindowStats> = Vec::new();
@@ -499,7 +531,7 @@ pub fn endpoint(
         }
         for cr in it.system_mut().take_crossings() {
             times.push(cr.t);
-            points.push(point_of(&cr.x));
+            points.push(keep.iter().map(|&i| cr.x[i]).collect());
         }
         let t = it.t();
         // Keep the watch short: drop what no window, tail or cycle can need (a cycle
@@ -533,7 +565,7 @@ pub fn endpoint(
                     contacts: bits,
                     max_radius: r,
                     spread: 0.0,
-                    points: (0..k).map(|j| cyc[(start + j) % k]).collect(),
+                    points: (0..k).map(|j| cyc[(start + j) % k].clone()).collect(),
                 });
             }
         }
@@ -604,7 +636,7 @@ fn tail_endpoint(
     watch: &Watch,
     (ta, phia): (f64, f64),
     (tb, phib): (f64, f64),
-    points: &[[f64; POINT_DIM]],
+    points: &[Vec<f64>],
 ) -> Endpoint {
     let (imp, bits, r) = watch.over(ta, tb);
     let revs = (phib - phia) / (2.0 * std::f64::consts::PI);
