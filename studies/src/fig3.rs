@@ -7,55 +7,86 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use plot::{Figure, LegendPosition, Panel, Scatter};
 use store::FileWriter;
 
 use crate::cli::LoadedParams;
 use crate::run::TorqueSweep;
-use crate::sweep::{self, Record, SweepSpec};
-use rotor::steady::{Impact, SteadyResult, steady_run_settled};
-use serde::{Deserialize, Serialize};
+use crate::sweep::{self, SweepSpec};
+use rotor::steady::Impact;
+use rotor::torque_sweep::sweep_point;
+pub use rotor::torque_sweep::{
+    DotClass, Point, REGIME_LABELS, REGIME_MAPPING, RegimeInfo, Status, Summary, Sweep, Tolerances,
+    compare_across_machines,
+};
 
-/// Default enlarged regions of T/Ta, chosen from the diagram of the calibrated set: the
-/// onset of impacts, the irregular band, the ring-rubbing band.
-pub const DEFAULT_ZOOM: &str = "1.5:3.5,3.5:6,19:27";
+/// The default of `--zoom`: the enlargements placed where the diagram has structure
+/// ([`Zoom::auto`]).
+pub const DEFAULT_ZOOM: &str = "auto";
 
 /// The enlarged regions of the figure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Zoom {
     /// `(lo, hi)` of each region, in T/Ta.
     pub regions: Vec<(f64, f64)>,
+    /// Whether the regions were chosen from the diagram (`--zoom auto`).
+    pub auto: bool,
 }
 
 impl Zoom {
-    /// Parse `lo:hi,lo:hi,...`.
-    pub fn parse(s: &str) -> Result<Zoom> {
-        let regions = s
-            .split(',')
-            .map(|part| {
-                let (a, b) = part
-                    .split_once(':')
-                    .with_context(|| format!("--zoom: region {part:?} is not lo:hi"))?;
-                let (a, b): (f64, f64) = (
-                    a.trim()
-                        .parse()
-                        .with_context(|| format!("--zoom: bad number {a:?}"))?,
-                    b.trim()
-                        .parse()
-                        .with_context(|| format!("--zoom: bad number {b:?}"))?,
-                );
-                anyhow::ensure!(a < b, "--zoom: region {part:?} must have lo < hi");
-                Ok((a, b))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Zoom { regions })
+    /// Parse `lo:hi,lo:hi,...` (finite bounds, `lo < hi`); `None` for `auto`.
+    pub fn parse(s: &str) -> Result<Option<Zoom>> {
+        if s.trim() == "auto" {
+            return Ok(None);
+        }
+        let number = |a: &str| -> Result<f64> {
+            let x: f64 = (a.trim().parse()).with_context(|| format!("--zoom: bad number {a:?}"))?;
+            anyhow::ensure!(x.is_finite(), "--zoom {s}: the bound {x} must be finite");
+            Ok(x)
+        };
+        let region = |part: &str| -> Result<(f64, f64)> {
+            let (a, b) = (part.split_once(':'))
+                .with_context(|| format!("--zoom: region {part:?} is not lo:hi"))?;
+            let (a, b) = (number(a)?, number(b)?);
+            anyhow::ensure!(a < b, "--zoom: region {part:?} must have lo < hi");
+            Ok((a, b))
+        };
+        let regions = s.split(',').map(region).collect::<Result<Vec<_>>>()?;
+        Ok(Some(Zoom {
+            regions,
+            auto: false,
+        }))
+    }
+
+    /// Three enlargements, each a tenth of the swept range wide, where the force
+    /// diagram has the most structure ([`plot::structure_windows`]: the most distinct
+    /// branches, one spike counting for little), left to right. Without impacts, three
+    /// evenly spaced windows.
+    pub fn auto(s: &Sweep) -> Zoom {
+        let (span, width) = ((s.lo, s.hi), (s.hi - s.lo) / 10.0);
+        let dots: Vec<(f64, f64)> = s.force_dots().iter().map(|d| d.0).collect();
+        let mut regions = plot::structure_windows(&dots, width, span, 3);
+        if regions.len() < 3 {
+            let at = |j: f64| s.lo + (s.hi - s.lo) * j / 6.0;
+            regions = [1.0, 3.0, 5.0]
+                .map(|j| (at(j) - width / 2.0, at(j) + width / 2.0))
+                .to_vec();
+        }
+        regions.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Zoom {
+            regions,
+            auto: true,
+        }
     }
 
     /// `a=lo:hi,b=lo:hi,...`, as stored in the file.
     pub fn describe(&self) -> String {
+        let region =
+            |(i, (a, b)): (usize, &(f64, f64))| format!("{}={a}:{b}", plot::region_letter(i));
         self.regions
             .iter()
             .enumerate()
-            .map(|(i, (a, b))| format!("{}={a}:{b}", (b'a' + i as u8) as char))
+            .map(region)
             .collect::<Vec<_>>()
             .join(",")
     }
@@ -64,206 +95,12 @@ impl Zoom {
 /// What the sweep computes.
 pub type Fig3Config = TorqueSweep;
 
-/// Status of one run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Status {
-    /// The transient criterion was met.
-    Settled = 1,
-    /// Not settled by the time limit: flagged, its last windows recorded anyway.
-    Unsettled = 0,
-    /// The integration failed (the error was reported on stderr).
-    Failed = -1,
+/// The journal label of a sweep (that also classifies every run with `regimes`).
+pub fn label(regimes: bool) -> &'static str {
+    if regimes { "fig3+regimes" } else { "fig3" }
 }
 
-/// One torque value's result: also the sweep's journal record.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Point {
-    /// Torque ratio.
-    pub r: f64,
-    /// Status.
-    pub status: Status,
-    /// Settle time.
-    pub settle_time: f64,
-    /// Length of the recorded steady part.
-    pub duration: f64,
-    /// Mean speed of the steady part.
-    pub mean_speed: f64,
-    /// Largest radius of the steady part.
-    pub max_radius: f64,
-    /// Largest radius of the whole run.
-    pub max_radius_overall: f64,
-    /// Whether the rotor touched the bearing at any time.
-    pub touched: bool,
-    /// Steady impacts.
-    pub impacts: Vec<Impact>,
-    /// The regime of the steady part, when the sweep classified its runs (`--regimes`).
-    pub regime: Option<RegimeInfo>,
-}
-
-/// The regime of one run as the sweep records it ([`rotor::regime::analyse`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RegimeInfo {
-    /// [`REGIME_MAPPING`] code: -1 analysis failed, 0 undetermined, 1 periodic,
-    /// 2 quasi-periodic, 3 chaotic.
-    pub code: i64,
-    /// Period on the rotor-angle section (returns), 0 if none.
-    pub period: i64,
-    /// Largest Lyapunov exponent of the spectrum (with saltation).
-    pub largest_exponent: f64,
-    /// 0-1 test `K` (NaN if not computed).
-    pub zero_one_k: f64,
-}
-
-/// The enum mapping of `/sweep/regime`.
-pub const REGIME_MAPPING: &str = "-1=failed,0=undetermined,1=periodic,2=quasi_periodic,3=chaotic";
-
-/// Legend labels of the regime colours, in code order 0..=3, then failed.
-pub const REGIME_LABELS: [&str; 5] = [
-    "undetermined",
-    "periodic",
-    "quasi-periodic",
-    "chaotic",
-    "analysis failed",
-];
-
-/// The regime of the steady part of a run at `p`: from the hybrid state at the settle
-/// time of a steady run with the regime analysis's own tolerance (`1e-10`, tighter than
-/// the sweep's), integrated once; the analysis continues that trajectory. (When the
-/// sweep's run has the same method and tolerance, its own state is that state.)
-fn classify(
-    p: &model::Params,
-    c: &Fig3Config,
-    run: &Result<(SteadyResult, rotor::steady::HybridState)>,
-) -> RegimeInfo {
-    let settings = rotor::regime::RegimeSettings {
-        transient: rotor::regime::Transient::Steady(c.criteria),
-        clone_estimate: false,
-        ..Default::default()
-    };
-    // A steady run integrates without dense output whatever the settings say.
-    let plain = |s: &integrator::Settings| integrator::Settings {
-        dense_output: false,
-        ..s.clone()
-    };
-    let same_run =
-        c.method == settings.method && plain(&c.settings) == plain(&settings.integrator());
-    let analysed = match run {
-        Ok((r, at)) if same_run => {
-            rotor::regime::analyse_from(at.t, &at.x, at.system.clone(), r.settled, &settings)
-        }
-        _ => rotor::regime::end_of_transient(p, &settings).and_then(|(t0, x0, sys, settled)| {
-            rotor::regime::analyse_from(t0, &x0, sys, settled, &settings)
-        }),
-    };
-    match analysed {
-        Ok(rep) => {
-            let (code, period) = rep.classification.regime.code();
-            RegimeInfo {
-                code,
-                period,
-                largest_exponent: rep.spectrum.largest(),
-                zero_one_k: rep.zero_one.map_or(f64::NAN, |z| z.k),
-            }
-        }
-        Err(e) => {
-            eprintln!(
-                "fig3: regime analysis at T/Ta = {} failed: {e:#}",
-                p.torque_ratio
-            );
-            RegimeInfo {
-                code: -1,
-                period: 0,
-                largest_exponent: f64::NAN,
-                zero_one_k: f64::NAN,
-            }
-        }
-    }
-}
-
-/// What a dot of the force diagram is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DotClass {
-    /// A pin impact of a settled run.
-    Pin = 0,
-    /// A ring contact of a settled run.
-    Ring = 1,
-    /// Any impact of a run that did not settle by the time limit.
-    Unsettled = 2,
-}
-
-impl DotClass {
-    /// Legend labels, in code order.
-    pub const LABELS: [&str; 3] = [
-        "pin impact",
-        "ring contact",
-        "run not settled by the time limit",
-    ];
-}
-
-/// The whole sweep, in grid order.
-#[derive(Clone, Debug)]
-pub struct Sweep {
-    /// Lowest torque ratio.
-    pub lo: f64,
-    /// Highest torque ratio.
-    pub hi: f64,
-    /// One entry per torque value.
-    pub points: Vec<Point>,
-}
-
-/// Where impacts appear along T/Ta.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Summary {
-    /// Smallest and largest T/Ta with impacts in the steady regime.
-    pub impact_span: Option<(f64, f64)>,
-    /// Smallest and largest T/Ta with any contact, transient included.
-    pub touch_span: Option<(f64, f64)>,
-    /// Runs flagged as not settled.
-    pub unsettled: usize,
-    /// Runs that failed.
-    pub failed: usize,
-}
-
-impl Record for Point {
-    const NAME: &'static str = "fig3.Point";
-    const SCHEMA: u32 = 1;
-}
-
-/// The point of torque ratio `r` from its run (and its regime, if classified).
-fn point(r: f64, res: &Result<SteadyResult>, regime: Option<RegimeInfo>) -> Point {
-    match res {
-        Ok(s) => Point {
-            r,
-            status: if s.settled {
-                Status::Settled
-            } else {
-                Status::Unsettled
-            },
-            settle_time: s.settle_time,
-            duration: s.duration,
-            mean_speed: s.mean_speed,
-            max_radius: s.max_radius,
-            max_radius_overall: s.max_radius_overall,
-            touched: s.ever_touched,
-            impacts: s.impacts.clone(),
-            regime,
-        },
-        Err(_) => Point {
-            r,
-            status: Status::Failed,
-            settle_time: f64::NAN,
-            duration: 0.0,
-            mean_speed: f64::NAN,
-            max_radius: f64::NAN,
-            max_radius_overall: f64::NAN,
-            touched: false,
-            impacts: Vec::new(),
-            regime,
-        },
-    }
-}
-
-/// The journal specification of a sweep writing to `out`.
+/// The journal specification of a sweep (without `--regimes`) writing to `out`.
 pub fn sweep_spec(
     loaded: &LoadedParams,
     c: &Fig3Config,
@@ -271,18 +108,7 @@ pub fn sweep_spec(
     fresh: bool,
     stop_after: Option<usize>,
 ) -> SweepSpec {
-    c.spec("fig3", loaded, out, fresh, stop_after)
-}
-
-/// The journal specification of a sweep that also classifies every run.
-pub fn sweep_spec_with_regimes(
-    loaded: &LoadedParams,
-    c: &Fig3Config,
-    out: &Path,
-    fresh: bool,
-    stop_after: Option<usize>,
-) -> SweepSpec {
-    c.spec("fig3+regimes", loaded, out, fresh, stop_after)
+    c.spec(label(false), loaded, out, fresh, stop_after)
 }
 
 /// Run the sweep (resuming from the journal next to `out` if there is one).
@@ -294,22 +120,12 @@ pub fn run(
     stop_after: Option<usize>,
     regimes: bool,
 ) -> Result<Sweep> {
-    let grid = c.grid();
-    let spec = if regimes {
-        sweep_spec_with_regimes(loaded, c, out, fresh, stop_after)
-    } else {
-        sweep_spec(loaded, c, out, fresh, stop_after)
-    };
+    let (grid, run) = (c.grid(), c.run_settings());
+    let spec = c.spec(label(regimes), loaded, out, fresh, stop_after);
     let points = sweep::run(&spec, c.n, |i| {
         let mut p = loaded.params.clone();
         p.torque_ratio = grid[i];
-        let run = steady_run_settled(&p, c.method, &c.settings, &c.criteria);
-        if let Err(e) = &run {
-            eprintln!("fig3: run at T/Ta = {} failed: {e:#}", grid[i]);
-        }
-        let regime = regimes.then(|| classify(&p, c, &run));
-        let res = run.map(|(r, _)| r);
-        point(grid[i], &res, regime)
+        sweep_point(&p, &run, regimes)
     })?;
     Ok(Sweep {
         lo: c.lo,
@@ -318,59 +134,8 @@ pub fn run(
     })
 }
 
-impl Sweep {
-    /// Where impacts appear and stop, and the flagged runs.
-    pub fn summary(&self) -> Summary {
-        let span = |pred: &dyn Fn(&Point) -> bool| {
-            let rs: Vec<f64> = self
-                .points
-                .iter()
-                .filter(|p| pred(p))
-                .map(|p| p.r)
-                .collect();
-            rs.first().map(|a| (*a, *rs.last().unwrap_or(a)))
-        };
-        Summary {
-            impact_span: span(&|p| !p.impacts.is_empty()),
-            touch_span: span(&|p| p.touched),
-            unsettled: self
-                .points
-                .iter()
-                .filter(|p| p.status == Status::Unsettled)
-                .count(),
-            failed: self
-                .points
-                .iter()
-                .filter(|p| p.status == Status::Failed)
-                .count(),
-        }
-    }
-
-    /// `(T/Ta, peak force)` of every steady impact with its class.
-    pub fn force_dots(&self) -> Vec<((f64, f64), DotClass)> {
-        let mut out = Vec::new();
-        for p in &self.points {
-            for i in &p.impacts {
-                let class = match (p.status, i.contact) {
-                    (Status::Settled, c) if c >= 0 => DotClass::Pin,
-                    (Status::Settled, _) => DotClass::Ring,
-                    _ => DotClass::Unsettled,
-                };
-                out.push(((p.r, i.force), class));
-            }
-        }
-        out
-    }
-
-    /// The largest peak force for T/Ta in `[a, b]` (0 if none).
-    pub fn max_force_in(&self, a: f64, b: f64) -> f64 {
-        self.points
-            .iter()
-            .filter(|p| p.r >= a && p.r <= b)
-            .flat_map(|p| p.impacts.iter().map(|i| i.force))
-            .fold(0.0, f64::max)
-    }
-}
+/// The descriptions of `/sweep/*` and `/impacts/*` that are one number per run or impact.
+type Column<'a, T> = (&'a str, Vec<T>, &'a str, &'a str);
 
 /// Write the sweep to `path` (atomically) and return the path written.
 pub fn write(
@@ -381,198 +146,172 @@ pub fn write(
     zoom: &Zoom,
 ) -> Result<PathBuf> {
     let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
-    let n = s.points.len();
-    let col = |f: &dyn Fn(&Point) -> f64| s.points.iter().map(f).collect::<Vec<f64>>();
-    let put =
-        |w: &mut FileWriter, name: &str, data: &[f64], unit: &str, desc: &str| -> Result<()> {
-            w.write_f64(name, data, &[data.len()])?;
-            w.set_unit(name, unit, desc)?;
-            Ok(())
-        };
-    put(
-        &mut w,
-        "/sweep/torque_ratio",
-        &col(&|p| p.r),
-        "Ta",
-        "torque ratio T/Ta of each run",
-    )?;
-    w.write_i64(
-        "/sweep/status",
-        &s.points.iter().map(|p| p.status as i64).collect::<Vec<_>>(),
-        &[n],
-    )?;
-    w.set_attr(
-        "/sweep/status",
-        store::schema::ENUM_MAPPING_ATTR,
-        "1=settled,0=not_settled,-1=failed",
-    )?;
-    w.set_attr(
-        "/sweep/status",
-        "description",
-        "transient criterion met (1), not met by the time limit (0), run failed (-1)",
-    )?;
-    put(
-        &mut w,
-        "/sweep/settle_time",
-        &col(&|p| p.settle_time),
-        "1/omega",
-        "end of the transient",
-    )?;
-    put(
-        &mut w,
-        "/sweep/steady_duration",
-        &col(&|p| p.duration),
-        "1/omega",
-        "length of the recorded steady part",
-    )?;
-    put(
-        &mut w,
-        "/sweep/mean_speed",
-        &col(&|p| p.mean_speed),
-        "omega",
-        "mean rotor speed of the steady part",
-    )?;
-    put(
-        &mut w,
-        "/sweep/max_radius",
-        &col(&|p| p.max_radius),
-        "eps",
-        "largest |B| of the steady part",
-    )?;
-    put(
-        &mut w,
-        "/sweep/max_radius_overall",
-        &col(&|p| p.max_radius_overall),
-        "eps",
-        "largest |B| of the whole run",
-    )?;
-    let counts: Vec<i64> = s.points.iter().map(|p| p.impacts.len() as i64).collect();
-    w.write_i64("/sweep/impact_count", &counts, &[n])?;
-    w.set_attr(
-        "/sweep/impact_count",
-        "description",
-        "number of impacts in the steady part",
-    )?;
-    w.write_i64(
-        "/sweep/touched",
-        &s.points
-            .iter()
-            .map(|p| i64::from(p.touched))
-            .collect::<Vec<_>>(),
-        &[n],
-    )?;
-    w.set_attr(
-        "/sweep/touched",
-        "description",
-        "1 if the rotor touched the bearing at any time of the run",
-    )?;
-    if s.points.iter().any(|p| p.regime.is_some()) {
-        let g = |f: &dyn Fn(&RegimeInfo) -> f64| -> Vec<f64> {
-            s.points
-                .iter()
-                .map(|p| p.regime.as_ref().map_or(f64::NAN, f))
-                .collect()
-        };
-        let codes: Vec<i64> = s
-            .points
-            .iter()
-            .map(|p| p.regime.map_or(-1, |r| r.code))
-            .collect();
-        w.write_i64("/sweep/regime", &codes, &[n])?;
-        w.set_attr(
-            "/sweep/regime",
-            store::schema::ENUM_MAPPING_ATTR,
-            REGIME_MAPPING,
-        )?;
-        w.set_attr("/sweep/regime", "description", "regime of the steady part: two indicators agreeing (Lyapunov spectrum, 0-1 test, period)")?;
-        let periods: Vec<i64> = s
-            .points
-            .iter()
-            .map(|p| p.regime.map_or(0, |r| r.period))
-            .collect();
-        w.write_i64("/sweep/period", &periods, &[n])?;
-        w.set_attr(
-            "/sweep/period",
-            "description",
-            "period on the rotor-angle section (returns); 0 if none",
-        )?;
-        put(
-            &mut w,
-            "/sweep/largest_exponent",
-            &g(&|r| r.largest_exponent),
+    let ps = &s.points;
+    let f = |g: fn(&Point) -> f64| ps.iter().map(g).collect::<Vec<f64>>();
+    let i = |g: fn(&Point) -> i64| ps.iter().map(g).collect::<Vec<i64>>();
+    let regime = |g: fn(&RegimeInfo) -> f64| -> Vec<f64> {
+        ps.iter()
+            .map(|p| p.regime.as_ref().map_or(f64::NAN, g))
+            .collect()
+    };
+    let mut floats: Vec<Column<f64>> = vec![
+        (
+            "torque_ratio",
+            f(|p| p.r),
+            "Ta",
+            "torque ratio T/Ta of each run",
+        ),
+        (
+            "settle_time",
+            f(|p| p.settle_time),
+            "1/omega",
+            "end of the transient",
+        ),
+        (
+            "steady_duration",
+            f(|p| p.duration),
+            "1/omega",
+            "length of the recorded steady part",
+        ),
+        (
+            "mean_speed",
+            f(|p| p.mean_speed),
+            "omega",
+            "mean rotor speed of the steady part",
+        ),
+        (
+            "max_radius",
+            f(|p| p.max_radius),
+            "eps",
+            "largest |B| of the steady part",
+        ),
+        (
+            "max_radius_overall",
+            f(|p| p.max_radius_overall),
+            "eps",
+            "largest |B| of the whole run",
+        ),
+    ];
+    let mut ints: Vec<Column<i64>> = vec![
+        (
+            "status",
+            i(|p| p.status as i64),
+            "1",
+            "transient criterion met (1), not met by the time limit (0), run failed (-1)",
+        ),
+        (
+            "impact_count",
+            i(|p| p.impacts.len() as i64),
+            "1",
+            "number of impacts in the steady part",
+        ),
+        (
+            "touched",
+            i(|p| i64::from(p.touched)),
+            "1",
+            "1 if the rotor touched the bearing at any time of the run",
+        ),
+    ];
+    let regimes = ps.iter().any(|p| p.regime.is_some());
+    if regimes {
+        floats.push((
+            "largest_exponent",
+            regime(|r| r.largest_exponent),
             "omega",
             "largest Lyapunov exponent (QR with saltation)",
-        )?;
-        put(
-            &mut w,
-            "/sweep/zero_one_k",
-            &g(&|r| r.zero_one_k),
+        ));
+        floats.push((
+            "zero_one_k",
+            regime(|r| r.zero_one_k),
             "1",
             "0-1 test K on the section speed",
-        )?;
+        ));
+        ints.push(("regime", i(|p| p.regime.map_or(-1, |r| r.code)), "1", "regime of the steady part: two indicators agreeing (Lyapunov spectrum, 0-1 test, period)"));
+        ints.push((
+            "period",
+            i(|p| p.regime.map_or(0, |r| r.period)),
+            "1",
+            "period on the rotor-angle section (returns); 0 if none",
+        ));
+    }
+    for (name, data, unit, desc) in floats {
+        w.put_f64(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
+    }
+    for (name, data, unit, desc) in ints {
+        w.put_i64(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
+    }
+    let mapping = store::schema::ENUM_MAPPING_ATTR;
+    w.set_attr(
+        "/sweep/status",
+        mapping,
+        "1=settled,0=not_settled,-1=failed",
+    )?;
+    if regimes {
+        w.set_attr("/sweep/regime", mapping, REGIME_MAPPING)?;
     }
     let mut offsets = vec![0i64];
-    for c in &counts {
-        offsets.push(offsets.last().copied().unwrap_or(0) + c);
+    for p in ps {
+        offsets.push(offsets[offsets.len() - 1] + p.impacts.len() as i64);
     }
-    w.write_i64("/impacts/offsets", &offsets, &[n + 1])?;
-    w.set_attr(
-        "/impacts/offsets",
-        "description",
-        "impacts of run i are rows offsets[i]..offsets[i+1]",
-    )?;
-    let all: Vec<(f64, &Impact)> = s
-        .points
-        .iter()
+    let desc = "impacts of run i are rows offsets[i]..offsets[i+1]";
+    w.put_i64("/impacts/offsets", &offsets, &[offsets.len()], "1", desc)?;
+    let all: Vec<(f64, &Impact)> = (ps.iter())
         .flat_map(|p| p.impacts.iter().map(move |i| (p.r, i)))
         .collect();
     let m = all.len();
-    put(
-        &mut w,
-        "/impacts/peak_force",
-        &all.iter().map(|(_, i)| i.force).collect::<Vec<_>>(),
-        "k1 eps",
-        "peak normal force of the contact interval",
-    )?;
-    put(
-        &mut w,
-        "/impacts/torque_ratio",
-        &all.iter().map(|(r, _)| *r).collect::<Vec<_>>(),
-        "Ta",
-        "torque ratio of the run",
-    )?;
-    put(
-        &mut w,
-        "/impacts/time",
-        &all.iter().map(|(_, i)| i.time).collect::<Vec<_>>(),
-        "1/omega",
-        "time of the force peak",
-    )?;
+    let g = |f: fn(&(f64, &Impact)) -> f64| all.iter().map(f).collect::<Vec<f64>>();
+    let impacts: [Column<f64>; 3] = [
+        (
+            "peak_force",
+            g(|(_, i)| i.force),
+            "k1 eps",
+            "peak normal force of the contact interval",
+        ),
+        (
+            "torque_ratio",
+            g(|(r, _)| *r),
+            "Ta",
+            "torque ratio of the run",
+        ),
+        (
+            "time",
+            g(|(_, i)| i.time),
+            "1/omega",
+            "time of the force peak",
+        ),
+    ];
+    for (name, data, unit, desc) in impacts {
+        w.put_f64(&format!("/impacts/{name}"), &data, &[m], unit, desc)?;
+    }
     let pos: Vec<f64> = all.iter().flat_map(|(_, i)| [i.u, i.v]).collect();
-    w.write_f64("/impacts/position", &pos, &[m, 2])?;
-    w.set_unit(
+    w.put_f64(
         "/impacts/position",
+        &pos,
+        &[m, 2],
         "eps",
         "disk centre (u, v) at the force peak",
     )?;
-    w.write_i64(
+    let contact: Vec<i64> = all.iter().map(|(_, i)| i.contact).collect();
+    w.put_i64(
         "/impacts/contact",
-        &all.iter().map(|(_, i)| i.contact).collect::<Vec<_>>(),
+        &contact,
         &[m],
-    )?;
-    w.set_attr(
-        "/impacts/contact",
-        "description",
+        "1",
         "contact: pins 0..n_pins-1, ring -1",
     )?;
     let sum = s.summary();
-    let (a, b) = sum.impact_span.unwrap_or((f64::NAN, f64::NAN));
-    w.set_attr("/", "impacts_first_torque_ratio", a)?;
-    w.set_attr("/", "impacts_last_torque_ratio", b)?;
-    let (a, b) = sum.touch_span.unwrap_or((f64::NAN, f64::NAN));
-    w.set_attr("/", "contact_first_torque_ratio", a)?;
-    w.set_attr("/", "contact_last_torque_ratio", b)?;
+    for (what, span) in [("impacts", sum.impact_span), ("contact", sum.touch_span)] {
+        let (a, b) = span.unwrap_or((f64::NAN, f64::NAN));
+        w.set_attr("/", &format!("{what}_first_torque_ratio"), a)?;
+        w.set_attr("/", &format!("{what}_last_torque_ratio"), b)?;
+    }
     w.set_attr("/", "enlargements", zoom.describe())?;
+    let chosen = if zoom.auto {
+        "auto: where the diagram has the most structure"
+    } else {
+        "--zoom"
+    };
+    w.set_attr("/", "enlargements_chosen", chosen)?;
     w.set_attr("/", PLATFORM_ATTR, platform())?;
     let cr = &c.criteria;
     w.set_attr(
@@ -737,189 +476,6 @@ pub fn platform() -> String {
     )
 }
 
-/// Tolerances of [`compare_across_machines`], derived from the integrator's relative
-/// tolerance `rtol` of the sweep.
-///
-/// Across machines the runs differ by rounding: a C library's `libm` may return another
-/// last bit. Each run is then an integration of its own, within the error control of
-/// the same `rtol` (and `atol = rtol / 100`); how far two of them end apart depends on
-/// the dynamics:
-///
-/// * A run that never touches the bearing (`touched = 0`: the smooth run-up to a whirl
-///   that clears the pins) is smooth throughout and attracted to its whirl: the two runs
-///   differ by at most their two global errors. The step controller keeps each step's
-///   local error below `rtol |x|`, and an error along the neutral direction (the rotor
-///   angle) adds up over the steps of a window, about `10^3` of them (`W = 100`, steps of
-///   about `0.1`). So the mean speed, the settle time's window and the recorded length
-///   agree to `smooth * rtol` with `smooth = 10^3`; the largest radii, maxima of samples
-///   at step ends and dense-output quarter points, also move with the sample times when a
-///   step decision flips (the samples sit where the steps fall), which allows
-///   `sampled * rtol` with `sampled = 10^4`. Measured with rounding-size changes of the
-///   inputs (`zeta` by one ulp: at most `1e-10`; `atol` by `1e-7` relative, which moves
-///   every step: `3.4e-6` on the largest radius of the whole run, `2e-14` on the speed).
-///   The status, the impact count (0) and the `touched` flag are exact.
-/// * A run that touched: impacts with friction and stick make its motion sensitive to
-///   rounding (the chaotic runs) and a rounding-size change can land it on another
-///   attractor (the same `zeta` change moves the mean speed of 14 of the 72 runs that
-///   touch by more than 10 %, 22 by more than `1e-3`, and the status of 13; no run's
-///   `touched` flag, in that test or the `atol` one). Such runs are not
-///   compared value by value; what is compared is what a change of the rounding cannot
-///   move: that the run touched (the first contact comes at the end of the smooth
-///   run-up, as for the runs above), that it did not fail, and the bounds every run
-///   obeys: its steady impacts (peak force finite and positive, force peak no later
-///   than the end of its recorded steady part, a contact index of the bearing) and its
-///   radii (the steady part's largest radius at most the whole run's).
-///
-/// The grid is exact (the same arithmetic on the same inputs), and so are the datasets
-/// derived from the runs, checked in the new file by [`compare_files`]:
-/// `/impacts/offsets` the running sum of `/sweep/impact_count`, `/impacts/torque_ratio`
-/// each impact's grid value. The regime datasets of `--regimes`, when present, are
-/// compared by their layout only (their indicators are those of the chaotic runs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tolerances {
-    /// The integrator's relative tolerance of the sweep's runs.
-    pub rtol: f64,
-    /// Smooth runs' mean speed agrees to `smooth * rtol` (relative).
-    pub smooth: f64,
-    /// Smooth runs' largest radii agree to `sampled * rtol` (relative).
-    pub sampled: f64,
-}
-
-impl Tolerances {
-    /// The tolerances of a sweep run with relative tolerance `rtol`.
-    pub fn for_rtol(rtol: f64) -> Self {
-        Tolerances {
-            rtol,
-            smooth: 1e3,
-            sampled: 1e4,
-        }
-    }
-}
-
-impl Default for Tolerances {
-    /// For [`rotor::DEFAULT_RTOL`].
-    fn default() -> Self {
-        Tolerances::for_rtol(rotor::DEFAULT_RTOL)
-    }
-}
-
-/// Compare a sweep with a reference computed on another machine, within `tol` (what is
-/// compared, and why, is documented on [`Tolerances`]); every difference is one line.
-pub fn compare_across_machines(reference: &Sweep, new: &Sweep, tol: &Tolerances) -> Vec<String> {
-    let mut out = Vec::new();
-    if reference.points.len() != new.points.len() {
-        out.push(format!(
-            "grid: {} torque values in the reference, {} now",
-            reference.points.len(),
-            new.points.len()
-        ));
-        return out;
-    }
-    let rel = |a: f64, b: f64| {
-        if a == b {
-            0.0
-        } else {
-            (a - b).abs() / a.abs().max(b.abs())
-        }
-    };
-    // NaN is never within a tolerance.
-    let within = |r: f64, limit: f64| r <= limit;
-    for (a, b) in reference.points.iter().zip(&new.points) {
-        let at = format!("T/Ta = {:.4}", a.r);
-        if a.r.to_bits() != b.r.to_bits() {
-            out.push(format!("{at}: grid value differs ({} now)", b.r));
-            continue;
-        }
-        if a.touched != b.touched {
-            out.push(format!(
-                "{at}: touched the bearing {} in the reference, {} now",
-                a.touched, b.touched
-            ));
-            continue;
-        }
-        if (a.status == Status::Failed) != (b.status == Status::Failed) {
-            out.push(format!(
-                "{at}: status {:?} in the reference, {:?} now",
-                a.status, b.status
-            ));
-            continue;
-        }
-        if !a.touched {
-            if a.status != b.status
-                || a.settle_time != b.settle_time
-                || a.duration != b.duration
-                || !b.impacts.is_empty()
-            {
-                out.push(format!(
-                    "{at}: smooth run: status {:?}, settled at {}, recorded {}, {} impacts in the reference; {:?}, {}, {}, {} now",
-                    a.status,
-                    a.settle_time,
-                    a.duration,
-                    a.impacts.len(),
-                    b.status,
-                    b.settle_time,
-                    b.duration,
-                    b.impacts.len()
-                ));
-            }
-            if !within(rel(a.mean_speed, b.mean_speed), tol.smooth * tol.rtol) {
-                out.push(format!(
-                    "{at}: smooth run: mean speed {:e} in the reference, {:e} now (relative {:.1e} > {:.0e})",
-                    a.mean_speed,
-                    b.mean_speed,
-                    rel(a.mean_speed, b.mean_speed),
-                    tol.smooth * tol.rtol
-                ));
-            }
-            for (name, x, y) in [
-                ("largest radius", a.max_radius, b.max_radius),
-                (
-                    "largest radius of the run",
-                    a.max_radius_overall,
-                    b.max_radius_overall,
-                ),
-            ] {
-                if !within(rel(x, y), tol.sampled * tol.rtol) {
-                    out.push(format!(
-                        "{at}: smooth run: {name} {x:e} in the reference, {y:e} now (relative {:.1e} > {:.0e})",
-                        rel(x, y),
-                        tol.sampled * tol.rtol
-                    ));
-                }
-            }
-            continue;
-        }
-        if b.status == Status::Failed {
-            continue;
-        }
-        if !(b.max_radius <= b.max_radius_overall && b.mean_speed.is_finite()) {
-            out.push(format!(
-                "{at}: largest radius {} of the steady part above the run's {}, or mean speed {}",
-                b.max_radius, b.max_radius_overall, b.mean_speed
-            ));
-        }
-        // An impact is recorded when its contact interval ends in the steady part; its
-        // force peak may come before the part starts.
-        let (t0, t1) = (b.settle_time, b.settle_time + b.duration);
-        if let Some(i) = b.impacts.iter().find(|i| {
-            let bounded = i.force.is_finite()
-                && i.force > 0.0
-                && i.time >= 0.0
-                && i.time <= t1
-                && i.contact >= -1
-                && i.u.is_finite()
-                && i.v.is_finite();
-            !bounded
-        }) {
-            out.push(format!(
-                "{at}: impact out of bounds: force {} at tau = {} (steady part [{t0}, {t1}]), contact {}, at ({}, {})",
-                i.force, i.time, i.contact, i.u, i.v
-            ));
-        }
-    }
-    out
-}
-
 /// How [`compare_files`] compared two fig3 files.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Comparison {
@@ -1008,4 +564,50 @@ pub fn compare_files(
         },
         out,
     ))
+}
+
+/// Draws the force diagram with its enlargements to `stem.png` and `stem.svg`, the dots
+/// coloured by contact (pin, ring, not settled) or, with `by_regime`, by the run's regime.
+pub fn draw(sweep: &Sweep, zoom: &Zoom, stem: &Path, by_regime: bool) -> Result<()> {
+    let dots = sweep.force_dots();
+    let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
+    let (classes, labels): (Vec<u16>, &[&str]) = if by_regime {
+        let code = |p: &Point| {
+            p.regime
+                .map_or(4, |r| if r.code < 0 { 4 } else { r.code as u16 })
+        };
+        let classes = (sweep.points.iter())
+            .flat_map(|p| std::iter::repeat_n(code(p), p.impacts.len()))
+            .collect();
+        (classes, &REGIME_LABELS)
+    } else {
+        (dots.iter().map(|d| d.1 as u16).collect(), &DotClass::LABELS)
+    };
+    let labels: Vec<String> = labels.iter().map(|s| s.to_string()).collect();
+    let mut main = Panel::new()
+        .title("Peak impact force in the steady regime, each run from rest")
+        .x_label("torque ratio T/Ta")
+        .y_label("peak normal force (k1 eps)")
+        .x_range(sweep.lo, sweep.hi)
+        .y_auto(0.05)
+        .scatter(Scatter::new(points).categories(classes, labels).size(1.5))
+        .legend(LegendPosition::TopRight);
+    // Each enlargement spans the robust range of the forces in its window, so that a
+    // spike (marked on the main panel's edge) does not flatten it.
+    for &(a, b) in &zoom.regions {
+        let forces: Vec<f64> = dots
+            .iter()
+            .filter(|d| d.0.0 >= a && d.0.0 <= b)
+            .map(|d| d.0.1)
+            .collect();
+        let r = plot::robust_range(&forces, 0.08);
+        main = main.mark_region((a, b), (r.lo, r.hi), "");
+    }
+    let mut fig = Figure::new(1600, 1150).main_and_row(0.58);
+    fig.push(main.clone());
+    for i in 0..zoom.regions.len() {
+        fig.push(main.enlargement(i)?.legend(LegendPosition::Hidden));
+    }
+    fig.save(stem)?;
+    Ok(())
 }

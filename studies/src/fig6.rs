@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use model::Params;
+use plot::{Color, Figure, LegendPosition, Panel, Scatter};
 
 use crate::cli::LoadedParams;
 use crate::run::TorqueSweep;
@@ -121,70 +122,87 @@ pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Re
     Ok(Fig6 { r, speeds })
 }
 
+impl Fig6 {
+    /// Where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %):
+    /// the impactless orbit.
+    pub fn pinned_matches_free(&self) -> Vec<bool> {
+        let (pinned, free) = (&self.speeds[0], &self.speeds[2]);
+        (pinned.iter().zip(free))
+            .map(|(a, b)| {
+                let (x, y) = (a.mean_speed, b.mean_speed);
+                (x - y).abs() <= 1e-3 * y.abs().max(0.1) && a.impacts == 0
+            })
+            .collect()
+    }
+}
+
 /// Write the sweep to `path` (atomically), then remove the sweep's journal.
 pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Result<PathBuf> {
     let mut w = crate::output::create(path, loaded, c.method, &c.settings)?;
     let n = f.r.len();
-    w.write_f64("/torque_ratio", &f.r, &[n])?;
-    w.set_unit("/torque_ratio", "Ta", "torque ratio T/Ta")?;
+    w.put_f64("/torque_ratio", &f.r, &[n], "Ta", "torque ratio T/Ta")?;
     for b in Bearing::ALL {
-        let g = format!("/{}", b.name());
         let s = &f.speeds[b as usize];
-        w.write_f64(
-            &format!("{g}/mean_speed"),
-            &s.iter().map(|p| p.mean_speed).collect::<Vec<_>>(),
+        let at = |name: &str| format!("/{}/{name}", b.name());
+        let speed: Vec<f64> = s.iter().map(|p| p.mean_speed).collect();
+        w.put_f64(
+            &at("mean_speed"),
+            &speed,
             &[n],
-        )?;
-        w.set_unit(
-            &format!("{g}/mean_speed"),
             "omega",
             "mean rotor speed of the steady part",
         )?;
-        w.write_i64(
-            &format!("{g}/status"),
-            &s.iter().map(|p| p.status).collect::<Vec<_>>(),
-            &[n],
-        )?;
-        w.set_attr(
-            &format!("{g}/status"),
-            store::schema::ENUM_MAPPING_ATTR,
-            "1=settled,0=not_settled,-1=failed",
-        )?;
-        w.write_i64(
-            &format!("{g}/impact_count"),
-            &s.iter().map(|p| p.impacts as i64).collect::<Vec<_>>(),
-            &[n],
-        )?;
-        w.set_attr(
-            &format!("{g}/impact_count"),
-            "description",
-            "impacts in the steady part",
-        )?;
-        w.write_i64(
-            &format!("{g}/touched"),
-            &s.iter().map(|p| i64::from(p.touched)).collect::<Vec<_>>(),
-            &[n],
-        )?;
-        w.set_attr(
-            &format!("{g}/touched"),
-            "description",
-            "1 if the rotor touched the bearing at any time",
-        )?;
+        let i = |g: fn(&SpeedPoint) -> i64| s.iter().map(g).collect::<Vec<i64>>();
+        for (name, data, desc) in [
+            (
+                "status",
+                i(|p| p.status),
+                "settled (1), not settled by the time limit (0), failed (-1)",
+            ),
+            (
+                "impact_count",
+                i(|p| p.impacts as i64),
+                "impacts in the steady part",
+            ),
+            (
+                "touched",
+                i(|p| i64::from(p.touched)),
+                "1 if the rotor touched the bearing at any time",
+            ),
+        ] {
+            w.put_i64(&at(name), &data, &[n], "1", desc)?;
+        }
+        let mapping = store::schema::ENUM_MAPPING_ATTR;
+        w.set_attr(&at("status"), mapping, "1=settled,0=not_settled,-1=failed")?;
     }
-    // Where the pinned rotor reaches the free rotor's speed: the impactless orbit.
-    let same: Vec<i64> = (0..n)
-        .map(|i| {
-            let (a, b) = (f.speeds[0][i].mean_speed, f.speeds[2][i].mean_speed);
-            i64::from((a - b).abs() <= 1e-3 * b.abs().max(0.1) && f.speeds[0][i].impacts == 0)
-        })
-        .collect();
-    w.write_i64("/pinned_matches_free", &same, &[n])?;
-    w.set_attr(
-        "/pinned_matches_free",
-        "description",
-        "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)",
-    )?;
+    let same: Vec<i64> = f.pinned_matches_free().into_iter().map(i64::from).collect();
+    let desc = "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)";
+    w.put_i64("/pinned_matches_free", &same, &[n], "1", desc)?;
     let written = w.commit()?;
     sweep::finish(&c.spec("fig6", loaded, path, false, None))?;
     Ok(written)
+}
+
+/// Draws the three bearings' final mean speeds to `stem.png` and `stem.svg`.
+pub fn draw(f: &Fig6, stem: &Path) -> Result<()> {
+    let style = [
+        ("with pins (and ring)", Color::rgb(30, 80, 200), 5.0),
+        ("ring only (pins removed)", Color::rgb(30, 150, 60), 3.5),
+        ("no bearing", Color::rgb(210, 40, 40), 2.5),
+    ];
+    let (lo, hi) = (f.r[0], f.r[f.r.len() - 1]);
+    let mut panel = Panel::new()
+        .title("Final mean speed, each run from rest")
+        .x_label("torque ratio T/Ta")
+        .y_label("mean speed phi' (omega)")
+        .x_range(lo, hi)
+        .legend(LegendPosition::TopLeft);
+    for (speeds, (label, color, size)) in f.speeds.iter().zip(style) {
+        let pts = (f.r.iter().zip(speeds))
+            .map(|(r, s)| (*r, s.mean_speed))
+            .collect();
+        panel = panel.scatter(Scatter::new(pts).color(color).size(size).label(label));
+    }
+    Figure::new(1400, 800).panel(panel).save(stem)?;
+    Ok(())
 }

@@ -9,7 +9,7 @@ use integrator::{Method, Settings};
 use rotor::steady::SteadyCriteria;
 use sweep::SweepSpec;
 
-use crate::cli::LoadedParams;
+use crate::cli::{CommonArgs, LoadedParams};
 
 /// The embedded Runge-Kutta pair.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -84,9 +84,48 @@ pub struct TorqueSweep {
 }
 
 impl TorqueSweep {
+    /// What a torque-sweep study starts with: its worker threads set up, its parameters
+    /// loaded, and its sweep of `n` torque values (`quick` of them with `--quick`).
+    pub fn start(
+        common: &CommonArgs,
+        solver: &SolverArgs,
+        n: usize,
+        quick: usize,
+    ) -> anyhow::Result<(LoadedParams, Self)> {
+        common.init_threads()?;
+        let loaded = common.load_params()?;
+        let n = if common.quick { quick } else { n };
+        Ok((loaded, Self::from_args(common, solver, n)?))
+    }
+
+    /// The sweep of `n >= 2` torque values over `--range` with the solver options (the
+    /// sweeps' default tolerance [`rotor::DEFAULT_RTOL`]) and the default criteria.
+    pub fn from_args(common: &CommonArgs, solver: &SolverArgs, n: usize) -> anyhow::Result<Self> {
+        let (lo, hi) = common.range()?;
+        crate::cli::ensure_at_least("--n", n, 2)?;
+        Ok(TorqueSweep {
+            lo,
+            hi,
+            n,
+            method: solver.method.into(),
+            settings: solver.settings_or(rotor::DEFAULT_RTOL)?,
+            criteria: SteadyCriteria::default(),
+            progress: common.progress(),
+        })
+    }
+
     /// The torque ratios `lo + (hi - lo) i / (n - 1)`.
     pub fn grid(&self) -> Vec<f64> {
         rotor::linspace((self.lo, self.hi), self.n)
+    }
+
+    /// How each run of the sweep is integrated.
+    pub fn run_settings(&self) -> rotor::torque_sweep::RunSettings {
+        rotor::torque_sweep::RunSettings {
+            method: self.method,
+            settings: self.settings.clone(),
+            criteria: self.criteria,
+        }
     }
 
     /// The journal specification of this sweep (study `label`) writing to `out`: its

@@ -282,3 +282,38 @@ fn regimes_are_recorded_per_torque_value() {
     let s = fig3::read(&out).unwrap();
     assert_eq!(s.points[0].regime.map(|g| g.code), Some(3));
 }
+
+/// `--zoom auto` (the default) records the three windows it chose from the swept data:
+/// those of `fig3::Zoom::auto` on the sweep read back, inside the range, left to right;
+/// an explicit `--zoom` is recorded as given.
+#[test]
+fn the_enlargements_are_chosen_from_the_data_unless_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let (auto, given) = (dir.path().join("auto.h5"), dir.path().join("given.h5"));
+    run_ok(small_sweep(&auto).args(["--threads", "2"]));
+    run_ok(small_sweep(&given).args(["--threads", "2", "--zoom", "4:5,6.5:7,9:9.5"]));
+    let r = FileReader::open(&auto).unwrap();
+    let want = fig3::Zoom::auto(&fig3::read(&auto).unwrap());
+    assert_eq!(want.regions.len(), 3);
+    assert!(
+        want.regions.windows(2).all(|w| w[0].1 <= w[1].0),
+        "{want:?}"
+    );
+    assert!(
+        want.regions
+            .iter()
+            .all(|&(a, b)| a >= 4.0 && b <= 10.0 && b - a > 0.59)
+    );
+    assert_eq!(r.attr_str("/", "enlargements").unwrap(), want.describe());
+    assert!(
+        r.attr_str("/", "enlargements_chosen")
+            .unwrap()
+            .starts_with("auto")
+    );
+    let r = FileReader::open(&given).unwrap();
+    assert_eq!(
+        r.attr_str("/", "enlargements").unwrap(),
+        "a=4:5,b=6.5:7,c=9:9.5"
+    );
+    assert_eq!(r.attr_str("/", "enlargements_chosen").unwrap(), "--zoom");
+}

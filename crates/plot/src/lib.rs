@@ -55,7 +55,7 @@ pub use figure::{AnyPanel, Figure, Layout, Saved, SvgPoints};
 pub use panel::{Axis, Layer, LegendPosition, Line, Panel, PointColors, Range, Scale, Scatter};
 pub use ranges::{RobustRange, full_range, robust_range};
 pub use regions::{Region, region_letter};
-pub use structure::structure_window;
+pub use structure::{structure_window, structure_windows};
 pub use ticks::{Tick, ticks};
 pub use view3d::{Panel3d, Plane, Series3d, View, plane, project};
 

@@ -9,6 +9,7 @@
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
 //!     basins (the attractor of each initial condition of a grid, basin entropy)
+//!     torque_sweep (the runs from rest over T/Ta of Figures 3 and 4, compared across machines)
 //! ```
 //!
 //! The studies (`studies/`) drive these over grids, journal them, store them in HDF5
@@ -23,6 +24,7 @@ pub mod regime;
 pub mod run;
 pub mod steady;
 pub mod ta;
+pub mod torque_sweep;
 
 /// Default relative tolerance of the runs of the sweeps over torque, gap and initial
 /// conditions (`fig3`, `regimes`, `basins`).

@@ -11,10 +11,8 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use integrator::Method;
-use plot::{Figure, LegendPosition, Panel, Scatter};
 use studies::cli::{CommonArgs, output_path};
-use studies::fig3::{self, DotClass, Fig3Config, Zoom};
+use studies::fig3::{self, Fig3Config, Zoom};
 use studies::run::SolverArgs;
 
 /// A lower bound on the memory one run's results take (torque, impacts, contact, state).
@@ -27,7 +25,7 @@ const SECONDS_PER_RUN_WITH_REGIMES: f64 = 0.7;
 
 /// Peak impact force against T/Ta, each run from rest to its steady regime.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("range", |a| a.help("Torque-ratio range `lo:hi`").default_value("1:30")))]
 #[command(mut_arg("quick", |a| a.help("A coarse grid (80 values) for checks; overrides --n")))]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/fig3.h5)")))]
@@ -39,7 +37,8 @@ struct Cli {
     /// Number of torque values.
     #[arg(long, default_value_t = 2000)]
     n: usize,
-    /// The three enlarged regions `lo:hi,lo:hi,lo:hi` of T/Ta.
+    /// The three enlarged regions `lo:hi,lo:hi,lo:hi` of T/Ta, or `auto`: where the
+    /// diagram has the most structure.
     #[arg(long, default_value = fig3::DEFAULT_ZOOM)]
     zoom: String,
     /// Also classify every run (Lyapunov spectrum with saltation, 0-1 test, period):
@@ -70,20 +69,11 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
-    cli.common.init_threads()?;
-    let loaded = cli.common.load_params()?;
-    let (lo, hi) = cli.common.range()?;
-    let n = if cli.common.quick { 80 } else { cli.n };
-    studies::cli::ensure_at_least("--n", n, 2)?;
+    let (loaded, config) = Fig3Config::start(&cli.common, &cli.solver, cli.n, 80)?;
+    let n = config.n;
+    let (lo, hi) = (config.lo, config.hi);
     studies::cli::ensure_fits(&format!("--n {n}"), n as f64, BYTES_PER_RUN)?;
     let zoom = Zoom::parse(&cli.zoom)?;
-    for &(a, b) in &zoom.regions {
-        anyhow::ensure!(
-            a.is_finite() && b.is_finite(),
-            "--zoom {}: the region {a}:{b} must have finite bounds",
-            cli.zoom
-        );
-    }
     anyhow::ensure!(
         cli.colour == Colour::Contact || cli.regimes,
         "--colour regime needs --regimes"
@@ -91,8 +81,6 @@ fn run() -> Result<()> {
     if let Some(k) = cli.stop_after {
         studies::cli::ensure_at_least("--stop-after", k, 1)?;
     }
-    let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings_or(rotor::DEFAULT_RTOL)?;
     studies::cli::warn_if_long(
         &format!("fig3 --n {n}"),
         n as f64
@@ -104,15 +92,6 @@ fn run() -> Result<()> {
         true,
     );
     let path = output_path(cli.common.out.as_deref(), "fig3")?;
-    let config = Fig3Config {
-        lo,
-        hi,
-        n,
-        method,
-        settings,
-        criteria: Default::default(),
-        progress: cli.common.progress(),
-    };
 
     let start = std::time::Instant::now();
     let sweep = fig3::run(
@@ -124,17 +103,14 @@ fn run() -> Result<()> {
         cli.regimes,
     )?;
     let wall = start.elapsed().as_secs_f64();
+    let zoom = zoom.unwrap_or_else(|| Zoom::auto(&sweep));
     let written = fig3::write(&path, &loaded, &config, &sweep, &zoom)?;
-    let spec = if cli.regimes {
-        fig3::sweep_spec_with_regimes(&loaded, &config, &path, false, None)
-    } else {
-        fig3::sweep_spec(&loaded, &config, &path, false, None)
-    };
-    studies::sweep::finish(&spec)?;
+    let label = fig3::label(cli.regimes);
+    studies::sweep::finish(&config.spec(label, &loaded, &path, false, None))?;
 
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        draw(&sweep, &zoom, &stem, cli.colour)
+        fig3::draw(&sweep, &zoom, &stem, cli.colour == Colour::Regime)
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     let s = sweep.summary();
@@ -148,55 +124,5 @@ fn run() -> Result<()> {
         s.failed,
         written.display()
     );
-    Ok(())
-}
-
-fn draw(sweep: &fig3::Sweep, zoom: &Zoom, stem: &std::path::Path, colour: Colour) -> Result<()> {
-    let dots = sweep.force_dots();
-    let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
-    let (classes, labels): (Vec<u16>, Vec<String>) = match colour {
-        Colour::Contact => (
-            dots.iter().map(|d| d.1 as u16).collect(),
-            DotClass::LABELS.iter().map(|s| s.to_string()).collect(),
-        ),
-        Colour::Regime => (
-            sweep
-                .points
-                .iter()
-                .flat_map(|p| {
-                    let c = p
-                        .regime
-                        .map_or(4, |r| if r.code < 0 { 4 } else { r.code as u16 });
-                    std::iter::repeat_n(c, p.impacts.len())
-                })
-                .collect(),
-            fig3::REGIME_LABELS.iter().map(|s| s.to_string()).collect(),
-        ),
-    };
-    let mut main = Panel::new()
-        .title("Peak impact force in the steady regime, each run from rest")
-        .x_label("torque ratio T/Ta")
-        .y_label("peak normal force (k1 eps)")
-        .x_range(sweep.lo, sweep.hi)
-        .y_auto(0.05)
-        .scatter(Scatter::new(points).categories(classes, labels).size(1.5))
-        .legend(LegendPosition::TopRight);
-    // Each enlargement spans the robust range of the forces in its window, so that a
-    // spike (marked on the main panel's edge) does not flatten it.
-    for &(a, b) in &zoom.regions {
-        let forces: Vec<f64> = dots
-            .iter()
-            .filter(|d| d.0.0 >= a && d.0.0 <= b)
-            .map(|d| d.0.1)
-            .collect();
-        let r = plot::robust_range(&forces, 0.08);
-        main = main.mark_region((a, b), (r.lo, r.hi), "");
-    }
-    let mut fig = Figure::new(1600, 1150).main_and_row(0.58);
-    fig.push(main.clone());
-    for i in 0..zoom.regions.len() {
-        fig.push(main.enlargement(i)?.legend(LegendPosition::Hidden));
-    }
-    fig.save(stem)?;
     Ok(())
 }

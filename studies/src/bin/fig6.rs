@@ -7,10 +7,8 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use integrator::Method;
-use plot::{Color, Figure, LegendPosition, Panel, Scatter};
 use studies::cli::{CommonArgs, output_path};
-use studies::fig6::{self, Bearing, Fig6Config};
+use studies::fig6::{self, Fig6Config};
 use studies::run::SolverArgs;
 
 /// A lower bound on the memory one run's results take (speed, impacts, state).
@@ -21,7 +19,7 @@ const SECONDS_PER_RUN: f64 = 0.016;
 
 /// Final mean speed with pins, with the ring only, and without any bearing.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("range", |a| a.help("Torque-ratio range `lo:hi`").default_value("1:30")))]
 #[command(mut_arg("quick", |a| a.help("A coarse grid (40 values); overrides --n")))]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/fig6.h5)")))]
@@ -41,72 +39,23 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let cli = Cli::parse();
-    cli.common.init_threads()?;
-    let loaded = cli.common.load_params()?;
-    let (lo, hi) = cli.common.range()?;
-    let n = if cli.common.quick { 40 } else { cli.n };
-    studies::cli::ensure_at_least("--n", n, 2)?;
+    let (loaded, config) = Fig6Config::start(&cli.common, &cli.solver, cli.n, 40)?;
+    let n = config.n;
     studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;
-    let method: Method = cli.solver.method.into();
-    let settings = cli.solver.settings_or(rotor::DEFAULT_RTOL)?;
     studies::cli::warn_if_long(
         &format!("fig6 --n {n} (3 bearings each)"),
         3.0 * n as f64 * SECONDS_PER_RUN,
         true,
     );
     let path = output_path(cli.common.out.as_deref(), "fig6")?;
-    let config = Fig6Config {
-        lo,
-        hi,
-        n,
-        method,
-        settings,
-        criteria: Default::default(),
-        progress: cli.common.progress(),
-    };
     let start = std::time::Instant::now();
     let f = fig6::run(&loaded, &config, &path, cli.common.fresh)?;
     let written = fig6::write(&path, &loaded, &config, &f)?;
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        let style = [
-            (
-                Bearing::Pinned,
-                "with pins (and ring)",
-                Color::rgb(30, 80, 200),
-                5.0,
-            ),
-            (
-                Bearing::RingOnly,
-                "ring only (pins removed)",
-                Color::rgb(30, 150, 60),
-                3.5,
-            ),
-            (Bearing::Free, "no bearing", Color::rgb(210, 40, 40), 2.5),
-        ];
-        let mut panel = Panel::new()
-            .title("Final mean speed, each run from rest")
-            .x_label("torque ratio T/Ta")
-            .y_label("mean speed phi' (omega)")
-            .x_range(lo, hi)
-            .legend(LegendPosition::TopLeft);
-        for (b, label, color, size) in style {
-            let pts =
-                f.r.iter()
-                    .zip(&f.speeds[b as usize])
-                    .map(|(r, s)| (*r, s.mean_speed))
-                    .collect();
-            panel = panel.scatter(Scatter::new(pts).color(color).size(size).label(label));
-        }
-        Figure::new(1400, 800)
-            .panel(panel)
-            .save(&stem)
-            .with_context(|| format!("drawing {}", stem.display()))?;
+        fig6::draw(&f, &stem).with_context(|| format!("drawing {}", stem.display()))?;
     }
-    let matches = (0..n).filter(|&i| {
-        let (a, b) = (f.speeds[0][i].mean_speed, f.speeds[2][i].mean_speed);
-        (a - b).abs() <= 1e-3 * b.abs().max(0.1) && f.speeds[0][i].impacts == 0
-    });
+    let matches = f.pinned_matches_free().into_iter().filter(|&m| m);
     println!(
         "fig6: {n} torque values x 3 bearings in {:.1} s; the pinned rotor ends impactless at the free rotor's speed at {} of them -> {}",
         start.elapsed().as_secs_f64(),
