@@ -54,8 +54,13 @@ fn windows_stay_in_the_span_and_refuse_what_cannot_fit() {
     for &(a, b) in &structure_windows(&pts, 10.0, (60.0, 100.0), 3) {
         assert!(a >= 60.0 && b <= 100.0, "[{a}, {b}]");
     }
-    // Two windows of 30 fit in a span of 70, a third does not.
-    assert_eq!(structure_windows(&pts, 30.0, (0.0, 70.0), 3).len(), 2);
+    // On two flat branches every window scores alike: the leftmost first, then the next
+    // one clear of it; a third window of 30 does not fit in a span of 70 beside them.
+    let flat: Vec<(f64, f64)> = (0..700)
+        .flat_map(|i| [(i as f64 * 0.1, 1.0), (i as f64 * 0.1, 2.0)])
+        .collect();
+    let w = structure_windows(&flat, 30.0, (0.0, 70.0), 3);
+    assert_eq!(w, vec![(0.0, 30.0), (30.0, 60.0)]);
     assert!(structure_windows(&pts, 200.0, (0.0, 100.0), 3).is_empty());
     assert!(structure_windows(&[], 10.0, (0.0, 100.0), 3).is_empty());
 }
