@@ -81,8 +81,8 @@ impl Zoom {
 
     /// `a=lo:hi,b=lo:hi,...`, as stored in the file.
     pub fn describe(&self) -> String {
-        let region =
-            |(i, (a, b)): (usize, &(f64, f64))| format!("{}={a}:{b}", plot::region_letter(i));
+        let letter = |i: usize| plot::region_letter(i).trim_matches(['(', ')']).to_string();
+        let region = |(i, (a, b)): (usize, &(f64, f64))| format!("{}={a}:{b}", letter(i));
         self.regions
             .iter()
             .enumerate()
