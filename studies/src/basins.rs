@@ -232,13 +232,13 @@ fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {
         (ky, b.grid.ys(), ny, "rows"),
     ] {
         let desc = format!("initial {k} of the grid's {what} (cell centres)");
-        w.put_f64(&at(k), &v, &[n], "1", &desc)?;
+        w.put(&at(k), &v, &[n], "1", &desc)?;
     }
     w.set_attr(g, "x_axis", kx)?;
     w.set_attr(g, "y_axis", ky)?;
-    w.put_i64(&at("labels"), &b.labels, &[ny, nx], "1", "attractor of each initial condition (row = y axis, column = x axis); -1 unresolved or failed")?;
+    w.put(&at("labels"), &b.labels, &[ny, nx], "1", "attractor of each initial condition (row = y axis, column = x axis); -1 unresolved or failed")?;
     let status: Vec<i64> = b.endpoints.iter().map(|e| e.status as i64).collect();
-    w.put_i64(&at("status"), &status, &[ny, nx], "1", "how each run ended: section points cycled, steady criterion met, neither by the time limit, integration failed")?;
+    w.put(&at("status"), &status, &[ny, nx], "1", "how each run ended: section points cycled, steady criterion met, neither by the time limit, integration failed")?;
     w.set_attr(
         &at("status"),
         store::schema::ENUM_MAPPING_ATTR,
@@ -265,15 +265,15 @@ fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {
             "contact onsets per revolution of each run on its attractor",
         ),
     ] {
-        w.put_f64(&at(name), &data, &[ny, nx], unit, desc)?;
+        w.put(&at(name), &data, &[ny, nx], unit, desc)?;
     }
     let (nf, desc) = (
         b.fractions.len(),
         "fraction of the grid in each attractor's basin",
     );
-    w.put_f64(&at("fractions"), &b.fractions, &[nf], "1", desc)?;
+    w.put(&at("fractions"), &b.fractions, &[nf], "1", desc)?;
     let counts: Vec<i64> = b.counts.iter().map(|&c| c as i64).collect();
-    w.put_i64(
+    w.put(
         &at("counts"),
         &counts,
         &[nf],
@@ -309,7 +309,7 @@ fn write_attractors(w: &mut store::FileWriter, p: &Params, b: &Basins) -> Result
             columns.join(", ")
         );
         let shape = [a.points.len(), columns.len()];
-        w.put_f64(&ds, &flat, &shape, &units.join(", "), &desc)?;
+        w.put(&ds, &flat, &shape, &units.join(", "), &desc)?;
         w.set_attr(&ds, "columns", columns.join(","))?;
         w.set_attr(&g, "impacts_per_revolution", a.impacts_per_revolution)?;
         w.set_attr(&g, "mean_speed", a.mean_speed)?;
@@ -339,7 +339,7 @@ fn write_continued(w: &mut store::FileWriter, c: &ContinuedBasins) -> Result<()>
         .unwrap_or(0)
         .max(1);
     let desc = format!("values of {} along the continuation", c.spec.key());
-    w.put_f64(&at("values"), &values, &[n], unit, &desc)?;
+    w.put(&at("values"), &values, &[n], unit, &desc)?;
     w.set_attr(g, "parameter", c.spec.key())?;
     w.set_attr(
         g,
@@ -381,7 +381,7 @@ fn write_continued(w: &mut store::FileWriter, c: &ContinuedBasins) -> Result<()>
             "contact onsets per revolution of each attractor (0: contact-free)",
         ),
     ] {
-        w.put_f64(&at(name), &data, &[n, k], unit, desc)?;
+        w.put(&at(name), &data, &[n, k], unit, desc)?;
     }
     let per_value = |f: fn(&Basins) -> f64| c.basins.iter().map(f).collect::<Vec<f64>>();
     for (name, data, desc) in [
@@ -397,7 +397,7 @@ fn write_continued(w: &mut store::FileWriter, c: &ContinuedBasins) -> Result<()>
             "boundary basin entropy S_bb",
         ),
     ] {
-        w.put_f64(&at(name), &data, &[n], "1", desc)?;
+        w.put(&at(name), &data, &[n], "1", desc)?;
     }
     Ok(())
 }

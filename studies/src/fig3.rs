@@ -235,10 +235,10 @@ pub fn write(
         ));
     }
     for (name, data, unit, desc) in floats {
-        w.put_f64(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
+        w.put(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
     }
     for (name, data, unit, desc) in ints {
-        w.put_i64(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
+        w.put(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
     }
     let mapping = store::schema::ENUM_MAPPING_ATTR;
     w.set_attr(
@@ -254,7 +254,7 @@ pub fn write(
         offsets.push(offsets[offsets.len() - 1] + p.impacts.len() as i64);
     }
     let desc = "impacts of run i are rows offsets[i]..offsets[i+1]";
-    w.put_i64("/impacts/offsets", &offsets, &[offsets.len()], "1", desc)?;
+    w.put("/impacts/offsets", &offsets, &[offsets.len()], "1", desc)?;
     let all: Vec<(f64, &Impact)> = (ps.iter())
         .flat_map(|p| p.impacts.iter().map(move |i| (p.r, i)))
         .collect();
@@ -281,10 +281,10 @@ pub fn write(
         ),
     ];
     for (name, data, unit, desc) in impacts {
-        w.put_f64(&format!("/impacts/{name}"), &data, &[m], unit, desc)?;
+        w.put(&format!("/impacts/{name}"), &data, &[m], unit, desc)?;
     }
     let pos: Vec<f64> = all.iter().flat_map(|(_, i)| [i.u, i.v]).collect();
-    w.put_f64(
+    w.put(
         "/impacts/position",
         &pos,
         &[m, 2],
@@ -292,7 +292,7 @@ pub fn write(
         "disk centre (u, v) at the force peak",
     )?;
     let contact: Vec<i64> = all.iter().map(|(_, i)| i.contact).collect();
-    w.put_i64(
+    w.put(
         "/impacts/contact",
         &contact,
         &[m],

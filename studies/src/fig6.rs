@@ -140,12 +140,12 @@ impl Fig6 {
 pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Result<PathBuf> {
     let mut w = crate::output::create(path, loaded, c.method, &c.settings)?;
     let n = f.r.len();
-    w.put_f64("/torque_ratio", &f.r, &[n], "Ta", "torque ratio T/Ta")?;
+    w.put("/torque_ratio", &f.r, &[n], "Ta", "torque ratio T/Ta")?;
     for b in Bearing::ALL {
         let s = &f.speeds[b as usize];
         let at = |name: &str| format!("/{}/{name}", b.name());
         let speed: Vec<f64> = s.iter().map(|p| p.mean_speed).collect();
-        w.put_f64(
+        w.put(
             &at("mean_speed"),
             &speed,
             &[n],
@@ -170,14 +170,14 @@ pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Re
                 "1 if the rotor touched the bearing at any time",
             ),
         ] {
-            w.put_i64(&at(name), &data, &[n], "1", desc)?;
+            w.put(&at(name), &data, &[n], "1", desc)?;
         }
         let mapping = store::schema::ENUM_MAPPING_ATTR;
         w.set_attr(&at("status"), mapping, "1=settled,0=not_settled,-1=failed")?;
     }
     let same: Vec<i64> = f.pinned_matches_free().into_iter().map(i64::from).collect();
     let desc = "1 where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %)";
-    w.put_i64("/pinned_matches_free", &same, &[n], "1", desc)?;
+    w.put("/pinned_matches_free", &same, &[n], "1", desc)?;
     let written = w.commit()?;
     sweep::finish(&c.spec("fig6", loaded, path, false, None))?;
     Ok(written)
