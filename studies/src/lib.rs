@@ -7,6 +7,7 @@
 //! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`].
 
 pub mod basins;
+pub mod calibrate;
 pub mod cli;
 pub mod fig3;
 pub mod fig6;

@@ -221,3 +221,27 @@ pub fn ta_criterion_parameters(c: &rotor::ta::Criterion) -> Vec<store::Parameter
         ),
     ]
 }
+
+/// Write one f64 dataset `group/name` of shape `shape` per row of `table`, each row
+/// `"name [unit] description"`, with the data of the same row of `columns`.
+pub fn put_table(
+    w: &mut FileWriter,
+    group: &str,
+    shape: &[usize],
+    table: &[&str],
+    columns: &[Vec<f64>],
+) -> Result<()> {
+    anyhow::ensure!(
+        table.len() == columns.len(),
+        "{group}: table and columns differ"
+    );
+    for (row, data) in table.iter().zip(columns) {
+        let parsed = row
+            .split_once(" [")
+            .and_then(|(name, rest)| rest.split_once("] ").map(|(u, d)| (name, u, d)));
+        let (name, unit, description) =
+            parsed.with_context(|| format!("{group}: bad table row {row:?}"))?;
+        w.put_f64(&format!("{group}/{name}"), data, shape, unit, description)?;
+    }
+    Ok(())
+}

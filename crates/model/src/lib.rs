@@ -18,6 +18,7 @@ pub mod contact;
 pub mod drive;
 pub mod hybrid;
 pub mod params;
+pub mod params_toml;
 pub mod real;
 pub mod rig;
 pub mod rotor;

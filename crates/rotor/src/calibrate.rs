@@ -58,6 +58,7 @@ use integrator::{Method, Observer, Settings};
 use model::state::{DPHI, PHI, U, V};
 use model::{EventKind, Params, RotorSystem};
 use rayon::prelude::*;
+use sweep::Progress;
 
 use crate::bisect::{Midpoint, bisect};
 use crate::run::rotor_integrator;
@@ -325,9 +326,11 @@ impl ThresholdOptions {
 pub enum Bracket {
     /// Bracketed inside the scan interval and bisected.
     Found = 0,
-    /// The boundary lies below the scan interval (value: the interval's low end).
+    /// The boundary lies below the scan interval: the value is the interval's low end,
+    /// the bracket `(NaN, low end)`.
     BelowRange = 1,
-    /// The boundary lies above the scan interval (value: the interval's high end).
+    /// The boundary lies above the scan interval: the value is the interval's high end,
+    /// the bracket `(high end, NaN)`.
     AboveRange = 2,
     /// A run failed.
     Failed = -1,
@@ -378,51 +381,28 @@ fn scan_and_bisect(
     let flags: Vec<bool> = runs.iter().map(pred).collect();
     let changes = flags.windows(2).filter(|w| w[0] != w[1]).count();
     let n = grid.len();
-    let (a, b) = if upper {
-        match flags.iter().rposition(|&f| f) {
-            None => {
-                return Threshold {
-                    value: grid[0],
-                    bracket: (f64::NAN, grid[0]),
-                    status: Bracket::BelowRange,
-                    changes,
-                    runs,
-                };
-            }
-            Some(i) if i == n - 1 => {
-                return Threshold {
-                    value: grid[n - 1],
-                    bracket: (grid[n - 1], f64::NAN),
-                    status: Bracket::AboveRange,
-                    changes,
-                    runs,
-                };
-            }
-            Some(i) => (grid[i], grid[i + 1]),
-        }
+    // The grid index of the first point past the boundary: after the last touching
+    // point (upper), at the first point that is not quiet (lower); 0 or n: clipped.
+    let e = if upper {
+        flags.iter().rposition(|&f| f).map_or(0, |i| i + 1)
     } else {
-        match flags.iter().position(|&f| f) {
-            None => {
-                return Threshold {
-                    value: grid[n - 1],
-                    bracket: (grid[n - 1], f64::NAN),
-                    status: Bracket::AboveRange,
-                    changes,
-                    runs,
-                };
-            }
-            Some(0) => {
-                return Threshold {
-                    value: grid[0],
-                    bracket: (f64::NAN, grid[0]),
-                    status: Bracket::BelowRange,
-                    changes,
-                    runs,
-                };
-            }
-            Some(i) => (grid[i - 1], grid[i]),
-        }
+        flags.iter().position(|&f| f).unwrap_or(n)
     };
+    let clipped = match e {
+        0 => Some((Bracket::BelowRange, grid[0], (f64::NAN, grid[0]))),
+        e if e == n => Some((Bracket::AboveRange, grid[n - 1], (grid[n - 1], f64::NAN))),
+        _ => None,
+    };
+    if let Some((status, value, bracket)) = clipped {
+        return Threshold {
+            value,
+            bracket,
+            status,
+            changes,
+            runs,
+        };
+    }
+    let (a, b) = (grid[e - 1], grid[e]);
     let mut runs = runs;
     let midpoint = if upper {
         Midpoint::Geometric
@@ -673,30 +653,45 @@ impl Calibration {
     pub fn evaluate(&self, values: &[f64]) -> Evaluation {
         let phase = self.phase.lock().map(|p| *p).unwrap_or(Phase::Search);
         let e = self.evaluate_unlogged(values, phase);
-        if let Ok(mut l) = self.log.lock() {
-            l.push(e.clone());
-        }
-        if e.penalised {
-            eprintln!("calibrate: penalised candidate {values:?}: {}", e.reason);
-        }
+        self.log_all(std::slice::from_ref(&e));
         e
     }
 
     /// Evaluate many points in parallel; logged in input order.
     pub fn evaluate_many(&self, points: &[Vec<f64>], phase: Phase) -> Vec<Evaluation> {
+        self.evaluate_reporting(points, phase, &())
+    }
+
+    /// [`Calibration::evaluate_many`], one `advance` of `progress` per point.
+    fn evaluate_reporting(
+        &self,
+        points: &[Vec<f64>],
+        phase: Phase,
+        progress: &dyn Progress,
+    ) -> Vec<Evaluation> {
         let out: Vec<Evaluation> = points
             .par_iter()
-            .map(|v| self.evaluate_unlogged(v, phase))
+            .map(|v| {
+                let e = self.evaluate_unlogged(v, phase);
+                progress.advance();
+                e
+            })
             .collect();
-        if let Ok(mut l) = self.log.lock() {
-            l.extend(out.iter().cloned());
-        }
-        for (v, e) in points.iter().zip(&out) {
-            if e.penalised {
-                eprintln!("calibrate: penalised candidate {v:?}: {}", e.reason);
-            }
-        }
+        self.log_all(&out);
         out
+    }
+
+    /// Append to the log, naming the penalised candidates on standard error.
+    fn log_all(&self, evals: &[Evaluation]) {
+        if let Ok(mut l) = self.log.lock() {
+            l.extend(evals.iter().cloned());
+        }
+        for e in evals.iter().filter(|e| e.penalised) {
+            eprintln!(
+                "calibrate: penalised candidate {:?}: {}",
+                e.values, e.reason
+            );
+        }
     }
 
     fn evaluate_unlogged(&self, values: &[f64], phase: Phase) -> Evaluation {
@@ -852,4 +847,340 @@ pub fn search(
         iterations: state.get_iter(),
         termination: format!("{:?}", state.get_termination_status()),
     })
+}
+
+/// The sizes of the three phases of [`Calibration::run`] and the search's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Landscape points per axis (`kappa` x `cq_hat`, log spaced over the bounds); 0 (or
+    /// either key not free) skips the landscape.
+    pub landscape: usize,
+    /// Initial simplex size in optimiser coordinates ([`initial_simplex`]).
+    pub step: f64,
+    /// Seed of the initial simplex.
+    pub seed: u64,
+    /// Nelder-Mead iterations.
+    pub max_iters: u64,
+    /// Nelder-Mead stop: standard deviation of the simplex costs.
+    pub sd_tol: f64,
+    /// Whether to run the sensitivity study.
+    pub sensitivity: bool,
+}
+
+/// The parameters the sensitivity study moves, in the order of its rows (and of
+/// [`Evaluation::model`]'s columns).
+pub const SENSITIVITY_KEYS: [&str; 5] = ["kappa", "cq_hat", "zeta", "kp", "mu"];
+
+/// The factors the sensitivity study applies to each of [`SENSITIVITY_KEYS`].
+pub const SENSITIVITY_FACTORS: [f64; 2] = [0.9, 1.1];
+
+/// One row of the sensitivity study: one parameter moved by one factor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensitivityRow {
+    /// The parameter moved.
+    pub key: String,
+    /// The factor applied to it.
+    pub factor: f64,
+    /// The evaluation of the moved set (values in [`SENSITIVITY_KEYS`] order).
+    pub evaluation: Evaluation,
+}
+
+/// What [`Calibration::run`] found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CalibrationResult {
+    /// The landscape evaluations, `kappa` major (empty if skipped).
+    pub landscape: Vec<Evaluation>,
+    /// The landscape's `kappa` and `cq_hat` axes (empty if skipped).
+    pub axes: (Vec<f64>, Vec<f64>),
+    /// The Nelder-Mead search.
+    pub search: SearchResult,
+    /// The best successful evaluation of the search.
+    pub best: Evaluation,
+    /// The parameter set of [`CalibrationResult::best`].
+    pub best_params: Params,
+    /// The sensitivity rows (empty if skipped).
+    pub sensitivity: Vec<SensitivityRow>,
+    /// Every evaluation, in order (landscape, search, sensitivity).
+    pub evaluations: Vec<Evaluation>,
+}
+
+/// `n >= 2` log-spaced values over `[lo, hi]`, with exact ends.
+fn log_axis(f: &FreeParam, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            let s = i as f64 / (n - 1) as f64;
+            // Exact ends: exp(ln(hi)) may round just outside the bounds.
+            let v = (f.lo.ln() + (f.hi.ln() - f.lo.ln()) * s).exp();
+            v.clamp(f.lo, f.hi)
+        })
+        .collect()
+}
+
+impl Calibration {
+    /// The landscape over `kappa` x `cq_hat` (the other free parameters at `start`):
+    /// its axes and evaluations, or nothing when skipped.
+    fn landscape(
+        &self,
+        start: &[f64],
+        n: usize,
+        progress: &dyn Progress,
+    ) -> ((Vec<f64>, Vec<f64>), Vec<Evaluation>) {
+        let index = |key: &str| self.free.iter().position(|f| f.key == key);
+        let (Some(ik), Some(ic)) = (index("kappa"), index("cq_hat")) else {
+            return Default::default();
+        };
+        if n < 2 {
+            return Default::default();
+        }
+        let (ka, ca) = (log_axis(&self.free[ik], n), log_axis(&self.free[ic], n));
+        let mut points = Vec::new();
+        for &k in &ka {
+            for &c in &ca {
+                let mut v = start.to_vec();
+                v[ik] = k;
+                v[ic] = c;
+                points.push(v);
+            }
+        }
+        progress.note(&format!("calibrate: landscape of {} points", points.len()));
+        progress.start("landscape", points.len(), 0);
+        let evals = self.evaluate_reporting(&points, Phase::Landscape, progress);
+        progress.finish();
+        ((ka, ca), evals)
+    }
+
+    /// The sensitivity study around `best`: each of [`SENSITIVITY_KEYS`] times each of
+    /// [`SENSITIVITY_FACTORS`]; also logged here with this fit's free-parameter columns.
+    fn sensitivity(&self, best: &Params, progress: &dyn Progress) -> Vec<SensitivityRow> {
+        let free = SENSITIVITY_KEYS
+            .iter()
+            .map(|k| FreeParam {
+                key: (*k).into(),
+                lo: 0.0,
+                hi: f64::INFINITY,
+                log: false,
+            })
+            .collect();
+        let sens = Calibration::new(
+            best.clone(),
+            free,
+            self.method,
+            self.settings.clone(),
+            self.options,
+        );
+        let base: Vec<f64> = SENSITIVITY_KEYS
+            .iter()
+            .map(|k| best.get(k).unwrap_or(f64::NAN))
+            .collect();
+        let mut points = Vec::new();
+        let mut labels = Vec::new();
+        for (i, k) in SENSITIVITY_KEYS.iter().enumerate() {
+            for f in SENSITIVITY_FACTORS {
+                let mut v = base.clone();
+                v[i] *= f;
+                points.push(v);
+                labels.push(((*k).to_string(), f));
+            }
+        }
+        progress.note(&format!("calibrate: sensitivity, {} points", points.len()));
+        progress.start("sensitivity", points.len(), 0);
+        let evals = sens.evaluate_reporting(&points, Phase::Sensitivity, progress);
+        progress.finish();
+        let mut rows = Vec::new();
+        for ((key, factor), e) in labels.into_iter().zip(evals) {
+            let mut logged = e.clone();
+            logged.values = self
+                .free
+                .iter()
+                .map(
+                    |fp| match SENSITIVITY_KEYS.iter().position(|k| *k == fp.key) {
+                        Some(j) => e.model[j],
+                        None => f64::NAN,
+                    },
+                )
+                .collect();
+            self.record(logged);
+            rows.push(SensitivityRow {
+                key,
+                factor,
+                evaluation: e,
+            });
+        }
+        rows
+    }
+
+    /// The whole calibration: the landscape, then Nelder-Mead from the best of the start
+    /// point (the base parameters' values) and the landscape, then the sensitivity
+    /// study around the best point of the search. Notes and the progress of the
+    /// landscape and the sensitivity go to `progress`.
+    pub fn run(&self, plan: &Plan, progress: &dyn Progress) -> Result<CalibrationResult> {
+        let start: Vec<f64> = self
+            .free
+            .iter()
+            .map(|f| self.base.get(&f.key).unwrap_or(f64::NAN))
+            .collect();
+        let (axes, landscape) = self.landscape(&start, plan.landscape, progress);
+        let from = landscape
+            .iter()
+            .filter(|e| !e.penalised)
+            .min_by(|a, b| a.objective.total_cmp(&b.objective))
+            .map_or(start, |b| b.values.clone());
+        progress.note(&format!("calibrate: Nelder-Mead from {from:?}"));
+        let search = search(
+            self,
+            &from,
+            plan.step,
+            plan.seed,
+            plan.max_iters,
+            plan.sd_tol,
+        )?;
+        let best = self
+            .evaluations()
+            .into_iter()
+            .filter(|e| e.phase == Phase::Search && !e.penalised)
+            .min_by(|a, b| a.objective.total_cmp(&b.objective))
+            .ok_or_else(|| anyhow::anyhow!("no successful evaluation in the search"))?;
+        let best_params = self.params_of(&best.values)?;
+        let sensitivity = if plan.sensitivity {
+            self.sensitivity(&best_params, progress)
+        } else {
+            Vec::new()
+        };
+        Ok(CalibrationResult {
+            landscape,
+            axes,
+            search,
+            best,
+            best_params,
+            sensitivity,
+            evaluations: self.evaluations(),
+        })
+    }
+
+    /// The free parameters and their bounds, `key in [lo, hi]`, joined by `sep`.
+    pub fn bounds(&self, sep: &str) -> String {
+        self.free
+            .iter()
+            .map(|f| format!("{} in [{}, {}]", f.key, f.lo, f.hi))
+            .collect::<Vec<_>>()
+            .join(sep)
+    }
+
+    /// The calibrated parameter file: a header of comments on the fit (targets, results,
+    /// free parameters, scans) and every key of `r.best_params`, the fitted ones marked
+    /// `# fitted` and the keys of `overrides` (`key=value`, as given on the command line)
+    /// `# set (--set)`. `quick` and `seed` name how the study was run. Fails if the text
+    /// does not read back to `r.best_params`.
+    pub fn params_toml(
+        &self,
+        r: &CalibrationResult,
+        seed: u64,
+        quick: bool,
+        overrides: &[String],
+    ) -> Result<String> {
+        let (best, o) = (&r.best, &self.options);
+        let set_keys: Vec<&str> = overrides
+            .iter()
+            .filter_map(|kv| kv.split_once('=').map(|(k, _)| k.trim()))
+            .collect();
+        let status = |s: i64| {
+            if s == Bracket::Found as i64 {
+                "bracketed and bisected"
+            } else {
+                "NOT bracketed: clipped to the scan range"
+            }
+        };
+        let mut s = format!(
+            "# Calibrated parameters (study `calibrate`{}, seed {seed}); baseline.toml kept for comparison.\n",
+            if quick { ", --quick" } else { "" }
+        );
+        s.push_str(
+            "# Fit targets (paper, Sec. 3; MODEL.md §4), each a threshold found on runs from rest:\n",
+        );
+        for (name, value, target, st) in [
+            ("upper", best.upper, TARGET_UPPER, best.status[0]),
+            ("lower", best.lower, TARGET_LOWER, best.status[1]),
+        ] {
+            s.push_str(&format!(
+                "#   {name} threshold {value:.4} (target {target}, {:+.2} %), {}\n",
+                100.0 * (value / target - 1.0),
+                status(st)
+            ));
+        }
+        s.push_str(&format!(
+            "#   objective ln(up/27.5)^2 + ln(lo/1.5)^2 = {:.3e}; Nelder-Mead {} iterations ({})\n",
+            best.objective, r.search.iterations, r.search.termination
+        ));
+        s.push_str(&format!("#   free: {}\n", self.bounds(", ")));
+        s.push_str(&format!(
+            "#   scans: {}; rtol {:?}\n",
+            o.scans(),
+            self.settings.rtol
+        ));
+        s.push_str("# Every evaluation: data/out/calibrate.h5. Method and sensitivity: paper/calibration.md.\n");
+        if set_keys.is_empty() {
+            s.push_str(
+                "# Values not listed in `free` are those of the start file (baseline.toml).\n\n",
+            );
+        } else {
+            s.push_str(&format!(
+                "# Values not listed in `free` are those of the start file (baseline.toml), except\n\
+                 # those set on the command line ({}).\n\n",
+                overrides.join(", ")
+            ));
+        }
+        s.push_str(&model::params_toml::annotated(&r.best_params, |k| {
+            if self.free.iter().any(|f| f.key == k) {
+                "  # fitted"
+            } else if set_keys.contains(&k) {
+                "  # set (--set)"
+            } else {
+                ""
+            }
+        }));
+        let back = Params::from_toml_str(&s, "calibrated.toml")?;
+        anyhow::ensure!(
+            back == r.best_params,
+            "calibrated.toml does not read back to the fitted parameters"
+        );
+        Ok(s)
+    }
+}
+
+impl std::fmt::Display for SensitivityRow {
+    /// `kappa x 0.9: upper 31.6210, lower 1.4797` and the reason, if any, in brackets.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let e = &self.evaluation;
+        write!(
+            f,
+            "{} x {}: upper {:.4}, lower {:.4}",
+            self.key, self.factor, e.upper, e.lower
+        )?;
+        if !e.reason.is_empty() {
+            write!(f, " ({})", e.reason)?;
+        }
+        Ok(())
+    }
+}
+
+impl ThresholdOptions {
+    /// The scans in words: `upper 6 pts on [8, 80], lower 6 pts on [0.5, 6], 5 bisections`.
+    pub fn scans(&self) -> String {
+        self.scans_in(["", "pts", "", ""])
+    }
+
+    /// The threshold method in words (the `threshold_method` attribute of the study).
+    pub fn method(&self) -> String {
+        let words = [": geometric scan", "points", ": linear scan", "then "];
+        format!("{}; runs: {:?}", self.scans_in(words), self.touch)
+    }
+
+    /// The scans, with `[upper kind, unit, lower kind, bisection prefix]`.
+    fn scans_in(&self, [up, unit, low, then]: [&str; 4]) -> String {
+        let (u, l) = (self.upper_range, self.lower_range);
+        format!(
+            "upper{up} {} {unit} on [{}, {}], lower{low} {} {unit} on [{}, {}], {then}{} bisections",
+            self.upper_points, u.0, u.1, self.lower_points, l.0, l.1, self.bisections,
+        )
+    }
 }
