@@ -15,5 +15,6 @@ pub mod output;
 pub mod regimes;
 pub mod run;
 pub mod runup;
+pub mod ta;
 /// The sweep machinery (the `sweep` crate), under the name the studies have used.
 pub use ::sweep;

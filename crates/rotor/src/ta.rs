@@ -826,3 +826,178 @@ pub fn reduced_threshold(zeta_hat: f64, rel_tol: f64) -> Result<f64, integrator:
     }
     Ok(0.5 * (lo + hi))
 }
+
+/// Eccentricity ratios of the study's undamped sweep.
+pub const KAPPAS: [f64; 4] = [0.003, 0.01, 0.03, 0.1];
+/// Eccentricity ratios of the study's damping sweep (the "small kappa" of the collapse).
+pub const DAMPING_KAPPAS: [f64; 2] = [0.003, 0.01];
+/// Largest scaled damping of the study's damping sweep.
+pub const ZETA_HAT_MAX: f64 = 1.5;
+/// Relative tolerance of the reduced-system bisection that seeds the brackets.
+pub const REDUCED_TOL: f64 = 1e-6;
+
+/// The study's rotor from `p`: drag-free (`cq_hat = 0`) and from rest, or an error
+/// naming the value; then [`contact_free_params`] at `p`'s `kappa` and `zeta`, `r = 1`.
+pub fn study_rotor(p: &Params) -> anyhow::Result<Params> {
+    anyhow::ensure!(
+        p.cq_hat == 0.0,
+        "the ta study is defined without drag: cq_hat must be 0, got {}",
+        p.cq_hat
+    );
+    if let Some((i, x)) = p.initial.iter().enumerate().find(|(_, x)| **x != 0.0) {
+        anyhow::bail!(
+            "the ta study starts from rest: {} must be 0, got {x}",
+            model::state::NAMES[i]
+        );
+    }
+    Ok(contact_free_params(p.kappa, p.zeta, 1.0)?)
+}
+
+/// The reduced system's threshold as a torque ratio: the bracket guess of
+/// [`find_threshold`] for `(kappa, zeta)`.
+pub fn guess_for(kappa: f64, zeta: f64) -> anyhow::Result<f64> {
+    use anyhow::Context;
+    let zh = zeta_hat(kappa, zeta);
+    let c = reduced_threshold(zh, REDUCED_TOL)
+        .with_context(|| format!("reduced system at zeta_hat = {zh}"))?;
+    Ok(c / model::params::TA_COEFFICIENT)
+}
+
+/// The threshold of one case, from the reduced system's guess.
+pub fn single(
+    kappa: f64,
+    zeta: f64,
+    crit: &Criterion,
+    bis: &Bisection,
+) -> anyhow::Result<Threshold> {
+    Ok(find_threshold(
+        kappa,
+        zeta,
+        guess_for(kappa, zeta)?,
+        crit,
+        bis,
+    )?)
+}
+
+/// The study's full set of cases: the undamped sweep over [`KAPPAS`] and the damping
+/// sweep over [`DAMPING_KAPPAS`] x `zeta_hats`, with the reduced system's limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Survey {
+    /// The scaled dampings `0, step, ..., ZETA_HAT_MAX`.
+    pub zeta_hats: Vec<f64>,
+    /// The `kappa -> 0` limit of the coefficient at each of `zeta_hats`.
+    pub reduced: Vec<f64>,
+    /// Every case, in the order run: the undamped sweep, then the damped grid
+    /// (`zeta_hat > 0`, `kappa` major).
+    pub cases: Vec<Threshold>,
+    /// The undamped sweep, one per [`KAPPAS`].
+    pub sweep: Vec<Threshold>,
+    /// The damping sweep `[kappa, zeta_hat]` (`zeta_hat = 0`: the undamped case).
+    pub damped: Vec<Threshold>,
+}
+
+impl Survey {
+    /// Run every case (in parallel; one `advance` of `progress` per case) with
+    /// `zeta_hat` step `step`.
+    pub fn run(
+        step: f64,
+        crit: &Criterion,
+        bis: &Bisection,
+        progress: &dyn sweep::Progress,
+    ) -> anyhow::Result<Survey> {
+        use anyhow::Context;
+        use rayon::prelude::*;
+        let n_zh = (ZETA_HAT_MAX / step).round() as usize + 1;
+        let zeta_hats: Vec<f64> = (0..n_zh).map(|i| i as f64 * step).collect();
+        let mut cases: Vec<(f64, f64)> = KAPPAS.iter().map(|&k| (k, 0.0)).collect();
+        for &k in &DAMPING_KAPPAS {
+            for &zh in &zeta_hats[1..] {
+                cases.push((k, zeta_from_hat(k, zh)));
+            }
+        }
+        let reduced: Vec<f64> = zeta_hats
+            .par_iter()
+            .map(|&zh| reduced_threshold(zh, REDUCED_TOL))
+            .collect::<Result<_, _>>()
+            .context("reduced system")?;
+        progress.start("ta cases", cases.len(), 0);
+        let results: Vec<anyhow::Result<Threshold>> = cases
+            .par_iter()
+            .map(|&(k, z)| {
+                let r = single(k, z, crit, bis);
+                progress.advance();
+                r
+            })
+            .collect();
+        progress.finish();
+        let cases: Vec<Threshold> = results.into_iter().collect::<anyhow::Result<_>>()?;
+        let find = |k: f64, z: f64| -> anyhow::Result<Threshold> {
+            let t = cases.iter().find(|t| t.kappa == k && t.zeta == z);
+            t.cloned()
+                .with_context(|| format!("missing case kappa = {k}, zeta = {z}"))
+        };
+        let sweep = KAPPAS
+            .iter()
+            .map(|&k| find(k, 0.0))
+            .collect::<anyhow::Result<_>>()?;
+        let mut damped = Vec::new();
+        for &k in &DAMPING_KAPPAS {
+            for &zh in &zeta_hats {
+                let z = if zh == 0.0 { 0.0 } else { zeta_from_hat(k, zh) };
+                damped.push(find(k, z)?);
+            }
+        }
+        Ok(Survey {
+            zeta_hats,
+            reduced,
+            cases,
+            sweep,
+            damped,
+        })
+    }
+}
+
+impl fmt::Display for Threshold {
+    /// `kappa = 0.01, zeta = 0 (zeta_hat = 0.0000): r in [1.000300, 1.000358] after 12
+    /// runs, peak whirl radius 67.55`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "kappa = {}, zeta = {} (zeta_hat = {:.4}): r in [{:.6}, {:.6}] after {} runs, \
+             peak whirl radius {:.2}",
+            self.kappa,
+            self.zeta,
+            self.zeta_hat(),
+            self.r_lo,
+            self.r_hi,
+            self.runs.len(),
+            self.passed.peak_radius
+        )
+    }
+}
+
+impl fmt::Display for Survey {
+    /// Two tables: the undamped coefficient and its bracket per `kappa`, then the reduced
+    /// system's and each damped `kappa`'s coefficient per `zeta_hat`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "kappa      T_min/kappa^(4/3)   bracket                 peak radius"
+        )?;
+        for t in &self.sweep {
+            let (lo, hi) = t.coefficient_bracket();
+            let (c, peak) = (t.coefficient(), t.passed.peak_radius);
+            writeln!(f, "{:<10} {c:<19.6} [{lo:.6}, {hi:.6}]  {peak:.2}", t.kappa)?;
+        }
+        let heads = DAMPING_KAPPAS.map(|k| format!("kappa={k:<8}"));
+        writeln!(f, "zeta_hat   reduced   {}", heads.join(" "))?;
+        let n = self.zeta_hats.len();
+        for (j, z) in self.zeta_hats.iter().enumerate() {
+            let row: Vec<String> = (0..DAMPING_KAPPAS.len())
+                .map(|i| format!("{:<14.6}", self.damped[i * n + j].coefficient()))
+                .collect();
+            writeln!(f, "{z:<10.2} {:<9.6} {}", self.reduced[j], row.join(" "))?;
+        }
+        Ok(())
+    }
+}
