@@ -57,3 +57,44 @@ pub fn annotated<'a>(p: &Params, note: impl Fn(&str) -> &'a str) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A set with every optional value given reads back to itself, and the notes stand
+    /// on the keys they were asked for only.
+    #[test]
+    fn an_annotated_file_reads_back_with_its_notes() {
+        let sets = [
+            Params::baseline(),
+            Params {
+                rho: Some(50.0),
+                kw: Some(2000.0),
+                mu_ring: Some(0.2),
+                pin_angles: Some(vec![0.1, 2.0, 4.0]),
+                drive: DriveKind::Linear,
+                motor_slope: 0.5,
+                ring: false,
+                initial: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+                ..Params::baseline()
+            },
+        ];
+        for p in sets {
+            let text = annotated(&p, |k| if k == "kp" { "  # fitted" } else { "" });
+            assert_eq!(
+                Params::from_toml_str(&text, "annotated").unwrap(),
+                p,
+                "{text}"
+            );
+            let noted: Vec<&str> = text.lines().filter(|l| l.contains('#')).collect();
+            let kp = format!("kp = {:?}  # fitted", p.kp);
+            let expected: Vec<&str> = if p.rho.is_none() {
+                vec!["# rho: default sqrt(2)/kappa (uniform disk)", &kp]
+            } else {
+                vec![&kp]
+            };
+            assert_eq!(noted, expected);
+        }
+    }
+}

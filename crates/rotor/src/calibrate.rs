@@ -909,7 +909,7 @@ fn log_axis(f: &FreeParam, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| {
             let s = i as f64 / (n - 1) as f64;
-            // Exact ends: exp(ln(hi)) may round just outside the bounds.
+            // exp(ln(x)) may round just outside the bounds: clamp into them.
             let v = (f.lo.ln() + (f.hi.ln() - f.lo.ln()) * s).exp();
             v.clamp(f.lo, f.hi)
         })

@@ -897,6 +897,20 @@ pub struct Survey {
 }
 
 impl Survey {
+    /// The scaled dampings `0, step, ..., ZETA_HAT_MAX` and the `(kappa, zeta)` of every
+    /// case, in the order of [`Survey::cases`].
+    pub fn cases(step: f64) -> (Vec<f64>, Vec<(f64, f64)>) {
+        let n_zh = (ZETA_HAT_MAX / step).round() as usize + 1;
+        let zeta_hats: Vec<f64> = (0..n_zh).map(|i| i as f64 * step).collect();
+        let mut cases: Vec<(f64, f64)> = KAPPAS.iter().map(|&k| (k, 0.0)).collect();
+        for &k in &DAMPING_KAPPAS {
+            for &zh in &zeta_hats[1..] {
+                cases.push((k, zeta_from_hat(k, zh)));
+            }
+        }
+        (zeta_hats, cases)
+    }
+
     /// Run every case (in parallel; one `advance` of `progress` per case) with
     /// `zeta_hat` step `step`.
     pub fn run(
@@ -907,14 +921,7 @@ impl Survey {
     ) -> anyhow::Result<Survey> {
         use anyhow::Context;
         use rayon::prelude::*;
-        let n_zh = (ZETA_HAT_MAX / step).round() as usize + 1;
-        let zeta_hats: Vec<f64> = (0..n_zh).map(|i| i as f64 * step).collect();
-        let mut cases: Vec<(f64, f64)> = KAPPAS.iter().map(|&k| (k, 0.0)).collect();
-        for &k in &DAMPING_KAPPAS {
-            for &zh in &zeta_hats[1..] {
-                cases.push((k, zeta_from_hat(k, zh)));
-            }
-        }
+        let (zeta_hats, cases) = Survey::cases(step);
         let reduced: Vec<f64> = zeta_hats
             .par_iter()
             .map(|&zh| reduced_threshold(zh, REDUCED_TOL))
