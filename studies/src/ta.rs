@@ -123,6 +123,7 @@ pub fn figure(s: &Survey, stem: &Path) -> Result<()> {
     let (sweep, damped, zeta_hats, reduced) = (&s.sweep, &s.damped, &s.zeta_hats, &s.reduced);
     let kpts: Vec<(f64, f64)> = sweep.iter().map(|t| (t.kappa, t.coefficient())).collect();
     let (kmin, kmax) = (KAPPAS[0] / 1.5, KAPPAS[KAPPAS.len() - 1] * 1.5);
+    let dots = Scatter::new(kpts.clone()).color(palette(0)).size(6.0);
     let left = Panel::new()
         .title("undamped (zeta = 0), from rest")
         .x_label("kappa = eps/Rg (log scale)")
@@ -140,12 +141,7 @@ pub fn figure(s: &Survey, stem: &Path) -> Result<()> {
                 .label("paper, Eq. 7: 1.3"),
         )
         .line(Line::new(kpts.clone()).color(palette(0)))
-        .scatter(
-            Scatter::new(kpts)
-                .color(palette(0))
-                .size(6.0)
-                .label("full equations, bisection"),
-        )
+        .scatter(dots.label("full equations, bisection"))
         .legend(LegendPosition::BottomLeft);
     let n = zeta_hats.len();
     let mut right = Panel::new()

@@ -883,9 +883,11 @@ pub fn single(
 /// sweep over [`DAMPING_KAPPAS`] x `zeta_hats`, with the reduced system's limit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Survey {
-    /// The scaled dampings `0, step, ..., ZETA_HAT_MAX`.
+    /// The scaled dampings `0, step, ..., ZETA_HAT_MAX` of the damping sweep and of the
+    /// reduced system.
     pub zeta_hats: Vec<f64>,
-    /// The `kappa -> 0` limit of the coefficient at each of `zeta_hats`.
+    /// The `kappa -> 0` limit of the coefficient at each of `zeta_hats`
+    /// ([`reduced_threshold`] to [`REDUCED_TOL`]).
     pub reduced: Vec<f64>,
     /// Every case, in the order run: the undamped sweep, then the damped grid
     /// (`zeta_hat > 0`, `kappa` major).

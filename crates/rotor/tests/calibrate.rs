@@ -21,6 +21,11 @@ fn free() -> Vec<FreeParam> {
         .collect()
 }
 
+/// The calibration of `kappa` and `cq_hat` from `base` with the thresholds of `o`.
+fn quick(base: Params, o: ThresholdOptions) -> Calibration {
+    Calibration::new(base, free(), Method::Dop853, settings(), o)
+}
+
 #[test]
 fn baseline_thresholds_match_the_fig3_sweep() {
     // A full fig3 sweep at the baseline: first steady impacts at 1.885, last contact at
@@ -54,13 +59,7 @@ fn touch_run_outcomes() {
 
 #[test]
 fn bad_candidates_are_penalised_with_a_reason() {
-    let cal = Calibration::new(
-        Params::baseline(),
-        free(),
-        Method::Dop853,
-        settings(),
-        ThresholdOptions::quick(),
-    );
+    let cal = quick(Params::baseline(), ThresholdOptions::quick());
     let e = cal.evaluate(&[f64::NAN, 2.5]);
     assert!(e.penalised && e.objective >= calibrate::PENALTY);
     assert!(e.reason.contains("not finite"), "{}", e.reason);
@@ -74,13 +73,7 @@ fn bad_candidates_are_penalised_with_a_reason() {
     // Parameters the model rejects.
     let mut bad = Params::baseline();
     bad.lp = 5.0;
-    let cal = Calibration::new(
-        bad,
-        free(),
-        Method::Dop853,
-        settings(),
-        ThresholdOptions::quick(),
-    );
+    let cal = quick(bad, ThresholdOptions::quick());
     let e = cal.evaluate(&[0.035, 2.5]);
     assert!(e.penalised, "{e:?}");
     assert!(e.reason.contains("rejected by the model"), "{}", e.reason);
@@ -88,7 +81,7 @@ fn bad_candidates_are_penalised_with_a_reason() {
     // A run that fails.
     let mut o = ThresholdOptions::quick();
     o.touch.chunk = -1.0;
-    let cal = Calibration::new(Params::baseline(), free(), Method::Dop853, settings(), o);
+    let cal = quick(Params::baseline(), o);
     let e = cal.evaluate(&[0.035, 2.5]);
     assert!(e.penalised && e.objective == calibrate::PENALTY, "{e:?}");
     assert!(e.reason.contains("a run failed"), "{}", e.reason);
@@ -151,13 +144,7 @@ fn run_quick(threads: usize) -> (CalibrationResult, String) {
         .build()
         .unwrap();
     pool.install(|| {
-        let cal = Calibration::new(
-            Params::baseline(),
-            free(),
-            Method::Dop853,
-            settings(),
-            ThresholdOptions::quick(),
-        );
+        let cal = quick(Params::baseline(), ThresholdOptions::quick());
         let r = cal.run(&PLAN, &()).unwrap();
         let toml = cal.params_toml(&r, 7, true, &[]).unwrap();
         (r, toml)
