@@ -1147,6 +1147,26 @@ impl Calibration {
     }
 }
 
+impl CalibrationResult {
+    /// The best point in words: `best kappa = 0.034757, cq_hat = 1.952956: upper 27.7796
+    /// (+1.02 %), lower 1.4797 (-1.35 %), objective 2.882e-4` (free parameters of `cal`).
+    pub fn best_summary(&self, cal: &Calibration) -> String {
+        let b = &self.best;
+        let values: Vec<String> = (cal.free.iter().zip(&b.values))
+            .map(|(f, x)| format!("{} = {x:.6}", f.key))
+            .collect();
+        format!(
+            "best {}: upper {:.4} ({:+.2} %), lower {:.4} ({:+.2} %), objective {:.3e}",
+            values.join(", "),
+            b.upper,
+            100.0 * (b.upper / TARGET_UPPER - 1.0),
+            b.lower,
+            100.0 * (b.lower / TARGET_LOWER - 1.0),
+            b.objective,
+        )
+    }
+}
+
 impl std::fmt::Display for SensitivityRow {
     /// `kappa x 0.9: upper 31.6210, lower 1.4797` and the reason, if any, in brackets.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -22,9 +22,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use integrator::Method;
 use model::Params;
-use rotor::calibrate::{
-    self, Calibration, FreeParam, Plan, TARGET_LOWER, TARGET_UPPER, ThresholdOptions,
-};
+use rotor::calibrate::{self, Calibration, FreeParam, Plan, ThresholdOptions};
 use studies::cli::{CommonArgs, LoadedParams, output_path};
 use studies::run::SolverArgs;
 
@@ -173,19 +171,10 @@ fn run() -> Result<()> {
         studies::cli::write_atomically(&cli.write_params, text.as_bytes())
             .with_context(|| format!("writing --write-params {}", cli.write_params.display()))?;
     }
-    let best = &r.best;
-    let described: Vec<String> = (cal.free.iter().zip(&best.values))
-        .map(|(f, x)| format!("{} = {x:.6}", f.key))
-        .collect();
+    let n = r.evaluations.len();
     println!(
-        "calibrate: {} evaluations in {wall:.1} s; best {}: upper {:.4} ({:+.2} %), lower {:.4} ({:+.2} %), objective {:.3e}; {} -> {}",
-        r.evaluations.len(),
-        described.join(", "),
-        best.upper,
-        100.0 * (best.upper / TARGET_UPPER - 1.0),
-        best.lower,
-        100.0 * (best.lower / TARGET_LOWER - 1.0),
-        best.objective,
+        "calibrate: {n} evaluations in {wall:.1} s; {}; {} -> {}",
+        r.best_summary(&cal),
         r.search.termination,
         written.display()
     );
