@@ -7,6 +7,7 @@
 //! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`].
 
 pub mod basins;
+pub mod calibrate;
 pub mod cli;
 pub mod fig3;
 pub mod fig6;
@@ -14,5 +15,6 @@ pub mod output;
 pub mod regimes;
 pub mod run;
 pub mod runup;
+pub mod ta;
 /// The sweep machinery (the `sweep` crate), under the name the studies have used.
 pub use ::sweep;
