@@ -52,11 +52,11 @@ pub fn write(
     let keys: Vec<String> = cal.free.iter().map(|f| f.key.clone()).collect();
     let values: Vec<f64> = evals.iter().flat_map(|e| e.values.clone()).collect();
     let described = "values of the free parameters, columns as attribute `columns`";
-    w.put_f64("/evaluations/values", &values, &[n, nf], "1", described)?;
+    w.put("/evaluations/values", &values, &[n, nf], "1", described)?;
     w.set_attr("/evaluations/values", "columns", keys.join(","))?;
     let model: Vec<f64> = evals.iter().flat_map(|e| e.model).collect();
     let described = "kappa, cq_hat, zeta, kp, mu of the evaluated set (NaN if rejected)";
-    w.put_f64("/evaluations/model", &model, &[n, 5], "1", described)?;
+    w.put("/evaluations/model", &model, &[n, 5], "1", described)?;
     w.set_attr("/evaluations/model", "columns", "kappa,cq_hat,zeta,kp,mu")?;
     let columns = [
         col(evals, |e| e.upper),
@@ -96,7 +96,7 @@ pub fn write(
         for (key, axis) in [("kappa", ka), ("cq_hat", ca)] {
             let description = format!("{key} axis of the landscape");
             let path = format!("/landscape/{key}");
-            w.put_f64(&path, axis, &[axis.len()], "1", &description)?;
+            w.put(&path, axis, &[axis.len()], "1", &description)?;
         }
         let l = &r.landscape;
         let columns = [

@@ -241,7 +241,7 @@ pub fn put_table(
             .and_then(|(name, rest)| rest.split_once("] ").map(|(u, d)| (name, u, d)));
         let (name, unit, description) =
             parsed.with_context(|| format!("{group}: bad table row {row:?}"))?;
-        w.put_f64(&format!("{group}/{name}"), data, shape, unit, description)?;
+        w.put(&format!("{group}/{name}"), data, shape, unit, description)?;
     }
     Ok(())
 }

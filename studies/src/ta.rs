@@ -65,7 +65,7 @@ pub fn write_runs(w: &mut FileWriter, cases: &[Threshold]) -> Result<()> {
         .collect();
     let n = runs.len();
     let case: Vec<i64> = runs.iter().map(|(i, _)| *i as i64).collect();
-    w.put_i64(
+    w.put(
         "/runs/case",
         &case,
         &[n],

@@ -141,7 +141,7 @@ fn full(
     let mut w = open(path, loaded, crit, bis)?;
     w.set_attr("/", "mode", "full")?;
     let described = "eccentricity ratio eps/Rg (zeta = 0)";
-    w.put_f64(
+    w.put(
         "/kappa_sweep/kappa",
         &KAPPAS,
         &[KAPPAS.len()],
@@ -150,7 +150,7 @@ fn full(
     )?;
     write_thresholds(&mut w, "/kappa_sweep", &s.sweep, &[s.sweep.len()])?;
     let described = "eccentricity ratios of the damping sweep";
-    w.put_f64(
+    w.put(
         "/damping/kappa",
         &DAMPING_KAPPAS,
         &[DAMPING_KAPPAS.len()],
@@ -158,11 +158,11 @@ fn full(
         described,
     )?;
     let described = "scaled damping zeta kappa^(-2/3)";
-    w.put_f64("/damping/zeta_hat", zh, &[n_zh], "1", described)?;
+    w.put("/damping/zeta_hat", zh, &[n_zh], "1", described)?;
     write_thresholds(&mut w, "/damping", &s.damped, &[DAMPING_KAPPAS.len(), n_zh])?;
-    w.put_f64("/reduced/zeta_hat", zh, &[n_zh], "1", described)?;
+    w.put("/reduced/zeta_hat", zh, &[n_zh], "1", described)?;
     let described = "kappa -> 0 limit T_hat_min(zeta_hat) of the parameter-free slow system";
-    w.put_f64("/reduced/coefficient", &s.reduced, &[n_zh], "1", described)?;
+    w.put("/reduced/coefficient", &s.reduced, &[n_zh], "1", described)?;
     write_runs(&mut w, &s.cases)?;
     let written = w.commit()?;
     if !cli.common.no_plot {
