@@ -88,7 +88,7 @@ pub struct SchemaReport {
     /// Datasets whose type or unit is not the documented one (one line each).
     pub mismatched: Vec<String>,
     /// Documented datasets of the study that the file does not hold (a row's
-    /// alternative that no dataset matches), as `pattern (datasets.md:line)`.
+    /// alternative that no dataset of the file matches), as `pattern (datasets.md:line)`.
     pub missing: Vec<String>,
 }
 
@@ -117,15 +117,21 @@ pub fn check_file(study: &str, file: &FileReader) -> crate::Result<SchemaReport>
     let mut report = SchemaReport::default();
     let mut used = vec![false; patterns.len()];
     for path in file.datasets()? {
-        // The most specific row: `/basins/labels` before `/basins/<x>`.
-        let best = (0..patterns.len())
+        let matching: Vec<usize> = (0..patterns.len())
             .filter(|&k| matches(&patterns[k].1.pattern, &path))
+            .collect();
+        for &k in &matching {
+            used[k] = true;
+        }
+        // The most specific row decides the type and unit: `/basins/labels` before
+        // `/basins/<x>`.
+        let best = matching
+            .into_iter()
             .max_by_key(|&k| std::cmp::Reverse(placeholder_len(&patterns[k].1.pattern)));
         let Some(k) = best else {
             report.undocumented.push(path);
             continue;
         };
-        used[k] = true;
         let (row, doc) = patterns[k];
         let dtype = file.info(&path)?.dtype;
         let expected = match doc.dtype {
