@@ -35,8 +35,15 @@ const THREADS: [usize; 4] = [1, 2, 3, 8];
 
 /// Runs `bin` with `args`, `--threads t` and `--out` for each of [`THREADS`], and checks
 /// every file against the one-thread file. `min_datasets` guards against a comparison of
-/// next to nothing.
-fn same_for_any_thread_count(name: &str, bin: &str, args: &[&str], min_datasets: usize) {
+/// next to nothing. The one-thread file is also checked against the schema registry,
+/// where every documented dataset of the study is written but those of `optional`.
+fn same_for_any_thread_count(
+    name: &str,
+    bin: &str,
+    args: &[&str],
+    min_datasets: usize,
+    optional: &[&str],
+) {
     let dir = tempfile::tempdir().unwrap();
     let files: Vec<PathBuf> = THREADS
         .iter()
@@ -51,6 +58,7 @@ fn same_for_any_thread_count(name: &str, bin: &str, args: &[&str], min_datasets:
             out
         })
         .collect();
+    common::assert_schema(name, &files[0], optional);
     let reference = FileReader::open(&files[0]).unwrap();
     for (t, file) in THREADS.iter().zip(&files).skip(1) {
         let (datasets, attrs) = same::assert_same_results(&files[0], file, RUN_PROVENANCE_ATTRS);
@@ -80,13 +88,25 @@ fn fig3_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_fig3"),
         &["--range", "1:30", "--n", "60", "--no-plot"],
         10,
+        &[
+            "/sweep/regime",
+            "/sweep/period",
+            "/sweep/largest_exponent",
+            "/sweep/zero_one_k",
+        ],
     );
 }
 
 #[test]
 fn fig4_quick_sweep_is_the_same_for_any_thread_count() {
     // Its own 40-torque sweep, then the orbits at the paper's torques.
-    same_for_any_thread_count("fig4", env!("CARGO_BIN_EXE_fig4"), &["--quick"], 3);
+    same_for_any_thread_count(
+        "fig4",
+        env!("CARGO_BIN_EXE_fig4"),
+        &["--quick"],
+        3,
+        &["/<run>/orbit"],
+    );
 }
 
 #[test]
@@ -97,6 +117,7 @@ fn fig6_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_fig6"),
         &["--range", "1:30", "--n", "24", "--no-plot"],
         10,
+        &[],
     );
 }
 
@@ -108,6 +129,7 @@ fn fig9_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_fig9"),
         &["--t-end", "2000", "--samples", "200", "--no-plot"],
         9,
+        &[],
     );
 }
 
@@ -130,6 +152,7 @@ fn regimes_is_the_same_for_any_thread_count() {
             "--no-grazing-curve",
         ],
         10,
+        &["/regimes/whirl_grazing/"],
     );
 }
 
@@ -141,6 +164,7 @@ fn basins_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_basins"),
         &["--quick", "--torque-range", "10:16", "--no-plot"],
         10,
+        &["/continued/gap/"],
     );
 }
 
@@ -161,6 +185,7 @@ fn branches_is_the_same_for_any_thread_count() {
             "--no-plot",
         ],
         10,
+        &[],
     );
 }
 
@@ -173,6 +198,7 @@ fn calibrate_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_calibrate"),
         &["--quick", "--seed", "7", "--no-plot", "--no-write-params"],
         10,
+        &[],
     );
 }
 
@@ -184,6 +210,7 @@ fn ta_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_ta"),
         &["--quick", "--rel-tol", "0.09", "--no-plot"],
         10,
+        &[],
     );
 }
 
