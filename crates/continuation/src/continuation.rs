@@ -141,6 +141,46 @@ pub enum BifurcationKind {
     Grazing,
 }
 
+impl BifurcationKind {
+    /// Every kind, in the order of its [`code`](Self::code).
+    pub const ALL: [BifurcationKind; 4] = [
+        BifurcationKind::Fold,
+        BifurcationKind::PeriodDoubling,
+        BifurcationKind::NeimarkSacker,
+        BifurcationKind::Grazing,
+    ];
+
+    /// The kind's name: `fold`, `period_doubling`, `neimark_sacker`, `grazing`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BifurcationKind::Fold => "fold",
+            BifurcationKind::PeriodDoubling => "period_doubling",
+            BifurcationKind::NeimarkSacker => "neimark_sacker",
+            BifurcationKind::Grazing => "grazing",
+        }
+    }
+
+    /// The kind's integer code in stored datasets: its index in [`ALL`](Self::ALL).
+    pub fn code(self) -> i64 {
+        Self::ALL.iter().position(|&k| k == self).unwrap_or(0) as i64
+    }
+
+    /// The code-to-name mapping of stored datasets: `0=fold,1=period_doubling,...`.
+    pub fn mapping() -> String {
+        let pairs: Vec<String> = Self::ALL
+            .iter()
+            .map(|k| format!("{}={k}", k.code()))
+            .collect();
+        pairs.join(",")
+    }
+}
+
+impl std::fmt::Display for BifurcationKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A located bifurcation.
 #[derive(Clone, Debug)]
 pub struct Bifurcation {
@@ -889,4 +929,23 @@ fn locate<F: Family>(
         }
     }
     Ok(pb)
+}
+
+#[cfg(test)]
+mod kind_tests {
+    use super::BifurcationKind;
+
+    /// The stored mapping is the one `store::schema` documents for `bifurcations/kind`,
+    /// and each kind's code is its place in it.
+    #[test]
+    fn the_mapping_is_the_documented_one() {
+        assert_eq!(
+            BifurcationKind::mapping(),
+            "0=fold,1=period_doubling,2=neimark_sacker,3=grazing"
+        );
+        for (i, k) in BifurcationKind::ALL.iter().enumerate() {
+            assert_eq!(k.code(), i as i64);
+            assert_eq!(k.to_string(), k.name());
+        }
+    }
 }
