@@ -32,6 +32,7 @@ mod chart3d;
 mod clip;
 mod color;
 mod coords;
+mod dashed;
 mod error;
 mod figure;
 mod legend;
@@ -50,6 +51,7 @@ use std::sync::OnceLock;
 
 pub use color::{Color, PALETTE, palette};
 pub use coords::{AxisMap, from_axis_space, to_axis_space};
+pub use dashed::dashed;
 pub use error::{PlotError, Result};
 pub use figure::{AnyPanel, Figure, Layout, Saved, SvgPoints};
 pub use panel::{Axis, Layer, LegendPosition, Line, Panel, PointColors, Range, Scale, Scatter};
