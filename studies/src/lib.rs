@@ -4,12 +4,17 @@
 //! (command-line conventions), [`run`] (the solver options), [`output`] (provenance,
 //! parameters and shared writers), [`sweep`] (the `sweep` crate: parallel, resumable,
 //! deterministic sweeps). Studies: [`fig3`], [`fig6`], [`basins`] (basins of attraction over initial
-//! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`].
+//! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`]; the writers and
+//! figures of [`branches`], [`fig4`], [`lyapunov`] and [`orbit`].
 
 pub mod basins;
+pub mod branches;
 pub mod cli;
 pub mod fig3;
+pub mod fig4;
 pub mod fig6;
+pub mod lyapunov;
+pub mod orbit;
 pub mod output;
 pub mod regimes;
 pub mod run;

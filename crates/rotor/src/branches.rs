@@ -39,6 +39,11 @@ use crate::regime::{RegimeSettings, Transient, end_of_transient};
 use crate::run::{ContactRecorder, contact_observer};
 use crate::steady::SteadyCriteria;
 
+mod explore;
+pub use explore::{
+    Exploration, ExploreSettings, explore, follow_both_ways, follow_doubling, on_branch, seed_orbit,
+};
+
 /// The continuation parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BranchParameter {
@@ -547,14 +552,13 @@ pub fn steady_guess(fam: &RotorFamily, p: f64, set: &OrbitSettings) -> Result<St
         set.shoot.t_max,
         true,
     )?;
+    // The section points without the rotor angle (it grows by 2 pi a return).
     let coords: Vec<Vec<f64>> = points
         .iter()
         .map(|x| {
-            x.iter()
-                .enumerate()
-                .filter(|(i, _)| *i != PHI)
-                .map(|(_, v)| *v)
-                .collect()
+            let mut c = x.clone();
+            c.remove(PHI);
+            c
         })
         .collect();
     let period = poincare::detect_period(&coords, &set.period)?.with_context(|| {
@@ -677,6 +681,25 @@ pub struct RotorBranch {
     pub bifurcations: Vec<RotorBifurcation>,
     /// Why the continuation stopped.
     pub stop: String,
+}
+
+impl RotorBranch {
+    /// The branch cut where its stability or its number of contact intervals changes:
+    /// the index ranges of the pieces, each one ending on the first point of the next.
+    pub fn pieces(&self) -> Vec<std::ops::Range<usize>> {
+        let n = self.orbits.len();
+        let same = |a: &RotorOrbit, b: &RotorOrbit| {
+            a.stable() == b.stable() && a.contacts.peaks.len() == b.contacts.peaks.len()
+        };
+        let (mut out, mut start) = (Vec::new(), 0);
+        for j in 1..=n {
+            if j == n || !same(&self.orbits[j], &self.orbits[start]) {
+                out.push(start..(j + 1).min(n));
+                start = j;
+            }
+        }
+        out
+    }
 }
 
 /// Settings of [`follow_branch`].

@@ -4,7 +4,8 @@
 //! ```text
 //!     Params ─▶ run (system, integrator, contact log) ─▶ steady (run from rest to its
 //!     steady regime) ─▶ regime (Lyapunov exponents, 0-1 test, period, class)
-//!                    └▶ branches (periodic impact orbits and their branches)
+//!                    └▶ branches (periodic impact orbits and their branches, explored from seeds)
+//!     orbits (a trajectory with its contact log; steady orbits at chosen parameters)
 //!     curves (the whirl's grazing in one and two parameters)
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
@@ -19,6 +20,7 @@ pub mod bisect;
 pub mod branches;
 pub mod calibrate;
 pub mod curves;
+pub mod orbits;
 pub mod regime;
 pub mod run;
 pub mod steady;

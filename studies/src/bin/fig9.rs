@@ -15,7 +15,7 @@
 use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
-use plot::{Figure, LegendPosition, Line, Panel, palette};
+use plot::{Figure, palette};
 use studies::cli::{CommonArgs, output_path};
 use studies::fig6::Bearing;
 use studies::run::SolverArgs;
@@ -23,7 +23,7 @@ use studies::runup::{self, RunUp, RunUpConfig};
 
 /// Run-ups from rest with the pins, with the ring alone and with no bearing.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/fig9.h5)")))]
 #[command(mut_arg("no_plot", |a| a.help("Write the data only, no figure")))]
 struct Cli {
@@ -101,15 +101,11 @@ fn run() -> Result<()> {
             None => "never past the critical speed".to_string(),
         };
         let late = r.late_mean_speed();
+        let regime = if late > 1.0 { "super" } else { "sub" };
         println!(
-            "fig9 {:<9} {:>5} impacts, {passage}, mean speed over the last quarter {late:.4} ({})",
+            "fig9 {:<9} {:>5} impacts, {passage}, mean speed over the last quarter {late:.4} ({regime}critical)",
             r.bearing.name(),
             r.onsets.len(),
-            if late > 1.0 {
-                "supercritical"
-            } else {
-                "subcritical"
-            }
         );
     }
     let plot = if cli.common.no_plot {
@@ -143,40 +139,20 @@ fn draw(runs: &[RunUp], torque_ratio: f64, t_end: f64) -> Figure {
         .title(format!("Run-up from rest at T/Ta = {torque_ratio}"))
         .grid(2, runs.len());
     for (k, r) in runs.iter().enumerate() {
+        let radius = r.time.iter().copied().zip(r.radius()).collect();
+        let panel = studies::orbit::radius_panel(radius, palette(k));
+        let title = format!("{}: {} impacts", title(r.bearing), r.onsets.len());
         fig.push(
-            Panel::new()
-                .title(format!("{}: {} impacts", title(r.bearing), r.onsets.len()))
-                .x_label("tau")
-                .y_label("|B| (eps)")
+            panel
+                .title(title)
                 .x_range(0.0, t_end)
-                .y_range(0.0, 1.05 * r_max)
-                .line(
-                    Line::from_xy(&r.time, &r.radius())
-                        .color(palette(k))
-                        .width(1),
-                ),
+                .y_range(0.0, 1.05 * r_max),
         );
     }
     for (k, r) in runs.iter().enumerate() {
-        fig.push(
-            Panel::new()
-                .x_label("tau")
-                .y_label("phi' (omega)")
-                .x_range(0.0, t_end)
-                .y_range(0.0, 1.05 * s_max)
-                .line(
-                    Line::new(vec![(0.0, 1.0), (t_end, 1.0)])
-                        .color(palette(7))
-                        .width(1)
-                        .label("critical speed"),
-                )
-                .line(
-                    Line::from_xy(&r.time, &r.speed())
-                        .color(palette(k))
-                        .width(2),
-                )
-                .legend(LegendPosition::BottomRight),
-        );
+        let speed = r.time.iter().copied().zip(r.speed()).collect();
+        let panel = studies::orbit::speed_panel(speed, t_end, palette(k));
+        fig.push(panel.x_range(0.0, t_end).y_range(0.0, 1.05 * s_max));
     }
     fig
 }

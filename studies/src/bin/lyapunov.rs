@@ -23,7 +23,7 @@ use studies::run::SolverArgs;
 
 /// Lyapunov spectrum, clone estimate, 0-1 test, period and regime of one run.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/lyapunov.h5)")))]
 struct Cli {
     #[command(flatten)]
@@ -122,116 +122,12 @@ fn run() -> Result<()> {
         .context("the clone estimate was not computed")?;
     let wall = start.elapsed().as_secs_f64();
 
-    let dim = r.x_start.len();
     let mut w = studies::output::create(&path, &loaded, rs.method, &rs.integrator())?;
-    let sp = &r.spectrum;
-    w.write_f64("/lyapunov/spectrum", &sp.exponents, &[dim])?;
-    w.set_unit(
-        "/lyapunov/spectrum",
-        "omega",
-        "Lyapunov exponents (QR of the tangent flow with saltation), in column order",
-    )?;
-    w.write_f64("/lyapunov/std_error", &sp.std_error, &[dim])?;
-    w.set_unit(
-        "/lyapunov/std_error",
-        "omega",
-        "block-averaged standard error of each exponent",
-    )?;
-    w.write_f64("/lyapunov/clone_max", &[clone.exponent], &[1])?;
-    w.set_unit(
-        "/lyapunov/clone_max",
-        "omega",
-        "largest exponent from a perturbed copy (no Jacobian, no saltation)",
-    )?;
-    w.set_attr("/lyapunov/clone_max", "std_error", clone.std_error)?;
-    w.set_attr("/lyapunov/clone_max", "mismatched", clone.mismatched as i64)?;
-    let rows: Vec<f64> = sp
-        .history
-        .iter()
-        .flat_map(|h| std::iter::once(h.t).chain(h.exponents.iter().copied()))
-        .collect();
-    w.write_f64("/lyapunov/history", &rows, &[sp.history.len(), 1 + dim])?;
-    w.set_attr(
-        "/lyapunov/history",
-        "columns",
-        "t_avg,lambda_1,...,lambda_dim",
-    )?;
-    w.set_unit(
-        "/lyapunov/history",
-        "1/omega, omega",
-        "running estimates: column 0 the averaging time, then the exponents",
-    )?;
-    let crows: Vec<f64> = clone
-        .history
-        .iter()
-        .flat_map(|h| [h.t, h.exponents[0]])
-        .collect();
-    w.write_f64("/lyapunov/clone_history", &crows, &[clone.history.len(), 2])?;
-    w.set_unit(
-        "/lyapunov/clone_history",
-        "1/omega, omega",
-        "running clone estimate: averaging time, exponent",
-    )?;
-    w.set_attr("/lyapunov", "averaging_time", sp.averaging_time)?;
-    w.set_attr("/lyapunov", "t_renorm", rs.t_renorm)?;
-    w.set_attr("/lyapunov", "t_start", r.t_start)?;
-    w.set_attr("/lyapunov", "events", sp.events as i64)?;
-    w.set_attr(
-        "/lyapunov",
-        "flow_index",
-        sp.flow_index.map(|i| i as i64).unwrap_or(-1),
-    )?;
-    let k = r.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN);
-    w.write_f64("/zero_one_k", &[k], &[1])?;
-    w.set_unit(
-        "/zero_one_k",
-        "1",
-        "0-1 test K on the speed phi' at the section phi = 0 mod 2 pi (NaN: too few points)",
-    )?;
-    let n_pts = r.section_points.len();
-    let prow: Vec<f64> = r
-        .section_points
-        .iter()
-        .flat_map(|(t, x)| std::iter::once(*t).chain(x.iter().copied()))
-        .collect();
-    w.write_f64("/section/points", &prow, &[n_pts, 1 + dim])?;
-    w.set_attr(
-        "/section/points",
-        "columns",
-        format!(
-            "tau,{}",
-            studies::output::state_names(&loaded.params).join(",")
-        ),
-    )?;
-    w.set_unit(
-        "/section/points",
-        "1/omega, eps, eps omega, rad, omega",
-        "crossings of phi = 0 mod 2 pi (rising) over the steady part",
-    )?;
-    let period = match r.period {
-        Some(Some(p)) => p.k as i64,
-        Some(None) => 0,
-        None => -1,
-    };
-    w.write_i64("/period", &[period], &[1])?;
-    w.set_attr(
-        "/period",
-        "description",
-        "returns per period on the section (0: none up to k_max, -1: not tested)",
-    )?;
-    let regime = r.regime_name();
-    w.set_attr("/", "regime", regime.as_str())?;
-    let dissent: Vec<String> = r
-        .classification
-        .dissent
-        .iter()
-        .map(|d| format!("{d:?}"))
-        .collect();
-    w.set_attr("/", "regime_dissent", dissent.join(","))?;
-    w.set_attr("/", "regime_support", r.classification.support as i64)?;
-    w.set_attr("/", "mean_speed", r.mean_speed)?;
-    w.set_attr("/", "settled", i64::from(r.settled))?;
+    let names = studies::output::state_names(&loaded.params);
+    let period = studies::lyapunov::write(&mut w, &r, clone, &names, rs.t_renorm)?;
     let written = w.commit()?;
+    let (sp, regime, n_pts) = (&r.spectrum, r.regime_name(), r.section_points.len());
+    let k = r.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN);
 
     let fmt = |v: &[f64]| {
         v.iter()
@@ -256,7 +152,7 @@ fn run() -> Result<()> {
     println!(
         "regime: {regime} (support {}, dissent [{}]) in {wall:.1} s -> {}",
         r.classification.support,
-        dissent.join(","),
+        studies::lyapunov::dissent(&r),
         written.display()
     );
     Ok(())

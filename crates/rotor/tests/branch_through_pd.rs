@@ -26,7 +26,7 @@ use rotor::steady::{SteadyCriteria, steady_run};
 fn calibrated() -> Params {
     Params::from_toml_file(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../data/params/calibrated.toml"
+        "/../../data/params/calibrated.toml"
     )))
     .expect("data/params/calibrated.toml")
 }
