@@ -46,19 +46,6 @@ pub struct Exploration {
 }
 
 impl Exploration {
-    /// Number of branch points over every branch.
-    pub fn n_points(&self) -> usize {
-        self.branches.iter().map(|(_, b)| b.orbits.len()).sum()
-    }
-
-    /// Number of located bifurcations over every branch.
-    pub fn n_bifurcations(&self) -> usize {
-        self.branches
-            .iter()
-            .map(|(_, b)| b.bifurcations.len())
-            .sum()
-    }
-
     /// Each bifurcation once, as `kind@p` with `p` to 4 decimals, sorted by parameter
     /// then kind: a branch's symmetric copies and the doubled branches through their
     /// parent's period doublings meet the same points again.
@@ -75,6 +62,19 @@ impl Exploration {
             .collect();
         list.dedup();
         list
+    }
+
+    /// Number of branch points over every branch.
+    pub fn n_points(&self) -> usize {
+        self.branches.iter().map(|(_, b)| b.orbits.len()).sum()
+    }
+
+    /// Number of located bifurcations over every branch.
+    pub fn n_bifurcations(&self) -> usize {
+        self.branches
+            .iter()
+            .map(|(_, b)| b.bifurcations.len())
+            .sum()
     }
 }
 
