@@ -41,36 +41,36 @@ pub fn write(
     let key = fam.parameter.key();
     w.set_attr("/", "continuation_parameter", key)?;
     let seeds_doc = "seed values of the continuation parameter";
-    w.put_f64("/seeds", seeds, &[seeds.len()], "1", seeds_doc)?;
+    w.put("/seeds", seeds, &[seeds.len()], "1", seeds_doc)?;
     let names = crate::output::state_names(&fam.base);
     for (i, (seed, b)) in branches.iter().enumerate() {
         let g = format!("/branches/{i}");
         let (n, nb) = (b.orbits.len(), b.bifurcations.len());
         let pv: Vec<f64> = b.orbits.iter().map(|o| o.p).collect();
         let doc = "continuation parameter at each point";
-        w.put_f64(&format!("{g}/{key}"), &pv, &[n], "1", doc)?;
+        w.put(&format!("{g}/{key}"), &pv, &[n], "1", doc)?;
         if key != "torque_ratio" {
             let tr = vec![fam.base.torque_ratio; n];
             let doc = "torque ratio (fixed)";
-            w.put_f64(&format!("{g}/torque_ratio"), &tr, &[n], "Ta", doc)?;
+            w.put(&format!("{g}/torque_ratio"), &tr, &[n], "Ta", doc)?;
         }
         let dim = b.orbits[0].x.len();
         let (m, np) = (dim - 1, b.orbits.iter().map(|o| o.contacts.peaks.len()));
         let np = np.max().unwrap_or(0);
         let st: Vec<f64> = b.orbits.iter().flat_map(|o| o.x.clone()).collect();
         let doc = "orbit point on the section, columns as named in `columns`";
-        w.put_f64(&format!("{g}/state"), &st, &[n, dim], STATE_UNIT, doc)?;
+        w.put(&format!("{g}/state"), &st, &[n, dim], STATE_UNIT, doc)?;
         crate::output::set_state_columns(&mut w, &format!("{g}/state"), &names)?;
         let per: Vec<f64> = b.orbits.iter().map(|o| o.period).collect();
         let doc = "time of k section returns";
-        w.put_f64(&format!("{g}/period"), &per, &[n], "1/omega", doc)?;
+        w.put(&format!("{g}/period"), &per, &[n], "1/omega", doc)?;
         let mu = padded(
             b.orbits.iter().map(|o| flat(&o.multipliers)),
             2 * m,
             f64::NAN,
         );
         let doc = "Floquet multipliers (re, im), decreasing modulus";
-        w.put_f64(&format!("{g}/multipliers"), &mu, &[n, m, 2], "1", doc)?;
+        w.put(&format!("{g}/multipliers"), &mu, &[n, m, 2], "1", doc)?;
         let stable: Vec<i64> = b.orbits.iter().map(|o| i64::from(o.stable())).collect();
         w.write_i64(&format!("{g}/stable"), &stable, &[n])?;
         let doc = "1 if every multiplier is inside the unit circle";
@@ -78,7 +78,7 @@ pub fn write(
         let pf = padded(b.orbits.iter().map(|o| o.peak_forces()), np, f64::NAN);
         let doc =
             "peak normal force of each contact interval of the period, in time order (NaN padding)";
-        w.put_f64(&format!("{g}/peak_force"), &pf, &[n, np], "k1 eps", doc)?;
+        w.put(&format!("{g}/peak_force"), &pf, &[n, np], "k1 eps", doc)?;
         let contacts = b.orbits.iter();
         let contacts = contacts.map(|o| o.contacts.peaks.iter().map(|p| p.contact).collect());
         let pc = padded(contacts, np, -2);
@@ -99,7 +99,7 @@ pub fn write(
             mapping,
         )?;
         let bp: Vec<f64> = b.bifurcations.iter().map(|f| f.p).collect();
-        w.put_f64(
+        w.put(
             &format!("{g}/{key}"),
             &bp,
             &[nb],
@@ -108,18 +108,18 @@ pub fn write(
         )?;
         let cd: Vec<f64> = b.bifurcations.iter().map(|f| f.critical_distance).collect();
         let doc = "distance of the nearest multiplier to +1, -1 or the unit circle at the located point (large: a jump across it)";
-        w.put_f64(&format!("{g}/critical_distance"), &cd, &[nb], "1", doc)?;
+        w.put(&format!("{g}/critical_distance"), &cd, &[nb], "1", doc)?;
         let bm = b.bifurcations.iter().map(|f| flat(&f.orbit.multipliers));
         let bm = padded(bm, 2 * m, f64::NAN);
         let doc = "Floquet multipliers at the located point";
-        w.put_f64(&format!("{g}/multipliers"), &bm, &[nb, m, 2], "1", doc)?;
+        w.put(&format!("{g}/multipliers"), &bm, &[nb, m, 2], "1", doc)?;
         let bs: Vec<f64> = b
             .bifurcations
             .iter()
             .flat_map(|f| f.orbit.x.clone())
             .collect();
         let doc = "orbit point on the section at the located point";
-        w.put_f64(&format!("{g}/state"), &bs, &[nb, dim], STATE_UNIT, doc)?;
+        w.put(&format!("{g}/state"), &bs, &[nb, dim], STATE_UNIT, doc)?;
         crate::output::set_state_columns(&mut w, &format!("{g}/state"), &names)?;
     }
     w.set_attr("/", "n_branches", branches.len() as i64)?;

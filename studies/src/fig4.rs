@@ -42,7 +42,7 @@ pub fn write(
 ) -> Result<Vec<Vec<(f64, f64)>>> {
     let flat: Vec<f64> = points.iter().flatten().copied().collect();
     let doc = "steady impacts of the sweep: torque ratio, disk centre (u, v) at the force peak";
-    w.put_f64(
+    w.put(
         "/impacts/points",
         &flat,
         &[points.len(), 3],
@@ -56,7 +56,7 @@ pub fn write(
     let outline = crate::output::write_bearing(w, p)?;
     let ratios: Vec<f64> = orbits.iter().map(|o| o.0).collect();
     let doc = "torque ratio of each orbit group";
-    w.put_f64("/orbits/torque_ratio", &ratios, &[ratios.len()], "Ta", doc)?;
+    w.put("/orbits/torque_ratio", &ratios, &[ratios.len()], "Ta", doc)?;
     for (i, (_, o)) in orbits.iter().enumerate() {
         crate::output::write_steady_orbit(o, w, &format!("/orbits/{i}"))?;
     }

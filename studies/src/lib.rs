@@ -8,8 +8,8 @@
 //! figures of [`branches`], [`fig4`], [`lyapunov`] and [`orbit`].
 
 pub mod basins;
-pub mod calibrate;
 pub mod branches;
+pub mod calibrate;
 pub mod cli;
 pub mod fig3;
 pub mod fig4;

@@ -35,23 +35,23 @@ pub fn write(
 ) -> Result<i64> {
     let (sp, dim) = (&r.spectrum, r.x_start.len());
     let doc = "Lyapunov exponents (QR of the tangent flow with saltation), in column order";
-    w.put_f64("/lyapunov/spectrum", &sp.exponents, &[dim], "omega", doc)?;
+    w.put("/lyapunov/spectrum", &sp.exponents, &[dim], "omega", doc)?;
     let doc = "block-averaged standard error of each exponent";
-    w.put_f64("/lyapunov/std_error", &sp.std_error, &[dim], "omega", doc)?;
+    w.put("/lyapunov/std_error", &sp.std_error, &[dim], "omega", doc)?;
     let doc = "largest exponent from a perturbed copy (no Jacobian, no saltation)";
-    w.put_f64("/lyapunov/clone_max", &[clone.exponent], &[1], "omega", doc)?;
+    w.put("/lyapunov/clone_max", &[clone.exponent], &[1], "omega", doc)?;
     w.set_attr("/lyapunov/clone_max", "std_error", clone.std_error)?;
     w.set_attr("/lyapunov/clone_max", "mismatched", clone.mismatched as i64)?;
     let rows = timed(sp.history.iter().map(|h| (h.t, &h.exponents[..])));
     let (n, unit) = (sp.history.len(), "1/omega, omega");
     let doc = "running estimates: column 0 the averaging time, then the exponents";
-    w.put_f64("/lyapunov/history", &rows, &[n, 1 + dim], unit, doc)?;
+    w.put("/lyapunov/history", &rows, &[n, 1 + dim], unit, doc)?;
     let columns = "t_avg,lambda_1,...,lambda_dim";
     w.set_attr("/lyapunov/history", "columns", columns)?;
     let rows = timed(clone.history.iter().map(|h| (h.t, &h.exponents[..1])));
     let doc = "running clone estimate: averaging time, exponent";
     let n = clone.history.len();
-    w.put_f64("/lyapunov/clone_history", &rows, &[n, 2], unit, doc)?;
+    w.put("/lyapunov/clone_history", &rows, &[n, 2], unit, doc)?;
     w.set_attr("/lyapunov", "averaging_time", sp.averaging_time)?;
     w.set_attr("/lyapunov", "t_renorm", t_renorm)?;
     w.set_attr("/lyapunov", "t_start", r.t_start)?;
@@ -60,14 +60,14 @@ pub fn write(
     w.set_attr("/lyapunov", "flow_index", flow)?;
     let k = r.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN);
     let doc = "0-1 test K on the speed phi' at the section phi = 0 mod 2 pi (NaN: too few points)";
-    w.put_f64("/zero_one_k", &[k], &[1], "1", doc)?;
+    w.put("/zero_one_k", &[k], &[1], "1", doc)?;
     let rows = timed(r.section_points.iter().map(|(t, x)| (*t, &x[..])));
     let (n, unit) = (
         r.section_points.len(),
         "1/omega, eps, eps omega, rad, omega",
     );
     let doc = "crossings of phi = 0 mod 2 pi (rising) over the steady part";
-    w.put_f64("/section/points", &rows, &[n, 1 + dim], unit, doc)?;
+    w.put("/section/points", &rows, &[n, 1 + dim], unit, doc)?;
     let columns = format!("tau,{}", names.join(","));
     w.set_attr("/section/points", "columns", columns)?;
     let period = match r.period {

@@ -16,7 +16,7 @@ const STATE_UNIT: &str = "eps, eps omega, rad, omega";
 pub fn write(w: &mut FileWriter, tr: &Trajectory, samples: bool) -> Result<()> {
     let (ev, names) = (&tr.events, &tr.state_names);
     let (n, dim) = (ev.len(), tr.final_state.len());
-    w.put_f64("/events/time", &ev.time, &[n], "1/omega", "event time tau")?;
+    w.put("/events/time", &ev.time, &[n], "1/omega", "event time tau")?;
     w.write_i64("/events/kind", &ev.kind, &[n])?;
     w.set_attr("/events/kind", "kinds", EventKind::mapping())?;
     let mapping = EventKind::mapping();
@@ -27,10 +27,10 @@ pub fn write(w: &mut FileWriter, tr: &Trajectory, samples: bool) -> Result<()> {
     let doc = "contact: pins 0..n_pins-1, ring -1";
     w.set_attr("/events/contact", "description", doc)?;
     let doc = "state at the event, columns as named in `columns`";
-    w.put_f64("/events/state", &ev.state, &[n, dim], STATE_UNIT, doc)?;
+    w.put("/events/state", &ev.state, &[n, dim], STATE_UNIT, doc)?;
     crate::output::set_state_columns(w, "/events/state", names)?;
     let doc = "normal force at the event; at a force peak, the peak force";
-    w.put_f64(
+    w.put(
         "/events/normal_force",
         &ev.normal_force,
         &[n],
@@ -38,7 +38,7 @@ pub fn write(w: &mut FileWriter, tr: &Trajectory, samples: bool) -> Result<()> {
         doc,
     )?;
     let doc = "state at the end time";
-    w.put_f64("/final_state", &tr.final_state, &[dim], STATE_UNIT, doc)?;
+    w.put("/final_state", &tr.final_state, &[dim], STATE_UNIT, doc)?;
     crate::output::set_state_columns(w, "/final_state", names)?;
     w.set_attr("/", "t_end", tr.t_final)?;
     if samples {

@@ -244,6 +244,8 @@ pub fn put_table(
         w.put(&format!("{group}/{name}"), data, shape, unit, description)?;
     }
     Ok(())
+}
+
 /// Writes the bearing seen by the disk centre ([`rotor::regime::bearing_outline`] of `p`)
 /// as `/bearing/curve_<i>` `[n, 2]`: the ring, then each pin's contact arc.
 pub fn write_bearing(w: &mut FileWriter, p: &model::Params) -> Result<Vec<Vec<(f64, f64)>>> {
@@ -251,7 +253,7 @@ pub fn write_bearing(w: &mut FileWriter, p: &model::Params) -> Result<Vec<Vec<(f
     for (i, c) in outline.iter().enumerate() {
         let flat: Vec<f64> = c.iter().flat_map(|&(a, b)| [a, b]).collect();
         let doc = "disk-centre workspace: curve 0 the ring |B| = R0, then pin i's contact arc";
-        w.put_f64(
+        w.put(
             &format!("/bearing/curve_{i}"),
             &flat,
             &[c.len(), 2],

@@ -93,7 +93,7 @@ fn run() -> Result<()> {
         studies::output::write_steady_orbit(o, &mut w, &g)?;
         let ip: Vec<f64> = o.impact_points.iter().flat_map(|&(a, b)| [a, b]).collect();
         let (n, doc) = (o.impact_points.len(), "disk centre at each contact onset");
-        w.put_f64(&format!("{g}/impact_points"), &ip, &[n, 2], "eps", doc)?;
+        w.put(&format!("{g}/impact_points"), &ip, &[n, 2], "eps", doc)?;
         let hit = &o.contacts_hit;
         w.write_i64(&format!("{g}/contacts_hit"), hit, &[hit.len()])?;
         let doc = "contacts touched in the steady part: pins 0..n_pins-1, ring -1";
