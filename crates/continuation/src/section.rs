@@ -294,6 +294,9 @@ impl<S: TangentSystem> TangentSystem for Shot<S> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
         self.inner.jvp(t, x, v, out)
     }
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        self.inner.jvp_columns(t, x, vs, out)
+    }
     fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {
         if i < self.m {
             self.inner.event_gradient(i, t, x, grad)

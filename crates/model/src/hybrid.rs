@@ -21,7 +21,7 @@ use crate::drive::{Drive, DriveLaw};
 use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, Duals, Real, seed};
 use crate::rotor::{ContactMode, Rotor, SlipDir};
-use crate::state::MAX_DIM;
+use crate::state::{MAX_DIM, with_scratch};
 
 /// What happened at a contact event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -355,20 +355,23 @@ impl<C: ContactLaw, D: DriveLaw> RotorSystem<C, D> {
     /// number of entries written, `K n`.
     fn jvp_lanes<const K: usize>(&self, x: &[f64], vs: &[f64], out: &mut [f64]) -> usize {
         let n = self.rotor.dim();
-        let mut xd = [Duals::<K>::cst(0.0); MAX_DIM];
-        let mut fd = [Duals::<K>::cst(0.0); MAX_DIM];
-        for (i, d) in xd[..n].iter_mut().enumerate() {
-            d.re = x[i];
-            for (k, du) in d.du.iter_mut().enumerate() {
-                *du = vs[k * n + i];
-            }
-        }
-        self.rotor.field(&xd[..n], &self.modes, &mut fd[..n]);
-        for (i, f) in fd[..n].iter().enumerate() {
-            for (k, du) in f.du.iter().enumerate() {
-                out[k * n + i] = *du;
-            }
-        }
+        let zero = Duals::<K>::cst(0.0);
+        with_scratch(n, zero, |xd| {
+            with_scratch(n, zero, |fd| {
+                for (i, d) in xd.iter_mut().enumerate() {
+                    d.re = x[i];
+                    for (k, du) in d.du.iter_mut().enumerate() {
+                        *du = vs[k * n + i];
+                    }
+                }
+                self.rotor.field(xd, &self.modes, fd);
+                for (i, f) in fd.iter().enumerate() {
+                    for (k, du) in f.du.iter().enumerate() {
+                        out[k * n + i] = *du;
+                    }
+                }
+            })
+        });
         K * n
     }
 }

@@ -34,7 +34,7 @@ use crate::contact::{Bearing, ContactLaw, Kinematics};
 use crate::drive::{Drive, DriveLaw};
 use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, Real};
-use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V};
+use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V, with_scratch};
 use nalgebra::{SMatrix, SVector};
 
 /// Most contacts that can stick at the same time.
@@ -254,12 +254,12 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// Directional derivative of contact `j`'s slip velocity: `grad(vt_j) . w`.
     #[inline]
     fn slip_rate<R: Real>(&self, j: usize, x: &[R], w: &[R]) -> R {
-        let n = self.dim();
-        let mut xd = [Dual::new(R::zero(), R::zero()); MAX_DIM];
-        for i in 0..n {
-            xd[i] = Dual::new(x[i], w[i]);
-        }
-        self.contacts.kinematics(j, &xd[..n]).slip.du
+        with_scratch(self.dim(), Dual::new(R::zero(), R::zero()), |xd| {
+            for (i, d) in xd.iter_mut().enumerate() {
+                *d = Dual::new(x[i], w[i]);
+            }
+            self.contacts.kinematics(j, xd).slip.du
+        })
     }
 
     /// Visit every closed contact with its kinematics, normal force and tangential force
@@ -313,7 +313,16 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         }
         if stick.n > 0 {
             let trig = trig.unwrap_or_else(|| x[PHI].sin_cos());
-            let lambda = self.solve_stick(x, trig, &w, &stick);
+            // The system sized to the sticking contacts (zeroing an 8 x 8 matrix of dual
+            // numbers per evaluation was measurable).
+            let mut lambda = [R::zero(); MAX_STICK];
+            let out = &mut lambda[..stick.n];
+            match stick.n {
+                1 => self.solve_stick::<R, 1>(x, trig, &w, &stick, out),
+                2 => self.solve_stick::<R, 2>(x, trig, &w, &stick, out),
+                3 | 4 => self.solve_stick::<R, 4>(x, trig, &w, &stick, out),
+                _ => self.solve_stick::<R, MAX_STICK>(x, trig, &w, &stick, out),
+            }
             for s in 0..stick.n {
                 let kin = stick.kin[s].as_ref().expect("filled above");
                 w.add(kin, R::zero(), lambda[s]);
@@ -323,31 +332,35 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         w
     }
 
-    /// Tangential forces of the sticking contacts: `grad(vt_i) . f(x; w0 + sum lambda_s t_s) = 0`.
-    fn solve_stick<R: Real>(
+    /// Tangential forces `lambda` of the `stick.n <= M` sticking contacts: `grad(vt_i) .
+    /// f(x; w0 + sum lambda_s t_s) = 0`.
+    fn solve_stick<R: Real, const M: usize>(
         &self,
         x: &[R],
         trig: (R, R),
         w0: &Wrench<R>,
         stick: &StickSet<R>,
-    ) -> [R; MAX_STICK] {
+        lambda: &mut [R],
+    ) {
         let n = self.dim();
         let m = stick.n;
-        let mut f0 = [R::zero(); MAX_DIM];
-        self.rates(x, trig, w0, &mut f0[..n]);
-        let mut a = SMatrix::<R, MAX_STICK, MAX_STICK>::zeros();
-        let mut b = SVector::<R, MAX_STICK>::zeros();
-        let mut resp = [R::zero(); MAX_DIM];
-        for s in 0..m {
-            let kin = stick.kin[s].as_ref().expect("filled");
-            self.unit_response(stick.index[s], trig, kin, &mut resp[..n]);
-            for i in 0..m {
-                a[(i, s)] = self.slip_rate(stick.index[i], x, &resp[..n]);
+        let mut a = SMatrix::<R, M, M>::zeros();
+        let mut b = SVector::<R, M>::zeros();
+        with_scratch(n, R::zero(), |resp| {
+            for s in 0..m {
+                let kin = stick.kin[s].as_ref().expect("filled");
+                self.unit_response(stick.index[s], trig, kin, resp);
+                for i in 0..m {
+                    a[(i, s)] = self.slip_rate(stick.index[i], x, resp);
+                }
             }
-        }
-        for i in 0..m {
-            b[i] = -self.slip_rate(stick.index[i], x, &f0[..n]);
-        }
+        });
+        with_scratch(n, R::zero(), |f0| {
+            self.rates(x, trig, w0, f0);
+            for i in 0..m {
+                b[i] = -self.slip_rate(stick.index[i], x, f0);
+            }
+        });
         // Gaussian elimination with partial pivoting on the m x m system, written out:
         // nalgebra's LU asks for a `ComplexField` scalar, which the dual numbers are not,
         // and its pivot and update order are not this one (the results would move in
@@ -373,7 +386,6 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
                 b[r] -= factor * t;
             }
         }
-        let mut lambda = [R::zero(); MAX_STICK];
         for r in (0..m).rev() {
             let mut acc = b[r];
             for cc in r + 1..m {
@@ -381,7 +393,6 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             }
             lambda[r] = acc / a[(r, r)];
         }
-        lambda
     }
 
     /// Full rates for a given contact wrench, contact-law states without reactions.

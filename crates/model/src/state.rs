@@ -22,3 +22,17 @@ pub const ROTOR_DIM: usize = 6;
 pub const MAX_DIM: usize = 16;
 /// Names of the rotor states, in order.
 pub const NAMES: [&str; ROTOR_DIM] = ["u", "du", "v", "dv", "phi", "dphi"];
+
+/// Runs `f` on a stack scratch of `n` copies of `fill`, the array sized to the state: six
+/// entries for the rotor alone, eight, or [`MAX_DIM`]. Filling `MAX_DIM` dual numbers
+/// per evaluation of the field was a tenth of the tangent run's time.
+#[inline(always)]
+pub(crate) fn with_scratch<R: Copy, T>(n: usize, fill: R, f: impl FnOnce(&mut [R]) -> T) -> T {
+    if n <= ROTOR_DIM {
+        f(&mut [fill; ROTOR_DIM][..n])
+    } else if n <= 8 {
+        f(&mut [fill; 8][..n])
+    } else {
+        f(&mut [fill; MAX_DIM][..n])
+    }
+}

@@ -624,6 +624,10 @@ impl<S: TangentSystem> TangentSystem for Sectioned<S> {
         self.inner.jvp(t, x, v, out);
     }
 
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        self.inner.jvp_columns(t, x, vs, out);
+    }
+
     fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {
         if i < self.m {
             return self.inner.event_gradient(i, t, x, grad);
