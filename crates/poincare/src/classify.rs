@@ -93,7 +93,13 @@ impl LyapunovEvidence {
     /// From a QR spectrum: the largest transverse exponent (the flow's exponent removed
     /// when identified).
     pub fn from_spectrum(s: &LyapunovSpectrum) -> Self {
-        let (i, exponent) = s.largest_transverse();
+        Self::from_spectrum_besides(s, 0)
+    }
+
+    /// From a QR spectrum with `neutral` zero exponents besides the flow's set aside
+    /// ([`LyapunovSpectrum::largest_transverse_besides`]).
+    pub fn from_spectrum_besides(s: &LyapunovSpectrum, neutral: usize) -> Self {
+        let (i, exponent) = s.largest_transverse_besides(neutral);
         LyapunovEvidence {
             exponent,
             std_error: s.std_error[i],

@@ -20,7 +20,7 @@
 //! [`poincare::classify()`] decides; disagreements stay visible in its `dissent`.
 
 use anyhow::{Context, Result};
-use integrator::{Direction, IntegrateOutcome, Method, Settings};
+use integrator::{Direction, IntegrateOutcome, Method, Settings, TangentSystem};
 use model::state::{DPHI, PHI};
 use model::{Params, RotorSystem};
 use poincare::{
@@ -134,6 +134,9 @@ pub struct RegimeReport {
     pub period: Option<Option<Period>>,
     /// Mean speed over the steady part.
     pub mean_speed: f64,
+    /// The cyclic coordinates of the state ([`cyclic_coordinates`] at `t_s`), left out
+    /// of the period and with a zero exponent each set aside (none for the pins).
+    pub cyclic: Vec<usize>,
     /// The classification (from the spectrum's largest transverse exponent, `K`, the
     /// period).
     pub classification: Classification,
@@ -220,51 +223,74 @@ pub fn analyse_from(
         history_stride: s.history_stride,
         ..LyapunovSettings::default()
     };
-    let spectrum = poincare::lyapunov_spectrum(sys.clone(), t0, x0, &ls)
-        .context("computing the Lyapunov spectrum")?;
-    let cs = CloneSettings {
-        t_transient: s.t_align,
-        t_total: averaging,
-        t_renorm: s.t_renorm,
-        d0: s.clone_d0,
-        method: s.method,
-        integrator: s.integrator(),
-        history_stride: s.history_stride,
-        ..CloneSettings::default()
-    };
-    let clone = if s.clone_estimate {
-        Some(
-            poincare::largest_exponent_clone(sys.clone(), t0, x0, &cs)
-                .context("computing the clone estimate")?,
-        )
-    } else {
-        None
-    };
-
-    // The rotor-angle section.
     let section = Section::angle(PHI, s.section_phase, Direction::Rising)?;
-    let settings = Settings {
+    let section_settings = Settings {
         dense_output: false,
         ..s.integrator()
     };
-    let map = ReturnMap::new(sys, section, s.method, settings, t0, x0, t0 + s.t_total)?;
-    let mut section_points = Vec::new();
-    for pt in map {
-        let pt = pt.context("integrating the section run")?;
-        section_points.push((pt.t, pt.x));
-    }
+    // The three runs are independent and each is deterministic: side by side on the
+    // pool (a long cell is split between threads once the others are done).
+    let (spectrum, (clone, section_points)) = rayon::join(
+        || {
+            poincare::lyapunov_spectrum(sys.clone(), t0, x0, &ls)
+                .context("computing the Lyapunov spectrum")
+        },
+        || {
+            rayon::join(
+                || -> Result<Option<CloneEstimate>> {
+                    if !s.clone_estimate {
+                        return Ok(None);
+                    }
+                    let cs = CloneSettings {
+                        t_transient: s.t_align,
+                        t_total: averaging,
+                        t_renorm: s.t_renorm,
+                        d0: s.clone_d0,
+                        method: s.method,
+                        integrator: s.integrator(),
+                        history_stride: s.history_stride,
+                        ..CloneSettings::default()
+                    };
+                    poincare::largest_exponent_clone(sys.clone(), t0, x0, &cs)
+                        .map(Some)
+                        .context("computing the clone estimate")
+                },
+                || -> Result<Vec<(f64, Vec<f64>)>> {
+                    // The rotor-angle section.
+                    let map = ReturnMap::new(
+                        sys.clone(),
+                        section,
+                        s.method,
+                        section_settings,
+                        t0,
+                        x0,
+                        t0 + s.t_total,
+                    )?;
+                    map.map(|pt| {
+                        let pt = pt.context("integrating the section run")?;
+                        Ok((pt.t, pt.x))
+                    })
+                    .collect()
+                },
+            )
+        },
+    );
+    let (spectrum, clone, section_points) = (spectrum?, clone?, section_points?);
     let speeds: Vec<f64> = section_points.iter().map(|(_, x)| x[DPHI]).collect();
     let zero_one = if speeds.len() >= poincare::zero_one::MIN_SAMPLES {
         Some(poincare::zero_one_test(&speeds, &s.zero_one)?)
     } else {
         None
     };
+    // The period is looked for without the section's own angle and without the
+    // coordinates nothing depends on (the turning race's angle), which drift on.
+    let cyclic = cyclic_coordinates(&sys, t0, x0);
     let coords: Vec<Vec<f64>> = section_points
         .iter()
         .map(|(_, x)| {
             x.iter()
                 .enumerate()
-                .filter(|(i, _)| *i != PHI)
+                .filter(|(i, _)| *i != PHI && !cyclic.contains(i))
                 .map(|(_, v)| *v)
                 .collect()
         })
@@ -276,7 +302,10 @@ pub fn analyse_from(
     };
     let mean_speed = (spectrum.final_state[PHI] - x0[PHI]) / (spectrum.final_time - t0);
     let indicators = Indicators {
-        lyapunov: Some(LyapunovEvidence::from_spectrum(&spectrum)),
+        lyapunov: Some(LyapunovEvidence::from_spectrum_besides(
+            &spectrum,
+            cyclic.len(),
+        )),
         zero_one_k: zero_one.as_ref().map(|z| z.k),
         period,
     };
@@ -291,8 +320,65 @@ pub fn analyse_from(
         zero_one,
         period,
         mean_speed,
+        cyclic,
         classification,
     })
+}
+
+/// The cyclic coordinates of the state at `(t, x)` in the system's contact modes: the
+/// largest set `C` of indices, the rotor angle's excepted, on which nothing outside `C`
+/// depends, `J e_i` in the span of `C` and `grad g_j . e_i = 0` for every event `j` and
+/// `i` in `C`, and which is a chain of integrators (`J` restricted to `C` nilpotent).
+/// The turning race's angle `psi` always is one, its speed `psi'` too while the race
+/// is free of the disk; the pins and the ring have none. The tangent flow of such a
+/// block grows at most polynomially, zero exponents that are no sign of a torus, and
+/// the coordinates drift without returning, so they have no place in a period.
+pub fn cyclic_coordinates<S: TangentSystem>(sys: &S, t: f64, x: &[f64]) -> Vec<usize> {
+    let n = x.len();
+    let mut e = vec![0.0; n];
+    let mut grad = vec![0.0; n];
+    // Column i of the Jacobian, and whether an event depends on coordinate i.
+    let mut cols = vec![vec![0.0; n]; n];
+    for (i, col) in cols.iter_mut().enumerate() {
+        e.fill(0.0);
+        e[i] = 1.0;
+        sys.jvp(t, x, &e, col);
+    }
+    let mut in_event = vec![false; n];
+    for j in 0..sys.n_events() {
+        sys.event_gradient(j, t, x, &mut grad);
+        for (f, g) in in_event.iter_mut().zip(&grad) {
+            *f |= *g != 0.0;
+        }
+    }
+    let mut set: Vec<usize> = (0..n).filter(|&i| i != PHI && !in_event[i]).collect();
+    loop {
+        let keep: Vec<usize> = set
+            .iter()
+            .copied()
+            .filter(|&i| (0..n).all(|r| cols[i][r] == 0.0 || set.contains(&r)))
+            .collect();
+        if keep.len() == set.len() {
+            break;
+        }
+        set = keep;
+    }
+    // Nilpotent: |C| applications of J to each e_i of C vanish.
+    let nilpotent = set.iter().all(|&i| {
+        let mut v = vec![0.0; n];
+        v[i] = 1.0;
+        for _ in 0..set.len() {
+            let mut w = vec![0.0; n];
+            for (c, &a) in v.iter().enumerate().filter(|(_, a)| **a != 0.0) {
+                for (wr, jr) in w.iter_mut().zip(&cols[c]) {
+                    *wr += jr * a;
+                }
+            }
+            v = w;
+        }
+        v.iter().all(|&a| a == 0.0)
+    });
+    if nilpotent { set } else { Vec::new() }
 }
 
 /// The largest exponent by both methods on the same trajectory, segment by segment.

@@ -109,11 +109,29 @@ impl LyapunovSpectrum {
     /// identified), with its index: the one that decides chaos versus regular motion of
     /// an autonomous flow.
     pub fn largest_transverse(&self) -> (usize, f64) {
+        self.largest_transverse_besides(0)
+    }
+
+    /// [`largest_transverse`](Self::largest_transverse) with `neutral` more directions
+    /// known to carry a zero exponent (a coordinate nothing depends on, whose unit change
+    /// the tangent flow keeps): after the flow's, the `neutral` exponents closest to zero
+    /// (the first of equals) are set aside too, then the largest of the rest is taken.
+    /// Without an identified flow exponent nothing is set aside.
+    pub fn largest_transverse_besides(&self, neutral: usize) -> (usize, f64) {
+        let mut aside: Vec<usize> = self.flow_index.into_iter().collect();
+        if !aside.is_empty() {
+            for _ in 0..neutral {
+                let nearest = (0..self.exponents.len())
+                    .filter(|i| !aside.contains(i))
+                    .min_by(|&a, &b| self.exponents[a].abs().total_cmp(&self.exponents[b].abs()));
+                aside.extend(nearest);
+            }
+        }
         self.exponents
             .iter()
             .copied()
             .enumerate()
-            .filter(|(i, _)| Some(*i) != self.flow_index)
+            .filter(|(i, _)| !aside.contains(i))
             .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
     }
 }
