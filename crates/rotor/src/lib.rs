@@ -20,6 +20,7 @@ pub mod branches;
 pub mod calibrate;
 pub mod curves;
 pub mod regime;
+pub mod regime_map;
 pub mod run;
 pub mod steady;
 pub mod ta;

@@ -11,14 +11,11 @@
 //! Writes `regimes.h5` (datasets documented in `store::schema`) and `regimes.png`/`.svg`
 //! beside it. An interrupted run resumes from its journal (`regimes.h5.journal`).
 
-use std::path::Path;
-
 use anyhow::{Context, Result};
 use clap::Parser;
-use plot::{Figure, LegendPosition, Line, Panel, Scatter};
 use studies::basins::GapParam;
 use studies::cli::{CommonArgs, output_path};
-use studies::regimes::{self, RegimeMap, RegimeMapConfig};
+use studies::regimes::{self, RegimeMapConfig};
 use studies::run::SolverArgs;
 
 /// A lower bound on the memory one cell's result takes (regime, speed, exponents).
@@ -29,7 +26,7 @@ const SECONDS_PER_CELL: f64 = 0.67;
 
 /// Regime map over T/Ta and the gap, each cell a run from rest to its steady regime.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version)]
 #[command(mut_arg("quick", |a| a.help("A coarse grid (6 x 2) for checks, without the grazing curve; overrides --n-torque and --n-gap")))]
 #[command(mut_arg("out", |a| a.help("Output file (default data/out/regimes.h5)")))]
 struct Cli {
@@ -91,7 +88,7 @@ fn run() -> Result<()> {
     let cfg = RegimeMapConfig {
         torque,
         n_torque: nr,
-        gap_param: cli.gap_param,
+        gap_param: cli.gap_param.into(),
         gap,
         n_gap: ng,
         method: cli.solver.method.into(),
@@ -139,10 +136,10 @@ fn run() -> Result<()> {
         }
     };
     let written = regimes::write(&path, &loaded, &cfg, &map, grazing.as_ref())?;
-    studies::sweep::finish(&cfg.spec(&loaded, &path, false))?;
+    studies::sweep::finish(&regimes::spec(&cfg, &loaded, &path, false))?;
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        draw(&map, &cfg, grazing.as_ref(), &stem)
+        regimes::draw(&map, &cfg, grazing.as_ref(), &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     let mut counts = [0usize; 5];
@@ -165,95 +162,5 @@ fn run() -> Result<()> {
         counts[0],
         written.display()
     );
-    Ok(())
-}
-
-fn draw(
-    m: &RegimeMap,
-    c: &RegimeMapConfig,
-    grazing: Option<&rotor::curves::GrazingCurve>,
-    stem: &Path,
-) -> Result<()> {
-    let (nr, ng) = (m.torques.len(), m.gaps.len());
-    let pts: Vec<(f64, f64)> = (0..nr * ng)
-        .map(|k| (m.torques[k % nr], m.gaps[k / nr]))
-        .collect();
-    let dx = (c.torque.1 - c.torque.0) / (nr.max(2) - 1) as f64;
-    let dy = (c.gap.1 - c.gap.0) / (ng.max(2) - 1) as f64;
-    let size = (900.0 / nr as f64).min(600.0 / ng as f64) * 1.1;
-    let base = |title: &str| {
-        Panel::new()
-            .title(title.to_string())
-            .x_label("torque ratio T/Ta")
-            .y_label(c.gap_param.key())
-            .x_range(c.torque.0 - dx / 2.0, c.torque.1 + dx / 2.0)
-            .y_range(c.gap.0 - dy / 2.0, c.gap.1 + dy / 2.0)
-            .legend(LegendPosition::TopRight)
-    };
-    let regime: Vec<u16> = m
-        .cells
-        .iter()
-        .map(|c| if c.regime < 0 { 4 } else { c.regime as u16 })
-        .collect();
-    let labels: Vec<String> = studies::fig3::REGIME_LABELS
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let bins = [
-        "no impacts",
-        "(0, 1] impacts/rev",
-        "(1, 2]",
-        "(2, 4]",
-        "(4, 8]",
-        "> 8",
-        "run failed",
-    ];
-    let ipr: Vec<u16> = m
-        .cells
-        .iter()
-        .map(|c| {
-            let n = c.impacts_per_revolution;
-            if !n.is_finite() {
-                6
-            } else if n == 0.0 {
-                0
-            } else if n <= 1.0 {
-                1
-            } else if n <= 2.0 {
-                2
-            } else if n <= 4.0 {
-                3
-            } else if n <= 8.0 {
-                4
-            } else {
-                5
-            }
-        })
-        .collect();
-    let curve = |panel: Panel| match grazing {
-        Some(g) if !g.gap.is_empty() => panel.line(
-            Line::from_xy(&g.torque_ratio, &g.gap)
-                .color(plot::Color::BLACK)
-                .width(3)
-                .label("whirl grazes the pins"),
-        ),
-        _ => panel,
-    };
-    let mut fig = Figure::new(1400, 1500).grid(2, 1);
-    fig.push(curve(
-        base("Regime of the steady part, each run from rest").scatter(
-            Scatter::new(pts.clone())
-                .categories(regime, labels)
-                .size(size),
-        ),
-    ));
-    fig.push(curve(
-        base("Impacts per revolution of the steady part").scatter(
-            Scatter::new(pts)
-                .categories(ipr, bins.iter().map(|s| s.to_string()).collect())
-                .size(size),
-        ),
-    ));
-    fig.save(stem)?;
     Ok(())
 }
