@@ -56,6 +56,9 @@ pub fn run(
     })
 }
 
+/// A dataset of one value per cell: name, value, unit (or enum mapping), description.
+type Column<T, U> = (&'static str, fn(&Cell) -> T, U, &'static str);
+
 /// Writes the map to `path` (atomically).
 pub fn write(
     path: &Path,
@@ -82,7 +85,7 @@ pub fn write(
         "gap parameter of each row",
     )?;
     w.set_attr("/regimes/gap", "parameter", c.gap_param.key())?;
-    let per_cell: [(&str, fn(&Cell) -> f64, &str, &str); 7] = [
+    let per_cell: [Column<f64, &str>; 7] = [
         (
             "impacts_per_revolution",
             |c| c.impacts_per_revolution,
@@ -130,7 +133,7 @@ pub fn write(
         let data: Vec<f64> = m.cells.iter().map(get).collect();
         w.put_f64(&format!("{r}/{name}"), &data, &[ng, nr], unit, desc)?;
     }
-    let codes: [(&str, fn(&Cell) -> i64, Option<&str>, &str); 3] = [
+    let codes: [Column<i64, Option<&str>>; 3] = [
         (
             "regime",
             |c| c.regime,
