@@ -5,6 +5,7 @@
 //!     Params ─▶ run (system, integrator, contact log) ─▶ steady (run from rest to its
 //!     steady regime) ─▶ regime (Lyapunov exponents, 0-1 test, period, class)
 //!                    └▶ branches (periodic impact orbits and their branches)
+//!     regime_map (the regimes map: its grid, one cell, the Floquet multipliers)
 //!     curves (the whirl's grazing in one and two parameters)
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
