@@ -451,16 +451,6 @@ impl<S: HybridSystem> Sectioned<S> {
         &self.inner
     }
 
-    /// The inner system, mutably (its number of events must not change).
-    pub fn inner_mut(&mut self) -> &mut S {
-        &mut self.inner
-    }
-
-    /// Gives the inner system back.
-    pub fn into_inner(self) -> S {
-        self.inner
-    }
-
     /// Number of leading entries of the increasing list `fired` that are inner events.
     fn inner_prefix(&self, fired: &[usize]) -> usize {
         fired.iter().take_while(|&&i| i < self.m).count()
