@@ -344,31 +344,17 @@ impl EventScanner {
                 self.r_nodes[seg * n_ev + i],
                 self.r_nodes[(seg + 1) * n_ev + i],
             );
+            let bracket = |lo, g_lo, hi, g_hi| Bracket { lo, g_lo, hi, g_hi };
             let mut found = None;
             if hidden && ra * rb < 0.0 && !hermite_keeps_sign(ga, ra, gb, rb, b - a) {
                 let (tm, gm) = self.extremum(sys, dense, i, a, b, ra, rb, tol);
                 if dir.accepts(ga, gm) {
-                    found = Some(Bracket {
-                        lo: a,
-                        g_lo: ga,
-                        hi: tm,
-                        g_hi: gm,
-                    });
+                    found = Some(bracket(a, ga, tm, gm));
                 } else if dir.accepts(gm, gb) {
-                    found = Some(Bracket {
-                        lo: tm,
-                        g_lo: gm,
-                        hi: b,
-                        g_hi: gb,
-                    });
+                    found = Some(bracket(tm, gm, b, gb));
                 }
             } else if dir.accepts(ga, gb) {
-                found = Some(Bracket {
-                    lo: a,
-                    g_lo: ga,
-                    hi: b,
-                    g_hi: gb,
-                });
+                found = Some(bracket(a, ga, b, gb));
             }
             if let Some(br) = found {
                 let probe = &mut self.probe;
