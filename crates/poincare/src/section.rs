@@ -451,16 +451,6 @@ impl<S: HybridSystem> Sectioned<S> {
         &self.inner
     }
 
-    /// The inner system, mutably (its number of events must not change).
-    pub fn inner_mut(&mut self) -> &mut S {
-        &mut self.inner
-    }
-
-    /// Gives the inner system back.
-    pub fn into_inner(self) -> S {
-        self.inner
-    }
-
     /// Number of leading entries of the increasing list `fired` that are inner events.
     fn inner_prefix(&self, fired: &[usize]) -> usize {
         fired.iter().take_while(|&&i| i < self.m).count()
@@ -622,6 +612,10 @@ impl<S: HybridSystem> HybridSystem for Sectioned<S> {
 impl<S: TangentSystem> TangentSystem for Sectioned<S> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
         self.inner.jvp(t, x, v, out);
+    }
+
+    fn jvp_columns(&self, t: f64, x: &[f64], vs: &[f64], out: &mut [f64]) {
+        self.inner.jvp_columns(t, x, vs, out);
     }
 
     fn event_gradient(&self, i: usize, t: f64, x: &[f64], grad: &mut [f64]) {

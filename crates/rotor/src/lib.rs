@@ -6,6 +6,7 @@
 //!     steady regime) ─▶ regime (Lyapunov exponents, 0-1 test, period, class)
 //!                    └▶ branches (periodic impact orbits and their branches, explored from seeds)
 //!     orbits (a trajectory with its contact log; steady orbits at chosen parameters)
+//!     regime_map (the regimes map: its grid, one cell, the Floquet multipliers)
 //!     curves (the whirl's grazing in one and two parameters)
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
@@ -23,6 +24,7 @@ pub mod calibrate;
 pub mod curves;
 pub mod orbits;
 pub mod regime;
+pub mod regime_map;
 pub mod run;
 pub mod steady;
 pub mod ta;
