@@ -70,14 +70,14 @@ pub fn write(
     let mut w: FileWriter = crate::output::create(path, loaded, c.method, &c.settings)?;
     let (nr, ng) = (m.torques.len(), m.gaps.len());
     let r = "/regimes";
-    w.put_f64(
+    w.put(
         "/regimes/torque_ratio",
         &m.torques,
         &[nr],
         "Ta",
         "torque ratio of each column",
     )?;
-    w.put_f64(
+    w.put(
         "/regimes/gap",
         &m.gaps,
         &[ng],
@@ -131,7 +131,7 @@ pub fn write(
     ];
     for (name, get, unit, desc) in per_cell {
         let data: Vec<f64> = m.cells.iter().map(get).collect();
-        w.put_f64(&format!("{r}/{name}"), &data, &[ng, nr], unit, desc)?;
+        w.put(&format!("{r}/{name}"), &data, &[ng, nr], unit, desc)?;
     }
     let codes: [Column<i64, Option<&str>>; 3] = [
         (
@@ -186,7 +186,7 @@ pub fn write(
             ),
         ];
         for (name, data, unit, desc) in curves {
-            w.put_f64(&format!("{base}/{name}"), data, &[n], unit, desc)?;
+            w.put(&format!("{base}/{name}"), data, &[n], unit, desc)?;
         }
         w.set_attr(&format!("{base}/gap"), "parameter", g.key.as_str())?;
         let stopped = g.stopped.join("; ");
