@@ -320,7 +320,7 @@ impl Sweep {
 ///   radii (the steady part's largest radius at most the whole run's).
 ///
 /// The grid is exact (the same arithmetic on the same inputs), and so are the datasets
-/// derived from the runs, checked in the new file by [`compare_files`]:
+/// derived from the runs, checked in the new file by `studies::fig3::compare_files`:
 /// `/impacts/offsets` the running sum of `/sweep/impact_count`, `/impacts/torque_ratio`
 /// each impact's grid value. The regime datasets of `--regimes`, when present, are
 /// compared by their layout only (their indicators are those of the chaotic runs).
