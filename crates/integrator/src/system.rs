@@ -230,3 +230,81 @@ pub fn check_event_consistency<S: HybridSystem + ?Sized>(
     }
     Ok(())
 }
+
+/// Implements [`HybridSystem`] for a one-field wrapper `Wrapper<S>(S)` by forwarding
+/// every method to the wrapped system, so that a wrapper which changes only its tangent
+/// map (hiding the saltation, say) states only that, and a method added to the trait is
+/// forwarded by every such wrapper at once.
+///
+/// ```
+/// use integrator::problems::BouncingBall;
+/// use integrator::{HybridSystem, forward_hybrid_system};
+///
+/// /// The same system under another name.
+/// struct Renamed<S>(S);
+/// forward_hybrid_system!(Renamed);
+///
+/// let wrapped = Renamed(BouncingBall::new(9.81, 0.8, 1e-3));
+/// let plain = BouncingBall::new(9.81, 0.8, 1e-3);
+/// let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+/// wrapped.rhs(0.0, &[1.0, -0.5], &mut a);
+/// plain.rhs(0.0, &[1.0, -0.5], &mut b);
+/// assert_eq!((wrapped.dim(), wrapped.n_events(), a), (plain.dim(), plain.n_events(), b));
+/// ```
+#[macro_export]
+macro_rules! forward_hybrid_system {
+    ($wrapper:ident) => {
+        impl<S: $crate::HybridSystem> $crate::HybridSystem for $wrapper<S> {
+            fn dim(&self) -> usize {
+                self.0.dim()
+            }
+            fn n_events(&self) -> usize {
+                self.0.n_events()
+            }
+            fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+                self.0.rhs(t, x, dx);
+            }
+            fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
+                self.0.events(t, x, g);
+            }
+            fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+                self.0.event_rates(t, x, dx, dg);
+            }
+            fn events_and_rates(
+                &self,
+                t: f64,
+                x: &[f64],
+                dx: &[f64],
+                g: &mut [f64],
+                dg: &mut [f64],
+            ) {
+                self.0.events_and_rates(t, x, dx, g, dg);
+            }
+            fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
+                self.0.event(i, t, x, scratch)
+            }
+            fn event_rate(
+                &self,
+                i: usize,
+                t: f64,
+                x: &[f64],
+                dx: &[f64],
+                scratch: &mut [f64],
+            ) -> f64 {
+                self.0.event_rate(i, t, x, dx, scratch)
+            }
+            fn direction(&self, i: usize) -> $crate::Direction {
+                self.0.direction(i)
+            }
+            fn switches(&self, i: usize) -> bool {
+                self.0.switches(i)
+            }
+            fn mode_key(&self) -> u64 {
+                self.0.mode_key()
+            }
+            fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> $crate::EventAction {
+                self.0.on_events(t, x, fired)
+            }
+        }
+    };
+}

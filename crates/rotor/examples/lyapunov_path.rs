@@ -22,8 +22,7 @@ use std::time::Instant;
 
 use anyhow::{Result, ensure};
 use integrator::{
-    Direction, EventAction, HybridSystem, IntegrateOutcome, Integrator, Method, Observer, Settings,
-    TangentSystem, Variational,
+    IntegrateOutcome, Integrator, Method, Observer, Settings, TangentSystem, Variational,
 };
 use model::Params;
 use rotor::regime::{RegimeSettings, Transient, end_of_transient};
@@ -32,44 +31,7 @@ use rotor::regime::{RegimeSettings, Transient, end_of_transient};
 #[derive(Clone, Debug)]
 struct PerColumn<S>(S);
 
-impl<S: HybridSystem> HybridSystem for PerColumn<S> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn n_events(&self) -> usize {
-        self.0.n_events()
-    }
-    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.0.rhs(t, x, dx);
-    }
-    fn events(&self, t: f64, x: &[f64], g: &mut [f64]) {
-        self.0.events(t, x, g);
-    }
-    fn event_rates(&self, t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
-        self.0.event_rates(t, x, dx, dg);
-    }
-    fn events_and_rates(&self, t: f64, x: &[f64], dx: &[f64], g: &mut [f64], dg: &mut [f64]) {
-        self.0.events_and_rates(t, x, dx, g, dg);
-    }
-    fn event(&self, i: usize, t: f64, x: &[f64], scratch: &mut [f64]) -> f64 {
-        self.0.event(i, t, x, scratch)
-    }
-    fn event_rate(&self, i: usize, t: f64, x: &[f64], dx: &[f64], scratch: &mut [f64]) -> f64 {
-        self.0.event_rate(i, t, x, dx, scratch)
-    }
-    fn direction(&self, i: usize) -> Direction {
-        self.0.direction(i)
-    }
-    fn switches(&self, i: usize) -> bool {
-        self.0.switches(i)
-    }
-    fn mode_key(&self) -> u64 {
-        self.0.mode_key()
-    }
-    fn on_events(&mut self, t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
-        self.0.on_events(t, x, fired)
-    }
-}
+integrator::forward_hybrid_system!(PerColumn);
 
 impl<S: TangentSystem> TangentSystem for PerColumn<S> {
     fn jvp(&self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
