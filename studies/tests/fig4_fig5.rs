@@ -23,6 +23,7 @@ fn binaries_run() {
             .arg(&out),
     );
     assert!(out.is_file() && out.with_extension("png").is_file());
+    common::assert_schema("fig5", &out, &["/orbits/<i>/orbit"]);
     let f = store::FileReader::open(&out).expect("fig5 file");
     let mut p =
         Params::from_toml_file(&common::workspace_root().join("data/params/calibrated.toml"))

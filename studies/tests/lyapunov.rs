@@ -17,6 +17,7 @@ fn lyapunov_binary(dir: &std::path::Path, name: &str, args: &[&str]) -> store::F
             .arg("--out")
             .arg(&out),
     );
+    common::assert_schema("lyapunov", &out, &[]);
     store::FileReader::open(&out).expect("opens")
 }
 

@@ -35,6 +35,7 @@ fn orbit_draws_its_samples_unless_told_not_to() {
         "{line}"
     );
     assert!(line.contains("(+ .png, .svg)"), "{line}");
+    common::assert_schema("orbit", &drawn, &[]);
     for ext in ["png", "svg"] {
         let f = drawn.with_extension(ext);
         assert!(
