@@ -422,20 +422,15 @@ fn a_full_disk_is_one_line_and_leaves_nothing_under_the_final_name() {
 #[test]
 fn a_sweep_that_fails_to_write_resumes_to_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
+    // A small sweep of six torques into `out`.
+    let args = |c: &mut Command, out: &Path| {
+        c.args(["--range", "4:10", "--n", "6", "--threads", "1"])
+            .args(["--no-progress", "--no-plot", "--out"])
+            .arg(out);
+    };
     let fig3 = |out: &Path| {
         let mut c = study(env!("CARGO_BIN_EXE_fig3"));
-        c.args([
-            "--range",
-            "4:10",
-            "--n",
-            "6",
-            "--threads",
-            "1",
-            "--no-progress",
-            "--no-plot",
-            "--out",
-        ])
-        .arg(out);
+        args(&mut c, out);
         c
     };
     let reference = dir.path().join("reference.h5");
@@ -446,19 +441,7 @@ fn a_sweep_that_fails_to_write_resumes_to_the_uninterrupted_result() {
         let out = dir.path().join(format!("full-{kib}")).join("fig3.h5");
         std::fs::create_dir(out.parent().unwrap()).unwrap();
         let mut limited = with_file_size_limit(env!("CARGO_BIN_EXE_fig3"), kib);
-        limited
-            .args([
-                "--range",
-                "4:10",
-                "--n",
-                "6",
-                "--threads",
-                "1",
-                "--no-progress",
-                "--no-plot",
-                "--out",
-            ])
-            .arg(&out);
+        args(&mut limited, &out);
         let o = limited.output().unwrap();
         assert_refused(
             &format!("fig3 on a disk full at {kib} KiB"),
