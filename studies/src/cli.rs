@@ -8,10 +8,13 @@
 //! help, and refuses, before anything is written, those that have no meaning for it
 //! ([`CommonArgs::refuse`]).
 //!
-//! Every binary's `main` is `studies::cli::main(run)`: an error ends the program with one
-//! line on standard error, `error: ` and the chain of causes, and a non-zero status; never
-//! a backtrace, whatever `RUST_BACKTRACE` says. Options are checked before anything is
-//! written, each error naming the option, the value and why it is refused.
+//! Every study binary's `main` is one line, `studies::study_main!(Cli, refuses: [...]);`
+//! ([`study_main!`], through [`start`] and [`main`]): it parses the binary's options,
+//! refuses the common options that have no meaning for the study, sets up the thread pool
+//! and calls the binary's `run(cli)`. An error ends the program with one line on standard
+//! error, `error: ` and the chain of causes, and a non-zero status; never a backtrace,
+//! whatever `RUST_BACKTRACE` says. Options are checked before anything is written, each
+//! error naming the option, the value and why it is refused.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -145,6 +148,42 @@ impl CommonArgs {
 /// standard output ends the program quietly ([`exit_quietly_on_closed_pipe`]).
 pub fn main(run: impl FnOnce() -> Result<()>) -> ExitCode {
     main_with_status(|| run().map(|()| ExitCode::SUCCESS), 1)
+}
+
+/// What every study does before its own work, then the work: parse the options `C`,
+/// refuse those of `refused` that were given ([`CommonArgs::refuse`]), configure the
+/// thread pool ([`CommonArgs::init_threads`]) and call `run`, all through [`main`].
+/// `common` picks the shared options out of `C`. [`study_main!`] writes this call.
+pub fn start<C: clap::Parser>(
+    study: &str,
+    refused: &[&str],
+    common: fn(&C) -> &CommonArgs,
+    run: fn(C) -> Result<()>,
+) -> ExitCode {
+    main(|| {
+        let cli = C::parse();
+        common(&cli).refuse(study, refused)?;
+        common(&cli).init_threads()?;
+        run(cli)
+    })
+}
+
+/// The `main` of a study binary: `studies::study_main!(Cli, refuses: ["--range"]);`
+/// defines `fn main` as [`start`] with the binary's name (`CARGO_BIN_NAME`), the common
+/// options it refuses, the `common: CommonArgs` field of `Cli`, and the binary's
+/// `fn run(cli: Cli) -> anyhow::Result<()>`.
+#[macro_export]
+macro_rules! study_main {
+    ($cli:ty, refuses: [$($option:literal),* $(,)?]) => {
+        fn main() -> std::process::ExitCode {
+            $crate::cli::start::<$cli>(
+                env!("CARGO_BIN_NAME"),
+                &[$($option),*],
+                |cli| &cli.common,
+                run,
+            )
+        }
+    };
 }
 
 /// [`main`] for a program with statuses of its own: `run` returns the status, and an

@@ -84,15 +84,14 @@ pub struct TorqueSweep {
 }
 
 impl TorqueSweep {
-    /// What a torque-sweep study starts with: its worker threads set up, its parameters
-    /// loaded, and its sweep of `n` torque values (`quick` of them with `--quick`).
+    /// What a torque-sweep study starts with: its parameters loaded and its sweep of `n`
+    /// torque values (`quick` of them with `--quick`).
     pub fn start(
         common: &CommonArgs,
         solver: &SolverArgs,
         n: usize,
         quick: usize,
     ) -> anyhow::Result<(LoadedParams, Self)> {
-        common.init_threads()?;
         let loaded = common.load_params()?;
         let n = if common.quick { quick } else { n };
         Ok((loaded, Self::from_args(common, solver, n)?))

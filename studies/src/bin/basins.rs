@@ -67,14 +67,9 @@ struct Cli {
     stop_after: Option<usize>,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common.refuse("basins", &["--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     if let Some(k) = cli.stop_after {
         studies::cli::ensure_at_least("--stop-after", k, 1)?;

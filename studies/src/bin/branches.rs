@@ -62,14 +62,9 @@ struct Cli {
     fig3: Option<PathBuf>,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--fresh"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common.refuse("branches", &["--fresh"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     let loaded = cli.common.load_params()?;
     let parameter = BranchParameter::parse(&cli.parameter)?;
     let (lo, hi) = cli.common.range()?;

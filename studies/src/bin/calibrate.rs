@@ -93,14 +93,9 @@ fn load(cli: &Cli) -> Result<LoadedParams> {
     common.load_params()
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common.refuse("calibrate", &["--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     let loaded = load(&cli)?;
     let method: Method = cli.solver.method.into();
     let settings = cli.solver.settings_or(calibrate::DEFAULT_RTOL)?;

@@ -63,12 +63,9 @@ enum Colour {
     Regime,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: []);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
+fn run(cli: Cli) -> Result<()> {
     let (loaded, config) = Fig3Config::start(&cli.common, &cli.solver, cli.n, 80)?;
     let n = config.n;
     let (lo, hi) = (config.lo, config.hi);

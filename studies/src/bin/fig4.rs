@@ -68,15 +68,9 @@ fn quick_sweep(
     Ok(studies::fig4::impacts_of(&sweep))
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--no-plot", "--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common
-        .refuse("fig4", &["--no-plot", "--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--duration", cli.duration)?;
     for &r in &cli.orbits {
         studies::cli::ensure_positive("--orbits: a torque ratio", r)?;

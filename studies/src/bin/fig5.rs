@@ -41,15 +41,9 @@ struct Cli {
     duration: f64,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--quick", "--no-plot", "--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common
-        .refuse("fig5", &["--quick", "--no-plot", "--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     studies::cli::ensure_finite("--u0", cli.u0)?;
     studies::cli::ensure_positive("--duration", cli.duration)?;

@@ -33,12 +33,9 @@ struct Cli {
     n: usize,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: []);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
+fn run(cli: Cli) -> Result<()> {
     let (loaded, config) = Fig6Config::start(&cli.common, &cli.solver, cli.n, 40)?;
     let n = config.n;
     studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;

@@ -43,14 +43,9 @@ struct Cli {
     samples: usize,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--quick", "--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common
-        .refuse("fig9", &["--quick", "--fresh", "--range"])?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     studies::cli::ensure_at_least("--samples", cli.samples, 1)?;
@@ -60,7 +55,6 @@ fn run() -> Result<()> {
         3.0 * (cli.samples as f64 + 1.0),
         56.0,
     )?;
-    cli.common.init_threads()?;
     studies::cli::warn_if_long(
         &format!("fig9 --t-end {}", studies::cli::show(cli.t_end)),
         3.0 * cli.t_end * studies::cli::SECONDS_PER_TIME_UNIT,

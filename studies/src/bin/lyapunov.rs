@@ -51,15 +51,9 @@ struct Cli {
     clone_d0: f64,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--quick", "--no-plot", "--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common
-        .refuse("lyapunov", &["--quick", "--no-plot", "--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_non_negative("--transient", cli.transient)?;
     studies::cli::ensure_positive("--t-total", cli.t_total)?;
     studies::cli::ensure_positive("--t-renorm", cli.t_renorm)?;

@@ -35,15 +35,9 @@ struct Cli {
     samples: Option<usize>,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--quick", "--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common
-        .refuse("orbit", &["--quick", "--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--t-end", cli.t_end)?;
     let loaded = cli.common.load_params()?;
     if let Some(n) = cli.samples {

@@ -57,14 +57,9 @@ struct Cli {
     no_grazing_curve: bool,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common.refuse("regimes", &["--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     let loaded = cli.common.load_params()?;
     let torque = studies::cli::parse_range_named("--torque-range", &cli.torque_range)?;
     let gap = match (&cli.gap_range, cli.gap_param) {

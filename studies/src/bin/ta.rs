@@ -43,14 +43,9 @@ struct Cli {
     rel_tol: f64,
 }
 
-fn main() -> std::process::ExitCode {
-    studies::cli::main(run)
-}
+studies::study_main!(Cli, refuses: ["--fresh", "--range"]);
 
-fn run() -> Result<()> {
-    let cli = Cli::parse();
-    cli.common.refuse("ta", &["--fresh", "--range"])?;
-    cli.common.init_threads()?;
+fn run(cli: Cli) -> Result<()> {
     anyhow::ensure!(
         cli.rel_tol.is_finite() && cli.rel_tol > 0.0 && cli.rel_tol < 0.1,
         "--rel-tol must lie in (0, 0.1), got {}",
