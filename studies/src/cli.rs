@@ -126,6 +126,16 @@ impl CommonArgs {
         !self.no_progress
     }
 
+    /// What a study's long work reports through: a progress bar on standard error, or
+    /// with `--no-progress` the notes alone ([`sweep::Notes`]).
+    pub fn reporter(&self) -> Box<dyn sweep::Progress> {
+        if self.progress() {
+            Box::new(sweep::Bar::new())
+        } else {
+            Box::new(sweep::Notes)
+        }
+    }
+
     /// Configure the global thread pool (call once, before any parallel work).
     pub fn init_threads(&self) -> Result<()> {
         if let Some(n) = self.threads {

@@ -6,45 +6,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-use common::{run_ok, study, text};
-
-/// A study command with backtraces asked for, as a user debugging might have set.
-fn with_backtraces(bin: &str) -> Command {
-    let mut c = study(bin);
-    c.env("RUST_BACKTRACE", "1").env("RUST_LIB_BACKTRACE", "1");
-    c
-}
-
-/// Asserts `out` is a refusal: status `code`, nothing on stdout, exactly one line on
-/// stderr, `error: ` and containing every needle, no backtrace.
-fn assert_refused(what: &str, out: &Output, code: i32, needles: &[&str]) {
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(out.status.code(), Some(code), "{what}: {}", text(out));
-    assert!(
-        out.stdout.is_empty(),
-        "{what}: wrote to stdout: {}",
-        text(out)
-    );
-    assert_eq!(lines.len(), 1, "{what}: not one line: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{what}: {stderr}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: {n:?} missing in {stderr}");
-    }
-    for n in ["backtrace", "panicked", "at src/", ".rs:"] {
-        assert!(!stderr.contains(n), "{what}: {n:?} in {stderr}");
-    }
-}
-
-/// Asserts nothing was written in `dir` (the parent of every `--out` of the tests).
-fn assert_nothing_written(what: &str, dir: &Path) {
-    let left: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| d.map(|e| e.unwrap().path()).collect())
-        .unwrap_or_default();
-    assert!(left.is_empty(), "{what}: left {left:?}");
-}
+use common::{assert_nothing_written, assert_refused, bin, run_ok, study, text, with_backtraces};
 
 /// `bin args...` with `--out DIR/sub/out.h5` is refused naming every needle; nothing is
 /// written (not even the directory `sub`).
@@ -60,25 +24,6 @@ fn refuses(bin: &str, name: &str, args: &[&str], needles: &[&str]) {
         .unwrap();
     assert_refused(&what, &o, 1, needles);
     assert_nothing_written(&what, dir.path());
-}
-
-/// The path of a study's binary, by its name.
-fn bin(name: &str) -> &'static str {
-    match name {
-        "basins" => env!("CARGO_BIN_EXE_basins"),
-        "branches" => env!("CARGO_BIN_EXE_branches"),
-        "calibrate" => env!("CARGO_BIN_EXE_calibrate"),
-        "fig3" => env!("CARGO_BIN_EXE_fig3"),
-        "fig4" => env!("CARGO_BIN_EXE_fig4"),
-        "fig5" => env!("CARGO_BIN_EXE_fig5"),
-        "fig6" => env!("CARGO_BIN_EXE_fig6"),
-        "fig9" => env!("CARGO_BIN_EXE_fig9"),
-        "lyapunov" => env!("CARGO_BIN_EXE_lyapunov"),
-        "orbit" => env!("CARGO_BIN_EXE_orbit"),
-        "regimes" => env!("CARGO_BIN_EXE_regimes"),
-        "ta" => env!("CARGO_BIN_EXE_ta"),
-        other => panic!("no study `{other}`"),
-    }
 }
 
 /// Refusal cases, one a line: the study, its arguments (none holds a space), then after
@@ -259,14 +204,21 @@ fn a_broken_parameters_file_is_named_with_its_line() {
             "[a]\nkappa = 0.03\n[b]\nkappa = 0.04\n",
             vec!["twice.toml", "`a.kappa` on line 2", "`b.kappa` on line 4"],
         ),
+        // Readable, but two values out of range: both are named.
+        (
+            "invalid.toml",
+            "kp = -5.0\nlp = 9.0\n",
+            vec!["kp = -5", "lp = 9"],
+        ),
     ];
     for (name, body, needles) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, body).unwrap();
         let out_dir = dir.path().join("out");
         for (bin, extra) in [
-            (env!("CARGO_BIN_EXE_orbit"), &["--t-end", "1"][..]),
-            (env!("CARGO_BIN_EXE_ta"), &[][..]),
+            (bin("orbit"), &["--t-end", "1"][..]),
+            (bin("ta"), &[][..]),
+            (bin("fig3"), &["--quick", "--no-plot"][..]),
         ] {
             let o = with_backtraces(bin)
                 .args(extra)

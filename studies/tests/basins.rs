@@ -9,12 +9,12 @@ use rotor::steady::{SteadyCriteria, steady_run};
 
 use common::workspace_root;
 
-const ARGS: &[&str] = &["--quick", "--no-plot", "--no-progress"];
+const ARGS: &str = "--quick --no-plot --no-progress";
 
 #[test]
 fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced() {
     let dir = tempfile::tempdir().unwrap();
-    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_basins"), ARGS, dir.path());
+    let (ra, rb) = common::one_and_two_threads("basins", ARGS, dir.path());
     for attr in ["entropy", "boundary_entropy"] {
         assert_eq!(
             ra.attr_f64("/basins", attr).unwrap().to_bits(),

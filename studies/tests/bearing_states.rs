@@ -50,37 +50,34 @@ fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
     gx * dgy - gy * dgx + x[5] / k + race_inertia * x[7] / k
 }
 
-fn orbit(out: &Path, args: &[&str]) {
-    run_ok(
-        study(env!("CARGO_BIN_EXE_orbit"))
-            .args(args)
-            .arg("--out")
-            .arg(out),
-    );
+/// Runs the study `name` with `args` (words separated by spaces), then `--no-plot --out
+/// <dir>/<name>.h5`, from the workspace root; returns what it printed and its file.
+fn run_study(dir: &Path, name: &str, args: &str) -> (String, FileReader) {
+    let out = dir.join(format!("{name}.h5"));
+    let mut cmd = study(common::bin(name));
+    cmd.args(args.split_whitespace())
+        .args(["--no-plot", "--out"])
+        .arg(&out);
+    let said = common::text(&run_ok(&mut cmd));
+    (said, FileReader::open(&out).unwrap())
+}
+
+/// [`run_study`] on the turning race (`--params RACE` first), checking that the file
+/// names the bearing.
+fn on_the_race(dir: &Path, name: &str, args: &str) -> (String, FileReader) {
+    let (said, f) = run_study(dir, name, &format!("--params {RACE} {args}"));
+    assert_eq!(bearing(&f), "turning_race");
+    (said, f)
 }
 
 #[test]
 fn orbit_on_the_turning_race_conserves_the_angular_momentum_and_spins_the_race() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("race.h5");
     // A spinning disk whirling out to the race's bore, the race at rest; no drive, no
     // damping.
-    let set = [
-        "zeta=0",
-        "cq_hat=0",
-        "torque_ratio=0",
-        "mu=0.3",
-        "dphi0=3",
-        "du0=1",
-    ];
-    let mut args = vec!["--params", RACE, "--t-end", "300", "--samples", "300"];
-    args.extend(["--rtol", "1e-12", "--atol", "1e-14", "--no-plot"]);
-    for s in &set {
-        args.extend(["--set", s]);
-    }
-    orbit(&out, &args);
-    let f = FileReader::open(&out).unwrap();
-    assert_eq!(bearing(&f), "turning_race");
+    let set = "--set zeta=0 --set cq_hat=0 --set torque_ratio=0 --set mu=0.3 --set dphi0=3";
+    let args = format!("--t-end 300 --samples 300 --rtol 1e-12 --atol 1e-14 {set} --set du0=1");
+    let (_, f) = on_the_race(dir.path(), "orbit", &args);
     let get = |key: &str| {
         f.attr_f64(store::schema::MODEL_PARAMETERS_GROUP, key)
             .unwrap()
@@ -122,19 +119,8 @@ fn orbit_on_the_turning_race_conserves_the_angular_momentum_and_spins_the_race()
 #[test]
 fn the_default_bearing_still_writes_the_six_rotor_columns() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("pins.h5");
-    orbit(
-        &out,
-        &[
-            "--set",
-            "torque_ratio=14.45",
-            "--t-end",
-            "100",
-            "--samples",
-            "10",
-        ],
-    );
-    let f = FileReader::open(&out).unwrap();
+    let args = "--set torque_ratio=14.45 --t-end 100 --samples 10";
+    let (_, f) = run_study(dir.path(), "orbit", args);
     assert_eq!(bearing(&f), "pins");
     let events = state_rows(&f, "/events/state", SIX);
     assert!(!events.is_empty());
@@ -145,15 +131,8 @@ fn the_default_bearing_still_writes_the_six_rotor_columns() {
 #[test]
 fn fig3_quick_on_the_turning_race_hits_only_the_ring() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("fig3.h5");
-    run_ok(
-        study(env!("CARGO_BIN_EXE_fig3"))
-            .args(["--params", RACE, "--quick", "--no-plot", "--no-progress"])
-            .args(["--threads", "2", "--out"])
-            .arg(&out),
-    );
-    let f = FileReader::open(&out).unwrap();
-    assert_eq!(bearing(&f), "turning_race");
+    let args = "--quick --no-progress --threads 2";
+    let (_, f) = on_the_race(dir.path(), "fig3", args);
     let r = f.read_f64("/sweep/torque_ratio").unwrap().data;
     assert_eq!(r.len(), 80);
     let contact = f.read_i64("/impacts/contact").unwrap().data;
@@ -165,16 +144,8 @@ fn fig3_quick_on_the_turning_race_hits_only_the_ring() {
 #[test]
 fn basins_on_the_turning_race_label_every_cell() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("basins.h5");
-    run_ok(
-        study(env!("CARGO_BIN_EXE_basins"))
-            .args(["--params", RACE, "--n", "10"])
-            .args(["--x-range=-3:3", "--y-range=-3:3"])
-            .args(["--no-plot", "--no-progress", "--threads", "2", "--out"])
-            .arg(&out),
-    );
-    let f = FileReader::open(&out).unwrap();
-    assert_eq!(bearing(&f), "turning_race");
+    let args = "--n 10 --x-range=-3:3 --y-range=-3:3 --no-progress --threads 2";
+    let (_, f) = on_the_race(dir.path(), "basins", args);
     let labels = f.read_i64("/basins/labels").unwrap();
     assert_eq!(labels.shape, vec![10, 10]);
     let fractions = f.read_f64("/basins/fractions").unwrap().data;
@@ -209,17 +180,9 @@ fn basins_on_the_turning_race_label_every_cell() {
 #[test]
 fn a_branches_seed_on_the_turning_race_completes_and_reports_its_seed() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("branches.h5");
-    let run = run_ok(
-        study(env!("CARGO_BIN_EXE_branches"))
-            .args(["--params", RACE, "--seeds", "2", "--range", "1.9:2.1"])
-            .args(["--max-points", "4", "--no-plot", "--threads", "1", "--out"])
-            .arg(&out),
-    );
-    let said = common::text(&run);
+    let args = "--seeds 2 --range 1.9:2.1 --max-points 4 --threads 1";
+    let (said, f) = on_the_race(dir.path(), "branches", args);
     assert!(said.contains("seed 2: torque_ratio = 2: "), "{said}");
-    let f = FileReader::open(&out).unwrap();
-    assert_eq!(bearing(&f), "turning_race");
     assert_eq!(f.read_f64("/seeds").unwrap().data, vec![2.0]);
     assert_eq!(f.attr_i64("/", "n_branches").unwrap(), 0);
 }

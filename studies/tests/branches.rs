@@ -11,22 +11,12 @@
 
 mod common;
 
-const ARGS: &[&str] = &[
-    "--seeds",
-    "5",
-    "--range",
-    "4.9:6.8",
-    "--doublings",
-    "1",
-    "--max-points",
-    "18",
-    "--no-plot",
-];
+const ARGS: &str = "--seeds 5 --range 4.9:6.8 --doublings 1 --max-points 18 --no-plot";
 
 #[test]
 fn doublings_are_the_same_for_one_and_two_threads_and_start_at_their_period_doublings() {
     let dir = tempfile::tempdir().unwrap();
-    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_branches"), ARGS, dir.path());
+    let (ra, rb) = common::one_and_two_threads("branches", ARGS, dir.path());
     let (groups, _) = ra.children("/branches").unwrap();
     assert_eq!(
         groups.len(),

@@ -2,66 +2,38 @@
 //! that have no meaning for it, in one line naming the option, with a non-zero exit and
 //! nothing written (not even the output directory), whatever `RUST_BACKTRACE` says.
 
+mod common;
+
 use std::process::Command;
 
-/// Each study, the arguments it needs to start, and the shared options it refuses.
-const REFUSED: &[(&str, &str, &[&str], &[&str])] = &[
-    ("basins", env!("CARGO_BIN_EXE_basins"), &[], &["--range"]),
-    (
-        "branches",
-        env!("CARGO_BIN_EXE_branches"),
-        &[],
-        &["--fresh"],
-    ),
-    (
-        "calibrate",
-        env!("CARGO_BIN_EXE_calibrate"),
-        &[],
-        &["--fresh", "--range"],
-    ),
-    (
-        "fig4",
-        env!("CARGO_BIN_EXE_fig4"),
-        &[],
-        &["--no-plot", "--fresh", "--range"],
-    ),
-    (
-        "fig5",
-        env!("CARGO_BIN_EXE_fig5"),
-        &[],
-        &["--quick", "--no-plot", "--fresh", "--range"],
-    ),
-    (
-        "fig9",
-        env!("CARGO_BIN_EXE_fig9"),
-        &[],
-        &["--quick", "--fresh", "--range"],
-    ),
-    (
-        "lyapunov",
-        env!("CARGO_BIN_EXE_lyapunov"),
-        &[],
-        &["--quick", "--no-plot", "--fresh", "--range"],
-    ),
-    (
-        "orbit",
-        env!("CARGO_BIN_EXE_orbit"),
-        &["--t-end", "1"],
-        &["--quick", "--fresh", "--range"],
-    ),
-    ("regimes", env!("CARGO_BIN_EXE_regimes"), &[], &["--range"]),
-    ("ta", env!("CARGO_BIN_EXE_ta"), &[], &["--fresh", "--range"]),
-];
+/// Each study and the shared options it refuses, one a line; after `needs`, the
+/// arguments it needs to start.
+const REFUSED: &str = "
+basins     --range
+branches   --fresh
+calibrate  --fresh --range
+fig4       --no-plot --fresh --range
+fig5       --quick --no-plot --fresh --range
+fig9       --quick --fresh --range
+lyapunov   --quick --no-plot --fresh --range
+orbit      --quick --fresh --range            needs --t-end 1
+regimes    --range
+ta         --fresh --range
+";
 
 #[test]
 fn a_shared_option_without_meaning_for_a_study_is_refused() {
-    for &(name, bin, needs, refused) in REFUSED {
-        for &option in refused {
+    for line in REFUSED.lines().filter(|l| !l.trim().is_empty()) {
+        let (line, needs) = line.split_once(" needs ").unwrap_or((line, ""));
+        let mut words = line.split_whitespace();
+        let name = words.next().unwrap();
+        let needs: Vec<&str> = needs.split_whitespace().collect();
+        for option in words {
             let dir = tempfile::tempdir().unwrap();
-            let mut cmd = Command::new(bin);
+            let mut cmd = Command::new(common::bin(name));
             cmd.current_dir(dir.path())
                 .env("RUST_BACKTRACE", "1")
-                .args(needs)
+                .args(&needs)
                 .args(["--no-progress", "--threads", "1", option]);
             if option == "--range" {
                 cmd.arg("1:2");

@@ -36,63 +36,40 @@ fn seeded(k: u64) -> SplitMix64 {
 /// A study on a grid small enough for a run of a second or two.
 struct Study {
     name: &'static str,
-    bin: &'static str,
-    args: &'static [&'static str],
+    /// Its grid's arguments, words separated by spaces.
+    args: &'static str,
     /// Number of journaled points.
     points: usize,
 }
 
 const FIG3: Study = Study {
     name: "fig3",
-    bin: env!("CARGO_BIN_EXE_fig3"),
-    args: &["--range", "2:12", "--n", "16"],
+    args: "--range 2:12 --n 16",
     points: 16,
 };
 
 const FIG6: Study = Study {
     name: "fig6",
-    bin: env!("CARGO_BIN_EXE_fig6"),
-    args: &["--range", "2:20", "--n", "4"],
+    args: "--range 2:20 --n 4",
     points: 12, // 4 torques x 3 bearings
 };
 
 const REGIMES: Study = Study {
     name: "regimes",
-    bin: env!("CARGO_BIN_EXE_regimes"),
-    args: &[
-        "--torque-range",
-        "1.1:2.2",
-        "--n-torque",
-        "6",
-        "--gap-range",
-        "1:2",
-        "--n-gap",
-        "2",
-        "--no-grazing-curve",
-    ],
+    args: "--torque-range 1.1:2.2 --n-torque 6 --gap-range 1:2 --n-gap 2 --no-grazing-curve",
     points: 12,
 };
 
 const BASINS: Study = Study {
     name: "basins",
-    bin: env!("CARGO_BIN_EXE_basins"),
-    args: &[
-        "--n",
-        "4",
-        "--torque-range",
-        "10:14",
-        "--steps",
-        "2",
-        "--coarse",
-        "2",
-    ],
+    args: "--n 4 --torque-range 10:14 --steps 2 --coarse 2",
     points: 24, // 4 x 4, then 2 torques of 2 x 2
 };
 
 impl Study {
     fn command(&self, out: &Path, threads: usize) -> Command {
-        let mut c = common::study(self.bin);
-        c.args(self.args)
+        let mut c = common::study(common::bin(self.name));
+        c.args(self.args.split_whitespace())
             .args(["--params", "data/params/baseline.toml"])
             .args(["--no-plot", "--no-progress", "--threads"])
             .arg(threads.to_string())
@@ -523,73 +500,57 @@ fn fig3_survives_a_second_kill_a_stale_output_and_a_concurrent_run() {
         "second refused with a clear message; first completed identically",
     );
 
-    // A journal of the previous format (HDF5 rows) is refused; --fresh starts over.
-    let out = path("old");
-    let journal = journal_of(&out);
+    // Journals this program did not write in its own format, each refused as such with
+    // nothing written: the previous format (HDF5 rows), format version 1 (rows of floats,
+    // written by an older version), another study's record type (fig6's, in fig3's
+    // place). --fresh starts over from the first two and completes identically.
+    let old = path("old-format");
     {
-        let mut log = store::append::RowLog::create(&journal, "journal", 8, 16).unwrap();
+        let mut log = store::append::RowLog::create(journal_of(&old), "journal", 8, 16).unwrap();
         log.append_rows(&[-1.0, 16.0, 1.0, 2.0, 0.0, 0.0, 0.0, 0.0])
             .unwrap();
     }
-    let old = std::fs::read(&journal).unwrap();
-    let o = s.command(&out, 2).output().unwrap();
-    assert_refused(s, &o, &out, &old, "a journal of the previous format");
-    report(
-        s,
-        "journal in the previous (HDF5) format",
-        "refused with a clear message, nothing written",
-    );
-    let o = s.command(&out, 2).arg("--fresh").output().unwrap();
-    check_identical(s, o, &out, &oracle, "--fresh over an old journal");
-    report(s, "--fresh over that journal", "completed identically");
-
-    // A journal of format version 1 (rows of floats, written by an older version of
-    // the program) is refused as such; --fresh starts over.
-    let out = path("v1");
-    let v1 = v1_bytes(0x5eed, s.points as u64);
-    std::fs::write(journal_of(&out), &v1).unwrap();
-    let o = s.command(&out, 2).output().unwrap();
-    assert_refused_because(
-        s,
-        &o,
-        &out,
-        &v1,
-        "a journal of format version 1",
-        "written by an older version",
-    );
-    report(
-        s,
-        "journal of format version 1 (rows of floats)",
-        "refused with a clear message, nothing written",
-    );
-    let o = s.command(&out, 2).arg("--fresh").output().unwrap();
-    check_identical(s, o, &out, &oracle, "--fresh over a version 1 journal");
-    report(s, "--fresh over that journal", "completed identically");
-
-    // A journal of another study's record type (fig6's, in fig3's place) is refused.
-    let out = path("other-type");
     let other = Header {
         fingerprint: 0x5eed,
         n: s.points as u64,
         record: "fig6.SpeedPoint".into(),
         schema: 1,
+    };
+    let foreign: [(&str, Vec<u8>, &str, &str, bool); 3] = [
+        (
+            "old-format",
+            std::fs::read(journal_of(&old)).unwrap(),
+            "corrupt",
+            "journal in the previous (HDF5) format",
+            true,
+        ),
+        (
+            "v1",
+            v1_bytes(0x5eed, s.points as u64),
+            "written by an older version",
+            "journal of format version 1 (rows of floats)",
+            true,
+        ),
+        (
+            "other-type",
+            other.to_bytes().to_vec(),
+            "holds records of type fig6.SpeedPoint",
+            "journal of another study's record type (fig6.SpeedPoint)",
+            false,
+        ),
+    ];
+    for (name, bytes, reason, fault, fresh) in foreign {
+        let out = path(name);
+        std::fs::write(journal_of(&out), &bytes).unwrap();
+        let o = s.command(&out, 2).output().unwrap();
+        assert_refused_because(s, &o, &out, &bytes, fault, reason);
+        report(s, fault, "refused with a clear message, nothing written");
+        if fresh {
+            let o = s.command(&out, 2).arg("--fresh").output().unwrap();
+            check_identical(s, o, &out, &oracle, &format!("--fresh over a {fault}"));
+            report(s, "--fresh over that journal", "completed identically");
+        }
     }
-    .to_bytes();
-    std::fs::write(journal_of(&out), other).unwrap();
-    let o = s.command(&out, 2).output().unwrap();
-    assert_refused_because(
-        s,
-        &o,
-        &out,
-        &other,
-        "a journal of fig6's records",
-        "holds records of type fig6.SpeedPoint",
-    );
-    report(
-        s,
-        "journal of another study's record type (fig6.SpeedPoint)",
-        "refused with a clear message, nothing written",
-    );
 
     // A directory where the journal goes.
     let out = path("dir");

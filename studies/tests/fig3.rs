@@ -95,32 +95,11 @@ fn a_journal_from_another_sweep_is_refused() {
         .args(["--set", "mu=0.2"])
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(
-        text(&out).contains("belongs to a different sweep"),
-        "{}",
-        text(&out)
-    );
-}
-
-#[test]
-fn bad_parameters_are_named_and_nothing_is_written() {
-    let dir = tempfile::tempdir().unwrap();
-    let params = dir.path().join("bad.toml");
-    std::fs::write(&params, "kp = -5.0\nlp = 9.0\n").unwrap();
-    let out_path = dir.path().join("never.h5");
-    let mut cmd = fig3_bin();
-    cmd.args(["--quick", "--no-plot", "--params"])
-        .arg(&params)
-        .arg("--out")
-        .arg(&out_path);
-    let out = cmd.output().unwrap();
-    assert!(!out.status.success());
-    let err = text(&out);
-    assert!(err.contains("kp = -5") && err.contains("lp = 9"), "{err}");
-    assert!(
-        !out_path.exists() && !dir.path().join("never.h5.journal").exists(),
-        "nothing may be written"
+    common::assert_refused(
+        "another sweep's journal",
+        &out,
+        1,
+        &["belongs to a different sweep"],
     );
 }
 

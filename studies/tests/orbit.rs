@@ -57,11 +57,11 @@ fn orbit_draws_its_samples_unless_told_not_to() {
         .arg(&never)
         .output()
         .unwrap();
-    assert!(!bad.status.success());
-    assert!(
-        text(&bad).contains("--t-end must be a positive number"),
-        "{}",
-        text(&bad)
+    common::assert_refused(
+        "--t-end=-1",
+        &bad,
+        1,
+        &["--t-end must be a positive number"],
     );
     assert!(!never.exists());
 }

@@ -8,23 +8,13 @@ use rotor::steady::{SteadyCriteria, steady_run};
 use common::workspace_root;
 
 /// Two torques (one of them impacting) at one pin length.
-const ARGS: &[&str] = &[
-    "--torque-range",
-    "6.8:30",
-    "--n-torque",
-    "2",
-    "--gap-range",
-    "1:2",
-    "--n-gap",
-    "1",
-    "--no-plot",
-    "--no-progress",
-];
+const ARGS: &str =
+    "--torque-range 6.8:30 --n-torque 2 --gap-range 1:2 --n-gap 1 --no-plot --no-progress";
 
 #[test]
 fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let (ra, rb) = common::one_and_two_threads(env!("CARGO_BIN_EXE_regimes"), ARGS, dir.path());
+    let (ra, rb) = common::one_and_two_threads("regimes", ARGS, dir.path());
     let names = ra.datasets().unwrap();
     assert_eq!(names, rb.datasets().unwrap());
     assert!(names.len() >= 12, "{names:?}");

@@ -125,11 +125,7 @@ fn run(cli: Cli) -> Result<()> {
     let path = output_path(cli.common.out.as_deref(), "branches")?;
 
     let start = std::time::Instant::now();
-    let found = if cli.common.progress() {
-        explore(&fam, &seeds, &set, &studies::sweep::Bar::new())
-    } else {
-        explore(&fam, &seeds, &set, &studies::sweep::Notes)
-    };
+    let found = explore(&fam, &seeds, &set, &*cli.common.reporter());
     let wall = start.elapsed().as_secs_f64();
     let (oset, branches) = (&set.orbit, &found.branches);
     let written = studies::branches::write(&path, &loaded, &fam, oset, branches, &seeds)?;

@@ -145,14 +145,7 @@ fn run(cli: Cli) -> Result<()> {
     let path = output_path(cli.common.out.as_deref(), "calibrate")?;
     let cal = Calibration::new(loaded.params.clone(), free, method, settings, options);
     let start_time = std::time::Instant::now();
-    let bar;
-    let progress: &dyn sweep::Progress = if cli.common.progress() {
-        bar = sweep::Bar::new();
-        &bar
-    } else {
-        &sweep::Notes
-    };
-    let r = cal.run(&plan, progress)?;
+    let r = cal.run(&plan, &*cli.common.reporter())?;
     let wall = start_time.elapsed().as_secs_f64();
 
     let written = studies::calibrate::write(&path, &loaded, &cal, &r, cli.seed)?;

@@ -123,14 +123,7 @@ fn full(
 ) -> Result<()> {
     let step = if cli.common.quick { 0.25 } else { 0.1 };
     let start = std::time::Instant::now();
-    let bar;
-    let progress: &dyn sweep::Progress = if cli.common.progress() {
-        bar = sweep::Bar::new();
-        &bar
-    } else {
-        &()
-    };
-    let s = Survey::run(step, crit, bis, progress)?;
+    let s = Survey::run(step, crit, bis, &*cli.common.reporter())?;
     let wall = start.elapsed().as_secs_f64();
     let (zh, n_zh) = (&s.zeta_hats, s.zeta_hats.len());
     let mut w = open(path, loaded, crit, bis)?;

@@ -44,15 +44,16 @@ pub fn run_ok(cmd: &mut Command) -> Output {
     out
 }
 
-/// Runs the study at `bin` with `args`, then `--threads N --out FILE`, on one and on two
-/// threads (`one.h5` and `two.h5` in `dir`); asserts that the two files hold the same
-/// datasets bit for bit and returns their readers, one thread's first.
-pub fn one_and_two_threads(bin: &str, args: &[&str], dir: &Path) -> (FileReader, FileReader) {
-    let run = |threads: &str, name: &str| {
-        let out = dir.join(name);
+/// Runs the study `name` with `args` (words separated by spaces), then `--threads N
+/// --out FILE`, on one and on two threads (`one.h5` and `two.h5` in `dir`); asserts that
+/// the two files hold the same datasets bit for bit and returns their readers, one
+/// thread's first.
+pub fn one_and_two_threads(name: &str, args: &str, dir: &Path) -> (FileReader, FileReader) {
+    let run = |threads: &str, file: &str| {
+        let out = dir.join(file);
         run_ok(
-            study(bin)
-                .args(args)
+            study(bin(name))
+                .args(args.split_whitespace())
                 .args(["--threads", threads, "--out"])
                 .arg(&out),
         );
@@ -86,4 +87,56 @@ pub fn assert_schema(study: &str, path: &Path, optional: &[&str]) {
         missing.is_empty(),
         "{study}: documented but not written: {missing:#?}"
     );
+}
+
+/// The path of this package's binary `name` (`env!("CARGO_BIN_EXE_<name>")`).
+pub fn bin(name: &str) -> &'static str {
+    macro_rules! binaries {
+        ($($b:ident),*) => {
+            match name {
+                $(stringify!($b) => env!(concat!("CARGO_BIN_EXE_", stringify!($b))),)*
+                other => panic!("no binary `{other}` in the studies package"),
+            }
+        };
+    }
+    binaries!(
+        basins, branches, calibrate, compare, fig3, fig4, fig5, fig6, fig9, lyapunov, orbit,
+        regimes, ta
+    )
+}
+
+/// A study command with backtraces asked for, as a user debugging might have set.
+pub fn with_backtraces(bin: &str) -> Command {
+    let mut c = study(bin);
+    c.env("RUST_BACKTRACE", "1").env("RUST_LIB_BACKTRACE", "1");
+    c
+}
+
+/// Asserts `out` is a refusal: status `code`, nothing on stdout, exactly one line on
+/// stderr, `error: ` and containing every needle, no backtrace.
+pub fn assert_refused(what: &str, out: &Output, code: i32, needles: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(out.status.code(), Some(code), "{what}: {}", text(out));
+    assert!(
+        out.stdout.is_empty(),
+        "{what}: wrote to stdout: {}",
+        text(out)
+    );
+    assert_eq!(lines.len(), 1, "{what}: not one line: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{what}: {stderr}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{what}: {n:?} missing in {stderr}");
+    }
+    for n in ["backtrace", "panicked", "at src/", ".rs:"] {
+        assert!(!stderr.contains(n), "{what}: {n:?} in {stderr}");
+    }
+}
+
+/// Asserts nothing was written in `dir` (the parent of every `--out` of the tests).
+pub fn assert_nothing_written(what: &str, dir: &Path) {
+    let left: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|d| d.map(|e| e.unwrap().path()).collect())
+        .unwrap_or_default();
+    assert!(left.is_empty(), "{what}: left {left:?}");
 }
