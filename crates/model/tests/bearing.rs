@@ -3,7 +3,9 @@
 //! and the baseline's run equals the one of the pinned bearing built directly from its
 //! parts, `(Pins, Ring)`, as before the key existed.
 
-use integrator::{EventLog, HybridSystem, Integrator, Method, Settings};
+mod common;
+
+use integrator::{EventLog, HybridSystem};
 use model::{
     BearingKind, ContactLaw, Drive, Params, PinnedBearing, Pins, Ring, Rotor, RotorSystem,
 };
@@ -17,14 +19,7 @@ type RunBits = (Vec<EventBits>, Vec<u64>);
 /// state, as bits.
 fn run<C: ContactLaw>(rotor: Rotor<C>, x0: &[f64], t_end: f64) -> RunBits {
     let sys = RotorSystem::new(rotor, x0);
-    let mut it = Integrator::new(
-        sys,
-        Method::Dop853,
-        Settings::with_tolerances(1e-10, 1e-12),
-        0.0,
-        x0,
-    )
-    .unwrap();
+    let mut it = common::dop853(sys, 1e-10, 1e-12, x0);
     let mut log = EventLog::default();
     it.integrate(t_end, &mut log).unwrap();
     let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
@@ -60,6 +55,19 @@ fn full_run(p: &Params, t_end: f64) -> RunBits {
     run(sys.rotor().clone(), &x0, t_end)
 }
 
+/// Asserts that the run of `a` up to `t_end` is, bit for bit, the run of `b` and the run
+/// of `b`'s pinned bearing built from its parts; returns it.
+fn assert_runs_agree(a: &Params, b: &Params, t_end: f64) -> RunBits {
+    let ra = full_run(a, t_end);
+    assert_eq!(ra, full_run(b, t_end), "against the run of b");
+    assert_eq!(
+        ra,
+        run(pinned_rotor(b), &b.initial, t_end),
+        "against b's pinned bearing built from its parts"
+    );
+    ra
+}
+
 #[test]
 fn the_baseline_runs_as_the_pinned_bearing_built_from_its_parts() {
     let p = Params::baseline();
@@ -83,12 +91,8 @@ fn bearing_none_runs_as_ring_false_without_pins() {
     );
     let ra = Rotor::from_params(&a);
     assert_eq!(ra.n_contacts(), 0);
-    assert_eq!(full_run(&a, 100.0), full_run(&b, 100.0));
-    // And as the pinned bearing of neither part, built directly.
-    assert_eq!(
-        full_run(&a, 100.0),
-        run(pinned_rotor(&b), &b.initial, 100.0)
-    );
+    // As the old keys, and as the pinned bearing of neither part, built directly.
+    assert_runs_agree(&a, &b, 100.0);
 }
 
 #[test]
@@ -99,10 +103,8 @@ fn bearing_ring_runs_as_the_ring_without_pins() {
         (a.bearing_kind(), b.bearing_kind()),
         (BearingKind::Ring, BearingKind::Ring)
     );
-    let (ea, xa) = full_run(&a, 150.0);
-    assert!(!ea.is_empty(), "the disk never touched the ring");
-    assert_eq!((ea.clone(), xa.clone()), full_run(&b, 150.0));
-    assert_eq!((ea, xa), run(pinned_rotor(&b), &b.initial, 150.0));
+    let (events, _) = assert_runs_agree(&a, &b, 150.0);
+    assert!(!events.is_empty(), "the disk never touched the ring");
 }
 
 #[test]
@@ -111,11 +113,7 @@ fn pins_without_the_ring_run_as_before() {
     let b = params(&["ring=false"]);
     assert_eq!(a.bearing_kind(), BearingKind::Pins);
     assert_eq!(Rotor::from_params(&a).n_contacts(), 4);
-    assert_eq!(full_run(&a, 150.0), full_run(&b, 150.0));
-    assert_eq!(
-        full_run(&a, 150.0),
-        run(pinned_rotor(&b), &b.initial, 150.0)
-    );
+    assert_runs_agree(&a, &b, 150.0);
 }
 
 #[test]

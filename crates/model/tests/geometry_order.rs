@@ -146,46 +146,43 @@ fn directions(rng: &mut Lcg) -> Vec<[f64; 8]> {
     out
 }
 
+/// Asserts that contact `j` of `law` at `x` has the formula's kinematics `kin` and event
+/// gap `gap`, bit for bit; `what` names the contact and `ctx` the state.
+fn assert_contact_bits<L: ContactLaw, R: Bits>(
+    law: &L,
+    j: usize,
+    x: &[R],
+    (kin, gap): (Kinematics<R>, R),
+    what: &str,
+    ctx: &str,
+) {
+    assert_eq!(
+        kin_bits(&law.kinematics(j, x)),
+        kin_bits(&kin),
+        "{what} {ctx}"
+    );
+    assert_eq!(
+        law.event_gap(j, x).bits(),
+        gap.bits(),
+        "{what} event gap {ctx}"
+    );
+}
+
 /// Checks the laws against the formulas at `x` over one scalar type.
 fn same_bits<R: Bits>(ring: &Ring, race: &TurningRace, pins: &Pins, x: &[R], ctx: &str) {
     let formula = ring_formula(ring.clearance, ring.rho, x);
-    assert_eq!(
-        kin_bits(&ring.kinematics(0, x)),
-        kin_bits(&formula),
-        "ring {ctx}"
-    );
-    assert_eq!(
-        ring.event_gap(0, x).bits(),
-        ring_event_gap_formula(ring.clearance, x).bits(),
-        "ring event gap {ctx}"
-    );
+    let gap = ring_event_gap_formula(ring.clearance, x);
+    assert_contact_bits(ring, 0, x, (formula, gap), "ring", ctx);
     let mut race_formula = ring_formula(race.clearance, race.rho, x);
     let arm = -race_formula.gap + (race.clearance + race.rho);
     race_formula.slip =
         x[DU] * race_formula.tangent[0] + x[DV] * race_formula.tangent[1] + x[DPHI] * race.rho
             - x[ROTOR_DIM + 1] * arm;
-    assert_eq!(
-        kin_bits(&race.kinematics(0, x)),
-        kin_bits(&race_formula),
-        "turning race {ctx}"
-    );
-    assert_eq!(
-        race.event_gap(0, x).bits(),
-        ring_event_gap_formula(race.clearance, x).bits(),
-        "turning race event gap {ctx}"
-    );
+    let gap = ring_event_gap_formula(race.clearance, x);
+    assert_contact_bits(race, 0, x, (race_formula, gap), "turning race", ctx);
     for (j, &tip) in pins.tips.iter().enumerate() {
-        let (kin, gap) = pin_formula(tip, pins.rho, x);
-        assert_eq!(
-            kin_bits(&pins.kinematics(j, x)),
-            kin_bits(&kin),
-            "pin {j} {ctx}"
-        );
-        assert_eq!(
-            pins.event_gap(j, x).bits(),
-            gap.bits(),
-            "pin {j} event gap {ctx}"
-        );
+        let formula = pin_formula(tip, pins.rho, x);
+        assert_contact_bits(pins, j, x, formula, &format!("pin {j}"), ctx);
     }
 }
 

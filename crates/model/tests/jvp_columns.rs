@@ -6,10 +6,9 @@
 
 mod common;
 
-use common::{CASES, Rng, random_state};
+use common::{CASES, Rng, at_race_states, at_random_states};
 use integrator::TangentSystem;
-use model::state::{DPHI, DU, DV, PHI, U, V};
-use model::{ContactMode, Params, Rotor, RotorSystem, SlipDir};
+use model::{Params, Rotor, RotorSystem};
 
 /// `jvp_columns` on `cols` random directions against `jvp` column by column.
 fn check_columns(sys: &RotorSystem, x: &[f64], cols: usize, rng: &mut Rng, what: &str) {
@@ -34,19 +33,17 @@ fn check_columns(sys: &RotorSystem, x: &[f64], cols: usize, rng: &mut Rng, what:
 
 #[test]
 fn pin_bearing_columns_together_are_the_columns_alone() {
-    let p = Params::baseline();
-    let rotor = Rotor::from_params(&p);
-    let mut rng = Rng::new(17);
-    for case in CASES {
-        for _ in 0..5 {
-            let (x, modes) = random_state(&rotor, &p, case, &mut rng);
-            let mut sys = RotorSystem::new(rotor.clone(), &x);
-            sys.set_modes(&modes);
+    at_random_states(
+        &Params::baseline(),
+        &CASES,
+        5,
+        17,
+        |case, x, _, sys, rng| {
             for cols in 1..=15 {
-                check_columns(&sys, &x, cols, &mut rng, &format!("{case:?}"));
+                check_columns(sys, x, cols, rng, &format!("{case:?}"));
             }
-        }
-    }
+        },
+    );
 }
 
 #[test]
@@ -56,33 +53,10 @@ fn turning_race_columns_together_are_the_columns_alone() {
         .unwrap();
     let rotor = Rotor::from_params(&p);
     assert_eq!(rotor.dim(), 8);
-    let mut rng = Rng::new(19);
-    for mode in [
-        ContactMode::Open,
-        ContactMode::Slip(SlipDir::Positive),
-        ContactMode::Slip(SlipDir::Negative),
-        ContactMode::Stick,
-    ] {
-        for _ in 0..5 {
-            // Pressed into the race, which turns.
-            let (r, a) = (
-                p.r0 + rng.uniform(0.001, 0.02),
-                rng.uniform(0.0, std::f64::consts::TAU),
-            );
-            let mut x = [0.0; 8];
-            x[U] = r * a.cos();
-            x[V] = r * a.sin();
-            x[DU] = rng.uniform(-2.0, 2.0);
-            x[DV] = rng.uniform(-2.0, 2.0);
-            x[PHI] = rng.uniform(-10.0, 10.0);
-            x[DPHI] = rng.uniform(-1.0, 3.0);
-            x[6] = rng.uniform(-3.0, 3.0);
-            x[7] = rng.uniform(-1.0, 1.0);
-            let mut sys = RotorSystem::new(rotor.clone(), &x);
-            sys.set_modes(&[mode]);
-            for cols in 1..=17 {
-                check_columns(&sys, &x, cols, &mut rng, &format!("race {mode:?}"));
-            }
+    // Pressed into the race, which turns.
+    at_race_states(&rotor, &p, 5, 19, |mode, x, sys, rng| {
+        for cols in 1..=17 {
+            check_columns(sys, x, cols, rng, &format!("race {mode:?}"));
         }
-    }
+    });
 }

@@ -19,14 +19,13 @@
 
 mod common;
 
-use common::{Rng, set_rotor_state};
-use integrator::{EventLog, Integrator, Method, Observer, Settings};
+use common::{Rng, assert_jacobian_columns, at_race_states, dop853, pressing_the_race};
+use integrator::{EventLog, Integrator, Observer};
 use model::real::{Dual, seed};
 use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::{ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir, TurningRace};
 
-/// Race angle and speed.
-const THETA: usize = 6;
+/// The race's speed.
 const W: usize = 7;
 
 /// The parameters of the turning race with `race_inertia` given in the unit `m eps^2`
@@ -72,19 +71,6 @@ fn the_parameters_select_the_library_law() {
     assert_eq!(law.n_contacts(), 1);
 }
 
-/// A random state pressing the ring, with the race turning.
-fn pressing(p: &Params, rng: &mut Rng) -> [f64; 8] {
-    let (r, a) = (
-        p.r0 + rng.uniform(0.001, 0.02),
-        rng.uniform(0.0, std::f64::consts::TAU),
-    );
-    let mut x = [0.0; 8];
-    set_rotor_state(&mut x, r, a, &mut *rng);
-    x[THETA] = rng.uniform(-3.0, 3.0);
-    x[W] = rng.uniform(-1.0, 1.0);
-    x
-}
-
 #[test]
 fn stick_keeps_the_slip_against_the_race_constant() {
     let mut rng = Rng::new(41);
@@ -92,7 +78,7 @@ fn stick_keeps_the_slip_against_the_race_constant() {
         let p = race_params(&[], inertia);
         let rotor = rotor(&p);
         for _ in 0..50 {
-            let x = pressing(&p, &mut rng);
+            let x = pressing_the_race(&p, &mut rng);
             let a = rotor.slip_acceleration(&x, &[ContactMode::Stick], 0);
             assert!(
                 a.abs() < 1e-11,
@@ -113,7 +99,7 @@ fn energy_rate_equals_the_power_balance_with_the_race() {
         ContactMode::Stick,
     ] {
         for _ in 0..50 {
-            let x = pressing(&p, &mut rng);
+            let x = pressing_the_race(&p, &mut rng);
             let mut f = [0.0; 8];
             rotor.field(&x, &[mode], &mut f);
             let mut xd = [Dual::new(0.0, 0.0); 8];
@@ -168,22 +154,17 @@ impl Observer<RotorSystem> for Watch {
     }
 }
 
+/// No damping, no drag and no drive torque: what makes `L` a conserved quantity.
+const UNDRIVEN_UNDAMPED: [&str; 3] = ["zeta=0", "cq_hat=0", "torque_ratio=0"];
+
 #[test]
 fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
-    let p = race_params(
-        &[
-            "zeta=0",
-            "cq_hat=0",
-            "torque_ratio=0",
-            "mu=0.3",
-            "dphi0=3",
-            "du0=1",
-        ],
-        2.0,
-    );
+    // A spinning disk whirling out to the ring, the race at rest, neither driven nor
+    // damped: the system and initial state the parameters build.
+    let mut set = UNDRIVEN_UNDAMPED.to_vec();
+    set.extend(["mu=0.3", "dphi0=3", "du0=1"]);
+    let p = race_params(&set, 2.0);
     let inertia = p.get("race_inertia").unwrap();
-    // A spinning disk whirling out to the ring, the race at rest: the system and initial
-    // state the parameters build.
     let (sys, x0) = RotorSystem::from_params(&p);
     assert_eq!(x0.len(), 8);
     let l0 = angular_momentum(p.k(), inertia, &x0);
@@ -221,14 +202,7 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
 
 /// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
 fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
-    Integrator::new(
-        sys,
-        Method::Dop853,
-        Settings::with_tolerances(1e-12, 1e-14),
-        0.0,
-        x0,
-    )
-    .unwrap()
+    dop853(sys, 1e-12, 1e-14, x0)
 }
 
 /// Event times and fired events of a run of `p`'s system up to `t_end`.
@@ -265,41 +239,14 @@ fn a_race_too_heavy_to_turn_is_the_fixed_ring() {
 
 #[test]
 fn the_jacobian_is_exact_in_every_mode() {
-    use integrator::TangentSystem;
     let p = race_params(&[], 0.7);
     let rotor = rotor(&p);
-    let mut rng = Rng::new(43);
-    for mode in [
-        ContactMode::Open,
-        ContactMode::Slip(SlipDir::Positive),
-        ContactMode::Slip(SlipDir::Negative),
-        ContactMode::Stick,
-    ] {
-        for _ in 0..20 {
-            let x = pressing(&p, &mut rng);
-            let mut sys = RotorSystem::new(rotor.clone(), &x);
-            sys.set_modes(&[mode]);
-            for k in 0..8 {
-                let mut e = [0.0; 8];
-                e[k] = 1.0;
-                let mut jcol = [0.0; 8];
-                sys.jvp(0.0, &x, &e, &mut jcol);
-                let fd = common::central_difference(&x, k, |y| {
-                    let mut f = [0.0; 8];
-                    rotor.field(y, &[mode], &mut f);
-                    f
-                });
-                let scale = jcol.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-                for i in 0..8 {
-                    let err = (fd[i] - jcol[i]).abs() / scale;
-                    assert!(
-                        err < 1e-7,
-                        "{mode:?}: dF{i}/dx{k}: exact {} vs fd {} ({err:e})",
-                        jcol[i],
-                        fd[i]
-                    );
-                }
-            }
-        }
-    }
+    at_race_states(&rotor, &p, 20, 43, |mode, x, sys, _| {
+        let field = |y: &[f64; 8]| {
+            let mut f = [0.0; 8];
+            rotor.field(y, &[mode], &mut f);
+            f
+        };
+        assert_jacobian_columns(sys, x, field, &format!("{mode:?}"));
+    });
 }

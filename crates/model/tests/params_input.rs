@@ -42,12 +42,22 @@ fn a_truncated_file_names_the_file_and_the_line() {
     assert!(e.contains(&format!("line {line},")), "{e}");
 }
 
+/// Asserts that the file `text` is refused ([`error_of`]) with an error containing each of
+/// `needles`.
+fn assert_refused_naming(text: &str, needles: &[&str]) {
+    let (e, _) = error_of(text);
+    for needle in needles {
+        assert!(e.contains(needle), "{e}");
+    }
+}
+
 #[test]
 fn broken_syntax_names_the_line_and_column() {
-    let (e, _) = error_of("kappa = 0.03\nzeta = 0.01\nmu = = 0.2\n");
-    assert!(e.contains("line 3, column 6"), "{e}");
-    let (e, _) = error_of("[bearing\nkp = 1\n");
-    assert!(e.contains("line 1,"), "{e}");
+    assert_refused_naming(
+        "kappa = 0.03\nzeta = 0.01\nmu = = 0.2\n",
+        &["line 3, column 6"],
+    );
+    assert_refused_naming("[bearing\nkp = 1\n", &["line 1,"]);
 }
 
 #[test]
@@ -61,49 +71,49 @@ fn not_utf8_names_the_line() {
 
 #[test]
 fn an_unknown_key_in_a_table_is_named_with_its_table_and_line() {
-    let (e, _) = error_of("kappa = 0.03\n\n[bearing]\nkp = 900.0\nkapa = 0.04\n");
-    assert!(
-        e.contains("line 5")
-            && e.contains("`bearing.kapa`")
-            && e.contains("unknown parameter key `kapa`"),
-        "{e}"
-    );
-    // Also in a nested and an inline table, and as an array of tables.
-    let (e, _) = error_of("[a.b]\nzeta = 0.01\nnope = 1\n");
-    assert!(e.contains("line 3") && e.contains("`a.b.nope`"), "{e}");
-    let (e, _) = error_of("drive = \"quadratic\"\nrotor = { kappa = 0.03, mus = 1 }\n");
-    assert!(e.contains("line 2") && e.contains("`rotor.mus`"), "{e}");
-    let (e, _) = error_of("[[pins]]\nkp = 1.0\n");
-    assert!(e.contains("`pins`"), "{e}");
+    for (text, needles) in [
+        (
+            "kappa = 0.03\n\n[bearing]\nkp = 900.0\nkapa = 0.04\n",
+            &["line 5", "`bearing.kapa`", "unknown parameter key `kapa`"][..],
+        ),
+        // Also in a nested and an inline table, and as an array of tables.
+        ("[a.b]\nzeta = 0.01\nnope = 1\n", &["line 3", "`a.b.nope`"]),
+        (
+            "drive = \"quadratic\"\nrotor = { kappa = 0.03, mus = 1 }\n",
+            &["line 2", "`rotor.mus`"],
+        ),
+        ("[[pins]]\nkp = 1.0\n", &["`pins`"]),
+    ] {
+        assert_refused_naming(text, needles);
+    }
 }
 
 #[test]
 fn a_value_of_the_wrong_type_is_named_with_its_line() {
-    let (e, _) = error_of("kappa = 0.03\n[drive_law]\ndrive = \"electric\"\n");
-    assert!(
-        e.contains("line 3") && e.contains("`drive_law.drive`"),
-        "{e}"
-    );
-    assert!(e.contains("\"electric\""), "{e}");
+    let text = "kappa = 0.03\n[drive_law]\ndrive = \"electric\"\n";
+    assert_refused_naming(text, &["line 3", "`drive_law.drive`", "\"electric\""]);
 }
 
 #[test]
 fn a_key_in_two_tables_is_refused_naming_both() {
-    let (e, _) = error_of("[a]\nkappa = 0.03\n\n[b]\nkappa = 0.04\n");
-    assert!(
-        e.contains("`kappa` is given twice")
-            && e.contains("`a.kappa` on line 2")
-            && e.contains("`b.kappa` on line 5"),
-        "{e}"
-    );
-    let (e, _) = error_of("kp = 900.0\n[bearing]\nkp = 1000.0\n");
-    assert!(
-        e.contains("`kp` on line 1") && e.contains("`bearing.kp` on line 3"),
-        "{e}"
-    );
-    // A key given twice in one table is TOML's own error, with its line.
-    let (e, _) = error_of("kappa = 0.03\nkappa = 0.04\n");
-    assert!(e.contains("line 2,"), "{e}");
+    for (text, needles) in [
+        (
+            "[a]\nkappa = 0.03\n\n[b]\nkappa = 0.04\n",
+            &[
+                "`kappa` is given twice",
+                "`a.kappa` on line 2",
+                "`b.kappa` on line 5",
+            ][..],
+        ),
+        (
+            "kp = 900.0\n[bearing]\nkp = 1000.0\n",
+            &["`kp` on line 1", "`bearing.kp` on line 3"],
+        ),
+        // A key given twice in one table is TOML's own error, with its line.
+        ("kappa = 0.03\nkappa = 0.04\n", &["line 2,"]),
+    ] {
+        assert_refused_naming(text, needles);
+    }
 }
 
 #[test]
@@ -114,8 +124,7 @@ fn tables_still_flatten() {
 
 #[test]
 fn invalid_values_name_the_file() {
-    let (e, _) = error_of("kp = -1.0\nlp = 9.0\n");
-    assert!(e.contains("kp = -1") && e.contains("lp = 9"), "{e}");
+    assert_refused_naming("kp = -1.0\nlp = 9.0\n", &["kp = -1", "lp = 9"]);
 }
 
 #[test]

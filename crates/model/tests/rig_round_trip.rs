@@ -2,6 +2,13 @@
 
 use model::{Params, RigData};
 
+/// `[(name, a.name, b.name)]` for each field `name` listed.
+macro_rules! field_pairs {
+    ($a:expr, $b:expr; $($field:ident),+) => {
+        [$((stringify!($field), $a.$field, $b.$field)),+]
+    };
+}
+
 #[test]
 fn dimensional_round_trip_is_identity() {
     let rig = RigData {
@@ -20,22 +27,14 @@ fn dimensional_round_trip_is_identity() {
     };
     let p = rig.to_dimensionless(&Params::baseline()).unwrap();
     let back = RigData::from_dimensionless(&p, &rig.scales());
-    let pairs = [
-        (rig.mass, back.mass),
-        (rig.gyration_radius, back.gyration_radius),
-        (rig.eccentricity, back.eccentricity),
-        (rig.shaft_stiffness, back.shaft_stiffness),
-        (rig.shaft_damping, back.shaft_damping),
-        (rig.pin_stiffness, back.pin_stiffness),
-        (rig.ring_stiffness, back.ring_stiffness),
-        (rig.torque, back.torque),
-        (rig.drag, back.drag),
-        (rig.disk_radius, back.disk_radius),
-        (rig.clearance, back.clearance),
-        (rig.pin_length, back.pin_length),
-    ];
-    for (i, (a, b)) in pairs.iter().enumerate() {
-        assert!((a - b).abs() <= 1e-14 * a.abs(), "field {i}: {a} -> {b}");
+    let pairs = field_pairs!(rig, back; mass, gyration_radius, eccentricity, shaft_stiffness,
+        shaft_damping, pin_stiffness, ring_stiffness, torque, drag, disk_radius, clearance,
+        pin_length);
+    for (i, (name, a, b)) in pairs.iter().enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-14 * a.abs(),
+            "field {i} ({name}): {a} -> {b}"
+        );
     }
     // And the dimensionless set is what the definitions say.
     assert!((p.kappa - 1.3e-4 / 0.041).abs() < 1e-16);
