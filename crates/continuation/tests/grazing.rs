@@ -9,7 +9,7 @@
 
 use continuation::continuation::continue_branch;
 use continuation::problems::ShawHolmes;
-use continuation::{BifurcationKind, Branch};
+use continuation::{BifurcationKind, Branch, ContSettings};
 
 mod common;
 use common::{E, ZETA, impacting_orbit, in_omega, parameters_of};
@@ -38,6 +38,21 @@ fn assert_one_grazing_at(br: &Branch, w_graze: f64) {
     assert!((g[0] - w_graze).abs() < 1e-8);
 }
 
+/// The branch continued from the period-one orbit `x0` at frequency `w0` and stop `d`
+/// along `direction` with `set`, asserted to graze once, at the closed form's frequency.
+fn branch_through_grazing(
+    d: f64,
+    w0: f64,
+    x0: &[f64; 3],
+    direction: f64,
+    set: &ContSettings,
+) -> Branch {
+    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
+    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), x0, w0, direction, set).unwrap();
+    assert_one_grazing_at(&br, w_graze);
+    br
+}
+
 /// Checks every free-flight point of the branch against the closed form; returns how many.
 fn check_free_points(br: &Branch, d: f64) -> usize {
     let mut count = 0;
@@ -57,13 +72,9 @@ fn impacting_branch_grazes_and_continues_in_free_flight() {
     // From the stable impacting orbit at omega = 1.7 upwards: fold near 1.87, the saddle
     // branch back down to the grazing (impact velocity -> 0), then the free-flight branch
     // from the grazing upwards.
-    let d = 0.5;
-    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
-    let w0 = 1.7;
-    let x0 = impacting_orbit(w0, d);
+    let (d, w0) = (0.5, 1.7);
     let set = common::arclength(0.02, 0.02, 400, (f64::NEG_INFINITY, 2.1));
-    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &x0, w0, 1.0, &set).unwrap();
-    assert_one_grazing_at(&br, w_graze);
+    let br = branch_through_grazing(d, w0, &impacting_orbit(w0, d), 1.0, &set);
     let bif = &br.bifurcations.last().unwrap();
     assert_eq!(bif.events, vec![0]);
     // Beyond it: free flight, the signature updated, up to p_max.
@@ -81,13 +92,9 @@ fn free_flight_branch_grazes_and_continues_on_impacting_orbits() {
     // with small impact velocity below it. From omega = 2.6 downwards: the least gap
     // reaches zero at the grazing, then impacting orbits (strongly unstable near the
     // grazing, multipliers ~ -1/sqrt(omega_g - omega)).
-    let d = 0.2;
-    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
-    let w0 = 2.6;
-    let (xf, _) = free_orbit(w0, d);
+    let (d, w0) = (0.2, 2.6);
     let set = common::arclength(0.01, 0.01, 60, (2.3, 2.7));
-    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    assert_one_grazing_at(&br, w_graze);
+    let br = branch_through_grazing(d, w0, &free_orbit(w0, d).0, -1.0, &set);
     assert!(check_free_points(&br, d) >= 5);
     // Beyond it: impacting orbits matching the closed form, down to p_min.
     let impacting: Vec<_> = br.points.iter().filter(|p| p.gaps[0].fired > 0).collect();
@@ -120,12 +127,8 @@ fn grazing_into_a_nonsmooth_fold_ends_the_branch_there() {
     // free-flight one, where Newton from the grazing orbit finds only the free one. The
     // grazing is located and the branch ends there (continue from the impacting side:
     // `impacting_branch_grazes_and_continues_in_free_flight`).
-    let d = 0.5;
-    let w_graze = ShawHolmes::grazing_omega(ZETA, d).unwrap();
-    let w0 = 2.0;
-    let (xf, _) = free_orbit(w0, d);
+    let (d, w0) = (0.5, 2.0);
     let set = common::arclength(0.02, 0.02, 100, (1.5, f64::INFINITY));
-    let br = continue_branch(&in_omega(d), &ShawHolmes::section(), &xf, w0, -1.0, &set).unwrap();
-    assert_one_grazing_at(&br, w_graze);
+    let br = branch_through_grazing(d, w0, &free_orbit(w0, d).0, -1.0, &set);
     assert!(br.points.iter().all(|p| p.gaps[0].fired == 0));
 }

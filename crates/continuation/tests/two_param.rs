@@ -4,9 +4,9 @@
 //! `det(J + I) = 0` of the closed-form impact map.
 
 use continuation::BifurcationKind;
-use continuation::continuation::continue_branch;
+use continuation::continuation::{Bifurcation, continue_branch};
 use continuation::problems::ShawHolmes;
-use continuation::two_param::{CurveSettings, Family2, follow_curve};
+use continuation::two_param::{Curve, CurveSettings, Family2, follow_curve};
 
 mod common;
 use common::{
@@ -23,6 +23,37 @@ impl Family2 for Plane {
     }
 }
 
+/// The curve of the bifurcation `start` at stop `d0`, approached along `approach`,
+/// followed to the stops `d0 + 0.02 j`, `j = 1..=5` (returned with it) by arclength
+/// steps `(h0, h_max, steps)` and backing off by `backoff` (reach 0.3); checked to reach
+/// them all.
+fn follow_to_five_stops(
+    start: &Bifurcation,
+    d0: f64,
+    approach: f64,
+    (h0, h_max, steps): (f64, f64, usize),
+    backoff: f64,
+) -> (Vec<f64>, Curve) {
+    let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
+    let set = CurveSettings {
+        cont: common::arclength(h0, h_max, steps, (f64::NEG_INFINITY, f64::INFINITY)),
+        backoff,
+        reach: 0.3,
+    };
+    let curve = follow_curve(
+        &Plane,
+        &ShawHolmes::section(),
+        start,
+        d0,
+        approach,
+        &qs,
+        &set,
+    )
+    .unwrap();
+    assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
+    (qs, curve)
+}
+
 #[test]
 fn grazing_curve_matches_closed_form() {
     // Free-flight orbits approaching the stop from above in omega; d from 0.2 to 0.3.
@@ -32,14 +63,7 @@ fn grazing_curve_matches_closed_form() {
     let cont = common::arclength(0.01, 0.01, 60, (2.0, 2.7));
     let br = continue_branch(&in_omega(d0), &ShawHolmes::section(), &x0, w0, -1.0, &cont).unwrap();
     let start = first_of(&br, BifurcationKind::Grazing);
-    let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
-    let set = CurveSettings {
-        cont: common::arclength(0.005, 0.01, 40, (f64::NEG_INFINITY, f64::INFINITY)),
-        backoff: 0.03,
-        reach: 0.3,
-    };
-    let curve = follow_curve(&Plane, &ShawHolmes::section(), start, d0, -1.0, &qs, &set).unwrap();
-    assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
+    let (qs, curve) = follow_to_five_stops(start, d0, -1.0, (0.005, 0.01, 40), 0.03);
     assert_eq!(curve.points.len(), qs.len() + 1);
     let mut worst = 0.0f64;
     for cp in &curve.points {
@@ -63,14 +87,7 @@ fn period_doubling_curve_matches_closed_form() {
     let d0 = 0.0;
     let br = branch_through_period_doubling();
     let start = first_of(&br, BifurcationKind::PeriodDoubling);
-    let qs: Vec<f64> = (1..=5).map(|j| d0 + 0.02 * j as f64).collect();
-    let set = CurveSettings {
-        cont: common::arclength(0.01, 0.02, 200, (f64::NEG_INFINITY, f64::INFINITY)),
-        backoff: 0.1,
-        reach: 0.3,
-    };
-    let curve = follow_curve(&Plane, &ShawHolmes::section(), start, d0, 1.0, &qs, &set).unwrap();
-    assert!(curve.stopped.is_none(), "{:?}", curve.stopped);
+    let (_, curve) = follow_to_five_stops(start, d0, 1.0, (0.01, 0.02, 200), 0.1);
     let mut worst = 0.0f64;
     let mut prev = start.point.p;
     for cp in &curve.points {

@@ -43,26 +43,27 @@ impl TangentSystem for Torus {
     }
 }
 
-/// Runs the three indicators: QR spectrum, 0-1 test on `observable` sampled every `dt`,
-/// period detection on the return map of `section` after `t_skip`.
-#[allow(clippy::too_many_arguments)]
+/// The QR spectrum's settings: over `t_total`, renormalising every `t_renorm`.
+fn qr(t_total: f64, t_renorm: f64) -> LyapunovSettings {
+    LyapunovSettings {
+        t_total,
+        t_renorm,
+        ..Default::default()
+    }
+}
+
+/// Runs the three indicators from `x0`: the QR spectrum with `ls`, the 0-1 test on
+/// `observable` sampled every `dt`, and period detection with `period` on the return map
+/// of `section` up to `t_map`, on its points after `t_skip`.
 fn indicators<S: TangentSystem + Clone>(
     sys: S,
     x0: &[f64],
-    t_lyap: f64,
-    t_renorm: f64,
+    ls: LyapunovSettings,
     dt: f64,
     observable: impl Fn(&[f64]) -> f64,
-    section: Section,
-    t_skip: f64,
-    t_map: f64,
+    (section, t_skip, t_map): (Section, f64, f64),
     period: &PeriodSettings,
 ) -> Indicators {
-    let ls = LyapunovSettings {
-        t_total: t_lyap,
-        t_renorm,
-        ..Default::default()
-    };
     let spec = lyapunov_spectrum(sys.clone(), 0.0, x0, &ls).unwrap();
     let xs = sampled(sys.clone(), x0, dt, 2000);
     let phi: Vec<f64> = xs.iter().map(|x| observable(x)).collect();
@@ -84,81 +85,68 @@ fn indicators<S: TangentSystem + Clone>(
 fn known_regimes() {
     let cs = ClassifySettings::default();
     let ps = PeriodSettings::default();
-
+    let section = Section::coordinate(2, 27.0, 3, Direction::Falling).unwrap();
     let lorenz = indicators(
         Lorenz::default(),
         &[1.0, 1.0, 1.0],
-        1000.0,
-        1.0,
+        qr(1000.0, 1.0),
         0.2,
         |x| x[0],
-        Section::coordinate(2, 27.0, 3, Direction::Falling).unwrap(),
-        50.0,
-        300.0,
+        (section, 50.0, 300.0),
         &ps,
     );
-    let c = classify(&lorenz, &cs);
-    println!("Lorenz: {c:?}");
-    assert_eq!(c.regime, Regime::Chaotic);
-    assert!(c.unanimous() && c.support == 3);
-
+    let section = Section::coordinate(0, 0.0, 2, Direction::Rising).unwrap();
     let vdp = indicators(
         VanDerPol { mu: 1.0 },
         &[2.0, 0.0],
-        1000.0,
-        1.0,
+        qr(1000.0, 1.0),
         0.2,
         |x| x[0],
-        Section::coordinate(0, 0.0, 2, Direction::Rising).unwrap(),
-        100.0,
-        250.0,
+        (section, 100.0, 250.0),
         &ps,
     );
-    let c = classify(&vdp, &cs);
-    println!("Van der Pol: {c:?}");
-    assert_eq!(c.regime, Regime::Periodic(1));
-    assert!(c.unanimous() && c.support == 3);
-
     let ball = table_ball();
     let orbit = ball.period_one_orbit(true).unwrap();
     let tp = orbit.period;
+    let section = Section::angle(2, 0.0, Direction::Rising).unwrap();
     let bi = indicators(
         ball,
         &orbit.state,
-        200.0 * tp,
-        tp,
+        qr(200.0 * tp, tp),
         0.7,
         |x| x[0],
-        Section::angle(2, 0.0, Direction::Rising).unwrap(),
-        0.0,
-        40.0 * tp,
+        (section, 0.0, 40.0 * tp),
         &PeriodSettings {
             angles: vec![2],
             ..Default::default()
         },
     );
-    let c = classify(&bi, &cs);
-    println!("table ball: {c:?}");
-    assert_eq!(c.regime, Regime::Periodic(1));
-    assert!(c.unanimous());
-
     let w = (1.0 + 5f64.sqrt()) / 2.0;
+    let section = Section::coordinate(0, 0.0, 4, Direction::Rising).unwrap();
     let torus = indicators(
         Torus { w },
         &[1.0, 0.0, 0.7, 0.0],
-        2000.0,
-        1.0,
+        qr(2000.0, 1.0),
         0.5,
         |x| x[0] + x[2],
-        Section::coordinate(0, 0.0, 4, Direction::Rising).unwrap(),
-        0.0,
-        300.0,
+        (section, 0.0, 300.0),
         &ps,
     );
-    let c = classify(&torus, &cs);
-    println!("torus: {c:?}");
-    assert_eq!(c.regime, Regime::QuasiPeriodic);
-    assert!(c.unanimous() && c.support == 3);
+    // Each regime by every indicator (the table ball's support not counted).
+    for (name, found, regime, support) in [
+        ("Lorenz", &lorenz, Regime::Chaotic, Some(3)),
+        ("Van der Pol", &vdp, Regime::Periodic(1), Some(3)),
+        ("table ball", &bi, Regime::Periodic(1), None),
+        ("torus", &torus, Regime::QuasiPeriodic, Some(3)),
+    ] {
+        let c = classify(found, &cs);
+        println!("{name}: {c:?}");
+        assert_eq!(c.regime, regime, "{name}");
+        assert!(c.unanimous(), "{name}");
+        if let Some(n) = support {
+            assert_eq!(c.support, n, "{name}");
+        }
+    }
 
     // Forced disagreement: period detection with a tolerance as large as the attractor
     // calls Lorenz period 1. The majority still decides, and the dissent is on record.

@@ -26,6 +26,21 @@ fn lorenz_settings() -> LyapunovSettings {
     }
 }
 
+/// The clone method's settings of the QR run `s`: its transient, renormalisation
+/// interval, method, integrator settings, blocks and history stride, over `t_total`.
+fn clone_of(s: &LyapunovSettings, t_total: f64) -> CloneSettings {
+    CloneSettings {
+        t_transient: s.t_transient,
+        t_total,
+        t_renorm: s.t_renorm,
+        method: s.method,
+        integrator: s.integrator.clone(),
+        blocks: s.blocks,
+        history_stride: s.history_stride,
+        ..Default::default()
+    }
+}
+
 #[test]
 fn lorenz_spectrum_and_clone() {
     let lor = Lorenz::default();
@@ -60,14 +75,7 @@ fn lorenz_spectrum_and_clone() {
     assert!(r.std_error[0] < 0.005 && r.std_error[0] > 0.0);
     assert_eq!(r.history.len(), 10_000);
     // The clone method: no Jacobian, independent of the tangent integration.
-    let c = CloneSettings {
-        t_transient: 100.0,
-        t_total: 10_000.0,
-        t_renorm: 1.0,
-        integrator: s.integrator.clone(),
-        ..Default::default()
-    };
-    let e = largest_exponent_clone(lor, 0.0, &[1.0, 1.0, 1.0], &c).unwrap();
+    let e = largest_exponent_clone(lor, 0.0, &[1.0, 1.0, 1.0], &clone_of(&s, s.t_total)).unwrap();
     let rel = (e.exponent - r.largest()).abs() / r.largest();
     println!(
         "Lorenz clone: {} +- {} (relative difference to QR {rel:.2e}), postponed {}",
@@ -131,12 +139,7 @@ fn table_ball_floquet_exponents_with_and_without_saltation() {
     // at impacts postpones some renormalisations, which shifts where along the orbit the
     // separation (|f| times the time shift) is measured: a bias of order
     // ln(max |f| / min |f|) / T_avg ~ 1e-3 at most here.
-    let c = CloneSettings {
-        t_transient: 60.0 * orbit.period,
-        t_total: 100.0 * orbit.period,
-        t_renorm: orbit.period,
-        ..Default::default()
-    };
+    let c = clone_of(&s, 100.0 * orbit.period);
     let e = largest_exponent_clone(table_ball(), 0.0, &orbit.state, &c).unwrap();
     println!(
         "ball clone: {} (postponed {}, mismatched {})",
