@@ -121,32 +121,31 @@ fn non_positive_tolerances_are_rejected_with_their_value() {
     let s = Settings::with_tolerances(-1e-3, 1e-12);
     let err = Integrator::new(ExpSin, Method::Dopri5, s, 0.0, &[1.0]).unwrap_err();
     assert!(err.to_string().contains("rtol[0] = -0.001"), "{err}");
-    let s = Settings {
-        atol: Tolerance::PerComponent(vec![1e-12, 0.0]),
-        ..Settings::default()
-    };
-    let err = harmonic_error(s);
-    assert_eq!(
-        err,
-        Error::NonPositiveTolerance {
-            name: "atol",
-            index: 1,
-            value: 0.0
-        }
-    );
-    let s = Settings {
-        atol: Tolerance::PerComponent(vec![1e-12]),
-        ..Settings::default()
-    };
-    let err = harmonic_error(s);
-    assert_eq!(
-        err,
-        Error::ToleranceLength {
-            name: "atol",
-            expected: 2,
-            got: 1
-        }
-    );
+    // Per component: a zero one, and too few of them for the two states.
+    for (atol, expected) in [
+        (
+            vec![1e-12, 0.0],
+            Error::NonPositiveTolerance {
+                name: "atol",
+                index: 1,
+                value: 0.0,
+            },
+        ),
+        (
+            vec![1e-12],
+            Error::ToleranceLength {
+                name: "atol",
+                expected: 2,
+                got: 1,
+            },
+        ),
+    ] {
+        let s = Settings {
+            atol: Tolerance::PerComponent(atol),
+            ..Settings::default()
+        };
+        assert_eq!(harmonic_error(s), expected);
+    }
 }
 
 #[test]
