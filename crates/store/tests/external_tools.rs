@@ -34,6 +34,16 @@ fn require_h5py() {
     require("python3", &["-c", "import h5py"], "pip install h5py");
 }
 
+/// `.ci/check_hdf5.py` run by `python3` on the file at `path` with the options `args`.
+fn check_hdf5_py(path: &Path, args: &[&str]) -> std::process::Output {
+    Command::new("python3")
+        .arg(script())
+        .arg(path)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 fn write_for(engine: Engine, dir: &Path) -> PathBuf {
     common::write_sample(&dir.join(format!("sample-{engine:?}.h5")), engine)
 }
@@ -48,10 +58,11 @@ fn h5dump(path: &Path) -> std::process::Output {
         .unwrap()
 }
 
-/// Calls `check` with each engine and the sample file it wrote in `dir`.
-fn for_each_engine_file(dir: &Path, mut check: impl FnMut(Engine, &Path)) {
+/// Calls `check` with each engine and the sample file it wrote in a fresh folder.
+fn for_each_engine_file(mut check: impl FnMut(Engine, &Path)) {
+    let dir = tempfile::tempdir().unwrap();
     for &engine in Engine::all() {
-        let path = write_for(engine, dir);
+        let path = write_for(engine, dir.path());
         check(engine, &path);
     }
 }
@@ -60,8 +71,7 @@ fn for_each_engine_file(dir: &Path, mut check: impl FnMut(Engine, &Path)) {
 #[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn h5dump_reads_every_engine_file() {
     require_h5dump();
-    let dir = tempfile::tempdir().unwrap();
-    for_each_engine_file(dir.path(), |engine, path| {
+    for_each_engine_file(|engine, path| {
         let out = h5dump(path);
         let stdout = String::from_utf8_lossy(&out.stdout);
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -92,20 +102,18 @@ fn h5dump_reads_every_engine_file() {
 #[ignore = "needs h5dump and h5py; .ci/run installs them and runs them with --ignored"]
 fn h5py_reads_every_dataset_and_attribute() {
     require_h5py();
-    let dir = tempfile::tempdir().unwrap();
-    for_each_engine_file(dir.path(), |engine, path| {
-        let mut cmd = Command::new("python3");
-        cmd.arg(script()).arg(path);
+    for_each_engine_file(|engine, path| {
+        let mut args = Vec::new();
         for d in common::SAMPLE_DATASETS {
-            cmd.args(["--expect-dataset", d]);
+            args.extend(["--expect-dataset", d]);
         }
-        cmd.args([
+        args.extend([
             "--expect-attr",
             "/@git_commit",
             "--expect-attr",
             "/parameters/model@kappa.unit",
         ]);
-        let out = cmd.output().unwrap();
+        let out = check_hdf5_py(path, &args);
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(
             out.status.success(),
@@ -121,13 +129,9 @@ fn h5py_reads_every_dataset_and_attribute() {
         println!("h5py OK on {engine:?} file");
     });
     // and the script fails on a missing dataset
+    let dir = tempfile::tempdir().unwrap();
     let path = write_for(Engine::Pure, dir.path());
-    let out = Command::new("python3")
-        .arg(script())
-        .arg(&path)
-        .args(["--expect-dataset", "/not/there"])
-        .output()
-        .unwrap();
+    let out = check_hdf5_py(&path, &["--expect-dataset", "/not/there"]);
     assert_eq!(out.status.code(), Some(1));
 }
 
@@ -152,12 +156,7 @@ fn appended_row_log_opens_in_tools() {
     }
     // h5py reads every row.
     {
-        let out = Command::new("python3")
-            .arg(script())
-            .arg(&path)
-            .args(["--expect-dataset", "/rows"])
-            .output()
-            .unwrap();
+        let out = check_hdf5_py(&path, &["--expect-dataset", "/rows"]);
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{stdout}");
         assert!(stdout.contains("float64 shape=(14,)"), "{stdout}");

@@ -6,18 +6,14 @@ use store::{Engine, FileReader, FileWriter, StoreError};
 
 #[test]
 fn pure_engine_round_trip() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = common::write_sample(&dir.path().join("sample.h5"), Engine::Pure);
-    common::check_sample(&path, Engine::Pure);
+    let (_dir, path) = common::sample_round_trip(Engine::Pure, Engine::Pure);
     let r = FileReader::open_with(&path, Engine::Pure).unwrap();
     assert_eq!(r.attr_str("/", "hdf5_engine").unwrap(), Engine::Pure.name());
 }
 
 #[test]
 fn default_engine_round_trip() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = common::write_sample(&dir.path().join("sample.h5"), Engine::default());
-    common::check_sample(&path, Engine::default());
+    common::sample_round_trip(Engine::default(), Engine::default());
 }
 
 #[test]

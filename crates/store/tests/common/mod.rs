@@ -70,6 +70,15 @@ pub fn write_sample(path: &Path, engine: Engine) -> PathBuf {
     w.commit().unwrap()
 }
 
+/// The sample file written with `writer` in a fresh folder (returned with it, which
+/// removes the file when dropped) and checked through `reader`.
+pub fn sample_round_trip(writer: Engine, reader: Engine) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_sample(&dir.path().join("sample.h5"), writer);
+    check_sample(&path, reader);
+    (dir, path)
+}
+
 /// Check every value of the sample file through `engine`.
 pub fn check_sample(path: &Path, engine: Engine) {
     let r = FileReader::open_with(path, engine).unwrap();
