@@ -4,7 +4,7 @@
 //! choices come from SplitMix64 seeded with [`SEED`], so a failure is reproducible.
 
 use poincare::rng::SplitMix64;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use sweep::journal::{self, Header, Journal};
 use sweep::legacy::v1_bytes;
@@ -52,6 +52,44 @@ fn small_journal(path: &Path) -> (Header, Payloads, Vec<(usize, usize)>) {
     (header, done, ranges)
 }
 
+/// The small journal written in a fresh folder (removed when this is dropped), with its
+/// path, header, payloads, the byte ranges of its records and its bytes as written.
+struct Fixture {
+    _dir: tempfile::TempDir,
+    path: PathBuf,
+    header: Header,
+    done: Payloads,
+    ranges: Vec<(usize, usize)>,
+    bytes: Vec<u8>,
+}
+
+fn fixture() -> Fixture {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("j.journal");
+    let (header, done, ranges) = small_journal(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    Fixture {
+        _dir: dir,
+        path,
+        header,
+        done,
+        ranges,
+        bytes,
+    }
+}
+
+/// The journal at `path` opened for `header`, which must succeed.
+fn reopen(path: &Path, header: &Header) -> journal::Opened<Vec<f64>> {
+    Journal::open::<Vec<f64>>(path, header, false).unwrap()
+}
+
+/// Why opening the journal at `path` for `header` is refused, which it must be.
+fn refusal(path: &Path, header: &Header) -> String {
+    Journal::open::<Vec<f64>>(path, header, false)
+        .unwrap_err()
+        .to_string()
+}
+
 fn same_bits(a: &Payloads, b: &Payloads) -> bool {
     let bits = |v: &Payloads| -> Vec<Option<Vec<u64>>> {
         v.iter()
@@ -63,16 +101,13 @@ fn same_bits(a: &Payloads, b: &Payloads) -> bool {
 
 #[test]
 fn a_journal_reads_back_bit_for_bit() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("j.journal");
-    let (header, done, ranges) = small_journal(&path);
-    let bytes = std::fs::read(&path).unwrap();
-    assert_eq!(bytes.len(), ranges.last().unwrap().1);
-    let (read, whole) = journal::read::<Vec<f64>>(&bytes, &header).unwrap();
-    assert_eq!(whole, bytes.len());
-    assert!(same_bits(&read, &done));
-    let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
-    assert!(same_bits(&opened.done, &done));
+    let f = fixture();
+    assert_eq!(f.bytes.len(), f.ranges.last().unwrap().1);
+    let (read, whole) = journal::read::<Vec<f64>>(&f.bytes, &f.header).unwrap();
+    assert_eq!(whole, f.bytes.len());
+    assert!(same_bits(&read, &f.done));
+    let opened = reopen(&f.path, &f.header);
+    assert!(same_bits(&opened.done, &f.done));
     assert_eq!(opened.torn_bytes, 0);
 }
 
@@ -80,33 +115,32 @@ fn a_journal_reads_back_bit_for_bit() {
 /// (FNV-1a detects every one), and the file is left as it was.
 #[test]
 fn every_single_byte_change_of_a_journal_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("j.journal");
-    let (header, _, _) = small_journal(&path);
-    let bytes = std::fs::read(&path).unwrap();
+    let f = fixture();
     let mut rng = seeded(1);
-    for at in 0..bytes.len() {
+    for at in 0..f.bytes.len() {
         for mask in [0x01, 0x80, 0xff, rng.index(1, 256) as u8] {
-            let mut b = bytes.clone();
+            let mut b = f.bytes.clone();
             b[at] ^= mask;
-            match journal::read::<Vec<f64>>(&b, &header) {
+            match journal::read::<Vec<f64>>(&b, &f.header) {
                 Err(journal::Refusal::Corrupt(_)) => {}
                 Err(journal::Refusal::NotAJournal) => assert!(at < 8, "byte {at}"),
                 other => panic!("byte {at} ^ {mask:#x}: {other:?}"),
             }
         }
         if at % 5 == 0 {
-            let mut b = bytes.clone();
+            let mut b = f.bytes.clone();
             b[at] ^= rng.index(1, 256) as u8;
-            std::fs::write(&path, &b).unwrap();
-            let e = Journal::open::<Vec<f64>>(&path, &header, false)
-                .unwrap_err()
-                .to_string();
+            std::fs::write(&f.path, &b).unwrap();
+            let e = refusal(&f.path, &f.header);
             assert!(
-                e.contains(&path.display().to_string()) && e.contains("corrupt"),
+                e.contains(&f.path.display().to_string()) && e.contains("corrupt"),
                 "{e}"
             );
-            assert_eq!(std::fs::read(&path).unwrap(), b, "byte {at}: file changed");
+            assert_eq!(
+                std::fs::read(&f.path).unwrap(),
+                b,
+                "byte {at}: file changed"
+            );
         }
     }
 }
@@ -115,19 +149,16 @@ fn every_single_byte_change_of_a_journal_is_refused() {
 /// to them, and further records append after them.
 #[test]
 fn every_truncation_keeps_the_records_before_the_cut() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("j.journal");
-    let (header, done, ranges) = small_journal(&path);
-    let bytes = std::fs::read(&path).unwrap();
+    let f = fixture();
     let order = [3usize, 0, 5, 1];
-    for len in 0..=bytes.len() {
-        std::fs::write(&path, &bytes[..len]).unwrap();
-        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
+    for len in 0..=f.bytes.len() {
+        std::fs::write(&f.path, &f.bytes[..len]).unwrap();
+        let opened = reopen(&f.path, &f.header);
         let mut expected: Payloads = vec![None; 6];
         let mut keep = journal::HEADER_LEN;
-        for (r, &(_, end)) in ranges.iter().enumerate() {
+        for (r, &(_, end)) in f.ranges.iter().enumerate() {
             if end <= len {
-                expected[order[r]] = done[order[r]].clone();
+                expected[order[r]] = f.done[order[r]].clone();
                 keep = end;
             }
         }
@@ -138,19 +169,23 @@ fn every_truncation_keeps_the_records_before_the_cut() {
             len - keep
         };
         assert_eq!(opened.torn_bytes as usize, torn, "cut at {len}");
-        assert_eq!(std::fs::read(&path).unwrap(), bytes[..keep], "cut at {len}");
+        assert_eq!(
+            std::fs::read(&f.path).unwrap(),
+            f.bytes[..keep],
+            "cut at {len}"
+        );
         // Resume: the missing points append after the kept ones.
         let mut j = opened.journal;
         for i in 0..6 {
             if expected[i].is_none()
-                && let Some(p) = &done[i]
+                && let Some(p) = &f.done[i]
             {
                 j.append(i, p).unwrap();
             }
         }
         drop(j);
-        let again = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
-        assert!(same_bits(&again.done, &done), "cut at {len}, resumed");
+        let again = reopen(&f.path, &f.header);
+        assert!(same_bits(&again.done, &f.done), "cut at {len}, resumed");
     }
 }
 
@@ -158,74 +193,62 @@ fn every_truncation_keeps_the_records_before_the_cut() {
 /// appends) are a torn tail; zeros followed by records are corruption.
 #[test]
 fn a_zero_filled_tail_is_dropped_and_zeros_inside_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("j.journal");
-    let (header, done, ranges) = small_journal(&path);
-    let bytes = std::fs::read(&path).unwrap();
+    let f = fixture();
     for zeros in [1, 8, journal::RECORD_HEAD_LEN, 4096] {
-        let mut b = bytes.clone();
-        b.resize(bytes.len() + zeros, 0);
-        std::fs::write(&path, &b).unwrap();
-        let opened = Journal::open::<Vec<f64>>(&path, &header, false).unwrap();
-        assert!(same_bits(&opened.done, &done), "{zeros} zeros");
+        let mut b = f.bytes.clone();
+        b.resize(f.bytes.len() + zeros, 0);
+        std::fs::write(&f.path, &b).unwrap();
+        let opened = reopen(&f.path, &f.header);
+        assert!(same_bits(&opened.done, &f.done), "{zeros} zeros");
         assert_eq!(opened.torn_bytes as usize, zeros);
-        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+        assert_eq!(std::fs::read(&f.path).unwrap(), f.bytes);
     }
     // A zeroed record before the last one.
-    let (a, b) = ranges[1];
-    let mut z = bytes.clone();
+    let (a, b) = f.ranges[1];
+    let mut z = f.bytes.clone();
     z[a..b].fill(0);
-    std::fs::write(&path, &z).unwrap();
-    let e = Journal::open::<Vec<f64>>(&path, &header, false)
-        .unwrap_err()
-        .to_string();
+    std::fs::write(&f.path, &z).unwrap();
+    let e = refusal(&f.path, &f.header);
     assert!(e.contains("corrupt") && e.contains("record 1"), "{e}");
-    assert_eq!(std::fs::read(&path).unwrap(), z);
+    assert_eq!(std::fs::read(&f.path).unwrap(), z);
 }
 
 #[test]
 fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("j.journal");
-    let (header, _, _) = small_journal(&path);
-    let bytes = std::fs::read(&path).unwrap();
+    let f = fixture();
     for other in [
         Header {
-            fingerprint: header.fingerprint ^ 1,
-            ..header.clone()
+            fingerprint: f.header.fingerprint ^ 1,
+            ..f.header.clone()
         },
         Header {
             n: 7,
-            ..header.clone()
+            ..f.header.clone()
         },
     ] {
-        let e = Journal::open::<Vec<f64>>(&path, &other, false)
-            .unwrap_err()
-            .to_string();
+        let e = refusal(&f.path, &other);
         assert!(e.contains("belongs to a different sweep"), "{e}");
-        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+        assert_eq!(std::fs::read(&f.path).unwrap(), f.bytes);
     }
     // Another record type, or another schema version of the same type.
     for other in [
         Header {
             record: "fig6.SpeedPoint".into(),
-            ..header.clone()
+            ..f.header.clone()
         },
         Header {
             schema: 2,
-            ..header.clone()
+            ..f.header.clone()
         },
     ] {
         assert_eq!(
-            journal::read::<Vec<f64>>(&bytes, &other),
+            journal::read::<Vec<f64>>(&f.bytes, &other),
             Err(journal::Refusal::RecordType {
                 record: "test.Floats".into(),
                 schema: 1
             })
         );
-        let e = Journal::open::<Vec<f64>>(&path, &other, false)
-            .unwrap_err()
-            .to_string();
+        let e = refusal(&f.path, &other);
         assert!(
             e.contains("holds records of type test.Floats (schema 1)")
                 && e.contains(&format!(
@@ -235,46 +258,40 @@ fn a_journal_of_another_sweep_or_version_or_in_use_is_refused() {
                 && e.contains("delete it, or pass --fresh"),
             "{e}"
         );
-        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+        assert_eq!(std::fs::read(&f.path).unwrap(), f.bytes);
     }
     // A newer format version with a valid header checksum.
-    let mut v3 = bytes.clone();
+    let mut v3 = f.bytes.clone();
     v3[8] = 3;
     let sum = journal::fnv1a(&v3[0..72]);
     v3[72..80].copy_from_slice(&sum.to_le_bytes());
     assert_eq!(
-        journal::read::<Vec<f64>>(&v3, &header),
+        journal::read::<Vec<f64>>(&v3, &f.header),
         Err(journal::Refusal::Version(3))
     );
-    std::fs::write(&path, &v3).unwrap();
-    let e = Journal::open::<Vec<f64>>(&path, &header, false)
-        .unwrap_err()
-        .to_string();
+    std::fs::write(&f.path, &v3).unwrap();
+    let e = refusal(&f.path, &f.header);
     assert!(e.contains("format version 3"), "{e}");
     // A journal of format version 1 (rows of floats), as older versions wrote it.
-    let v1 = v1_bytes(header.fingerprint, header.n);
+    let v1 = v1_bytes(f.header.fingerprint, f.header.n);
     assert_eq!(
-        journal::read::<Vec<f64>>(&v1, &header),
+        journal::read::<Vec<f64>>(&v1, &f.header),
         Err(journal::Refusal::Old)
     );
-    std::fs::write(&path, &v1).unwrap();
-    let e = Journal::open::<Vec<f64>>(&path, &header, false)
-        .unwrap_err()
-        .to_string();
+    std::fs::write(&f.path, &v1).unwrap();
+    let e = refusal(&f.path, &f.header);
     assert!(
         e.contains("written by an older version") && e.contains("delete it, or pass --fresh"),
         "{e}"
     );
-    assert_eq!(std::fs::read(&path).unwrap(), v1);
+    assert_eq!(std::fs::read(&f.path).unwrap(), v1);
     // --fresh discards it.
-    let opened = Journal::open::<Vec<f64>>(&path, &header, true).unwrap();
+    let opened = Journal::open::<Vec<f64>>(&f.path, &f.header, true).unwrap();
     assert!(opened.done.iter().all(Option::is_none));
-    assert_eq!(std::fs::read(&path).unwrap(), header.to_bytes());
+    assert_eq!(std::fs::read(&f.path).unwrap(), f.header.to_bytes());
     // In use: a second open is refused while the first holds the journal.
-    let e = Journal::open::<Vec<f64>>(&path, &header, false)
-        .unwrap_err()
-        .to_string();
+    let e = refusal(&f.path, &f.header);
     assert!(e.contains("in use by another run"), "{e}");
     drop(opened);
-    assert!(Journal::open::<Vec<f64>>(&path, &header, false).is_ok());
+    assert!(Journal::open::<Vec<f64>>(&f.path, &f.header, false).is_ok());
 }
