@@ -256,51 +256,47 @@ impl<const K: usize> Duals<K> {
     fn map(re: f64, du: [f64; K], f: impl Fn(f64) -> f64) -> Self {
         Self::new(re, du.map(f))
     }
+
+    /// The number of value `re` whose lane `k` is `f(self.du[k], o.du[k])`.
+    #[inline]
+    fn zip(self, o: Self, re: f64, f: impl Fn(f64, f64) -> f64) -> Self {
+        let mut du = self.du;
+        for (d, e) in du.iter_mut().zip(o.du) {
+            *d = f(*d, e);
+        }
+        Self::new(re, du)
+    }
 }
 
 impl<const K: usize> Add for Duals<K> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        let mut du = self.du;
-        for (d, e) in du.iter_mut().zip(o.du) {
-            *d += e;
-        }
-        Self::new(self.re + o.re, du)
+        self.zip(o, self.re + o.re, |d, e| d + e)
     }
 }
 impl<const K: usize> Sub for Duals<K> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        let mut du = self.du;
-        for (d, e) in du.iter_mut().zip(o.du) {
-            *d -= e;
-        }
-        Self::new(self.re - o.re, du)
+        self.zip(o, self.re - o.re, |d, e| d - e)
     }
 }
 impl<const K: usize> Mul for Duals<K> {
     type Output = Self;
     #[inline]
+    #[allow(clippy::suspicious_arithmetic_impl)] // the product rule
     fn mul(self, o: Self) -> Self {
-        let mut du = self.du;
-        for (d, e) in du.iter_mut().zip(o.du) {
-            *d = *d * o.re + self.re * e;
-        }
-        Self::new(self.re * o.re, du)
+        self.zip(o, self.re * o.re, |d, e| d * o.re + self.re * e)
     }
 }
 impl<const K: usize> Div for Duals<K> {
     type Output = Self;
     #[inline]
+    #[allow(clippy::suspicious_arithmetic_impl)] // the quotient rule
     fn div(self, o: Self) -> Self {
         let q = self.re / o.re;
-        let mut du = self.du;
-        for (d, e) in du.iter_mut().zip(o.du) {
-            *d = (*d - q * e) / o.re;
-        }
-        Self::new(q, du)
+        self.zip(o, q, |d, e| (d - q * e) / o.re)
     }
 }
 impl<const K: usize> Neg for Duals<K> {
