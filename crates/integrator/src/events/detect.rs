@@ -71,30 +71,44 @@ struct Probe {
     evals: u64,
 }
 
-impl Probe {
-    fn g_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        i: usize,
-    ) -> f64 {
-        dense.eval_unchecked(t, &mut self.x);
-        self.evals += 1;
-        sys.event(i, t, &self.x, &mut self.g)
+/// The probe on one step: one event function or its rate at a time of the step.
+struct OnStep<'a, S: ?Sized> {
+    probe: &'a mut Probe,
+    sys: &'a S,
+    dense: &'a DenseOutput,
+}
+
+impl<S: HybridSystem + ?Sized> OnStep<'_, S> {
+    /// Event function `i` at time `t`.
+    fn g(&mut self, t: f64, i: usize) -> f64 {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        p.evals += 1;
+        self.sys.event(i, t, &p.x, &mut p.g)
     }
 
-    fn rate_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        i: usize,
-    ) -> f64 {
-        dense.eval_unchecked(t, &mut self.x);
-        dense.eval_derivative_unchecked(t, &mut self.dx);
-        self.evals += 1;
-        sys.event_rate(i, t, &self.x, &self.dx, &mut self.r)
+    /// The rate of event function `i` at time `t`.
+    fn rate(&mut self, t: f64, i: usize) -> f64 {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        self.dense.eval_derivative_unchecked(t, &mut p.dx);
+        p.evals += 1;
+        self.sys.event_rate(i, t, &p.x, &p.dx, &mut p.r)
+    }
+}
+
+impl Probe {
+    /// The probe on the step of `sys` that `dense` covers.
+    fn on<'a, S: HybridSystem + ?Sized>(
+        &'a mut self,
+        sys: &'a S,
+        dense: &'a DenseOutput,
+    ) -> OnStep<'a, S> {
+        OnStep {
+            probe: self,
+            sys,
+            dense,
+        }
     }
 
     /// The event functions (into `g`) and their rates (into `self.r`) at time `t`.
@@ -357,13 +371,8 @@ impl EventScanner {
                 found = Some(bracket(a, ga, b, gb));
             }
             if let Some(br) = found {
-                let probe = &mut self.probe;
-                let root = locate(
-                    |t| probe.g_at(sys, dense, t, i),
-                    far_side(dir, br.g_lo),
-                    br,
-                    tol,
-                );
+                let mut on = self.probe.on(sys, dense);
+                let root = locate(|t| on.g(t, i), far_side(dir, br.g_lo), br, tol);
                 return Some(root.hi);
             }
         }
@@ -384,10 +393,10 @@ impl EventScanner {
         rb: f64,
         tol: f64,
     ) -> (f64, f64) {
-        let probe = &mut self.probe;
+        let mut on = self.probe.on(sys, dense);
         let far = move |r: f64| if ra > 0.0 { r <= 0.0 } else { r >= 0.0 };
         let br = locate(
-            |t| probe.rate_at(sys, dense, t, i),
+            |t| on.rate(t, i),
             far,
             Bracket {
                 lo: a,
@@ -397,8 +406,8 @@ impl EventScanner {
             },
             tol,
         );
-        let g_lo = probe.g_at(sys, dense, br.lo, i);
-        let g_hi = probe.g_at(sys, dense, br.hi, i);
+        let g_lo = on.g(br.lo, i);
+        let g_hi = on.g(br.hi, i);
         let maximum = ra > 0.0;
         if (g_hi >= g_lo) == maximum {
             (br.hi, g_hi)

@@ -5,7 +5,8 @@
 //!     x(t) = A cos(w t - p),     A = sqrt(x0^2 + (v0/w)^2),  p = atan2(v0/w, x0).
 //! ```
 
-use crate::system::{EventAction, HybridSystem, TangentSystem};
+use super::OneEvent;
+use crate::system::TangentSystem;
 use std::f64::consts::PI;
 
 /// `x'' = -omega^2 x` with the event `x = level`, counting its crossings.
@@ -62,28 +63,20 @@ impl HarmonicLevel {
     }
 }
 
-impl HybridSystem for HarmonicLevel {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn n_events(&self) -> usize {
-        1
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+impl OneEvent for HarmonicLevel {
+    fn field(&self, x: &[f64], dx: &mut [f64]) {
         dx[0] = x[1];
         dx[1] = -self.omega * self.omega * x[0];
     }
-    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
-        g[0] = x[0] - self.level;
+    fn g(&self, x: &[f64]) -> f64 {
+        x[0] - self.level
     }
-    fn event_rates(&self, _t: f64, _x: &[f64], dx: &[f64], dg: &mut [f64]) {
-        dg[0] = dx[0];
-    }
-    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
-        self.crossings += 1;
-        EventAction::Continue
+    fn g_rate(&self, _x: &[f64], dx: &[f64]) -> f64 {
+        dx[0]
     }
 }
+
+one_event_system!(HarmonicLevel: 2);
 
 impl TangentSystem for HarmonicLevel {
     fn jvp(&self, _t: f64, _x: &[f64], v: &[f64], out: &mut [f64]) {

@@ -12,7 +12,7 @@
 //! at the step ends sees `g < 0` twice and misses them. `SineLevel` with
 //! `level = 1 - d` touches the level for a time `~ 2 sqrt(2 d)` around each maximum.
 
-use crate::system::{EventAction, HybridSystem};
+use super::OneEvent;
 
 /// `x' = 1` and the event `half_width^2 - (x - center)^2 = 0` (either direction).
 #[derive(Clone, Debug, PartialEq)]
@@ -36,26 +36,13 @@ impl ParabolaLevel {
     }
 }
 
-impl HybridSystem for ParabolaLevel {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn n_events(&self) -> usize {
-        1
-    }
-    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) {
-        dx[0] = 1.0;
-    }
-    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+impl OneEvent for ParabolaLevel {
+    fn g(&self, x: &[f64]) -> f64 {
         let d = x[0] - self.center;
-        g[0] = self.half_width * self.half_width - d * d;
+        self.half_width * self.half_width - d * d
     }
-    fn event_rates(&self, _t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
-        dg[0] = -2.0 * (x[0] - self.center) * dx[0];
-    }
-    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
-        self.crossings += 1;
-        EventAction::Continue
+    fn g_rate(&self, x: &[f64], dx: &[f64]) -> f64 {
+        -2.0 * (x[0] - self.center) * dx[0]
     }
 }
 
@@ -96,26 +83,16 @@ impl SineLevel {
     }
 }
 
-impl HybridSystem for SineLevel {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn n_events(&self) -> usize {
-        1
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+impl OneEvent for SineLevel {
+    fn field(&self, x: &[f64], dx: &mut [f64]) {
         dx[0] = x[1];
         dx[1] = -x[0];
     }
-    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
-        g[0] = x[0] - self.level;
+    fn g(&self, x: &[f64]) -> f64 {
+        x[0] - self.level
     }
-    fn event_rates(&self, _t: f64, _x: &[f64], dx: &[f64], dg: &mut [f64]) {
-        dg[0] = dx[0];
-    }
-    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
-        self.crossings += 1;
-        EventAction::Continue
+    fn g_rate(&self, _x: &[f64], dx: &[f64]) -> f64 {
+        dx[0]
     }
 }
 
@@ -140,27 +117,16 @@ impl CubicLevel {
     }
 }
 
-impl HybridSystem for CubicLevel {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn n_events(&self) -> usize {
-        1
-    }
-    fn rhs(&self, _t: f64, _x: &[f64], dx: &mut [f64]) {
-        dx[0] = 1.0;
-    }
-    fn events(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+impl OneEvent for CubicLevel {
+    fn g(&self, x: &[f64]) -> f64 {
         let [a, b, c] = self.roots;
-        g[0] = (x[0] - a) * (x[0] - b) * (x[0] - c);
+        (x[0] - a) * (x[0] - b) * (x[0] - c)
     }
-    fn event_rates(&self, _t: f64, x: &[f64], dx: &[f64], dg: &mut [f64]) {
+    fn g_rate(&self, x: &[f64], dx: &[f64]) -> f64 {
         let [a, b, c] = self.roots;
         let (p, q, r) = (x[0] - a, x[0] - b, x[0] - c);
-        dg[0] = (q * r + p * r + p * q) * dx[0];
-    }
-    fn on_events(&mut self, _t: f64, _x: &mut [f64], _fired: &[usize]) -> EventAction {
-        self.crossings += 1;
-        EventAction::Continue
+        (q * r + p * r + p * q) * dx[0]
     }
 }
+
+one_event_system!(ParabolaLevel: 1, SineLevel: 2, CubicLevel: 1);

@@ -226,22 +226,34 @@ impl DenseOutput {
         Ok(())
     }
 
+    /// The step fraction `s = (t - t_old) / h` at `t` and `1 - s`, the variables of the
+    /// interpolant.
+    #[inline]
+    fn fractions(&self, t: f64) -> (f64, f64) {
+        let s = (t - self.t_old) / self.h;
+        (s, 1.0 - s)
+    }
+
+    /// Coefficients of term `j` for the block of components starting at `lo`.
+    #[inline]
+    fn coef_block(&self, j: usize, lo: usize) -> &[f64; BLOCK] {
+        self.coef[j * self.stride + lo..][..BLOCK]
+            .try_into()
+            .expect("whole blocks")
+    }
+
     /// State at `t` without range check (the polynomial extrapolates outside).
     ///
     /// Nested evaluation, term by term over blocks of components (each component sees the
     /// same operations in the same order as the nested form reads).
     pub(crate) fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
-        let (n, st) = (self.dim, self.stride);
-        let s = (t - self.t_old) / self.h;
-        let s1 = 1.0 - s;
-        for (b, out) in out[..n].chunks_mut(BLOCK).enumerate() {
+        let (s, s1) = self.fractions(t);
+        for (b, out) in out[..self.dim].chunks_mut(BLOCK).enumerate() {
             let lo = b * BLOCK;
             let mut v = [0.0; BLOCK];
             for j in (0..self.n_terms).rev() {
                 let f = if j % 2 == 0 { s } else { s1 };
-                let c: &[f64; BLOCK] = self.coef[j * st + lo..][..BLOCK]
-                    .try_into()
-                    .expect("whole blocks");
+                let c = self.coef_block(j, lo);
                 for (vi, &ci) in v.iter_mut().zip(c) {
                     *vi = (*vi + ci) * f;
                 }
@@ -254,16 +266,12 @@ impl DenseOutput {
 
     /// Time derivative at `t` without range check.
     pub(crate) fn eval_derivative_unchecked(&self, t: f64, out: &mut [f64]) {
-        let (n, st) = (self.dim, self.stride);
-        let s = (t - self.t_old) / self.h;
-        let s1 = 1.0 - s;
-        for (b, out) in out[..n].chunks_mut(BLOCK).enumerate() {
+        let (s, s1) = self.fractions(t);
+        for (b, out) in out[..self.dim].chunks_mut(BLOCK).enumerate() {
             let lo = b * BLOCK;
             let (mut v, mut dv) = ([0.0; BLOCK], [0.0; BLOCK]);
             for j in (0..self.n_terms).rev() {
-                let c: &[f64; BLOCK] = self.coef[j * st + lo..][..BLOCK]
-                    .try_into()
-                    .expect("whole blocks");
+                let c = self.coef_block(j, lo);
                 if j % 2 == 0 {
                     for ((vi, dvi), &ci) in v.iter_mut().zip(dv.iter_mut()).zip(c) {
                         *vi += ci;
