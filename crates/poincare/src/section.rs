@@ -690,6 +690,26 @@ impl<S: HybridSystem, T> Driver<S, T> {
     }
 }
 
+/// The accessors of the integrator behind each listed map iterator (a type with a
+/// [`Driver`] in its field `driver`).
+macro_rules! integrator_accessors {
+    ($($map:ident),+) => {$(
+        impl<S: HybridSystem> $map<S> {
+            /// The integrator (its time, state, statistics, system).
+            pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
+                &self.driver.it
+            }
+
+            /// Gives the integrator back.
+            pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
+                self.driver.it
+            }
+        }
+    )+};
+}
+
+integrator_accessors!(ReturnMap, ImpactMap);
+
 fn check_t_end(t_end: f64) -> Result<(), Error> {
     if t_end.is_nan() {
         return Err(Error::NonFinite {
@@ -747,16 +767,6 @@ impl<S: HybridSystem> ReturnMap<S> {
             section,
         })
     }
-
-    /// The integrator (its time, state, statistics, system).
-    pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
-        &self.driver.it
-    }
-
-    /// Gives the integrator back.
-    pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
-        self.driver.it
-    }
 }
 
 impl<S: HybridSystem> Iterator for ReturnMap<S> {
@@ -797,16 +807,6 @@ impl<S: HybridSystem> ImpactMap<S> {
         Ok(ImpactMap {
             driver: Driver::new(it, t_end),
         })
-    }
-
-    /// The integrator (its time, state, statistics, system).
-    pub fn integrator(&self) -> &Integrator<Sectioned<S>> {
-        &self.driver.it
-    }
-
-    /// Gives the integrator back.
-    pub fn into_integrator(self) -> Integrator<Sectioned<S>> {
-        self.driver.it
     }
 }
 
