@@ -71,7 +71,7 @@ struct Probe {
     evals: u64,
 }
 
-/// The probe on one step: one event function or its rate at a time of the step.
+/// The probe on one step: the event functions or their rates at a time of the step.
 struct OnStep<'a, S: ?Sized> {
     probe: &'a mut Probe,
     sys: &'a S,
@@ -95,6 +95,16 @@ impl<S: HybridSystem + ?Sized> OnStep<'_, S> {
         p.evals += 1;
         self.sys.event_rate(i, t, &p.x, &p.dx, &mut p.r)
     }
+
+    /// The event functions (into `g`) and their rates (into the probe's `r`) at time `t`.
+    fn values_and_rates(&mut self, t: f64, g: &mut [f64]) {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        self.dense.eval_derivative_unchecked(t, &mut p.dx);
+        p.r.fill(0.0);
+        self.sys.events_and_rates(t, &p.x, &p.dx, g, &mut p.r);
+        p.evals += 1;
+    }
 }
 
 impl Probe {
@@ -109,21 +119,6 @@ impl Probe {
             sys,
             dense,
         }
-    }
-
-    /// The event functions (into `g`) and their rates (into `self.r`) at time `t`.
-    fn values_and_rates_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        g: &mut [f64],
-    ) {
-        dense.eval_unchecked(t, &mut self.x);
-        dense.eval_derivative_unchecked(t, &mut self.dx);
-        self.r.fill(0.0);
-        sys.events_and_rates(t, &self.x, &self.dx, g, &mut self.r);
-        self.evals += 1;
     }
 }
 
@@ -268,13 +263,13 @@ impl EventScanner {
             self.r_nodes[last * n_ev..(last + 1) * n_ev].copy_from_slice(&self.r_end);
             self.t_nodes[0] = t0;
             self.t_nodes[self.n_sub] = t1;
+            let mut on = self.probe.on(sys, dense);
             for node in 1..self.n_sub {
                 let range = node * n_ev..(node + 1) * n_ev;
                 let t = t0 + (t1 - t0) * (node as f64 / self.n_sub as f64);
                 self.t_nodes[node] = t;
-                self.probe
-                    .values_and_rates_at(sys, dense, t, &mut self.g_nodes[range.clone()]);
-                self.r_nodes[range].copy_from_slice(&self.probe.r);
+                on.values_and_rates(t, &mut self.g_nodes[range.clone()]);
+                self.r_nodes[range].copy_from_slice(&on.probe.r);
             }
             self.n_sub
         } else {
