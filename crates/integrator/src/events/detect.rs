@@ -71,45 +71,54 @@ struct Probe {
     evals: u64,
 }
 
+/// The probe on one step: the event functions or their rates at a time of the step.
+struct OnStep<'a, S: ?Sized> {
+    probe: &'a mut Probe,
+    sys: &'a S,
+    dense: &'a DenseOutput,
+}
+
+impl<S: HybridSystem + ?Sized> OnStep<'_, S> {
+    /// Event function `i` at time `t`.
+    fn g(&mut self, t: f64, i: usize) -> f64 {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        p.evals += 1;
+        self.sys.event(i, t, &p.x, &mut p.g)
+    }
+
+    /// The rate of event function `i` at time `t`.
+    fn rate(&mut self, t: f64, i: usize) -> f64 {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        self.dense.eval_derivative_unchecked(t, &mut p.dx);
+        p.evals += 1;
+        self.sys.event_rate(i, t, &p.x, &p.dx, &mut p.r)
+    }
+
+    /// The event functions (into `g`) and their rates (into the probe's `r`) at time `t`.
+    fn values_and_rates(&mut self, t: f64, g: &mut [f64]) {
+        let p = &mut *self.probe;
+        self.dense.eval_unchecked(t, &mut p.x);
+        self.dense.eval_derivative_unchecked(t, &mut p.dx);
+        p.r.fill(0.0);
+        self.sys.events_and_rates(t, &p.x, &p.dx, g, &mut p.r);
+        p.evals += 1;
+    }
+}
+
 impl Probe {
-    fn g_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        i: usize,
-    ) -> f64 {
-        dense.eval_unchecked(t, &mut self.x);
-        self.evals += 1;
-        sys.event(i, t, &self.x, &mut self.g)
-    }
-
-    fn rate_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        i: usize,
-    ) -> f64 {
-        dense.eval_unchecked(t, &mut self.x);
-        dense.eval_derivative_unchecked(t, &mut self.dx);
-        self.evals += 1;
-        sys.event_rate(i, t, &self.x, &self.dx, &mut self.r)
-    }
-
-    /// The event functions (into `g`) and their rates (into `self.r`) at time `t`.
-    fn values_and_rates_at<S: HybridSystem + ?Sized>(
-        &mut self,
-        sys: &S,
-        dense: &DenseOutput,
-        t: f64,
-        g: &mut [f64],
-    ) {
-        dense.eval_unchecked(t, &mut self.x);
-        dense.eval_derivative_unchecked(t, &mut self.dx);
-        self.r.fill(0.0);
-        sys.events_and_rates(t, &self.x, &self.dx, g, &mut self.r);
-        self.evals += 1;
+    /// The probe on the step of `sys` that `dense` covers.
+    fn on<'a, S: HybridSystem + ?Sized>(
+        &'a mut self,
+        sys: &'a S,
+        dense: &'a DenseOutput,
+    ) -> OnStep<'a, S> {
+        OnStep {
+            probe: self,
+            sys,
+            dense,
+        }
     }
 }
 
@@ -254,13 +263,13 @@ impl EventScanner {
             self.r_nodes[last * n_ev..(last + 1) * n_ev].copy_from_slice(&self.r_end);
             self.t_nodes[0] = t0;
             self.t_nodes[self.n_sub] = t1;
+            let mut on = self.probe.on(sys, dense);
             for node in 1..self.n_sub {
                 let range = node * n_ev..(node + 1) * n_ev;
                 let t = t0 + (t1 - t0) * (node as f64 / self.n_sub as f64);
                 self.t_nodes[node] = t;
-                self.probe
-                    .values_and_rates_at(sys, dense, t, &mut self.g_nodes[range.clone()]);
-                self.r_nodes[range].copy_from_slice(&self.probe.r);
+                on.values_and_rates(t, &mut self.g_nodes[range.clone()]);
+                self.r_nodes[range].copy_from_slice(&on.probe.r);
             }
             self.n_sub
         } else {
@@ -357,13 +366,8 @@ impl EventScanner {
                 found = Some(bracket(a, ga, b, gb));
             }
             if let Some(br) = found {
-                let probe = &mut self.probe;
-                let root = locate(
-                    |t| probe.g_at(sys, dense, t, i),
-                    far_side(dir, br.g_lo),
-                    br,
-                    tol,
-                );
+                let mut on = self.probe.on(sys, dense);
+                let root = locate(|t| on.g(t, i), far_side(dir, br.g_lo), br, tol);
                 return Some(root.hi);
             }
         }
@@ -384,10 +388,10 @@ impl EventScanner {
         rb: f64,
         tol: f64,
     ) -> (f64, f64) {
-        let probe = &mut self.probe;
+        let mut on = self.probe.on(sys, dense);
         let far = move |r: f64| if ra > 0.0 { r <= 0.0 } else { r >= 0.0 };
         let br = locate(
-            |t| probe.rate_at(sys, dense, t, i),
+            |t| on.rate(t, i),
             far,
             Bracket {
                 lo: a,
@@ -397,8 +401,8 @@ impl EventScanner {
             },
             tol,
         );
-        let g_lo = probe.g_at(sys, dense, br.lo, i);
-        let g_hi = probe.g_at(sys, dense, br.hi, i);
+        let g_lo = on.g(br.lo, i);
+        let g_hi = on.g(br.hi, i);
         let maximum = ra > 0.0;
         if (g_hi >= g_lo) == maximum {
             (br.hi, g_hi)
