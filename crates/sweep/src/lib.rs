@@ -19,6 +19,7 @@
 
 pub mod journal;
 pub mod legacy;
+pub mod shard;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -30,6 +31,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use journal::{Header, Journal};
+pub use shard::Shard;
 
 /// FNV-1a, 64 bits: a stable hash of a sweep's description.
 pub fn fingerprint(description: &str) -> u64 {
@@ -178,6 +180,16 @@ impl Progress for Bar {
     }
 }
 
+/// Calls `f` with the reporter [`run`] uses: a [`Bar`] when `spec.progress` (and the
+/// feature `bar` is on), else [`Notes`].
+fn with_reporter<T>(spec: &SweepSpec, f: impl FnOnce(&dyn Progress) -> T) -> T {
+    #[cfg(feature = "bar")]
+    if spec.progress {
+        return f(&Bar::new());
+    }
+    f(&Notes)
+}
+
 /// [`run_with`] reporting through a [`Bar`] when `spec.progress` (and the feature `bar`
 /// is on), else through [`Notes`].
 pub fn run<R, F>(spec: &SweepSpec, n: usize, work: F) -> Result<Vec<R>>
@@ -185,11 +197,7 @@ where
     R: Record,
     F: Fn(usize) -> R + Sync,
 {
-    #[cfg(feature = "bar")]
-    if spec.progress {
-        return run_with(spec, n, &Bar::new(), work);
-    }
-    run_with(spec, n, &Notes, work)
+    with_reporter(spec, |progress| run_with(spec, n, progress, work))
 }
 
 /// Evaluate `work(i)` for every `i < n` not already journaled, in parallel on the
@@ -205,6 +213,67 @@ where
     R: Record,
     F: Fn(usize) -> R + Sync,
 {
+    let done = run_indices(spec, n, None, progress, work)?;
+    done.into_iter()
+        .enumerate()
+        .map(|(i, d)| d.with_context(|| format!("point {i} missing")))
+        .collect()
+}
+
+/// [`run_shard_with`] reporting as [`run`] does.
+pub fn run_shard<R, F>(spec: &SweepSpec, n: usize, shard: Shard, work: F) -> Result<Vec<(usize, R)>>
+where
+    R: Record,
+    F: Fn(usize) -> R + Sync,
+{
+    with_reporter(spec, |progress| {
+        run_shard_with(spec, n, shard, progress, work)
+    })
+}
+
+/// [`run_with`] over the points of one shard of the sweep of `n` points only
+/// ([`Shard::indices`]): evaluate `work(i)` for each of them not already journaled and
+/// return them, with their indices, in index order. The journal is the sweep's own (its
+/// header names the whole sweep of `n` points), so a killed shard resumes from it like a
+/// whole sweep does.
+pub fn run_shard_with<R, F>(
+    spec: &SweepSpec,
+    n: usize,
+    shard: Shard,
+    progress: &dyn Progress,
+    work: F,
+) -> Result<Vec<(usize, R)>>
+where
+    R: Record,
+    F: Fn(usize) -> R + Sync,
+{
+    let indices = shard.indices(n);
+    let mut done = run_indices(spec, n, Some(&indices), progress, work)?;
+    indices
+        .iter()
+        .map(|&i| {
+            let record = done[i]
+                .take()
+                .with_context(|| format!("point {i} missing"))?;
+            Ok((i, record))
+        })
+        .collect()
+}
+
+/// Evaluates `work(i)` for every `i` of `indices` (every `i < n` when `None`) not
+/// already journaled; returns the records of the sweep by index, `None` outside
+/// `indices`.
+fn run_indices<R, F>(
+    spec: &SweepSpec,
+    n: usize,
+    indices: Option<&[usize]>,
+    progress: &dyn Progress,
+    work: F,
+) -> Result<journal::Records<R>>
+where
+    R: Record,
+    F: Fn(usize) -> R + Sync,
+{
     let header = Header {
         fingerprint: spec.fingerprint,
         n: n as u64,
@@ -213,9 +282,18 @@ where
     };
     let opened = Journal::open::<R>(&spec.journal, &header, spec.fresh)?;
     let (mut log, mut done) = (opened.journal, opened.done);
-    let resumed = done.iter().filter(|d| d.is_some()).count();
-    let pending: Vec<usize> = (0..n).filter(|&i| done[i].is_none()).collect();
-    progress.start(&spec.label, n, resumed);
+    let wanted: Vec<usize> = match indices {
+        Some(list) => list.to_vec(),
+        None => (0..n).collect(),
+    };
+    let count = wanted.len();
+    let resumed = wanted.iter().filter(|&&i| done[i].is_some()).count();
+    let pending: Vec<usize> = wanted
+        .iter()
+        .copied()
+        .filter(|&i| done[i].is_none())
+        .collect();
+    progress.start(&spec.label, count, resumed);
     if opened.torn_bytes > 0 {
         progress.note(&format!(
             "{}: {} ended in a partial record ({} bytes, from an interrupted write): dropped, its point is computed again",
@@ -226,12 +304,11 @@ where
     }
     if resumed > 0 {
         progress.note(&format!(
-            "{}: resuming, {resumed} of {n} points already in {}",
+            "{}: resuming, {resumed} of {count} points already in {}",
             spec.label,
             spec.journal.display()
         ));
     }
-
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<(usize, R)>();
     // The points are evaluated on the calling thread's rayon pool (the global one, or
@@ -282,17 +359,14 @@ where
         return Err(e);
     }
     if let Some(s) = spec.stop_after
-        && done.iter().any(Option::is_none)
+        && wanted.iter().any(|&i| done[i].is_none())
     {
         bail!(
             "stopped after {s} new points as asked (--stop-after); run again to resume from {}",
             spec.journal.display()
         );
     }
-    done.into_iter()
-        .enumerate()
-        .map(|(i, d)| d.with_context(|| format!("point {i} missing")))
-        .collect()
+    Ok(done)
 }
 
 /// Remove a sweep's journal once its output file is written.
