@@ -416,6 +416,8 @@ fn list_some(indices: &[usize]) -> String {
 pub struct Merged {
     /// The shards' common description (the first file's).
     pub info: ShardInfo,
+    /// The shard files, as given, in the order of their shards (`1/N` first).
+    pub files: Vec<PathBuf>,
     /// A complete journal of the sweep: its header and the record of every point, in
     /// index order, each as its shard file holds it. Resuming the sweep from it
     /// computes nothing.
@@ -500,8 +502,13 @@ pub fn merge_journal(paths: &[PathBuf]) -> Result<Merged> {
         let frame = &loaded[f].frames[r];
         journal.extend_from_slice(&loaded[f].journal[frame.start..frame.end]);
     }
+    let mut files: Vec<(usize, PathBuf)> = (loaded.iter().map(|l| l.info.shard.k))
+        .zip(paths.iter().cloned())
+        .collect();
+    files.sort_by_key(|f| f.0);
     Ok(Merged {
         info: first.clone(),
+        files: files.into_iter().map(|f| f.1).collect(),
         journal,
     })
 }

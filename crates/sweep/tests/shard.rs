@@ -135,9 +135,11 @@ fn merged_shards_are_the_whole_sweep() {
     for n in [1, 2, 3, 5, 23, 30] {
         let dir = tempfile::tempdir().unwrap();
         let mut files = shards(dir.path(), total, n, "merge");
-        // In any order.
+        // In any order; the files are listed in the order of their shards.
         files.reverse();
         let (got_info, got) = shard::merge::<Point>(&files).unwrap();
+        files.reverse();
+        assert_eq!(shard::merge_journal(&files).unwrap().files, files);
         assert_eq!(got, oracle, "N = {n}");
         assert_eq!(got_info.total, total as u64);
         assert_eq!(got_info.shard.n, n);
