@@ -8,10 +8,18 @@
 //! help, and refuses, before anything is written, those that have no meaning for it
 //! ([`CommonArgs::refuse`]).
 //!
+//! A grid study (`fig3`) also takes `--shard K/N` ([`ShardArgs`]): it computes only shard
+//! `K` of `N` of its grid (the points `i` with `i % N == K - 1`, `K` from 1 as a job
+//! array's task ids count, see [`sweep::shard`]), journaled and resumable as a whole run
+//! is, and writes a shard file to `--out` (default `data/out/STUDY-K-of-N.shard`) instead
+//! of its output. `merge --out FILE SHARD...` combines the shard files into the file one
+//! process would have written ([`shard_arguments`] are what the shard file records of
+//! the command line for that).
+//!
 //! Every study binary's `main` is one line, `studies::study_main!(Cli, refuses: [...]);`
-//! ([`study_main!`], through [`start`] and [`main`]): it parses the binary's options,
-//! refuses the common options that have no meaning for the study, sets up the thread pool
-//! and calls the binary's `run(cli)`. An error ends the program with one line on standard
+//! ([`study_main!`](crate::study_main!), through [`start`] and [`main`]): it parses the
+//! binary's options, refuses the common options that have no meaning for the study, sets
+//! up the thread pool and calls the binary's `run(cli)`. An error ends the program with one line on standard
 //! error, `error: ` and the chain of causes, and a non-zero status; never a backtrace,
 //! whatever `RUST_BACKTRACE` says. Options are checked before anything is written, each
 //! error naming the option, the value and why it is refused.
@@ -62,6 +70,75 @@ pub struct CommonArgs {
     /// The range `lo:hi` of the study's parameter.
     #[arg(long)]
     pub range: Option<String>,
+}
+
+/// The options of a grid study that runs as shards of its grid.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ShardArgs {
+    /// Compute only shard K of N of the grid (K from 1 to N, e.g. a job array's task id)
+    /// and write it as a shard file to --out (default data/out/STUDY-K-of-N.shard), for
+    /// `merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<sweep::Shard>,
+
+    /// The shard files whose merged journal this run resumes (set by `merge`; recorded
+    /// in the output's `merged_shards` attribute).
+    #[arg(long = "merged-from", hide = true, value_name = "FILE")]
+    pub merged_from: Vec<PathBuf>,
+}
+
+impl ShardArgs {
+    /// Checks the options and records the shard files a merge names
+    /// ([`crate::output::record_merged_shards`]); call before the output is written.
+    pub fn start(&self) -> Result<()> {
+        anyhow::ensure!(
+            self.shard.is_none() || self.merged_from.is_empty(),
+            "--shard computes a shard, --merged-from writes the merged file: not both"
+        );
+        crate::output::record_merged_shards(&self.merged_from);
+        Ok(())
+    }
+
+    /// How many of a grid's `total` points this run computes: those of its shard, or all.
+    pub fn points(&self, total: usize) -> usize {
+        self.shard.map_or(total, |s| s.len(total))
+    }
+
+    /// The shard file of `study`'s shard `shard`: `--out` if given, else
+    /// `data/out/<study>-<k>-of-<n>.shard` ([`output_path`]).
+    pub fn shard_path(out: Option<&Path>, study: &str, shard: sweep::Shard) -> Result<PathBuf> {
+        let default =
+            PathBuf::from("data/out").join(format!("{study}-{}-of-{}.shard", shard.k, shard.n));
+        output_path(Some(out.unwrap_or(&default)), study)
+    }
+}
+
+/// The options of a command line that a shard file keeps to write the final file: all
+/// but those that only say how this process runs (`--shard`, `--out`, `--threads`,
+/// `--no-progress`, `--fresh`, `--stop-after`, `--merged-from`), which shards of one
+/// sweep may give differently.
+pub fn shard_arguments(args: &[String]) -> Vec<String> {
+    const WITH_VALUE: [&str; 5] = [
+        "--shard",
+        "--out",
+        "--threads",
+        "--stop-after",
+        "--merged-from",
+    ];
+    const FLAGS: [&str; 2] = ["--no-progress", "--fresh"];
+    let mut out = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let name = a.split_once('=').map_or(a.as_str(), |(n, _)| n);
+        if WITH_VALUE.contains(&name) {
+            if !a.contains('=') {
+                it.next();
+            }
+        } else if !FLAGS.contains(&a.as_str()) {
+            out.push(a.clone());
+        }
+    }
+    out
 }
 
 /// The largest `--threads` accepted: each thread reserves a stack, and far more threads
@@ -153,7 +230,8 @@ pub fn main(run: impl FnOnce() -> Result<()>) -> ExitCode {
 /// What every study does before its own work, then the work: parse the options `C`,
 /// refuse those of `refused` that were given ([`CommonArgs::refuse`]), configure the
 /// thread pool ([`CommonArgs::init_threads`]) and call `run`, all through [`main`].
-/// `common` picks the shared options out of `C`. [`study_main!`] writes this call.
+/// `common` picks the shared options out of `C`. [`study_main!`](crate::study_main!)
+/// writes this call.
 pub fn start<C: clap::Parser>(
     study: &str,
     refused: &[&str],

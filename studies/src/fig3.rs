@@ -120,18 +120,42 @@ pub fn run(
     stop_after: Option<usize>,
     regimes: bool,
 ) -> Result<Sweep> {
-    let (grid, run) = (c.grid(), c.run_settings());
     let spec = c.spec(label(regimes), loaded, out, fresh, stop_after);
-    let points = sweep::run(&spec, c.n, |i| {
-        let mut p = loaded.params.clone();
-        p.torque_ratio = grid[i];
-        sweep_point(&p, &run, regimes)
-    })?;
+    let points = sweep::run(&spec, c.n, point_of(loaded, c, regimes))?;
     Ok(Sweep {
         lo: c.lo,
         hi: c.hi,
         points,
     })
+}
+
+/// Run shard `shard` of the sweep only (resuming from the journal next to `out` if there
+/// is one, [`sweep::run_shard`]): its points with their indices, in index order.
+pub fn run_shard(
+    loaded: &LoadedParams,
+    c: &Fig3Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+    regimes: bool,
+    shard: sweep::Shard,
+) -> Result<Vec<(usize, Point)>> {
+    let spec = c.spec(label(regimes), loaded, out, fresh, stop_after);
+    sweep::run_shard(&spec, c.n, shard, point_of(loaded, c, regimes))
+}
+
+/// The run of point `i` of the sweep: from rest at the `i`-th torque ratio of the grid.
+fn point_of<'a>(
+    loaded: &'a LoadedParams,
+    c: &Fig3Config,
+    regimes: bool,
+) -> impl Fn(usize) -> Point + Sync + 'a {
+    let (grid, run) = (c.grid(), c.run_settings());
+    move |i| {
+        let mut p = loaded.params.clone();
+        p.torque_ratio = grid[i];
+        sweep_point(&p, &run, regimes)
+    }
 }
 
 /// The descriptions of `/sweep/*` and `/impacts/*` that are one number per run or impact.

@@ -95,8 +95,73 @@ pub fn solver_parameters(method: Method, s: &Settings) -> Vec<Parameter> {
     ]
 }
 
+/// Root attribute of a file written by `merge`: the shard files it was merged from, in
+/// the order of their shards (a string array). Provenance, as the command line is.
+pub const MERGED_SHARDS_ATTR: &str = "merged_shards";
+
+/// The hidden option through which `merge` names the shard files to the study it runs.
+pub const MERGED_FROM_OPTION: &str = "--merged-from";
+
+/// The studies that run as shards (`--shard K/N`) and that `merge` merges.
+pub const SHARDED_STUDIES: &[&str] = &["fig3"];
+
+/// The shard files of this process's output, once [`record_merged_shards`] named them.
+static MERGED_SHARDS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+
+/// Records that this process's output is merged from the shard files `files` (in the
+/// order of their shards): [`create`] writes them as [`MERGED_SHARDS_ATTR`]. Nothing
+/// when `files` is empty; only the first call counts.
+pub fn record_merged_shards(files: &[std::path::PathBuf]) {
+    if !files.is_empty() {
+        let names = files.iter().map(|f| f.display().to_string()).collect();
+        let _ = MERGED_SHARDS.set(names);
+    }
+}
+
+/// The version of this program that shard files are stamped with and `merge` checks:
+/// the commit the files' provenance records ([`Provenance::gather`]), followed by
+/// ` (uncommitted changes)` when the source tree had some.
+pub fn code_version() -> String {
+    let p = Provenance::gather();
+    let dirty = if p.git_dirty == Some(true) {
+        " (uncommitted changes)"
+    } else {
+        ""
+    };
+    format!("{}{dirty}", p.git_commit)
+}
+
+/// Writes the shard file of shard `shard` of `study`'s sweep `spec` of `total` points
+/// at `path` (atomically, [`sweep::shard::write`]): its `records` (point index, record),
+/// the sweep's fingerprint, record type, [`code_version`] and the study's arguments
+/// ([`crate::cli::shard_arguments`] of this process's); then removes the sweep's
+/// journal.
+pub fn finish_shard<R: sweep::Record>(
+    path: &Path,
+    study: &str,
+    spec: &sweep::SweepSpec,
+    total: usize,
+    shard: sweep::Shard,
+    records: &[(usize, R)],
+) -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let info = sweep::shard::ShardInfo {
+        study: study.to_string(),
+        args: crate::cli::shard_arguments(&args),
+        fingerprint: spec.fingerprint,
+        record: R::NAME.to_string(),
+        schema: R::SCHEMA,
+        total: total as u64,
+        shard,
+        code_version: code_version(),
+    };
+    sweep::shard::write(path, &info, records)?;
+    sweep::finish(spec)
+}
+
 /// A new output file at `path` (written atomically on commit) with provenance, model
-/// parameters and solver settings already in it.
+/// parameters and solver settings already in it, and the shard files it is merged
+/// from, if any ([`record_merged_shards`]).
 pub fn create(
     path: &Path,
     loaded: &LoadedParams,
@@ -105,6 +170,9 @@ pub fn create(
 ) -> Result<FileWriter> {
     let mut w = FileWriter::create(path).with_context(|| format!("creating {}", path.display()))?;
     w.write_provenance(&Provenance::gather())?;
+    if let Some(files) = MERGED_SHARDS.get() {
+        w.set_attr("/", MERGED_SHARDS_ATTR, files.clone())?;
+    }
     w.write_parameters(schema::MODEL_PARAMETERS_GROUP, &model_parameters(loaded))?;
     w.write_parameters(
         schema::SOLVER_PARAMETERS_GROUP,

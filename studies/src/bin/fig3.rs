@@ -7,11 +7,14 @@
 //! ```
 //!
 //! Writes `fig3.h5` (datasets documented in `store::schema`) and `fig3.png`/`fig3.svg`
-//! beside it. An interrupted run resumes from its journal (`fig3.h5.journal`).
+//! beside it. An interrupted run resumes from its journal (`fig3.h5.journal`). With
+//! `--shard K/N` it computes shard `K` of `N` of the torques only and writes a shard file
+//! (default `data/out/fig3-K-of-N.shard`); `merge --out fig3.h5 SHARD...` writes from
+//! the shards the file one process would have written.
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use studies::cli::{CommonArgs, output_path};
+use studies::cli::{CommonArgs, ShardArgs, output_path};
 use studies::fig3::{self, Fig3Config, Zoom};
 use studies::run::SolverArgs;
 
@@ -52,6 +55,8 @@ struct Cli {
     /// Stop after this many new points (simulates an interruption, for tests).
     #[arg(long, hide = true)]
     stop_after: Option<usize>,
+    #[command(flatten)]
+    shards: ShardArgs,
 }
 
 /// What the dots' colours show.
@@ -78,9 +83,10 @@ fn run(cli: Cli) -> Result<()> {
     if let Some(k) = cli.stop_after {
         studies::cli::ensure_at_least("--stop-after", k, 1)?;
     }
+    cli.shards.start()?;
     studies::cli::warn_if_long(
         &format!("fig3 --n {n}"),
-        n as f64
+        cli.shards.points(n) as f64
             * if cli.regimes {
                 SECONDS_PER_RUN_WITH_REGIMES
             } else {
@@ -88,6 +94,30 @@ fn run(cli: Cli) -> Result<()> {
             },
         true,
     );
+    let label = fig3::label(cli.regimes);
+    if let Some(shard) = cli.shards.shard {
+        let path = ShardArgs::shard_path(cli.common.out.as_deref(), "fig3", shard)?;
+        let start = std::time::Instant::now();
+        let (fresh, stop_after) = (cli.common.fresh, cli.stop_after);
+        let points = fig3::run_shard(
+            &loaded,
+            &config,
+            &path,
+            fresh,
+            stop_after,
+            cli.regimes,
+            shard,
+        )?;
+        let wall = start.elapsed().as_secs_f64();
+        let spec = config.spec(label, &loaded, &path, false, None);
+        studies::output::finish_shard(&path, "fig3", &spec, n, shard, &points)?;
+        println!(
+            "fig3: shard {shard}, {} of {n} torque values in [{lo}, {hi}] in {wall:.1} s -> {}",
+            points.len(),
+            path.display()
+        );
+        return Ok(());
+    }
     let path = output_path(cli.common.out.as_deref(), "fig3")?;
 
     let start = std::time::Instant::now();
@@ -102,7 +132,6 @@ fn run(cli: Cli) -> Result<()> {
     let wall = start.elapsed().as_secs_f64();
     let zoom = zoom.unwrap_or_else(|| Zoom::auto(&sweep));
     let written = fig3::write(&path, &loaded, &config, &sweep, &zoom)?;
-    let label = fig3::label(cli.regimes);
     studies::sweep::finish(&config.spec(label, &loaded, &path, false, None))?;
 
     if !cli.common.no_plot {

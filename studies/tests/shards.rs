@@ -1,0 +1,327 @@
+//! Sharded studies merged bit for bit, with local processes: `fig3 --quick` run as
+//! shards `--shard K/N` for several `N` (one, a few, more shards than torques) and
+//! merged with `merge` gives the file one process writes, by `compare` (exit status 0:
+//! every dataset bit for bit) and attribute by attribute but the run's provenance; a
+//! shard stopped or SIGKILLed mid-sweep resumes from its journal and the merge still
+//! matches; `merge` refuses mixed, duplicate and incomplete sets of shards, and shards
+//! of another code version, in one line naming the files or the points, writing
+//! nothing.
+
+mod common;
+#[path = "common/same.rs"]
+mod same;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use store::FileReader;
+use store::compare::RUN_PROVENANCE_ATTRS;
+use studies::output::MERGED_SHARDS_ATTR;
+use studies::sweep::{SweepSpec, journal};
+
+use common::{run_ok, study, text};
+
+const FIG3: &str = env!("CARGO_BIN_EXE_fig3");
+const MERGE: &str = env!("CARGO_BIN_EXE_merge");
+/// The torques of `fig3 --quick`.
+const QUICK: usize = 80;
+
+/// `fig3 --quick` with `extra` arguments, writing `out`.
+fn fig3(extra: &[&str], out: &Path) -> Command {
+    let mut c = study(FIG3);
+    c.args([
+        "--quick",
+        "--no-plot",
+        "--no-progress",
+        "--params",
+        "data/params/baseline.toml",
+    ])
+    .args(extra)
+    .arg("--out")
+    .arg(out)
+    .env_remove("WORKBENCH_GIT_COMMIT")
+    .env_remove("WORKBENCH_GIT_DIRTY");
+    c
+}
+
+/// Runs shard `k/n` of `fig3 --quick` (with `extra`) into `dir`; returns its file.
+fn shard(dir: &Path, k: usize, n: usize, extra: &[&str]) -> PathBuf {
+    let out = dir.join(format!("fig3-{k}-of-{n}.shard"));
+    let spec = format!("{k}/{n}");
+    run_ok(&mut fig3(&[&["--shard", &spec], extra].concat(), &out));
+    assert!(out.is_file(), "{}", out.display());
+    assert!(
+        !SweepSpec::journal_for(&out).exists(),
+        "shard {spec}: journal left"
+    );
+    out
+}
+
+fn shards(dir: &Path, n: usize) -> Vec<PathBuf> {
+    (1..=n).map(|k| shard(dir, k, n, &[])).collect()
+}
+
+/// `merge --out out files...`.
+fn merge(out: &Path, files: &[PathBuf]) -> Output {
+    study(MERGE)
+        .arg("--out")
+        .arg(out)
+        .args(files)
+        .env_remove("WORKBENCH_GIT_COMMIT")
+        .env_remove("WORKBENCH_GIT_DIRTY")
+        .output()
+        .unwrap()
+}
+
+/// The single-process file, written once for every test of this file that needs it.
+fn single(dir: &Path) -> PathBuf {
+    let out = dir.join("single.h5");
+    run_ok(&mut fig3(&[], &out));
+    out
+}
+
+/// Asserts that the merged file `merged` (of the shard files `files`) equals `single`:
+/// `compare` agrees (exit status 0), every dataset bit for bit and every attribute but
+/// the run's provenance and the shards' list, which names `files` in order.
+fn assert_merged_equals(single: &Path, merged: &Path, files: &[PathBuf], what: &str) {
+    let o = Command::new(env!("CARGO_BIN_EXE_compare"))
+        .arg(single)
+        .arg(merged)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{what}: compare: {}", text(&o));
+    let mut ignore = RUN_PROVENANCE_ATTRS.to_vec();
+    ignore.push(MERGED_SHARDS_ATTR);
+    let (datasets, attrs) = same::assert_same_results(single, merged, &ignore);
+    assert!(
+        datasets >= 10 && attrs > 0,
+        "{what}: {datasets} datasets, {attrs} attributes"
+    );
+    let listed = FileReader::open(merged)
+        .unwrap()
+        .attr("/", MERGED_SHARDS_ATTR)
+        .unwrap();
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    assert_eq!(listed, store::AttrValue::StrArray(names), "{what}");
+    assert!(
+        !SweepSpec::journal_for(merged).exists(),
+        "{what}: the merged journal must be removed"
+    );
+}
+
+#[test]
+fn fig3_shards_merged_equal_the_single_process_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let single = single(dir.path());
+    for n in [1, 2, 3, QUICK + 3] {
+        let sub = dir.path().join(format!("n{n}"));
+        std::fs::create_dir(&sub).unwrap();
+        let mut files = shards(&sub, n);
+        let merged = sub.join("merged.h5");
+        // Given in any order; listed in the order of their shards.
+        files.rotate_left(n / 2);
+        let o = merge(&merged, &files);
+        assert!(o.status.success(), "N = {n}: {}", text(&o));
+        files.rotate_right(n / 2);
+        assert_merged_equals(&single, &merged, &files, &format!("N = {n}"));
+    }
+}
+
+/// Asserts that `merge` refused: non-zero exit, one line on stderr holding every one of
+/// `needed`, no output file and no journal beside it.
+fn assert_refused(o: &Output, out: &Path, needed: &[&str], what: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert!(!o.status.success(), "{what}: accepted: {}", text(o));
+    assert_eq!(lines.len(), 1, "{what}: not one line: {err}");
+    for n in needed {
+        assert!(lines[0].contains(n), "{what}: {n:?} not in {:?}", lines[0]);
+    }
+    assert!(!out.exists(), "{what}: {} written", out.display());
+    assert!(
+        !SweepSpec::journal_for(out).exists(),
+        "{what}: a journal beside {} written",
+        out.display()
+    );
+}
+
+#[test]
+fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let three = shards(d, 3);
+    let out = d.join("merged.h5");
+    let name = |p: &PathBuf| p.display().to_string();
+
+    // Mixed: shard 2/3 of another torque range.
+    let other_dir = d.join("other");
+    std::fs::create_dir(&other_dir).unwrap();
+    let other = shard(&other_dir, 2, 3, &["--range", "2:30"]);
+    let o = merge(&out, &[three[0].clone(), other.clone(), three[2].clone()]);
+    let (a, b) = (name(&three[0]), name(&other));
+    assert_refused(&o, &out, &["different sweeps", "--range", &a, &b], "mixed");
+
+    // Another N.
+    let two_dir = d.join("two");
+    std::fs::create_dir(&two_dir).unwrap();
+    let two = shard(&two_dir, 2, 2, &[]);
+    let o = merge(&out, &[three[0].clone(), two.clone()]);
+    assert_refused(
+        &o,
+        &out,
+        &["different sweeps", "N 3 / 2", &a, &name(&two)],
+        "other N",
+    );
+
+    // The same file twice, and a copy of a shard.
+    let o = merge(
+        &out,
+        &[
+            three[0].clone(),
+            three[1].clone(),
+            three[2].clone(),
+            three[1].clone(),
+        ],
+    );
+    assert_refused(&o, &out, &["given twice", &name(&three[1])], "duplicate");
+    let copy = d.join("copy.shard");
+    std::fs::copy(&three[1], &copy).unwrap();
+    let o = merge(
+        &out,
+        &[
+            three[0].clone(),
+            three[1].clone(),
+            copy.clone(),
+            three[2].clone(),
+        ],
+    );
+    assert_refused(
+        &o,
+        &out,
+        &["both shard 2/3", &name(&three[1]), &name(&copy)],
+        "copy",
+    );
+
+    // Incomplete: shard 2/3 (torques 1, 4, 7, ...) missing.
+    let o = merge(&out, &[three[0].clone(), three[2].clone()]);
+    assert_refused(
+        &o,
+        &out,
+        &[
+            "miss 27 of the 80 points: 1, 4, 7, 10",
+            "shard 2/3 not given",
+        ],
+        "incomplete",
+    );
+
+    // A shard of another code version, and shards of a version other than merge's.
+    let mut c = fig3(&["--shard", "2/3"], &d.join("old-2.shard"));
+    run_ok(c.env("WORKBENCH_GIT_COMMIT", "0123abc"));
+    let old = d.join("old-2.shard");
+    let o = merge(&out, &[three[0].clone(), old.clone(), three[2].clone()]);
+    assert_refused(
+        &o,
+        &out,
+        &["different sweeps", "code version", "0123abc", &name(&old)],
+        "code version",
+    );
+    let old_all: Vec<PathBuf> = [1, 3]
+        .iter()
+        .map(|k| {
+            let f = d.join(format!("old-{k}.shard"));
+            run_ok(
+                fig3(&["--shard", &format!("{k}/3")], &f).env("WORKBENCH_GIT_COMMIT", "0123abc"),
+            );
+            f
+        })
+        .collect();
+    let o = merge(&out, &[old_all[0].clone(), old.clone(), old_all[1].clone()]);
+    assert_refused(
+        &o,
+        &out,
+        &["code version 0123abc", "this merge is"],
+        "merge's version",
+    );
+
+    // Not a shard file.
+    let o = merge(&out, &[three[0].clone(), d.join("absent.shard")]);
+    assert_refused(&o, &out, &["absent.shard"], "absent");
+}
+
+/// Whole records in a journal's bytes (0 while its header is incomplete).
+fn whole_records(bytes: &[u8]) -> usize {
+    journal::scan(bytes).map_or(0, |s| s.frames.len())
+}
+
+#[test]
+fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let single = single(d);
+    let mut files = shards(d, 3);
+    // Shard 2/3 (27 torques) stopped after 5 new points, then resumed.
+    let stopped = d.join("stopped-2-of-3.shard");
+    let o = fig3(&["--shard", "2/3", "--stop-after", "5"], &stopped)
+        .output()
+        .unwrap();
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("stopped after 5 new points"),
+        "{}",
+        text(&o)
+    );
+    assert!(!stopped.exists(), "a stopped shard wrote its file");
+    let o = run_ok(&mut fig3(&["--shard", "2/3"], &stopped));
+    assert!(
+        text(&o).contains("resuming, 5 of 27 points"),
+        "{}",
+        text(&o)
+    );
+    assert!(!SweepSpec::journal_for(&stopped).exists());
+    files[1] = stopped;
+    let merged = d.join("stopped.h5");
+    let o = merge(&merged, &files);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_merged_equals(&single, &merged, &files, "stopped shard");
+
+    // Shard 3/3 (26 torques) SIGKILLed once its journal holds 3 records, then rerun.
+    let killed = d.join("killed-3-of-3.shard");
+    let journal = SweepSpec::journal_for(&killed);
+    let mut child = fig3(&["--shard", "3/3", "--threads", "1"], &killed)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the shard ended before it was killed"
+        );
+        if std::fs::read(&journal).is_ok_and(|b| whole_records(&b) >= 3) {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no 3 records after 120 s"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    assert!(!killed.exists(), "a killed shard wrote its file");
+    let m = whole_records(&std::fs::read(&journal).unwrap());
+    assert!((3..26).contains(&m), "{m} records after the kill");
+    let o = run_ok(&mut fig3(&["--shard", "3/3"], &killed));
+    assert!(
+        text(&o).contains(&format!("resuming, {m} of 26 points")),
+        "{}",
+        text(&o)
+    );
+    files[2] = killed;
+    let merged = d.join("killed.h5");
+    let o = merge(&merged, &files);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_merged_equals(&single, &merged, &files, "killed shard");
+}
