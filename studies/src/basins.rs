@@ -137,6 +137,15 @@ impl BasinConfig {
         SweepSpec::new("basins", &description, out, fresh, stop_after, true)
     }
 
+    /// The number of runs of the study: the main grid's, then every continuation's.
+    pub fn runs(&self) -> usize {
+        let continued = self.continuations.iter();
+        self.grid.len()
+            + continued
+                .map(|c| c.values().len() * c.grid.len())
+                .sum::<usize>()
+    }
+
     /// Checks the grids and the criteria; errors name the bad value.
     pub fn check(&self, p: &Params) -> Result<()> {
         self.grid.check()?;
@@ -162,44 +171,19 @@ pub fn run(
     stop_after: Option<usize>,
     progress: bool,
 ) -> Result<Study> {
-    let p = &loaded.params;
-    cfg.check(p)?;
-    // Every run of the study: (parameters of its stage, grid, cell).
-    let mut stages: Vec<(Params, &GridSpec)> = vec![(p.clone(), &cfg.grid)];
-    for c in &cfg.continuations {
-        for v in c.values() {
-            stages.push((c.params_at(p, v)?, &c.grid));
-        }
-    }
-    let mut offsets = vec![0usize];
-    for (_, g) in &stages {
-        offsets.push(offsets[offsets.len() - 1] + g.len());
-    }
-    let total = offsets[stages.len()];
-    let mut spec = cfg.spec(loaded, out, fresh, stop_after);
-    spec.progress = progress;
-    let records = sweep::run(&spec, total, |i| {
-        let s = offsets.partition_point(|&o| o <= i) - 1;
-        let (q, g) = &stages[s];
-        let k = i - offsets[s];
-        let q = g.params_at(q, k);
-        match endpoint(&q, cfg.method, &cfg.settings, &cfg.criteria) {
-            Ok(e) => e,
-            Err(err) => {
-                let (a, b) = g.point(k);
-                eprintln!(
-                    "basins: run at T/Ta = {}, {} = {a}, {} = {b} failed: {err:#}",
-                    q.torque_ratio,
-                    g.x_axis.key(),
-                    g.y_axis.key()
-                );
-                Endpoint::failed(f64::NAN)
-            }
-        }
-    })?;
+    let (records, offsets) = with_runs(
+        loaded,
+        cfg,
+        out,
+        fresh,
+        stop_after,
+        progress,
+        |spec, n, work| sweep::run(spec, n, work),
+    )?;
+    let stages = offsets.len() - 1;
     let mut ends: Vec<Endpoint> = records;
     let mut stage_ends: Vec<Vec<Endpoint>> = Vec::new();
-    for s in (0..stages.len()).rev() {
+    for s in (0..stages).rev() {
         stage_ends.push(ends.split_off(offsets[s]));
     }
     stage_ends.reverse();
@@ -221,6 +205,74 @@ pub fn run(
         })
         .collect();
     Ok(Study { main, continued })
+}
+
+/// Runs shard `shard` of the study's runs only (resuming from the journal next to `out`,
+/// [`sweep::run_shard`]): their endpoints with their indices, in index order.
+pub fn run_shard(
+    loaded: &LoadedParams,
+    cfg: &BasinConfig,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+    progress: bool,
+    shard: sweep::Shard,
+) -> Result<Vec<(usize, Endpoint)>> {
+    let run = |spec: &SweepSpec, n, work: &(dyn Fn(usize) -> Endpoint + Sync)| {
+        sweep::run_shard(spec, n, shard, work)
+    };
+    Ok(with_runs(loaded, cfg, out, fresh, stop_after, progress, run)?.0)
+}
+
+/// The study checked, then `run_sweep(spec, n, work)` with its journal specification,
+/// its number of runs (the main grid's, then every continuation's) and the computation
+/// of run `i`; returns its result and the index of each stage's first run (and the
+/// number of runs).
+fn with_runs<T>(
+    loaded: &LoadedParams,
+    cfg: &BasinConfig,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+    progress: bool,
+    run_sweep: impl FnOnce(&SweepSpec, usize, &(dyn Fn(usize) -> Endpoint + Sync)) -> Result<T>,
+) -> Result<(T, Vec<usize>)> {
+    let p = &loaded.params;
+    cfg.check(p)?;
+    // Every run of the study: (parameters of its stage, grid, cell).
+    let mut stages: Vec<(Params, &GridSpec)> = vec![(p.clone(), &cfg.grid)];
+    for c in &cfg.continuations {
+        for v in c.values() {
+            stages.push((c.params_at(p, v)?, &c.grid));
+        }
+    }
+    let mut offsets = vec![0usize];
+    for (_, g) in &stages {
+        offsets.push(offsets[offsets.len() - 1] + g.len());
+    }
+    let total = offsets[stages.len()];
+    let mut spec = cfg.spec(loaded, out, fresh, stop_after);
+    spec.progress = progress;
+    let done = run_sweep(&spec, total, &|i| {
+        let s = offsets.partition_point(|&o| o <= i) - 1;
+        let (q, g) = &stages[s];
+        let k = i - offsets[s];
+        let q = g.params_at(q, k);
+        match endpoint(&q, cfg.method, &cfg.settings, &cfg.criteria) {
+            Ok(e) => e,
+            Err(err) => {
+                let (a, b) = g.point(k);
+                eprintln!(
+                    "basins: run at T/Ta = {}, {} = {a}, {} = {b} failed: {err:#}",
+                    q.torque_ratio,
+                    g.x_axis.key(),
+                    g.y_axis.key()
+                );
+                Endpoint::failed(f64::NAN)
+            }
+        }
+    })?;
+    Ok((done, offsets))
 }
 
 fn write_basins(w: &mut store::FileWriter, g: &str, b: &Basins) -> Result<()> {

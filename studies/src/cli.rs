@@ -8,7 +8,7 @@
 //! help, and refuses, before anything is written, those that have no meaning for it
 //! ([`CommonArgs::refuse`]).
 //!
-//! A grid study (`fig3`) also takes `--shard K/N` ([`ShardArgs`]): it computes only shard
+//! A grid study (`fig3`, `regimes`, `basins`) also takes `--shard K/N` ([`ShardArgs`]): it computes only shard
 //! `K` of `N` of its grid (the points `i` with `i % N == K - 1`, `K` from 1 as a job
 //! array's task ids count, see [`sweep::shard`]), journaled and resumable as a whole run
 //! is, and writes a shard file to `--out` (default `data/out/STUDY-K-of-N.shard`) instead
@@ -102,6 +102,37 @@ impl ShardArgs {
     /// How many of a grid's `total` points this run computes: those of its shard, or all.
     pub fn points(&self, total: usize) -> usize {
         self.shard.map_or(total, |s| s.len(total))
+    }
+
+    /// With `--shard K/N`, runs this process's shard of `study`'s sweep of `total` points
+    /// (`what`, for the line printed): `run(path, shard)` computes the shard's records,
+    /// journaled next to the shard file `path` ([`ShardArgs::shard_path`] of `out`), and
+    /// returns them with the sweep's journal specification; then the shard file is
+    /// written and the journal removed ([`crate::output::finish_shard`]). Returns
+    /// whether a shard ran (the study has nothing more to do then); without `--shard`,
+    /// `false` and nothing done.
+    pub fn run_shard<R: sweep::Record>(
+        &self,
+        study: &str,
+        out: Option<&Path>,
+        total: usize,
+        what: &str,
+        run: impl FnOnce(&Path, sweep::Shard) -> Result<(Vec<(usize, R)>, sweep::SweepSpec)>,
+    ) -> Result<bool> {
+        let Some(shard) = self.shard else {
+            return Ok(false);
+        };
+        let path = ShardArgs::shard_path(out, study, shard)?;
+        let start = std::time::Instant::now();
+        let (records, spec) = run(&path, shard)?;
+        let wall = start.elapsed().as_secs_f64();
+        crate::output::finish_shard(&path, study, &spec, total, shard, &records)?;
+        println!(
+            "{study}: shard {shard}, {} of {total} {what} in {wall:.1} s -> {}",
+            records.len(),
+            path.display()
+        );
+        Ok(true)
     }
 
     /// The shard file of `study`'s shard `shard`: `--out` if given, else

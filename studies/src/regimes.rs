@@ -44,16 +44,46 @@ pub fn run(
     fresh: bool,
     progress: bool,
 ) -> Result<RegimeMap> {
-    let p = &loaded.params;
-    c.check(p)?;
-    let mut spec = spec(c, loaded, out, fresh);
-    spec.progress = progress;
-    let cells = sweep::run(&spec, c.len(), |k| c.cell_at(p, k, &sweep::Notes))?;
+    let cells = with_cells(loaded, c, out, fresh, progress, |spec, n, work| {
+        sweep::run(spec, n, work)
+    })?;
     Ok(RegimeMap {
         torques: c.torques(),
         gaps: c.gaps(),
         cells,
     })
+}
+
+/// Runs shard `shard` of the map only (resuming from the journal next to `out`,
+/// [`sweep::run_shard`]): its cells with their indices, in index order.
+pub fn run_shard(
+    loaded: &LoadedParams,
+    c: &RegimeMapConfig,
+    out: &Path,
+    fresh: bool,
+    progress: bool,
+    shard: sweep::Shard,
+) -> Result<Vec<(usize, Cell)>> {
+    with_cells(loaded, c, out, fresh, progress, |spec, n, work| {
+        sweep::run_shard(spec, n, shard, work)
+    })
+}
+
+/// The map checked, then `run_sweep(spec, n, work)` with its journal specification, its
+/// number of cells and the computation of cell `k`.
+fn with_cells<T>(
+    loaded: &LoadedParams,
+    c: &RegimeMapConfig,
+    out: &Path,
+    fresh: bool,
+    progress: bool,
+    run_sweep: impl FnOnce(&SweepSpec, usize, &(dyn Fn(usize) -> Cell + Sync)) -> Result<T>,
+) -> Result<T> {
+    let p = &loaded.params;
+    c.check(p)?;
+    let mut spec = spec(c, loaded, out, fresh);
+    spec.progress = progress;
+    run_sweep(&spec, c.len(), &|k| c.cell_at(p, k, &sweep::Notes))
 }
 
 /// A dataset of one value per cell: name, value, unit (or enum mapping), description.

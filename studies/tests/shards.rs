@@ -1,9 +1,10 @@
-//! Sharded studies merged bit for bit, with local processes: `fig3 --quick` run as
-//! shards `--shard K/N` for several `N` (one, a few, more shards than torques) and
-//! merged with `merge` gives the file one process writes, by `compare` (exit status 0:
+//! Sharded studies merged bit for bit, with local processes: `fig3 --quick`, a small
+//! `regimes` map and a small `basins` study, each run as shards `--shard K/N` for
+//! several `N` (one, a few, more shards than points) and merged with `merge`, give the
+//! file one process writes, by `compare` (exit status 0:
 //! every dataset bit for bit) and attribute by attribute but the run's provenance; a
 //! shard stopped or SIGKILLed mid-sweep resumes from its journal and the merge still
-//! matches; `merge` refuses mixed, duplicate and incomplete sets of shards, and shards
+//! matches (fig3); `merge` refuses mixed, duplicate and incomplete sets of shards, and shards
 //! of another code version, in one line naming the files or the points, writing
 //! nothing.
 
@@ -22,44 +23,131 @@ use studies::sweep::{SweepSpec, journal};
 
 use common::{run_ok, study, text};
 
-const FIG3: &str = env!("CARGO_BIN_EXE_fig3");
 const MERGE: &str = env!("CARGO_BIN_EXE_merge");
-/// The torques of `fig3 --quick`.
-const QUICK: usize = 80;
 
-/// `fig3 --quick` with `extra` arguments, writing `out`.
-fn fig3(extra: &[&str], out: &Path) -> Command {
-    let mut c = study(FIG3);
-    c.args([
-        "--quick",
-        "--no-plot",
-        "--no-progress",
-        "--params",
-        "data/params/baseline.toml",
-    ])
-    .args(extra)
-    .arg("--out")
-    .arg(out)
-    .env_remove("WORKBENCH_GIT_COMMIT")
-    .env_remove("WORKBENCH_GIT_DIRTY");
-    c
+/// A grid study on a small grid.
+struct Study {
+    name: &'static str,
+    bin: &'static str,
+    args: &'static [&'static str],
+    /// Number of points of its sweep.
+    points: usize,
 }
 
-/// Runs shard `k/n` of `fig3 --quick` (with `extra`) into `dir`; returns its file.
-fn shard(dir: &Path, k: usize, n: usize, extra: &[&str]) -> PathBuf {
-    let out = dir.join(format!("fig3-{k}-of-{n}.shard"));
-    let spec = format!("{k}/{n}");
-    run_ok(&mut fig3(&[&["--shard", &spec], extra].concat(), &out));
-    assert!(out.is_file(), "{}", out.display());
-    assert!(
-        !SweepSpec::journal_for(&out).exists(),
-        "shard {spec}: journal left"
-    );
-    out
-}
+/// `fig3 --quick`: 80 torques.
+const FIG3: Study = Study {
+    name: "fig3",
+    bin: env!("CARGO_BIN_EXE_fig3"),
+    args: &["--quick"],
+    points: 80,
+};
 
-fn shards(dir: &Path, n: usize) -> Vec<PathBuf> {
-    (1..=n).map(|k| shard(dir, k, n, &[])).collect()
+/// A 6 x 2 regime map.
+const REGIMES: Study = Study {
+    name: "regimes",
+    bin: env!("CARGO_BIN_EXE_regimes"),
+    args: &[
+        "--torque-range",
+        "1.1:2.2",
+        "--n-torque",
+        "6",
+        "--gap-range",
+        "1:2",
+        "--n-gap",
+        "2",
+        "--no-grazing-curve",
+    ],
+    points: 12,
+};
+
+/// A 4 x 4 basin grid, then 2 torques of 2 x 2.
+const BASINS: Study = Study {
+    name: "basins",
+    bin: env!("CARGO_BIN_EXE_basins"),
+    args: &[
+        "--n",
+        "4",
+        "--torque-range",
+        "10:14",
+        "--steps",
+        "2",
+        "--coarse",
+        "2",
+    ],
+    points: 24,
+};
+
+impl Study {
+    /// The study with `extra` arguments, writing `out`.
+    fn command(&self, extra: &[&str], out: &Path) -> Command {
+        let mut c = study(self.bin);
+        c.args(self.args)
+            .args([
+                "--no-plot",
+                "--no-progress",
+                "--params",
+                "data/params/baseline.toml",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .env_remove("WORKBENCH_GIT_COMMIT")
+            .env_remove("WORKBENCH_GIT_DIRTY");
+        c
+    }
+
+    /// Runs shard `k/n` (with `extra`) into `dir`; returns its file.
+    fn shard(&self, dir: &Path, k: usize, n: usize, extra: &[&str]) -> PathBuf {
+        let out = dir.join(format!("{}-{k}-of-{n}.shard", self.name));
+        let spec = format!("{k}/{n}");
+        let o = run_ok(&mut self.command(&[&["--shard", &spec], extra].concat(), &out));
+        let held = (self.points + n - k) / n;
+        let line = format!("shard {spec}, {held} of {}", self.points);
+        assert!(
+            text(&o).contains(&line),
+            "{}: {line:?} not in {}",
+            self.name,
+            text(&o)
+        );
+        assert!(out.is_file(), "{}", out.display());
+        assert!(
+            !SweepSpec::journal_for(&out).exists(),
+            "shard {spec}: journal left"
+        );
+        out
+    }
+
+    /// Every shard of `n` into `dir`.
+    fn shards(&self, dir: &Path, n: usize) -> Vec<PathBuf> {
+        (1..=n).map(|k| self.shard(dir, k, n, &[])).collect()
+    }
+
+    /// The single-process file, in `dir`.
+    fn single(&self, dir: &Path) -> PathBuf {
+        let out = dir.join(format!("{}-single.h5", self.name));
+        run_ok(&mut self.command(&[], &out));
+        out
+    }
+
+    /// Runs the study as shards for each `N` of `ns`, merges them and checks the merged
+    /// file against the single-process one ([`assert_merged_equals`]).
+    fn assert_shards_merge_to_the_single_file(&self, ns: &[usize]) {
+        let dir = tempfile::tempdir().unwrap();
+        let single = self.single(dir.path());
+        for &n in ns {
+            let sub = dir.path().join(format!("n{n}"));
+            std::fs::create_dir(&sub).unwrap();
+            let mut files = self.shards(&sub, n);
+            let merged = sub.join("merged.h5");
+            // Given in any order; listed in the order of their shards.
+            files.rotate_left(n / 2);
+            let o = merge(&merged, &files);
+            assert!(o.status.success(), "{} N = {n}: {}", self.name, text(&o));
+            files.rotate_right(n / 2);
+            let what = format!("{} N = {n}", self.name);
+            assert_merged_equals(&single, &merged, &files, &what);
+        }
+    }
 }
 
 /// `merge --out out files...`.
@@ -72,13 +160,6 @@ fn merge(out: &Path, files: &[PathBuf]) -> Output {
         .env_remove("WORKBENCH_GIT_DIRTY")
         .output()
         .unwrap()
-}
-
-/// The single-process file, written once for every test of this file that needs it.
-fn single(dir: &Path) -> PathBuf {
-    let out = dir.join("single.h5");
-    run_ok(&mut fig3(&[], &out));
-    out
 }
 
 /// Asserts that the merged file `merged` (of the shard files `files`) equals `single`:
@@ -112,20 +193,17 @@ fn assert_merged_equals(single: &Path, merged: &Path, files: &[PathBuf], what: &
 
 #[test]
 fn fig3_shards_merged_equal_the_single_process_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let single = single(dir.path());
-    for n in [1, 2, 3, QUICK + 3] {
-        let sub = dir.path().join(format!("n{n}"));
-        std::fs::create_dir(&sub).unwrap();
-        let mut files = shards(&sub, n);
-        let merged = sub.join("merged.h5");
-        // Given in any order; listed in the order of their shards.
-        files.rotate_left(n / 2);
-        let o = merge(&merged, &files);
-        assert!(o.status.success(), "N = {n}: {}", text(&o));
-        files.rotate_right(n / 2);
-        assert_merged_equals(&single, &merged, &files, &format!("N = {n}"));
-    }
+    FIG3.assert_shards_merge_to_the_single_file(&[1, 2, 3, FIG3.points + 3]);
+}
+
+#[test]
+fn regimes_shards_merged_equal_the_single_process_file() {
+    REGIMES.assert_shards_merge_to_the_single_file(&[1, 5, REGIMES.points + 1]);
+}
+
+#[test]
+fn basins_shards_merged_equal_the_single_process_file() {
+    BASINS.assert_shards_merge_to_the_single_file(&[1, 5, BASINS.points + 2]);
 }
 
 /// Asserts that `merge` refused: non-zero exit, one line on stderr holding every one of
@@ -150,14 +228,14 @@ fn assert_refused(o: &Output, out: &Path, needed: &[&str], what: &str) {
 fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let three = shards(d, 3);
+    let three = FIG3.shards(d, 3);
     let out = d.join("merged.h5");
     let name = |p: &PathBuf| p.display().to_string();
 
     // Mixed: shard 2/3 of another torque range.
     let other_dir = d.join("other");
     std::fs::create_dir(&other_dir).unwrap();
-    let other = shard(&other_dir, 2, 3, &["--range", "2:30"]);
+    let other = FIG3.shard(&other_dir, 2, 3, &["--range", "2:30"]);
     let o = merge(&out, &[three[0].clone(), other.clone(), three[2].clone()]);
     let (a, b) = (name(&three[0]), name(&other));
     assert_refused(&o, &out, &["different sweeps", "--range", &a, &b], "mixed");
@@ -165,7 +243,7 @@ fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
     // Another N.
     let two_dir = d.join("two");
     std::fs::create_dir(&two_dir).unwrap();
-    let two = shard(&two_dir, 2, 2, &[]);
+    let two = FIG3.shard(&two_dir, 2, 2, &[]);
     let o = merge(&out, &[three[0].clone(), two.clone()]);
     assert_refused(
         &o,
@@ -216,7 +294,7 @@ fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
     );
 
     // A shard of another code version, and shards of a version other than merge's.
-    let mut c = fig3(&["--shard", "2/3"], &d.join("old-2.shard"));
+    let mut c = FIG3.command(&["--shard", "2/3"], &d.join("old-2.shard"));
     run_ok(c.env("WORKBENCH_GIT_COMMIT", "0123abc"));
     let old = d.join("old-2.shard");
     let o = merge(&out, &[three[0].clone(), old.clone(), three[2].clone()]);
@@ -231,7 +309,8 @@ fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
         .map(|k| {
             let f = d.join(format!("old-{k}.shard"));
             run_ok(
-                fig3(&["--shard", &format!("{k}/3")], &f).env("WORKBENCH_GIT_COMMIT", "0123abc"),
+                FIG3.command(&["--shard", &format!("{k}/3")], &f)
+                    .env("WORKBENCH_GIT_COMMIT", "0123abc"),
             );
             f
         })
@@ -258,11 +337,12 @@ fn whole_records(bytes: &[u8]) -> usize {
 fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let single = single(d);
-    let mut files = shards(d, 3);
+    let single = FIG3.single(d);
+    let mut files = FIG3.shards(d, 3);
     // Shard 2/3 (27 torques) stopped after 5 new points, then resumed.
     let stopped = d.join("stopped-2-of-3.shard");
-    let o = fig3(&["--shard", "2/3", "--stop-after", "5"], &stopped)
+    let o = FIG3
+        .command(&["--shard", "2/3", "--stop-after", "5"], &stopped)
         .output()
         .unwrap();
     assert!(!o.status.success(), "{}", text(&o));
@@ -272,7 +352,7 @@ fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
         text(&o)
     );
     assert!(!stopped.exists(), "a stopped shard wrote its file");
-    let o = run_ok(&mut fig3(&["--shard", "2/3"], &stopped));
+    let o = run_ok(&mut FIG3.command(&["--shard", "2/3"], &stopped));
     assert!(
         text(&o).contains("resuming, 5 of 27 points"),
         "{}",
@@ -288,7 +368,8 @@ fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
     // Shard 3/3 (26 torques) SIGKILLed once its journal holds 3 records, then rerun.
     let killed = d.join("killed-3-of-3.shard");
     let journal = SweepSpec::journal_for(&killed);
-    let mut child = fig3(&["--shard", "3/3", "--threads", "1"], &killed)
+    let mut child = FIG3
+        .command(&["--shard", "3/3", "--threads", "1"], &killed)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -313,7 +394,7 @@ fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
     assert!(!killed.exists(), "a killed shard wrote its file");
     let m = whole_records(&std::fs::read(&journal).unwrap());
     assert!((3..26).contains(&m), "{m} records after the kill");
-    let o = run_ok(&mut fig3(&["--shard", "3/3"], &killed));
+    let o = run_ok(&mut FIG3.command(&["--shard", "3/3"], &killed));
     assert!(
         text(&o).contains(&format!("resuming, {m} of 26 points")),
         "{}",

@@ -9,14 +9,16 @@
 //! ```
 //!
 //! Writes `basins.h5` (datasets documented in `store::schema`) and `basins.png`/`.svg`
-//! beside it. An interrupted run resumes from its journal (`basins.h5.journal`).
+//! beside it. An interrupted run resumes from its journal (`basins.h5.journal`). With
+//! `--shard K/N` it computes shard `K` of `N` of the runs (main grid, then continuations)
+//! only and writes a shard file (default `data/out/basins-K-of-N.shard`) for `merge`.
 
 use anyhow::{Context, Result};
 use clap::Parser;
 use model::params::Value;
 use rotor::basins::{self as compute, Continuation, Continued, GridSpec};
 use studies::basins::{self, Axis, BasinConfig, GapParam};
-use studies::cli::{CommonArgs, output_path};
+use studies::cli::{CommonArgs, ShardArgs, output_path};
 use studies::run::SolverArgs;
 
 /// Basins of attraction of the rotor's steady regimes over initial conditions.
@@ -65,6 +67,8 @@ struct Cli {
     /// Stop after this many new points (simulates an interruption, for tests).
     #[arg(long, hide = true)]
     stop_after: Option<usize>,
+    #[command(flatten)]
+    shards: ShardArgs,
 }
 
 studies::study_main!(Cli, refuses: ["--range"]);
@@ -142,11 +146,24 @@ fn run(cli: Cli) -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
+    cli.shards.start()?;
+    let total = cfg.runs();
     studies::cli::warn_if_long(
         &format!("basins --n {n}"),
-        cells * basins::SECONDS_PER_CELL,
+        cli.shards.points(total) as f64 * basins::SECONDS_PER_CELL,
         true,
     );
+    let (fresh, stop_after, progress) = (cli.common.fresh, cli.stop_after, cli.common.progress());
+    let out = cli.common.out.as_deref();
+    let sharded = cli
+        .shards
+        .run_shard("basins", out, total, "runs", |path, shard| {
+            let ends = basins::run_shard(&loaded, &cfg, path, fresh, stop_after, progress, shard)?;
+            Ok((ends, cfg.spec(&loaded, path, false, None)))
+        })?;
+    if sharded {
+        return Ok(());
+    }
     let path = output_path(cli.common.out.as_deref(), "basins")?;
     let start = std::time::Instant::now();
     let study = basins::run(

@@ -95,27 +95,22 @@ fn run(cli: Cli) -> Result<()> {
         true,
     );
     let label = fig3::label(cli.regimes);
-    if let Some(shard) = cli.shards.shard {
-        let path = ShardArgs::shard_path(cli.common.out.as_deref(), "fig3", shard)?;
-        let start = std::time::Instant::now();
-        let (fresh, stop_after) = (cli.common.fresh, cli.stop_after);
-        let points = fig3::run_shard(
-            &loaded,
-            &config,
-            &path,
-            fresh,
-            stop_after,
-            cli.regimes,
-            shard,
-        )?;
-        let wall = start.elapsed().as_secs_f64();
-        let spec = config.spec(label, &loaded, &path, false, None);
-        studies::output::finish_shard(&path, "fig3", &spec, n, shard, &points)?;
-        println!(
-            "fig3: shard {shard}, {} of {n} torque values in [{lo}, {hi}] in {wall:.1} s -> {}",
-            points.len(),
-            path.display()
-        );
+    let (fresh, stop_after, out) = (cli.common.fresh, cli.stop_after, cli.common.out.as_deref());
+    let sharded = cli
+        .shards
+        .run_shard("fig3", out, n, "torque values", |path, shard| {
+            let points = fig3::run_shard(
+                &loaded,
+                &config,
+                path,
+                fresh,
+                stop_after,
+                cli.regimes,
+                shard,
+            )?;
+            Ok((points, config.spec(label, &loaded, path, false, None)))
+        })?;
+    if sharded {
         return Ok(());
     }
     let path = output_path(cli.common.out.as_deref(), "fig3")?;

@@ -9,12 +9,14 @@
 //! ```
 //!
 //! Writes `regimes.h5` (datasets documented in `store::schema`) and `regimes.png`/`.svg`
-//! beside it. An interrupted run resumes from its journal (`regimes.h5.journal`).
+//! beside it. An interrupted run resumes from its journal (`regimes.h5.journal`). With
+//! `--shard K/N` it computes shard `K` of `N` of the cells only and writes a shard file
+//! (default `data/out/regimes-K-of-N.shard`) for `merge`.
 
 use anyhow::{Context, Result};
 use clap::Parser;
 use studies::basins::GapParam;
-use studies::cli::{CommonArgs, output_path};
+use studies::cli::{CommonArgs, ShardArgs, output_path};
 use studies::regimes::{self, RegimeMapConfig};
 use studies::run::SolverArgs;
 
@@ -55,6 +57,8 @@ struct Cli {
     /// it too.
     #[arg(long)]
     no_grazing_curve: bool,
+    #[command(flatten)]
+    shards: ShardArgs,
 }
 
 studies::study_main!(Cli, refuses: ["--range"]);
@@ -91,11 +95,26 @@ fn run(cli: Cli) -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
+    cli.shards.start()?;
     studies::cli::warn_if_long(
         &format!("regimes --n-torque {nr} --n-gap {ng}"),
-        cells * SECONDS_PER_CELL,
+        cli.shards.points(cfg.len()) as f64 * SECONDS_PER_CELL,
         true,
     );
+    let (fresh, progress, out) = (
+        cli.common.fresh,
+        cli.common.progress(),
+        cli.common.out.as_deref(),
+    );
+    let sharded = cli
+        .shards
+        .run_shard("regimes", out, cfg.len(), "cells", |path, shard| {
+            let cells = regimes::run_shard(&loaded, &cfg, path, fresh, progress, shard)?;
+            Ok((cells, regimes::spec(&cfg, &loaded, path, false)))
+        })?;
+    if sharded {
+        return Ok(());
+    }
     let path = output_path(cli.common.out.as_deref(), "regimes")?;
     let start = std::time::Instant::now();
     let map = regimes::run(
