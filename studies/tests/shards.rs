@@ -1,12 +1,12 @@
 //! Sharded studies merged bit for bit, with local processes: `fig3 --quick`, a small
 //! `regimes` map and a small `basins` study, each run as shards `--shard K/N` for
 //! several `N` (one, a few, more shards than points) and merged with `merge`, give the
-//! file one process writes, by `compare` (exit status 0:
-//! every dataset bit for bit) and attribute by attribute but the run's provenance; a
-//! shard stopped or SIGKILLed mid-sweep resumes from its journal and the merge still
-//! matches (fig3); `merge` refuses mixed, duplicate and incomplete sets of shards, and shards
-//! of another code version, in one line naming the files or the points, writing
-//! nothing.
+//! file one process writes, by `compare` (exit status 0: every dataset bit for bit) and
+//! attribute by attribute but the run's provenance; a `fig3` shard stopped or SIGKILLed
+//! mid-sweep resumes from its journal and the merge still matches; a bad `--shard` is
+//! refused naming the value; `merge` refuses mixed, duplicate and incomplete sets of
+//! shards, and shards of another code version, in one line naming the files or the
+//! points, writing nothing.
 
 mod common;
 #[path = "common/same.rs"]
@@ -231,6 +231,30 @@ fn merge_refuses_mixed_duplicate_and_incomplete_shards_writing_nothing() {
     let three = FIG3.shards(d, 3);
     let out = d.join("merged.h5");
     let name = |p: &PathBuf| p.display().to_string();
+
+    // A bad --shard, and --shard with --merged-from: refused naming the value, nothing
+    // written.
+    let bad: [(&[&str], &str); 3] = [
+        (
+            &["--shard", "0/3"],
+            "shard \"0/3\": K must be from 1 to N = 3",
+        ),
+        (
+            &["--shard", "1/x"],
+            "shard \"1/x\": N \"x\" is not a whole number",
+        ),
+        (&["--shard", "1/2", "--merged-from", "a.shard"], "not both"),
+    ];
+    for (args, needed) in bad {
+        let shard = d.join("bad.shard");
+        let o = FIG3.command(args, &shard).output().unwrap();
+        assert!(!o.status.success(), "{args:?}: accepted");
+        assert!(text(&o).contains(needed), "{args:?}: {}", text(&o));
+        assert!(
+            !shard.exists() && !SweepSpec::journal_for(&shard).exists(),
+            "{args:?}"
+        );
+    }
 
     // Mixed: shard 2/3 of another torque range.
     let other_dir = d.join("other");
