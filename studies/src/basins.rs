@@ -171,15 +171,11 @@ pub fn run(
     stop_after: Option<usize>,
     progress: bool,
 ) -> Result<Study> {
-    let (records, offsets) = with_runs(
-        loaded,
-        cfg,
-        out,
-        fresh,
-        stop_after,
-        progress,
-        |spec, n, work| sweep::run(spec, n, work),
-    )?;
+    let mut spec = cfg.spec(loaded, out, fresh, stop_after);
+    spec.progress = progress;
+    let (records, offsets) = with_runs(loaded, cfg, &spec, |spec, n, work| {
+        sweep::run(spec, n, work)
+    })?;
     let stages = offsets.len() - 1;
     let mut ends: Vec<Endpoint> = records;
     let mut stage_ends: Vec<Vec<Endpoint>> = Vec::new();
@@ -207,21 +203,19 @@ pub fn run(
     Ok(Study { main, continued })
 }
 
-/// Runs shard `shard` of the study's runs only (resuming from the journal next to `out`,
-/// [`sweep::run_shard`]): their endpoints with their indices, in index order.
+/// Runs shard `shard` of the study's runs only, journaled as `spec` says
+/// ([`BasinConfig::spec`], [`sweep::run_shard`]): their endpoints with their indices, in
+/// index order.
 pub fn run_shard(
     loaded: &LoadedParams,
     cfg: &BasinConfig,
-    out: &Path,
-    fresh: bool,
-    stop_after: Option<usize>,
-    progress: bool,
+    spec: &SweepSpec,
     shard: sweep::Shard,
 ) -> Result<Vec<(usize, Endpoint)>> {
     let run = |spec: &SweepSpec, n, work: &(dyn Fn(usize) -> Endpoint + Sync)| {
         sweep::run_shard(spec, n, shard, work)
     };
-    Ok(with_runs(loaded, cfg, out, fresh, stop_after, progress, run)?.0)
+    Ok(with_runs(loaded, cfg, spec, run)?.0)
 }
 
 /// The study checked, then `run_sweep(spec, n, work)` with its journal specification,
@@ -231,10 +225,7 @@ pub fn run_shard(
 fn with_runs<T>(
     loaded: &LoadedParams,
     cfg: &BasinConfig,
-    out: &Path,
-    fresh: bool,
-    stop_after: Option<usize>,
-    progress: bool,
+    spec: &SweepSpec,
     run_sweep: impl FnOnce(&SweepSpec, usize, &(dyn Fn(usize) -> Endpoint + Sync)) -> Result<T>,
 ) -> Result<(T, Vec<usize>)> {
     let p = &loaded.params;
@@ -251,9 +242,7 @@ fn with_runs<T>(
         offsets.push(offsets[offsets.len() - 1] + g.len());
     }
     let total = offsets[stages.len()];
-    let mut spec = cfg.spec(loaded, out, fresh, stop_after);
-    spec.progress = progress;
-    let done = run_sweep(&spec, total, &|i| {
+    let done = run_sweep(spec, total, &|i| {
         let s = offsets.partition_point(|&o| o <= i) - 1;
         let (q, g) = &stages[s];
         let k = i - offsets[s];

@@ -25,6 +25,15 @@ use common::{run_ok, study, text};
 
 const MERGE: &str = env!("CARGO_BIN_EXE_merge");
 
+/// What every run of a study here is given: no figure, no progress bar, the baseline
+/// parameters.
+const QUIET_BASELINE: [&str; 4] = [
+    "--no-plot",
+    "--no-progress",
+    "--params",
+    "data/params/baseline.toml",
+];
+
 /// A grid study on a small grid.
 struct Study {
     name: &'static str,
@@ -82,12 +91,7 @@ impl Study {
     fn command(&self, extra: &[&str], out: &Path) -> Command {
         let mut c = study(self.bin);
         c.args(self.args)
-            .args([
-                "--no-plot",
-                "--no-progress",
-                "--params",
-                "data/params/baseline.toml",
-            ])
+            .args(QUIET_BASELINE)
             .args(extra)
             .arg("--out")
             .arg(out)

@@ -153,13 +153,13 @@ fn run(cli: Cli) -> Result<()> {
         cli.shards.points(total) as f64 * basins::SECONDS_PER_CELL,
         true,
     );
-    let (fresh, stop_after, progress) = (cli.common.fresh, cli.stop_after, cli.common.progress());
     let out = cli.common.out.as_deref();
     let sharded = cli
         .shards
         .run_shard("basins", out, total, "runs", |path, shard| {
-            let ends = basins::run_shard(&loaded, &cfg, path, fresh, stop_after, progress, shard)?;
-            Ok((ends, cfg.spec(&loaded, path, false, None)))
+            let mut spec = cfg.spec(&loaded, path, cli.common.fresh, cli.stop_after);
+            spec.progress = cli.common.progress();
+            Ok((basins::run_shard(&loaded, &cfg, &spec, shard)?, spec))
         })?;
     if sharded {
         return Ok(());
