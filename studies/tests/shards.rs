@@ -38,7 +38,8 @@ const QUIET_BASELINE: [&str; 4] = [
 struct Study {
     name: &'static str,
     bin: &'static str,
-    args: &'static [&'static str],
+    /// Its arguments, separated by spaces.
+    args: &'static str,
     /// Number of points of its sweep.
     points: usize,
 }
@@ -47,7 +48,7 @@ struct Study {
 const FIG3: Study = Study {
     name: "fig3",
     bin: env!("CARGO_BIN_EXE_fig3"),
-    args: &["--quick"],
+    args: "--quick",
     points: 80,
 };
 
@@ -55,17 +56,7 @@ const FIG3: Study = Study {
 const REGIMES: Study = Study {
     name: "regimes",
     bin: env!("CARGO_BIN_EXE_regimes"),
-    args: &[
-        "--torque-range",
-        "1.1:2.2",
-        "--n-torque",
-        "6",
-        "--gap-range",
-        "1:2",
-        "--n-gap",
-        "2",
-        "--no-grazing-curve",
-    ],
+    args: "--torque-range 1.1:2.2 --n-torque 6 --gap-range 1:2 --n-gap 2 --no-grazing-curve",
     points: 12,
 };
 
@@ -73,16 +64,7 @@ const REGIMES: Study = Study {
 const BASINS: Study = Study {
     name: "basins",
     bin: env!("CARGO_BIN_EXE_basins"),
-    args: &[
-        "--n",
-        "4",
-        "--torque-range",
-        "10:14",
-        "--steps",
-        "2",
-        "--coarse",
-        "2",
-    ],
+    args: "--n 4 --torque-range 10:14 --steps 2 --coarse 2",
     points: 24,
 };
 
@@ -90,7 +72,7 @@ impl Study {
     /// The study with `extra` arguments, writing `out`.
     fn command(&self, extra: &[&str], out: &Path) -> Command {
         let mut c = study(self.bin);
-        c.args(self.args)
+        c.args(self.args.split_whitespace())
             .args(QUIET_BASELINE)
             .args(extra)
             .arg("--out")

@@ -10,24 +10,18 @@ use serde::{Deserialize, Serialize};
 use sweep::shard::{self, Shard, ShardInfo};
 use sweep::{Record, SweepSpec};
 
-/// The record of these tests: the point's index and a value computed from it.
+/// The record of these tests: the point's index, and a value of the index alone (the
+/// oracle of every point, [`work`]).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-struct Point {
-    i: u64,
-    x: f64,
-}
+struct Point(u64, f64);
 
 impl Record for Point {
-    const NAME: &'static str = "test.Point";
+    const NAME: &'static str = "test.ShardPoint";
     const SCHEMA: u32 = 1;
 }
 
-/// The oracle of every point: a value of its index alone.
 fn work(i: usize) -> Point {
-    Point {
-        i: i as u64,
-        x: (i as f64).sqrt().sin() / (1.0 + i as f64),
-    }
+    Point(i as u64, (i as f64).sqrt().sin() / (1.0 + i as f64))
 }
 
 #[test]
