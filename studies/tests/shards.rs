@@ -385,17 +385,16 @@ fn an_interrupted_shard_resumes_from_its_journal_and_the_merge_still_matches() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    loop {
+    while !std::fs::read(&journal).is_ok_and(|b| whole_records(&b) >= 3) {
+        let ended = child.try_wait().unwrap();
         assert!(
-            child.try_wait().unwrap().is_none(),
-            "the shard ended before it was killed"
+            ended.is_none(),
+            "the shard ended ({ended:?}) before it was killed"
         );
-        if std::fs::read(&journal).is_ok_and(|b| whole_records(&b) >= 3) {
-            break;
-        }
+        let waited = start.elapsed();
         assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no 3 records after 120 s"
+            waited < Duration::from_secs(120),
+            "no 3 records after {waited:?}"
         );
         std::thread::sleep(Duration::from_millis(1));
     }
