@@ -88,12 +88,49 @@ impl Record for SpeedPoint {
     const SCHEMA: u32 = 1;
 }
 
-/// Run the sweep, resuming from the journal next to `out`.
-pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Result<Fig6> {
+/// Run the sweep, resuming from the journal next to `out` (`stop_after`: see
+/// [`sweep::SweepSpec::stop_after`]).
+pub fn run(
+    loaded: &LoadedParams,
+    c: &Fig6Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+) -> Result<Fig6> {
+    let spec = c.spec("fig6", loaded, out, fresh, stop_after);
+    let points = sweep::run(&spec, 3 * c.n, point_of(loaded, c))?;
+    let mut speeds: [Vec<SpeedPoint>; 3] = Default::default();
+    for (i, p) in points.into_iter().enumerate() {
+        speeds[i % 3].push(p);
+    }
+    Ok(Fig6 {
+        r: c.grid(),
+        speeds,
+    })
+}
+
+/// Run shard `shard` of the sweep only (resuming from the journal next to `out` if there
+/// is one, [`sweep::run_shard`]): its points with their indices, in index order.
+pub fn run_shard(
+    loaded: &LoadedParams,
+    c: &Fig6Config,
+    out: &Path,
+    fresh: bool,
+    stop_after: Option<usize>,
+    shard: sweep::Shard,
+) -> Result<Vec<(usize, SpeedPoint)>> {
+    let spec = c.spec("fig6", loaded, out, fresh, stop_after);
+    sweep::run_shard(&spec, 3 * c.n, shard, point_of(loaded, c))
+}
+
+/// The run of point `i = 3 k + b` of the sweep: from rest at the `k`-th torque ratio of
+/// the grid with bearing `b` ([`Bearing::ALL`]).
+fn point_of<'a>(
+    loaded: &'a LoadedParams,
+    c: &'a Fig6Config,
+) -> impl Fn(usize) -> SpeedPoint + Sync + 'a {
     let r = c.grid();
-    let spec = c.spec("fig6", loaded, out, fresh, None);
-    // One job per (torque, bearing): index i = 3 k + b.
-    let points = sweep::run(&spec, 3 * c.n, |i| {
+    move |i| {
         let (k, b) = (i / 3, Bearing::ALL[i % 3]);
         let mut p = b.apply(&loaded.params);
         p.torque_ratio = r[k];
@@ -114,12 +151,7 @@ pub fn run(loaded: &LoadedParams, c: &Fig6Config, out: &Path, fresh: bool) -> Re
                 }
             }
         }
-    })?;
-    let mut speeds: [Vec<SpeedPoint>; 3] = Default::default();
-    for (i, p) in points.into_iter().enumerate() {
-        speeds[i % 3].push(p);
     }
-    Ok(Fig6 { r, speeds })
 }
 
 impl Fig6 {
