@@ -20,8 +20,8 @@ use plot::{Figure, LegendPosition, Panel, Scatter, palette};
 /// A lower bound on the memory one cell's result takes (attractor label, time, state).
 pub const BYTES_PER_CELL: f64 = 32.0;
 /// One cell, a run until its attractor is identified, on one core (measured: `basins
-/// --quick --threads 1 --no-plot`, 100 cells in 2.6 s).
-pub const SECONDS_PER_CELL: f64 = 0.026;
+/// --n 40 --threads 1 --no-plot`, 1,600 cells in 11.9 s).
+pub const SECONDS_PER_CELL: f64 = 0.0075;
 
 /// The enum mapping of `/basins/status`.
 pub const STATUS_MAPPING: &str = "2=cycled,1=steady,0=unresolved,-1=failed";

@@ -1,6 +1,7 @@
-//! Sharded studies merged bit for bit, with local processes: `fig3 --quick`, a small
-//! `regimes` map and a small `basins` study, each run as shards `--shard K/N` for
-//! several `N` (one, a few, more shards than points) and merged with `merge`, give the
+//! Sharded studies merged bit for bit, with local processes: `fig3 --quick`, `fig6` on
+//! five torques, a small `regimes` map and a small `basins` study, each run as shards
+//! `--shard K/N` for several `N` (one, a few, more shards than points) and merged with
+//! `merge`, give the
 //! file one process writes, by `compare` (exit status 0: every dataset bit for bit) and
 //! attribute by attribute but the run's provenance; a `fig3` shard stopped or SIGKILLed
 //! mid-sweep resumes from its journal and the merge still matches; a bad `--shard` is
@@ -58,6 +59,14 @@ const REGIMES: Study = Study {
     bin: env!("CARGO_BIN_EXE_regimes"),
     args: "--torque-range 1.1:2.2 --n-torque 6 --gap-range 1:2 --n-gap 2 --no-grazing-curve",
     points: 12,
+};
+
+/// `fig6` on 5 torques: 15 runs (5 torques x 3 bearings).
+const FIG6: Study = Study {
+    name: "fig6",
+    bin: env!("CARGO_BIN_EXE_fig6"),
+    args: "--range 2:20 --n 5",
+    points: 15,
 };
 
 /// A 4 x 4 basin grid, then 2 torques of 2 x 2.
@@ -180,6 +189,12 @@ fn assert_merged_equals(single: &Path, merged: &Path, files: &[PathBuf], what: &
 #[test]
 fn fig3_shards_merged_equal_the_single_process_file() {
     FIG3.assert_shards_merge_to_the_single_file(&[1, 2, 3, FIG3.points + 3]);
+}
+
+#[test]
+fn fig6_shards_merged_equal_the_single_process_file() {
+    // N = 3 gives each shard one bearing's runs (index 3 k + bearing).
+    FIG6.assert_shards_merge_to_the_single_file(&[1, 3, 4, FIG6.points + 1]);
 }
 
 #[test]

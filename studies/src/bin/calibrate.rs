@@ -29,8 +29,8 @@ use studies::run::SolverArgs;
 /// A lower bound on the memory one evaluation's record takes (values, thresholds).
 const BYTES_PER_EVALUATION: f64 = 64.0;
 /// One evaluation on one core: about 60 runs from rest (the scans and bisections of both
-/// thresholds) at fig3's measured cost per run (0.026 s).
-const SECONDS_PER_EVALUATION: f64 = 1.6;
+/// thresholds) at fig3's measured cost per run (0.0098 s).
+const SECONDS_PER_EVALUATION: f64 = 0.6;
 
 /// Fit kappa, cq_hat (and optionally kp, mu, zeta) to the paper's two thresholds.
 #[derive(Parser, Debug)]

@@ -20,11 +20,12 @@ use studies::run::SolverArgs;
 
 /// A lower bound on the memory one run's results take (torque, impacts, contact, state).
 const BYTES_PER_RUN: f64 = 128.0;
-/// One run from rest to its steady regime on one core (measured: `fig3 --quick
-/// --threads 1 --no-plot`, 80 runs in 2.0 s).
-const SECONDS_PER_RUN: f64 = 0.026;
-/// The same with `--regimes` (measured likewise: 80 runs in 56 s).
-const SECONDS_PER_RUN_WITH_REGIMES: f64 = 0.7;
+/// One run from rest to its steady regime on one core (measured: `fig3 --n 400
+/// --threads 1 --no-plot`, 400 runs in 3.9 s).
+const SECONDS_PER_RUN: f64 = 0.0098;
+/// The same with `--regimes` (measured: `fig3 --quick --regimes --threads 1 --no-plot`,
+/// 80 runs in 9.1 s).
+const SECONDS_PER_RUN_WITH_REGIMES: f64 = 0.11;
 
 /// Peak impact force against T/Ta, each run from rest to its steady regime.
 #[derive(Parser, Debug)]

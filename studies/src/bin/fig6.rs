@@ -14,8 +14,8 @@ use studies::run::SolverArgs;
 /// A lower bound on the memory one run's results take (speed, impacts, state).
 const BYTES_PER_RUN: f64 = 64.0;
 /// One run from rest on one core (measured: `fig6 --quick --threads 1 --no-plot`, 120 runs
-/// in 2.0 s).
-const SECONDS_PER_RUN: f64 = 0.016;
+/// in 0.59 s).
+const SECONDS_PER_RUN: f64 = 0.0049;
 
 /// Final mean speed with pins, with the ring only, and without any bearing.
 #[derive(Parser, Debug)]

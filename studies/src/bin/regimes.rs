@@ -22,9 +22,9 @@ use studies::run::SolverArgs;
 
 /// A lower bound on the memory one cell's result takes (regime, speed, exponents).
 const BYTES_PER_CELL: f64 = 64.0;
-/// One cell, a run with its regime classified, on one core (measured: `regimes --quick
-/// --threads 1 --no-plot`, 12 cells in 8.0 s).
-const SECONDS_PER_CELL: f64 = 0.67;
+/// One cell, a run with its regime classified, on one core (measured: `regimes
+/// --n-torque 30 --n-gap 4 --no-grazing-curve --threads 1 --no-plot`, 120 cells in 11.8 s).
+const SECONDS_PER_CELL: f64 = 0.098;
 
 /// Regime map over T/Ta and the gap, each cell a run from rest to its steady regime.
 #[derive(Parser, Debug)]
