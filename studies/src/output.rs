@@ -103,7 +103,7 @@ pub const MERGED_SHARDS_ATTR: &str = "merged_shards";
 pub const MERGED_FROM_OPTION: &str = "--merged-from";
 
 /// The studies that run as shards (`--shard K/N`) and that `merge` merges.
-pub const SHARDED_STUDIES: &[&str] = &["fig3", "fig6", "regimes", "basins"];
+pub const SHARDED_STUDIES: &[&str] = &["fig3", "fig6", "regimes", "basins", "branches"];
 
 /// The shard files of this process's output, once [`record_merged_shards`] named them.
 static MERGED_SHARDS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();

@@ -10,7 +10,6 @@ use std::process::Command;
 /// arguments it needs to start.
 const REFUSED: &str = "
 basins     --range
-branches   --fresh
 calibrate  --fresh --range
 fig4       --no-plot --fresh --range
 fig5       --quick --no-plot --fresh --range

@@ -1,5 +1,7 @@
 //! Sharded studies merged bit for bit, with local processes: `fig3 --quick`, `fig6` on
-//! five torques, a small `regimes` map and a small `basins` study, each run as shards
+//! five torques, a small `regimes` map, a small `basins` study and `branches` from four
+//! seeds (their branches as shards; the merge drops a seed on an earlier branch and
+//! follows a period doubling), each run as shards
 //! `--shard K/N` for several `N` (one, a few, more shards than points) and merged with
 //! `merge`, give the
 //! file one process writes, by `compare` (exit status 0: every dataset bit for bit) and
@@ -75,6 +77,16 @@ const BASINS: Study = Study {
     bin: env!("CARGO_BIN_EXE_basins"),
     args: "--n 4 --torque-range 10:14 --steps 2 --coarse 2",
     points: 24,
+};
+
+/// `branches` from 4 seeds with the calibrated parameters (as `--set` on the baseline):
+/// seed 6.5 lies on seed 6's branch, and one period doubling, at 6.2755, is followed.
+const BRANCHES: Study = Study {
+    name: "branches",
+    bin: env!("CARGO_BIN_EXE_branches"),
+    args: "--seeds 5,5.5,6,6.5 --range 4.9:6.8 --doublings 1 --max-points 12 \
+           --set kappa=0.03176515112147536 --set zeta=0.05 --set cq_hat=1.9105651297475956",
+    points: 4,
 };
 
 impl Study {
@@ -205,6 +217,11 @@ fn regimes_shards_merged_equal_the_single_process_file() {
 #[test]
 fn basins_shards_merged_equal_the_single_process_file() {
     BASINS.assert_shards_merge_to_the_single_file(&[1, 5, BASINS.points + 2]);
+}
+
+#[test]
+fn branches_shards_merged_equal_the_single_process_file() {
+    BRANCHES.assert_shards_merge_to_the_single_file(&[1, 2, BRANCHES.points + 1]);
 }
 
 /// Asserts that `merge` refused: non-zero exit, one line on stderr holding every one of

@@ -128,7 +128,7 @@ impl BranchPoint {
 }
 
 /// Kinds of detected points.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BifurcationKind {
     /// Turning point in the parameter, a multiplier through `+1`.
     Fold,

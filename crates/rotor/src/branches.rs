@@ -34,14 +34,17 @@ use integrator::{IntegrateOutcome, Integrator, Method, Settings};
 use model::state::PHI;
 use model::{ContactLaw, EventKind, Params, Rotor, RotorSystem, Transition};
 use poincare::PeriodSettings;
+use serde::{Deserialize, Serialize};
 
 use crate::regime::{RegimeSettings, Transient, end_of_transient};
 use crate::run::{ContactRecorder, contact_observer};
 use crate::steady::SteadyCriteria;
 
 mod explore;
+mod serial;
 pub use explore::{
-    Exploration, ExploreSettings, explore, follow_both_ways, follow_doubling, on_branch, seed_orbit,
+    Exploration, ExploreSettings, Seed, explore, explore_with, follow_both_ways, follow_doubling,
+    on_branch, seed_orbit, seed_work, seeds_description,
 };
 
 /// The continuation parameter.
@@ -168,7 +171,7 @@ pub fn min_gap(sys: &RotorSystem, x: &[f64]) -> f64 {
 }
 
 /// One contact interval of an orbit.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
     /// Contact: pins `0..np-1`, ring `-1`.
     pub contact: i64,
@@ -221,7 +224,7 @@ impl ContactRecorder for IntervalObserver {
 contact_observer!(IntervalObserver);
 
 /// What one period of an orbit does at the contacts.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OrbitContacts {
     /// Every contact interval of the period, in time order.
     pub peaks: Vec<Peak>,
@@ -361,11 +364,12 @@ pub fn for_returns(base: &ShootSettings, k: usize) -> ShootSettings {
 }
 
 /// A periodic orbit of the rotor at one parameter value.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RotorOrbit {
     /// The parameter value.
     pub p: f64,
     /// The section it was found on.
+    #[serde(with = "serial::SectionDef")]
     pub section: Section,
     /// The point on the section (`phi` on the section's branch).
     pub x: Vec<f64>,
@@ -382,8 +386,13 @@ pub struct RotorOrbit {
     /// Final shooting residual `|P^k(x) - x - s|_inf`.
     pub residual: f64,
     /// How it was found (`single shooting`, `multiple shooting`).
-    pub method: &'static str,
+    #[serde(with = "serial::method")]
+    pub method: MethodName,
 }
+
+/// The name of how an orbit was found ([`RotorOrbit::method`]), through an alias: serde
+/// would take a field written `&'static str` as borrowed from its input.
+type MethodName = &'static str;
 
 impl RotorOrbit {
     /// Largest multiplier modulus.
@@ -654,7 +663,7 @@ pub fn orbit_from_guess(
 }
 
 /// A located bifurcation of a rotor branch.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RotorBifurcation {
     /// Its kind.
     pub kind: BifurcationKind,
@@ -669,11 +678,12 @@ pub struct RotorBifurcation {
 }
 
 /// A continued branch of rotor orbits.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RotorBranch {
     /// Section returns per period.
     pub k: usize,
     /// The section.
+    #[serde(with = "serial::SectionDef")]
     pub section: Section,
     /// The orbits in order along the branch.
     pub orbits: Vec<RotorOrbit>,

@@ -15,14 +15,18 @@
 //! contact-free whirl (`rotor::curves::whirl_at`) where one clears the pins. Grazings
 //! of the contacts are located and continued past.
 //! Writes `branches.h5` (datasets documented in `store::schema`) and `branches.png` /
-//! `branches.svg` beside it.
+//! `branches.svg` beside it. The seeds' branches are a sweep journaled beside the output
+//! (an interrupted run resumes, `--fresh` starts again) and run as shards with
+//! `--shard K/N` (merged by `merge`, which then follows the doublings).
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use rotor::branches::{BranchParameter, ExploreSettings, RotorFamily, explore};
-use studies::cli::{CommonArgs, output_path};
+use rotor::branches::{BranchParameter, ExploreSettings, RotorFamily};
+use rotor::branches::{explore_with, seed_work, seeds_description};
+use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::sweep::{self, SweepSpec};
 
 /// The most levels of period doubling followed.
 const MAX_DOUBLINGS: usize = 12;
@@ -60,9 +64,11 @@ struct Cli {
     /// A fig3 output file whose dots are drawn under the branches.
     #[arg(long, value_name = "FILE")]
     fig3: Option<PathBuf>,
+    #[command(flatten)]
+    shards: ShardArgs,
 }
 
-studies::study_main!(Cli, refuses: ["--fresh"]);
+studies::study_main!(Cli, refuses: []);
 
 fn run(cli: Cli) -> Result<()> {
     let loaded = cli.common.load_params()?;
@@ -122,13 +128,34 @@ fn run(cli: Cli) -> Result<()> {
         Some(f) => Some(studies::fig3::read(f).with_context(|| format!("--fig3 {}", f.display()))?),
         None => None,
     };
-    let path = output_path(cli.common.out.as_deref(), "branches")?;
-
+    cli.shards.start()?;
+    let (description, progress) = (seeds_description(&fam, &seeds, &set), cli.common.reporter());
+    let (n, fresh, progress) = (seeds.len(), cli.common.fresh, &*progress);
+    let spec = |out: &std::path::Path| {
+        SweepSpec::new("branches: seeds", &description, out, fresh, None, false)
+    };
+    let out = cli.common.out.as_deref();
+    let sharded = cli
+        .shards
+        .run_shard("branches", out, n, "seeds", |path, shard| {
+            let work = seed_work(&fam, &seeds, &set, progress);
+            Ok((
+                sweep::run_shard_with(&spec(path), n, shard, progress, work)?,
+                spec(path),
+            ))
+        })?;
+    if sharded {
+        return Ok(());
+    }
+    let path = output_path(out, "branches")?;
     let start = std::time::Instant::now();
-    let found = explore(&fam, &seeds, &set, &*cli.common.reporter());
+    let found = explore_with(&fam, &seeds, &set, progress, |n, work| {
+        sweep::run_with(&spec(&path), n, progress, work)
+    })?;
     let wall = start.elapsed().as_secs_f64();
     let (oset, branches) = (&set.orbit, &found.branches);
     let written = studies::branches::write(&path, &loaded, &fam, oset, branches, &seeds)?;
+    sweep::finish(&spec(&path))?;
     if !cli.common.no_plot {
         let stem = written.with_extension("");
         studies::branches::draw(branches, dots.as_ref(), (lo, hi), parameter, &stem)

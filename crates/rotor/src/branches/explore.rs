@@ -9,13 +9,16 @@
 //! ```
 //!
 //! Every parallel step collects in its serial order: the result is the same for any
-//! number of threads.
+//! number of threads. The seeds' branches, the costly and independent part, are the
+//! records of a sweep ([`Seed`]) that [`explore_with`] has its caller run (journaled,
+//! resumable, as shards: [`sweep::run`]); [`explore`] runs them in memory.
 
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use continuation::BifurcationKind;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use sweep::Progress;
 
 use super::{
@@ -177,32 +180,84 @@ pub fn follow_doubling(
     Ok(b)
 }
 
+/// `work()`, with one note of `progress` naming `what`: the branch's number of points (or
+/// its failure) and the time taken.
+fn timed<E>(
+    progress: &dyn Progress,
+    what: String,
+    work: impl FnOnce() -> Result<RotorBranch, E>,
+) -> Result<RotorBranch, E> {
+    let t = Instant::now();
+    let r = work();
+    let done = match &r {
+        Ok(b) => format!("{} points", b.orbits.len()),
+        Err(_) => "failed".to_string(),
+    };
+    progress.note(&format!(
+        "branches: {what}: {done} in {:.1} s",
+        t.elapsed().as_secs_f64()
+    ));
+    r
+}
+
 /// `work` over `items` in parallel, collected in their order; one note (`what` names the
-/// item) and one advance of `progress` per item.
-fn each<T: Sync>(
+/// item, [`timed`]) and one advance of `progress` per item.
+fn each<T: Sync, E: Send>(
     items: &[T],
     progress: &dyn Progress,
     what: impl Fn(&T) -> String + Sync,
-    work: impl Fn(&T) -> Result<RotorBranch> + Sync,
-) -> Vec<Result<RotorBranch>> {
+    work: impl Fn(&T) -> Result<RotorBranch, E> + Sync,
+) -> Vec<Result<RotorBranch, E>> {
     items
         .par_iter()
         .map(|item| {
-            let t = Instant::now();
-            let r = work(item);
-            let done = match &r {
-                Ok(b) => format!("{} points", b.orbits.len()),
-                Err(_) => "failed".to_string(),
-            };
-            progress.note(&format!(
-                "branches: {}: {done} in {:.1} s",
-                what(item),
-                t.elapsed().as_secs_f64()
-            ));
+            let r = timed(progress, what(item), || work(item));
             progress.advance();
             r
         })
         .collect()
+}
+
+/// One seed's branch followed both ways from its orbit, or why it has none (the error
+/// and its causes on one line, `{e:#}`): a record of the seeds' sweep of
+/// [`explore_with`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Seed(pub Result<RotorBranch, String>);
+
+impl sweep::Record for Seed {
+    const NAME: &'static str = "branches.Seed";
+    const SCHEMA: u32 = 1;
+}
+
+/// The seeds' sweep: `work(i)` is the [`Seed`] of `seeds[i]`, its orbit
+/// ([`seed_orbit`]) followed both ways ([`follow_both_ways`]), with one note of
+/// `progress` (no advance: the sweep advances).
+pub fn seed_work<'a>(
+    fam: &'a RotorFamily,
+    seeds: &'a [f64],
+    settings: &'a ExploreSettings,
+    progress: &'a dyn Progress,
+) -> impl Fn(usize) -> Seed + Sync + 'a {
+    let key = fam.parameter.key();
+    move |i| {
+        let s = seeds[i];
+        Seed(timed(progress, format!("seed {key} = {s}"), || {
+            let o = seed_orbit(fam, s, &settings.orbit).map_err(|e| format!("{e:#}"))?;
+            follow_both_ways(fam, &o, &settings.follow).map_err(|e| format!("{e:#}"))
+        }))
+    }
+}
+
+/// What determines the seeds' records of [`seed_work`] (for a sweep's fingerprint): the
+/// parameters, the family's parameter, the seeds, the orbit and follow settings.
+pub fn seeds_description(fam: &RotorFamily, seeds: &[f64], settings: &ExploreSettings) -> String {
+    format!(
+        "branches.seeds v1\n{}\nparameter={}\nseeds={seeds:?}\norbit={:?}\nfollow={:?}",
+        fam.base.to_toml(),
+        fam.parameter.key(),
+        settings.orbit,
+        settings.follow
+    )
 }
 
 /// The branches through `seeds` (see the module): every seed's orbit and branch, those on
@@ -216,17 +271,53 @@ pub fn explore(
     settings: &ExploreSettings,
     progress: &dyn Progress,
 ) -> Exploration {
+    progress.start("branches: seeds", seeds.len(), 0);
+    let work = seed_work(fam, seeds, settings, progress);
+    let found = (0..seeds.len())
+        .into_par_iter()
+        .map(|i| {
+            let r = work(i);
+            progress.advance();
+            r
+        })
+        .collect();
+    explore_seeds(fam, seeds, settings, progress, found)
+}
+
+/// [`explore`] with the seeds' branches from `run_seeds(n, work)`, which returns
+/// `work(i)` for each of the `n` seeds in order (e.g. [`sweep::run`], journaled and
+/// resumable; `work` is [`seed_work`]); then the seeds on an earlier branch are dropped
+/// and the doublings followed as [`explore`] does, the result the same.
+pub fn explore_with(
+    fam: &RotorFamily,
+    seeds: &[f64],
+    settings: &ExploreSettings,
+    progress: &dyn Progress,
+    run_seeds: impl FnOnce(usize, &(dyn Fn(usize) -> Seed + Sync)) -> Result<Vec<Seed>>,
+) -> Result<Exploration> {
+    let found = run_seeds(seeds.len(), &seed_work(fam, seeds, settings, progress))?;
+    anyhow::ensure!(
+        found.len() == seeds.len(),
+        "{} branches for {} seeds",
+        found.len(),
+        seeds.len()
+    );
+    Ok(explore_seeds(fam, seeds, settings, progress, found))
+}
+
+/// The exploration from the seeds' branches `found` (in seed order): those on an
+/// earlier branch dropped, then the doubling levels.
+fn explore_seeds(
+    fam: &RotorFamily,
+    seeds: &[f64],
+    settings: &ExploreSettings,
+    progress: &dyn Progress,
+    found: Vec<Seed>,
+) -> Exploration {
     let key = fam.parameter.key();
     let fset = &settings.follow;
-    progress.start("branches: seeds", seeds.len(), 0);
-    let found = each(
-        seeds,
-        progress,
-        |s| format!("seed {key} = {s}"),
-        |&s| follow_both_ways(fam, &seed_orbit(fam, s, &settings.orbit)?, fset),
-    );
     let mut out = Exploration::default();
-    for (&s, r) in seeds.iter().zip(found) {
+    for (&s, Seed(r)) in seeds.iter().zip(found) {
         match r {
             Ok(b) if out.branches.iter().any(|(_, e)| on_branch(e, &b.orbits[0])) => {
                 out.skipped.push(format!("seed {s}: on an earlier branch"))
