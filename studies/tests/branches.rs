@@ -8,8 +8,17 @@
 //! branches; the oracles are the identity of the two runs' datasets and attributes, and,
 //! per doubled branch, twice the parent's section returns, a start at its period
 //! doubling, and a parent multiplier within `1e-6` of `-1` there.
+//!
+//! A run stopped after one seed's branch (the hidden `--stop-after`) resumes from its
+//! journal, and one started again with `--fresh` discards it: both write the file of an
+//! uninterrupted run (`compare`: every dataset bit for bit) and remove the journal.
 
 mod common;
+
+use std::path::Path;
+
+use common::{bin, run_ok, study, text};
+use studies::sweep::SweepSpec;
 
 const ARGS: &str = "--seeds 5 --range 4.9:6.8 --doublings 1 --max-points 18 --no-plot";
 
@@ -60,5 +69,60 @@ fn doublings_are_the_same_for_one_and_two_threads_and_start_at_their_period_doub
             .map(|l| (l[0] + 1.0).hypot(l[1]))
             .fold(f64::INFINITY, f64::min);
         assert!(to_minus_one < 1e-6, "{path}: |mu + 1| = {to_minus_one:e}");
+    }
+}
+
+#[test]
+fn an_interrupted_run_resumes_from_its_journal_and_fresh_starts_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = "--seeds 5,5.5,6,6.5 --range 4.9:6.8 --doublings 0 --max-points 12 --no-plot \
+                --no-progress";
+    let run = |extra: &[&str], out: &Path| {
+        let mut c = study(bin("branches"));
+        c.args(args.split_whitespace())
+            .args(extra)
+            .arg("--out")
+            .arg(out);
+        c.output().unwrap()
+    };
+    let whole = dir.path().join("whole.h5");
+    run_ok(
+        study(bin("branches"))
+            .args(args.split_whitespace())
+            .arg("--out")
+            .arg(&whole),
+    );
+    for (again, said) in [("", "resuming, 1 of 4 points"), ("--fresh", "")] {
+        let out = dir.path().join(format!("again{again}.h5"));
+        let journal = SweepSpec::journal_for(&out);
+        let o = run(&["--stop-after", "1"], &out);
+        assert!(!o.status.success(), "{again}: not stopped: {}", text(&o));
+        assert!(
+            text(&o).contains("stopped after 1 new points"),
+            "{}",
+            text(&o)
+        );
+        assert!(journal.exists() && !out.exists(), "{again}: after the stop");
+        let extra: Vec<&str> = again.split_whitespace().collect();
+        let o = run(&extra, &out);
+        assert!(o.status.success(), "{again}: {}", text(&o));
+        assert_eq!(
+            text(&o).contains("resuming"),
+            !said.is_empty(),
+            "{}",
+            text(&o)
+        );
+        assert!(
+            text(&o).contains(said),
+            "{again}: {said:?} not in {}",
+            text(&o)
+        );
+        assert!(!journal.exists(), "{again}: journal left");
+        // compare exits 0 when every dataset is the same bit for bit.
+        run_ok(
+            std::process::Command::new(bin("compare"))
+                .arg(&whole)
+                .arg(&out),
+        );
     }
 }

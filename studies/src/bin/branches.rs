@@ -64,6 +64,9 @@ struct Cli {
     /// A fig3 output file whose dots are drawn under the branches.
     #[arg(long, value_name = "FILE")]
     fig3: Option<PathBuf>,
+    /// Stop after this many new seeds' branches (simulates an interruption, for tests).
+    #[arg(long, hide = true)]
+    stop_after: Option<usize>,
     #[command(flatten)]
     shards: ShardArgs,
 }
@@ -128,11 +131,22 @@ fn run(cli: Cli) -> Result<()> {
         Some(f) => Some(studies::fig3::read(f).with_context(|| format!("--fig3 {}", f.display()))?),
         None => None,
     };
+    if let Some(k) = cli.stop_after {
+        studies::cli::ensure_at_least("--stop-after", k, 1)?;
+    }
     cli.shards.start()?;
     let (description, progress) = (seeds_description(&fam, &seeds, &set), cli.common.reporter());
-    let (n, fresh, progress) = (seeds.len(), cli.common.fresh, &*progress);
+    let (n, fresh, stop_after) = (seeds.len(), cli.common.fresh, cli.stop_after);
+    let progress = &*progress;
     let spec = |out: &std::path::Path| {
-        SweepSpec::new("branches: seeds", &description, out, fresh, None, false)
+        SweepSpec::new(
+            "branches: seeds",
+            &description,
+            out,
+            fresh,
+            stop_after,
+            false,
+        )
     };
     let out = cli.common.out.as_deref();
     let sharded = cli
