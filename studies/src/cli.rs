@@ -8,7 +8,7 @@
 //! help, and refuses, before anything is written, those that have no meaning for it
 //! ([`CommonArgs::refuse`]).
 //!
-//! A grid study (`fig3`, `regimes`, `basins`) also takes `--shard K/N` ([`ShardArgs`]): it computes only shard
+//! A grid study (`fig3`, `regimes`, `basins`) also takes `--shard K/N` ([`GridArgs`]): it computes only shard
 //! `K` of `N` of its grid (the points `i` with `i % N == K - 1`, `K` from 1 as a job
 //! array's task ids count, see [`sweep::shard`]), journaled and resumable as a whole run
 //! is, and writes a shard file to `--out` (default `data/out/STUDY-K-of-N.shard`) instead
@@ -72,9 +72,10 @@ pub struct CommonArgs {
     pub range: Option<String>,
 }
 
-/// The options of a grid study that runs as shards of its grid.
+/// The options of a grid study's sweep: the shard it computes (`--shard K/N`), the shard
+/// files a merge resumes, and a simulated interruption (`--stop-after`, for tests).
 #[derive(Args, Debug, Clone, Default)]
-pub struct ShardArgs {
+pub struct GridArgs {
     /// Compute only shard K of N of the grid (K from 1 to N, e.g. a job array's task id)
     /// and write it as a shard file to --out (default data/out/STUDY-K-of-N.shard), for
     /// `merge`.
@@ -85,12 +86,21 @@ pub struct ShardArgs {
     /// in the output's `merged_shards` attribute).
     #[arg(long = "merged-from", hide = true, value_name = "FILE")]
     pub merged_from: Vec<PathBuf>,
+
+    /// Stop after this many newly computed points of the sweep, with an error, once they
+    /// are journaled (simulates an interruption, for tests).
+    #[arg(long, hide = true, value_name = "N")]
+    pub stop_after: Option<usize>,
 }
 
-impl ShardArgs {
-    /// Checks the options and records the shard files a merge names
+impl GridArgs {
+    /// Checks the options (`--stop-after` at least 1, not both `--shard` and a merge's
+    /// files) and records the shard files a merge names
     /// ([`crate::output::record_merged_shards`]); call before the output is written.
     pub fn start(&self) -> Result<()> {
+        if let Some(k) = self.stop_after {
+            ensure_at_least("--stop-after", k, 1)?;
+        }
         anyhow::ensure!(
             self.shard.is_none() || self.merged_from.is_empty(),
             "--shard computes a shard, --merged-from writes the merged file: not both"
@@ -106,7 +116,7 @@ impl ShardArgs {
 
     /// With `--shard K/N`, runs this process's shard of `study`'s sweep of `total` points
     /// (`what`, for the line printed): `run(path, shard)` computes the shard's records,
-    /// journaled next to the shard file `path` ([`ShardArgs::shard_path`] of `out`), and
+    /// journaled next to the shard file `path` ([`GridArgs::shard_path`] of `out`), and
     /// returns them with the sweep's journal specification; then the shard file is
     /// written and the journal removed ([`crate::output::finish_shard`]). Returns
     /// whether a shard ran (the study has nothing more to do then); without `--shard`,
@@ -122,7 +132,7 @@ impl ShardArgs {
         let Some(shard) = self.shard else {
             return Ok(false);
         };
-        let path = ShardArgs::shard_path(out, study, shard)?;
+        let path = GridArgs::shard_path(out, study, shard)?;
         let start = std::time::Instant::now();
         let (records, spec) = run(&path, shard)?;
         let wall = start.elapsed().as_secs_f64();

@@ -36,17 +36,25 @@ pub fn spec(c: &RegimeMapConfig, loaded: &LoadedParams, out: &Path, fresh: bool)
     }
 }
 
-/// Runs the map (resuming from the journal next to `out`).
+/// Runs the map (resuming from the journal next to `out`; `stop_after`: see
+/// [`SweepSpec::stop_after`]).
 pub fn run(
     loaded: &LoadedParams,
     c: &RegimeMapConfig,
     out: &Path,
     fresh: bool,
+    stop_after: Option<usize>,
     progress: bool,
 ) -> Result<RegimeMap> {
-    let cells = with_cells(loaded, c, out, fresh, progress, |spec, n, work| {
-        sweep::run(spec, n, work)
-    })?;
+    let cells = with_cells(
+        loaded,
+        c,
+        out,
+        fresh,
+        stop_after,
+        progress,
+        |spec, n, work| sweep::run(spec, n, work),
+    )?;
     Ok(RegimeMap {
         torques: c.torques(),
         gaps: c.gaps(),
@@ -61,12 +69,19 @@ pub fn run_shard(
     c: &RegimeMapConfig,
     out: &Path,
     fresh: bool,
+    stop_after: Option<usize>,
     progress: bool,
     shard: sweep::Shard,
 ) -> Result<Vec<(usize, Cell)>> {
-    with_cells(loaded, c, out, fresh, progress, |spec, n, work| {
-        sweep::run_shard(spec, n, shard, work)
-    })
+    with_cells(
+        loaded,
+        c,
+        out,
+        fresh,
+        stop_after,
+        progress,
+        |spec, n, work| sweep::run_shard(spec, n, shard, work),
+    )
 }
 
 /// The map checked, then `run_sweep(spec, n, work)` with its journal specification, its
@@ -76,13 +91,14 @@ fn with_cells<T>(
     c: &RegimeMapConfig,
     out: &Path,
     fresh: bool,
+    stop_after: Option<usize>,
     progress: bool,
     run_sweep: impl FnOnce(&SweepSpec, usize, &(dyn Fn(usize) -> Cell + Sync)) -> Result<T>,
 ) -> Result<T> {
     let p = &loaded.params;
     c.check(p)?;
     let mut spec = spec(c, loaded, out, fresh);
-    spec.progress = progress;
+    (spec.progress, spec.stop_after) = (progress, stop_after);
     run_sweep(&spec, c.len(), &|k| c.cell_at(p, k, &sweep::Notes))
 }
 

@@ -18,7 +18,7 @@ use clap::Parser;
 use model::params::Value;
 use rotor::basins::{self as compute, Continuation, Continued, GridSpec};
 use studies::basins::{self, Axis, BasinConfig, GapParam};
-use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::cli::{CommonArgs, GridArgs, output_path};
 use studies::run::SolverArgs;
 
 /// Basins of attraction of the rotor's steady regimes over initial conditions.
@@ -64,20 +64,14 @@ struct Cli {
     /// Cells per side of the grid at each continuation value.
     #[arg(long, default_value_t = 20)]
     coarse: usize,
-    /// Stop after this many new points (simulates an interruption, for tests).
-    #[arg(long, hide = true)]
-    stop_after: Option<usize>,
     #[command(flatten)]
-    shards: ShardArgs,
+    grid: GridArgs,
 }
 
 studies::study_main!(Cli, refuses: ["--range"]);
 
 fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_positive("--torque-ratio", cli.torque_ratio)?;
-    if let Some(k) = cli.stop_after {
-        studies::cli::ensure_at_least("--stop-after", k, 1)?;
-    }
     let mut loaded = cli.common.load_params()?;
     loaded
         .params
@@ -146,18 +140,18 @@ fn run(cli: Cli) -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
-    cli.shards.start()?;
+    cli.grid.start()?;
     let total = cfg.runs();
     studies::cli::warn_if_long(
         &format!("basins --n {n}"),
-        cli.shards.points(total) as f64 * basins::SECONDS_PER_CELL,
+        cli.grid.points(total) as f64 * basins::SECONDS_PER_CELL,
         true,
     );
     let out = cli.common.out.as_deref();
     let sharded = cli
-        .shards
+        .grid
         .run_shard("basins", out, total, "runs", |path, shard| {
-            let mut spec = cfg.spec(&loaded, path, cli.common.fresh, cli.stop_after);
+            let mut spec = cfg.spec(&loaded, path, cli.common.fresh, cli.grid.stop_after);
             spec.progress = cli.common.progress();
             Ok((basins::run_shard(&loaded, &cfg, &spec, shard)?, spec))
         })?;
@@ -171,7 +165,7 @@ fn run(cli: Cli) -> Result<()> {
         &cfg,
         &path,
         cli.common.fresh,
-        cli.stop_after,
+        cli.grid.stop_after,
         cli.common.progress(),
     )?;
     let wall = start.elapsed().as_secs_f64();

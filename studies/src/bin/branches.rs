@@ -25,7 +25,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use rotor::branches::{BranchParameter, ExploreSettings, RotorFamily};
 use rotor::branches::{explore_with, seed_work, seeds_description};
-use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::cli::{CommonArgs, GridArgs, output_path};
 use studies::sweep::{self, SweepSpec};
 
 /// The most levels of period doubling followed.
@@ -64,11 +64,8 @@ struct Cli {
     /// A fig3 output file whose dots are drawn under the branches.
     #[arg(long, value_name = "FILE")]
     fig3: Option<PathBuf>,
-    /// Stop after this many new seeds' branches (simulates an interruption, for tests).
-    #[arg(long, hide = true)]
-    stop_after: Option<usize>,
     #[command(flatten)]
-    shards: ShardArgs,
+    grid: GridArgs,
 }
 
 studies::study_main!(Cli, refuses: []);
@@ -131,12 +128,9 @@ fn run(cli: Cli) -> Result<()> {
         Some(f) => Some(studies::fig3::read(f).with_context(|| format!("--fig3 {}", f.display()))?),
         None => None,
     };
-    if let Some(k) = cli.stop_after {
-        studies::cli::ensure_at_least("--stop-after", k, 1)?;
-    }
-    cli.shards.start()?;
+    cli.grid.start()?;
     let (description, progress) = (seeds_description(&fam, &seeds, &set), cli.common.reporter());
-    let (n, fresh, stop_after) = (seeds.len(), cli.common.fresh, cli.stop_after);
+    let (n, fresh, stop_after) = (seeds.len(), cli.common.fresh, cli.grid.stop_after);
     let progress = &*progress;
     let spec = |out: &std::path::Path| {
         SweepSpec::new(
@@ -150,7 +144,7 @@ fn run(cli: Cli) -> Result<()> {
     };
     let out = cli.common.out.as_deref();
     let sharded = cli
-        .shards
+        .grid
         .run_shard("branches", out, n, "seeds", |path, shard| {
             let work = seed_work(&fam, &seeds, &set, progress);
             Ok((

@@ -14,7 +14,7 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::cli::{CommonArgs, GridArgs, output_path};
 use studies::fig3::{self, Fig3Config, Zoom};
 use studies::run::SolverArgs;
 
@@ -53,11 +53,8 @@ struct Cli {
     /// `--regimes`).
     #[arg(long, value_enum, default_value_t = Colour::Contact)]
     colour: Colour,
-    /// Stop after this many new points (simulates an interruption, for tests).
-    #[arg(long, hide = true)]
-    stop_after: Option<usize>,
     #[command(flatten)]
-    shards: ShardArgs,
+    grid: GridArgs,
 }
 
 /// What the dots' colours show.
@@ -81,13 +78,10 @@ fn run(cli: Cli) -> Result<()> {
         cli.colour == Colour::Contact || cli.regimes,
         "--colour regime needs --regimes"
     );
-    if let Some(k) = cli.stop_after {
-        studies::cli::ensure_at_least("--stop-after", k, 1)?;
-    }
-    cli.shards.start()?;
+    cli.grid.start()?;
     studies::cli::warn_if_long(
         &format!("fig3 --n {n}"),
-        cli.shards.points(n) as f64
+        cli.grid.points(n) as f64
             * if cli.regimes {
                 SECONDS_PER_RUN_WITH_REGIMES
             } else {
@@ -96,21 +90,21 @@ fn run(cli: Cli) -> Result<()> {
         true,
     );
     let label = fig3::label(cli.regimes);
-    let (fresh, stop_after, out) = (cli.common.fresh, cli.stop_after, cli.common.out.as_deref());
-    let sharded = cli
-        .shards
-        .run_shard("fig3", out, n, "torque values", |path, shard| {
-            let points = fig3::run_shard(
-                &loaded,
-                &config,
-                path,
-                fresh,
-                stop_after,
-                cli.regimes,
-                shard,
-            )?;
-            Ok((points, config.spec(label, &loaded, path, false, None)))
-        })?;
+    let (fresh, stop_after, out) = (cli.common.fresh, cli.grid.stop_after, &cli.common.out);
+    let sharded =
+        cli.grid
+            .run_shard("fig3", out.as_deref(), n, "torque values", |path, shard| {
+                let points = fig3::run_shard(
+                    &loaded,
+                    &config,
+                    path,
+                    fresh,
+                    stop_after,
+                    cli.regimes,
+                    shard,
+                )?;
+                Ok((points, config.spec(label, &loaded, path, false, None)))
+            })?;
     if sharded {
         return Ok(());
     }
@@ -122,7 +116,7 @@ fn run(cli: Cli) -> Result<()> {
         &config,
         &path,
         cli.common.fresh,
-        cli.stop_after,
+        cli.grid.stop_after,
         cli.regimes,
     )?;
     let wall = start.elapsed().as_secs_f64();

@@ -7,7 +7,7 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::cli::{CommonArgs, GridArgs, output_path};
 use studies::fig6::{self, Fig6Config};
 use studies::run::SolverArgs;
 
@@ -31,11 +31,8 @@ struct Cli {
     /// Number of torque values.
     #[arg(long, default_value_t = 300)]
     n: usize,
-    /// Stop after this many new points (simulates an interruption, for tests).
-    #[arg(long, hide = true)]
-    stop_after: Option<usize>,
     #[command(flatten)]
-    shards: ShardArgs,
+    grid: GridArgs,
 }
 
 studies::study_main!(Cli, refuses: []);
@@ -44,19 +41,16 @@ fn run(cli: Cli) -> Result<()> {
     let (loaded, config) = Fig6Config::start(&cli.common, &cli.solver, cli.n, 40)?;
     let n = config.n;
     studies::cli::ensure_fits(&format!("--n {n}"), 3.0 * n as f64, BYTES_PER_RUN)?;
-    if let Some(k) = cli.stop_after {
-        studies::cli::ensure_at_least("--stop-after", k, 1)?;
-    }
-    cli.shards.start()?;
+    cli.grid.start()?;
     studies::cli::warn_if_long(
         &format!("fig6 --n {n} (3 bearings each)"),
-        cli.shards.points(3 * n) as f64 * SECONDS_PER_RUN,
+        cli.grid.points(3 * n) as f64 * SECONDS_PER_RUN,
         true,
     );
-    let (fresh, stop_after, out) = (cli.common.fresh, cli.stop_after, cli.common.out.as_deref());
+    let (fresh, stop_after, out) = (cli.common.fresh, cli.grid.stop_after, &cli.common.out);
     let sharded = cli
-        .shards
-        .run_shard("fig6", out, 3 * n, "runs", |path, shard| {
+        .grid
+        .run_shard("fig6", out.as_deref(), 3 * n, "runs", |path, shard| {
             let points = fig6::run_shard(&loaded, &config, path, fresh, stop_after, shard)?;
             Ok((points, config.spec("fig6", &loaded, path, false, None)))
         })?;

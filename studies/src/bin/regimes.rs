@@ -16,7 +16,7 @@
 use anyhow::{Context, Result};
 use clap::Parser;
 use studies::basins::GapParam;
-use studies::cli::{CommonArgs, ShardArgs, output_path};
+use studies::cli::{CommonArgs, GridArgs, output_path};
 use studies::regimes::{self, RegimeMapConfig};
 use studies::run::SolverArgs;
 
@@ -58,7 +58,7 @@ struct Cli {
     #[arg(long)]
     no_grazing_curve: bool,
     #[command(flatten)]
-    shards: ShardArgs,
+    grid: GridArgs,
 }
 
 studies::study_main!(Cli, refuses: ["--range"]);
@@ -95,21 +95,20 @@ fn run(cli: Cli) -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
-    cli.shards.start()?;
+    cli.grid.start()?;
     studies::cli::warn_if_long(
         &format!("regimes --n-torque {nr} --n-gap {ng}"),
-        cli.shards.points(cfg.len()) as f64 * SECONDS_PER_CELL,
+        cli.grid.points(cfg.len()) as f64 * SECONDS_PER_CELL,
         true,
     );
-    let (fresh, progress, out) = (
-        cli.common.fresh,
-        cli.common.progress(),
-        cli.common.out.as_deref(),
-    );
+    let (fresh, stop_after, progress) =
+        (cli.common.fresh, cli.grid.stop_after, cli.common.progress());
+    let out = cli.common.out.as_deref();
     let sharded = cli
-        .shards
+        .grid
         .run_shard("regimes", out, cfg.len(), "cells", |path, shard| {
-            let cells = regimes::run_shard(&loaded, &cfg, path, fresh, progress, shard)?;
+            let cells =
+                regimes::run_shard(&loaded, &cfg, path, fresh, stop_after, progress, shard)?;
             Ok((cells, regimes::spec(&cfg, &loaded, path, false)))
         })?;
     if sharded {
@@ -117,13 +116,7 @@ fn run(cli: Cli) -> Result<()> {
     }
     let path = output_path(cli.common.out.as_deref(), "regimes")?;
     let start = std::time::Instant::now();
-    let map = regimes::run(
-        &loaded,
-        &cfg,
-        &path,
-        cli.common.fresh,
-        cli.common.progress(),
-    )?;
+    let map = regimes::run(&loaded, &cfg, &path, fresh, stop_after, progress)?;
     let wall = start.elapsed().as_secs_f64();
     let grazing = if cli.no_grazing_curve || cli.common.quick {
         None
