@@ -10,6 +10,7 @@
 pub mod basins;
 pub mod branches;
 pub mod calibrate;
+pub mod claims;
 pub mod cli;
 pub mod fig3;
 pub mod fig4;

@@ -100,8 +100,21 @@ pub fn bin(name: &str) -> &'static str {
         };
     }
     binaries!(
-        basins, branches, calibrate, compare, fig3, fig4, fig5, fig6, fig9, lyapunov, orbit,
-        regimes, ta
+        basins,
+        branches,
+        calibrate,
+        calibrate_claims,
+        claims,
+        compare,
+        fig3,
+        fig4,
+        fig5,
+        fig6,
+        fig9,
+        lyapunov,
+        orbit,
+        regimes,
+        ta
     )
 }
 
