@@ -12,6 +12,7 @@
 //!     calibrate (the unpublished parameters against the paper's thresholds)
 //!     basins (the attractor of each initial condition of a grid, basin entropy)
 //!     torque_sweep (the runs from rest over T/Ta of Figures 3 and 4, compared across machines)
+//!     signature (the name of a settled orbit: whirl, lemon, star, ring-rub, periodic, irregular)
 //! ```
 //!
 //! The studies (`studies/`) drive these over grids, journal them, store them in HDF5
@@ -26,6 +27,7 @@ pub mod orbits;
 pub mod regime;
 pub mod regime_map;
 pub mod run;
+pub mod signature;
 pub mod steady;
 pub mod ta;
 pub mod torque_sweep;
