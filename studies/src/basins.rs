@@ -16,6 +16,7 @@ use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec};
 use integrator::{Method, Settings};
 use plot::{Figure, LegendPosition, Panel, Scatter, palette};
+use rotor::signature::{self, OrbitKind, Signature, SignatureSettings, code_of};
 
 /// A lower bound on the memory one cell's result takes (attractor label, time, state).
 pub const BYTES_PER_CELL: f64 = 32.0;
@@ -337,8 +338,33 @@ fn point_unit(column: &str) -> &'static str {
     }
 }
 
+/// The orbit signature of each attractor of `b` ([`rotor::signature::of_attractor`]
+/// with the study's solver and steady criteria, default signature settings); `None`
+/// where its run failed (reported on stderr).
+pub fn attractor_signatures(cfg: &BasinConfig, p: &Params, b: &Basins) -> Vec<Option<Signature>> {
+    let set = SignatureSettings::default();
+    let steady = &cfg.criteria.steady;
+    (b.attractors.iter().enumerate())
+        .map(|(i, a)| {
+            signature::of_attractor(a, p, cfg.method, &cfg.settings, steady, &set)
+                .map_err(|e| eprintln!("basins: signature of attractor {i} failed: {e:#}"))
+                .ok()
+        })
+        .collect()
+}
+
+/// The signature's name of an attractor, `failed` without one.
+fn signature_name(sig: Option<&Signature>) -> &'static str {
+    sig.map_or("failed", |s| s.kind.name())
+}
+
 /// Writes the attractors of the main grid under `/attractors/<i>`.
-fn write_attractors(w: &mut store::FileWriter, p: &Params, b: &Basins) -> Result<()> {
+fn write_attractors(
+    w: &mut store::FileWriter,
+    p: &Params,
+    b: &Basins,
+    sigs: &[Option<Signature>],
+) -> Result<()> {
     let columns = rotor::basins::point_columns(p);
     let units: Vec<&str> = columns.iter().map(|c| point_unit(c)).collect();
     for (i, a) in b.attractors.iter().enumerate() {
@@ -359,7 +385,24 @@ fn write_attractors(w: &mut store::FileWriter, p: &Params, b: &Basins) -> Result
         w.set_attr(&g, "max_radius", a.max_radius)?;
         w.set_attr(&g, "fraction", b.fractions[i])?;
         w.set_attr(&g, "label", a.describe())?;
+        let sig = sigs.get(i).and_then(Option::as_ref);
+        w.set_attr(&g, "signature", signature_name(sig))?;
+        if let Some(sig) = sig {
+            w.set_attr(&g, "signature_label", sig.label())?;
+        }
     }
+    let cells: Vec<i64> = (b.labels.iter())
+        .map(|&l| {
+            let sig = usize::try_from(l).ok().and_then(|l| sigs.get(l));
+            code_of(sig.and_then(Option::as_ref))
+        })
+        .collect();
+    let (nx, ny) = (b.grid.nx, b.grid.ny);
+    let desc = "orbit signature of each cell's attractor (its /attractors/<i> signature, mapping in `kinds`); -1 unresolved, failed, or the attractor's run failed";
+    w.put("/basins/signature", &cells, &[ny, nx], "1", desc)?;
+    w.set_attr("/basins/signature", "kinds", OrbitKind::mapping())?;
+    let mapping = store::schema::ENUM_MAPPING_ATTR;
+    w.set_attr("/basins/signature", mapping, OrbitKind::mapping())?;
     Ok(())
 }
 
@@ -443,18 +486,20 @@ fn write_continued(w: &mut store::FileWriter, c: &ContinuedBasins) -> Result<()>
     Ok(())
 }
 
-/// Writes the study to `path` (atomically) and returns the path written.
+/// Writes the study to `path` (atomically), the attractors with their signatures `sigs`
+/// ([`attractor_signatures`]), and returns the path written.
 pub fn write(
     path: &Path,
     loaded: &LoadedParams,
     cfg: &BasinConfig,
     s: &Study,
+    sigs: &[Option<Signature>],
 ) -> Result<std::path::PathBuf> {
     let mut w = crate::output::create(path, loaded, cfg.method, &cfg.settings)?;
     write_basins(&mut w, "/basins", &s.main)?;
     w.set_attr("/basins", "torque_ratio", loaded.params.torque_ratio)?;
     w.set_attr("/basins", "box_size", cfg.criteria.box_size as i64)?;
-    write_attractors(&mut w, &loaded.params, &s.main)?;
+    write_attractors(&mut w, &loaded.params, &s.main, sigs)?;
     for c in &s.continued {
         write_continued(&mut w, c)?;
     }
@@ -512,15 +557,20 @@ pub fn summary(s: &Study, torque_ratio: f64, wall: f64) -> String {
     out
 }
 
-/// Draws the basins of the main grid and the fractions of every continuation to
-/// `stem.png` and `stem.svg`.
-pub fn draw(s: &Study, p: &Params, stem: &Path) -> Result<()> {
+/// Draws the basins of the main grid (each attractor's legend label with its signature
+/// of `sigs`) and the fractions of every continuation to `stem.png` and `stem.svg`.
+pub fn draw(s: &Study, p: &Params, sigs: &[Option<Signature>], stem: &Path) -> Result<()> {
     let b = &s.main;
     let na = b.attractors.len();
-    let mut labels: Vec<String> = (b.attractors.iter().zip(&b.fractions))
-        .map(|(a, f)| {
+    let mut labels: Vec<String> = (b.attractors.iter().zip(&b.fractions).enumerate())
+        .map(|(i, (a, f))| {
             let what = kind(a, "impacts/rev");
-            format!("{what}, speed {:.3}, {:.1} %", a.mean_speed, 100.0 * f)
+            let sig = signature_name(sigs.get(i).and_then(Option::as_ref));
+            format!(
+                "{sig}: {what}, speed {:.3}, {:.1} %",
+                a.mean_speed,
+                100.0 * f
+            )
         })
         .collect();
     labels.push(format!("unresolved, {:.1} %", 100.0 * b.unresolved));

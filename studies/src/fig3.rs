@@ -13,6 +13,7 @@ use store::FileWriter;
 use crate::cli::LoadedParams;
 use crate::run::TorqueSweep;
 use crate::sweep::{self, SweepSpec};
+use rotor::signature::{OrbitKind, Signature, SignatureSettings, code_of, of_points};
 use rotor::steady::Impact;
 use rotor::torque_sweep::sweep_point;
 pub use rotor::torque_sweep::{
@@ -258,6 +259,29 @@ pub fn write(
             "period on the rotor-angle section (returns); 0 if none",
         ));
     }
+    let sigs = of_points(ps, &loaded.params, &SignatureSettings::default());
+    let by_sig = |g: fn(&Signature) -> i64| -> Vec<i64> {
+        sigs.iter().map(|x| x.as_ref().map_or(0, g)).collect()
+    };
+    let signature: Vec<i64> = sigs.iter().map(|x| code_of(x.as_ref())).collect();
+    ints.push((
+        "signature",
+        signature,
+        "1",
+        "orbit signature of the steady part (rotor::signature; mapping in `kinds`), -1 failed run",
+    ));
+    ints.push((
+        "signature_period",
+        by_sig(|x| i64::from(x.period_revolutions)),
+        "1",
+        "rotor revolutions per period of the signature; 0 none",
+    ));
+    ints.push((
+        "force_levels",
+        by_sig(|x| x.force_levels as i64),
+        "1",
+        "distinct peak-force levels in one period (every impact without a period)",
+    ));
     for (name, data, unit, desc) in floats {
         w.put(&format!("/sweep/{name}"), &data, &[data.len()], unit, desc)?;
     }
@@ -273,6 +297,8 @@ pub fn write(
     if regimes {
         w.set_attr("/sweep/regime", mapping, REGIME_MAPPING)?;
     }
+    w.set_attr("/sweep/signature", "kinds", OrbitKind::mapping())?;
+    w.set_attr("/sweep/signature", mapping, OrbitKind::mapping())?;
     let mut offsets = vec![0i64];
     for p in ps {
         offsets.push(offsets[offsets.len() - 1] + p.impacts.len() as i64);
@@ -590,24 +616,76 @@ pub fn compare_files(
     ))
 }
 
+/// What the dots of the force diagram are coloured by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Colouring {
+    /// Pin impact, ring contact, run not settled ([`DotClass`]).
+    Contact,
+    /// The run's regime (needs the sweep's `--regimes`).
+    Regime,
+    /// The run's orbit signature ([`rotor::signature`]), the kinds present in the legend.
+    Signature,
+}
+
+/// Each dot's category and the legend's labels, by the run's orbit signature: the kinds
+/// of the sweep's runs, in code order, each with its number of runs (the whirls, which
+/// have no dots, are named with their count too).
+fn signature_classes(sweep: &Sweep, p: &model::Params) -> (Vec<u16>, Vec<String>) {
+    let sigs = of_points(&sweep.points, p, &SignatureSettings::default());
+    let kinds: Vec<Option<OrbitKind>> = sigs.iter().map(|x| x.as_ref().map(|x| x.kind)).collect();
+    let runs = |k: OrbitKind| kinds.iter().filter(|x| **x == Some(k)).count();
+    let present: Vec<OrbitKind> = (OrbitKind::ALL.into_iter())
+        .filter(|&k| runs(k) > 0)
+        .collect();
+    let labels = present
+        .iter()
+        .map(|&k| {
+            let n = runs(k);
+            let s = if n == 1 { "" } else { "s" };
+            match k {
+                OrbitKind::Whirl => format!("whirl ({n} run{s}, no impacts)"),
+                _ => format!("{} ({n} run{s})", k.name()),
+            }
+        })
+        .collect();
+    let classes = (sweep.points.iter().zip(&kinds))
+        .flat_map(|(pt, k)| {
+            let c = k.and_then(|k| present.iter().position(|&q| q == k));
+            std::iter::repeat_n(c.unwrap_or(0) as u16, pt.impacts.len())
+        })
+        .collect();
+    (classes, labels)
+}
+
 /// Draws the force diagram with its enlargements to `stem.png` and `stem.svg`, the dots
-/// coloured by contact (pin, ring, not settled) or, with `by_regime`, by the run's regime.
-pub fn draw(sweep: &Sweep, zoom: &Zoom, stem: &Path, by_regime: bool) -> Result<()> {
+/// coloured as `colouring` says (the signatures on the pins of `p`).
+pub fn draw(
+    sweep: &Sweep,
+    zoom: &Zoom,
+    stem: &Path,
+    colouring: Colouring,
+    p: &model::Params,
+) -> Result<()> {
     let dots = sweep.force_dots();
     let points: Vec<(f64, f64)> = dots.iter().map(|d| d.0).collect();
-    let (classes, labels): (Vec<u16>, &[&str]) = if by_regime {
-        let code = |p: &Point| {
-            p.regime
-                .map_or(4, |r| if r.code < 0 { 4 } else { r.code as u16 })
-        };
-        let classes = (sweep.points.iter())
-            .flat_map(|p| std::iter::repeat_n(code(p), p.impacts.len()))
-            .collect();
-        (classes, &REGIME_LABELS)
-    } else {
-        (dots.iter().map(|d| d.1 as u16).collect(), &DotClass::LABELS)
+    let text = |l: &[&str]| l.iter().map(|s| s.to_string()).collect::<Vec<String>>();
+    let (classes, labels): (Vec<u16>, Vec<String>) = match colouring {
+        Colouring::Regime => {
+            let code = |p: &Point| {
+                p.regime
+                    .map_or(4, |r| if r.code < 0 { 4 } else { r.code as u16 })
+            };
+            let classes = (sweep.points.iter())
+                .flat_map(|p| std::iter::repeat_n(code(p), p.impacts.len()))
+                .collect();
+            (classes, text(&REGIME_LABELS))
+        }
+        Colouring::Contact => (
+            dots.iter().map(|d| d.1 as u16).collect(),
+            text(&DotClass::LABELS),
+        ),
+        Colouring::Signature => signature_classes(sweep, p),
     };
-    let labels: Vec<String> = labels.iter().map(|s| s.to_string()).collect();
     let mut main = Panel::new()
         .title("Peak impact force in the steady regime, each run from rest")
         .x_label("torque ratio T/Ta")

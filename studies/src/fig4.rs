@@ -58,14 +58,16 @@ pub fn write(
     let doc = "torque ratio of each orbit group";
     w.put("/orbits/torque_ratio", &ratios, &[ratios.len()], "Ta", doc)?;
     for (i, (_, o)) in orbits.iter().enumerate() {
-        crate::output::write_steady_orbit(o, w, &format!("/orbits/{i}"))?;
+        crate::output::write_steady_orbit(o, p, w, &format!("/orbits/{i}"))?;
     }
     Ok(outline)
 }
 
 /// The impact points (a 3D view and its three projections, coloured by contact) saved as
-/// `stem`, and the orbits in the bearing as `<stem>_orbits`.
+/// `stem`, and the orbits in the bearing as `<stem>_orbits`, each titled with its orbit
+/// signature on the pins of `p`.
 pub fn draw(
+    p: &model::Params,
     (points, contact): &Impacts,
     outline: &[Vec<(f64, f64)>],
     orbits: &[(f64, SteadyOrbit)],
@@ -100,7 +102,9 @@ pub fn draw(
     for (i, (r, o)) in orbits.iter().enumerate() {
         let xy = o.path.iter().map(|p| (p[1], p[2])).collect();
         let panel = crate::orbit::bearing_panel(outline, xy, palette(i), &[]);
-        ofig.push(panel.title(format!("T/Ta = {r}: {}", o.label())));
+        let sig = crate::output::orbit_signature(o, p);
+        let title = format!("T/Ta = {r}: {}, {}", sig.kind.name(), o.label());
+        ofig.push(panel.title(title));
     }
     let ostem = PathBuf::from(format!("{}_orbits", stem.display()));
     ofig.save(&ostem)

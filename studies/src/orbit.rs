@@ -6,14 +6,17 @@ use model::EventKind;
 use model::state::{DPHI, U, V};
 use plot::{Color, Figure, LegendPosition, Line, Panel, Scatter, palette};
 use rotor::orbits::Trajectory;
+use rotor::signature::{self, SignatureSettings};
 use store::FileWriter;
 
 /// The unit of a state row.
 const STATE_UNIT: &str = "eps, eps omega, rad, omega";
 
-/// Writes the trajectory's events (`/events/*`), final state, samples (when asked for)
-/// and the integrator's work.
-pub fn write(w: &mut FileWriter, tr: &Trajectory, samples: bool) -> Result<()> {
+/// Writes the trajectory's events (`/events/*`), final state, samples (when asked for),
+/// the integrator's work and the orbit signature of the run's second half
+/// ([`rotor::signature::of_second_half`], the pins of `p`): root attributes `signature`,
+/// `signature_period`, `force_levels`, `signature_label`.
+pub fn write(w: &mut FileWriter, p: &model::Params, tr: &Trajectory, samples: bool) -> Result<()> {
     let (ev, names) = (&tr.events, &tr.state_names);
     let (n, dim) = (ev.len(), tr.final_state.len());
     w.put("/events/time", &ev.time, &[n], "1/omega", "event time tau")?;
@@ -54,6 +57,11 @@ pub fn write(w: &mut FileWriter, tr: &Trajectory, samples: bool) -> Result<()> {
     w.set_attr("/", "event_evals", s.event_evals as i64)?;
     w.set_attr("/", "accepted_steps", s.accepted_steps as i64)?;
     w.set_attr("/", "rejected_steps", s.rejected_steps as i64)?;
+    let sig = signature::of_second_half(tr, p, &SignatureSettings::default());
+    w.set_attr("/", "signature", sig.kind.name())?;
+    w.set_attr("/", "signature_period", i64::from(sig.period_revolutions))?;
+    w.set_attr("/", "force_levels", sig.force_levels as i64)?;
+    w.set_attr("/", "signature_label", sig.label())?;
     Ok(())
 }
 

@@ -213,9 +213,12 @@ pub fn write_samples(w: &mut FileWriter, name: &str, rows: &[f64], names: &[Stri
 
 /// Write the orbit to group `g` of an output file: dataset `g/orbit` (`[n, 3]`:
 /// `tau, u, v`) and the group attributes `impacts`, `revolutions`,
-/// `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label`.
+/// `impacts_per_revolution`, `mean_speed`, `t_start`, `settled`, `label`, and the orbit
+/// signature of its steady part on the pins of `p` (`signature`, its name;
+/// `signature_label`, [`rotor::signature::Signature::label`]).
 pub fn write_steady_orbit(
     o: &rotor::regime::SteadyOrbit,
+    p: &model::Params,
     w: &mut store::FileWriter,
     g: &str,
 ) -> store::Result<()> {
@@ -232,7 +235,19 @@ pub fn write_steady_orbit(
     w.set_attr(g, "mean_speed", o.mean_speed)?;
     w.set_attr(g, "t_start", o.t_start)?;
     w.set_attr(g, "settled", i64::from(o.settled))?;
-    w.set_attr(g, "label", o.label())
+    w.set_attr(g, "label", o.label())?;
+    let sig = orbit_signature(o, p);
+    w.set_attr(g, "signature", sig.kind.name())?;
+    w.set_attr(g, "signature_label", sig.label())
+}
+
+/// The orbit signature of a figure's steady orbit on the pins of `p`, with the default
+/// settings ([`rotor::signature::of_steady_orbit`]).
+pub fn orbit_signature(
+    o: &rotor::regime::SteadyOrbit,
+    p: &model::Params,
+) -> rotor::signature::Signature {
+    rotor::signature::of_steady_orbit(o, p, &rotor::signature::SignatureSettings::default())
 }
 
 /// The criterion as store parameters.

@@ -5,6 +5,7 @@
 mod common;
 
 use rotor::basins;
+use rotor::signature::{OrbitKind, SignatureSettings, of_steady};
 use rotor::steady::{SteadyCriteria, steady_run};
 
 use common::workspace_root;
@@ -24,6 +25,12 @@ fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced(
     // Fractions are the label counts over the grid.
     let labels = ra.read_i64("/basins/labels").unwrap();
     let fractions = ra.read_f64("/basins/fractions").unwrap().data;
+    let cells = ra.read_i64("/basins/signature").unwrap();
+    assert_eq!(cells.shape, labels.shape);
+    assert_eq!(
+        ra.attr_str("/basins/signature", "kinds").unwrap(),
+        OrbitKind::mapping()
+    );
     let n = labels.data.len() as f64;
     for (i, f) in fractions.iter().enumerate() {
         let c = labels.data.iter().filter(|&&l| l == i as i64).count() as f64;
@@ -68,5 +75,24 @@ fn labels_are_the_same_for_one_and_two_threads_and_each_attractor_is_reproduced(
             ipr == 0.0,
             "cell {k}: contact differs"
         );
+        // The attractor's signature is that of the long run, and every cell of its
+        // basin has it.
+        let sig = of_steady(&r, &p, &SignatureSettings::default());
+        assert_eq!(
+            ra.attr_str(&g, "signature").unwrap(),
+            sig.kind.name(),
+            "cell {k}: long run {}",
+            sig.label()
+        );
+        for (l, c) in labels.data.iter().zip(&cells.data) {
+            if *l == i as i64 {
+                assert_eq!(*c, sig.kind.code(), "attractor {i}");
+            }
+        }
+    }
+    for (l, c) in labels.data.iter().zip(&cells.data) {
+        if *l < 0 {
+            assert_eq!(*c, -1, "an unresolved cell has no signature");
+        }
     }
 }

@@ -6,6 +6,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
+use rotor::signature::OrbitKind;
 use store::FileReader;
 use studies::fig3;
 
@@ -146,7 +147,7 @@ fn quick_sweep_reproduces_the_committed_reference() {
         diffs.join("\n  ")
     );
     let r = FileReader::open(&new).unwrap();
-    assert_eq!(r.datasets().unwrap().len(), 15, "{:?}", r.datasets());
+    assert_eq!(r.datasets().unwrap().len(), 18, "{:?}", r.datasets());
     assert_eq!(
         r.attr_str("/", fig3::PLATFORM_ATTR).unwrap(),
         fig3::platform()
@@ -295,4 +296,58 @@ fn the_enlargements_are_chosen_from_the_data_unless_given() {
         "a=4:5,b=6.5:7,c=9:9.5"
     );
     assert_eq!(r.attr_str("/", "enlargements_chosen").unwrap(), "--zoom");
+}
+
+/// The orbit signature of each run, stored and drawn: on the calibrated rotor from rest,
+/// T/Ta = 14.45 is the paper's lemon (pins 0 and 2 in turn) and T/Ta = 30 clears the pins
+/// (an impactless whirl); the file holds `/sweep/signature` with its mapping, the
+/// revolutions per period and force levels, and the figure is drawn coloured by
+/// signature (the default).
+#[test]
+fn each_run_has_its_orbit_signature() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("signatures.h5");
+    run_ok(
+        fig3_bin()
+            .args([
+                "--params",
+                "data/params/calibrated.toml",
+                "--range",
+                "14.45:30",
+                "--n",
+                "2",
+                "--out",
+            ])
+            .arg(&out),
+    );
+    common::assert_schema(
+        "fig3",
+        &out,
+        &[
+            "/sweep/regime",
+            "/sweep/period",
+            "/sweep/largest_exponent",
+            "/sweep/zero_one_k",
+        ],
+    );
+    assert!(dir.path().join("signatures.png").exists(), "figure drawn");
+    let r = FileReader::open(&out).unwrap();
+    let codes = r.read_i64("/sweep/signature").unwrap().data;
+    let (lemon, whirl) = (OrbitKind::Lemon.code(), OrbitKind::Whirl.code());
+    assert_eq!(codes, vec![lemon, whirl]);
+    assert_eq!(
+        r.attr_str("/sweep/signature", "kinds").unwrap(),
+        "-1=failed,0=whirl,1=lemon,2=star,3=ring_rub,4=periodic,5=irregular"
+    );
+    let period = r.read_i64("/sweep/signature_period").unwrap().data;
+    let levels = r.read_i64("/sweep/force_levels").unwrap().data;
+    assert!(period[0] >= 1 && levels[0] >= 1, "{period:?} {levels:?}");
+    assert_eq!((period[1], levels[1]), (0, 0), "the whirl has no impacts");
+    // The lemon's contacts, read back from the file: pins 0 and 2 only.
+    let contact = r.read_i64("/impacts/contact").unwrap().data;
+    let offsets = r.read_i64("/impacts/offsets").unwrap().data;
+    let mut hit: Vec<i64> = contact[offsets[0] as usize..offsets[1] as usize].to_vec();
+    hit.sort_unstable();
+    hit.dedup();
+    assert_eq!(hit, vec![0, 2]);
 }

@@ -5,6 +5,7 @@ mod common;
 
 use model::Params;
 use rotor::regime::bearing_outline;
+use rotor::signature::OrbitKind;
 
 /// `fig5` run as a user runs it (from the workspace root, so on
 /// `data/params/calibrated.toml`) writes its file and figures, and what it wrote holds:
@@ -88,7 +89,15 @@ fn binaries_run() {
             "{run}"
         );
         onsets += n;
+        let name = f
+            .attr_str(&format!("/{run}"), "signature")
+            .expect("signature");
+        assert!(OrbitKind::from_name(&name).is_some(), "{run}: {name}");
     }
+    // From rest at T/Ta = 14.45 the calibrated rotor settles on the lemon (pins 0, 2).
+    let rest = f.attr_str("/rest", "signature").expect("signature");
+    let label = f.attr_str("/rest", "signature_label").expect("label");
+    assert_eq!(rest, "lemon", "{label}");
     assert!(onsets > 0, "T/Ta = 14.45 impacts");
 
     let o = common::study(env!("CARGO_BIN_EXE_fig4"))

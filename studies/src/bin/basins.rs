@@ -169,11 +169,12 @@ fn run(cli: Cli) -> Result<()> {
         cli.common.progress(),
     )?;
     let wall = start.elapsed().as_secs_f64();
-    let written = basins::write(&path, &loaded, &cfg, &study)?;
+    let sigs = basins::attractor_signatures(&cfg, &loaded.params, &study.main);
+    let written = basins::write(&path, &loaded, &cfg, &study, &sigs)?;
     studies::sweep::finish(&cfg.spec(&loaded, &path, false, None))?;
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        basins::draw(&study, &loaded.params, &stem)
+        basins::draw(&study, &loaded.params, &sigs, &stem)
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     print!(

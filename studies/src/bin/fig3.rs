@@ -49,9 +49,9 @@ struct Cli {
     /// records `/sweep/regime`, `/sweep/largest_exponent`, ...; several times slower.
     #[arg(long)]
     regimes: bool,
-    /// Colour the dots by `contact` (pin, ring, not settled) or by `regime` (needs
-    /// `--regimes`).
-    #[arg(long, value_enum, default_value_t = Colour::Contact)]
+    /// Colour the dots by the run's orbit `signature` (lemon, star, ...), by `contact`
+    /// (pin, ring, not settled) or by `regime` (needs `--regimes`).
+    #[arg(long, value_enum, default_value_t = Colour::Signature)]
     colour: Colour,
     #[command(flatten)]
     grid: GridArgs,
@@ -60,6 +60,8 @@ struct Cli {
 /// What the dots' colours show.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Colour {
+    /// The run's orbit signature.
+    Signature,
     /// Pin impact, ring contact, run not settled.
     Contact,
     /// The run's regime.
@@ -75,7 +77,7 @@ fn run(cli: Cli) -> Result<()> {
     studies::cli::ensure_fits(&format!("--n {n}"), n as f64, BYTES_PER_RUN)?;
     let zoom = Zoom::parse(&cli.zoom)?;
     anyhow::ensure!(
-        cli.colour == Colour::Contact || cli.regimes,
+        cli.colour != Colour::Regime || cli.regimes,
         "--colour regime needs --regimes"
     );
     cli.grid.start()?;
@@ -126,7 +128,12 @@ fn run(cli: Cli) -> Result<()> {
 
     if !cli.common.no_plot {
         let stem = written.with_extension("");
-        fig3::draw(&sweep, &zoom, &stem, cli.colour == Colour::Regime)
+        let colouring = match cli.colour {
+            Colour::Signature => fig3::Colouring::Signature,
+            Colour::Contact => fig3::Colouring::Contact,
+            Colour::Regime => fig3::Colouring::Regime,
+        };
+        fig3::draw(&sweep, &zoom, &stem, colouring, &loaded.params)
             .with_context(|| format!("drawing {}", stem.display()))?;
     }
     let s = sweep.summary();

@@ -110,7 +110,13 @@ fn run(cli: Cli) -> Result<()> {
     let mut w = studies::output::create(&path, &loaded, method, &settings)?;
     let outline = studies::fig4::write(&mut w, &impacts, source, &loaded.params, &orbits)?;
     let written = w.commit()?;
-    studies::fig4::draw(&impacts, &outline, &orbits, &written.with_extension(""))?;
+    studies::fig4::draw(
+        &loaded.params,
+        &impacts,
+        &outline,
+        &orbits,
+        &written.with_extension(""),
+    )?;
     for (r, o) in &orbits {
         println!(
             "fig4 orbit T/Ta = {r}: settled {} at tau = {:.0}, mean speed {:.4}, {}",

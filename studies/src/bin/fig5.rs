@@ -84,7 +84,7 @@ fn run(cli: Cli) -> Result<()> {
     let mut fig = Figure::new(1400, 700).grid(1, 2);
     for (k, (name, u0, o)) in runs.iter().enumerate() {
         let g = format!("/{name}");
-        studies::output::write_steady_orbit(o, &mut w, &g)?;
+        studies::output::write_steady_orbit(o, &loaded.params, &mut w, &g)?;
         let ip: Vec<f64> = o.impact_points.iter().flat_map(|&(a, b)| [a, b]).collect();
         let (n, doc) = (o.impact_points.len(), "disk centre at each contact onset");
         w.put(&format!("{g}/impact_points"), &ip, &[n, 2], "eps", doc)?;
@@ -95,7 +95,13 @@ fn run(cli: Cli) -> Result<()> {
         w.set_attr(&g, "u0", *u0)?;
         let xy = o.path.iter().map(|p| (p[1], p[2])).collect();
         let panel = studies::orbit::bearing_panel(&outline, xy, palette(k), &o.impact_points);
-        let title = format!("T/Ta = {}, u(0) = {u0}: {}", cli.torque_ratio, o.label());
+        let sig = studies::output::orbit_signature(o, &loaded.params);
+        let title = format!(
+            "T/Ta = {}, u(0) = {u0}: {}, {}",
+            cli.torque_ratio,
+            sig.kind.name(),
+            o.label()
+        );
         fig.push(panel.title(title));
     }
     let written = w.commit()?;

@@ -64,7 +64,7 @@ fn run(cli: Cli) -> Result<()> {
     let wall = start.elapsed().as_secs_f64();
 
     let mut w = studies::output::create(&path, &loaded, method, &settings)?;
-    studies::orbit::write(&mut w, &tr, cli.samples.is_some())?;
+    studies::orbit::write(&mut w, &loaded.params, &tr, cli.samples.is_some())?;
     let written = w.commit()?;
     let mut drawn = "";
     if cli.samples.is_some() && !cli.common.no_plot {
