@@ -28,9 +28,11 @@
 //! to the rotation) whenever rule 3 finds one, the force levels, the contacts touched.
 //!
 //! A run's revolutions come from its record: `mean_speed * duration / (2 pi)` for a
-//! [`SteadyResult`](crate::steady::SteadyResult) ([`of_steady`]) or a sweep's
-//! [`Point`](crate::torque_sweep::Point) ([`of_point`]); a logged trajectory's
-//! impacts come from its contact log ([`impacts_of`], [`of_log_after`]).
+//! [`SteadyResult`] ([`of_steady`]) or a sweep's [`Point`] ([`of_point`]); a logged
+//! trajectory's impacts come from its contact log ([`impacts_of`], [`of_log_after`],
+//! [`of_second_half`]), a figure's steady orbit's too ([`of_steady_orbit`]); a basins
+//! attractor, which records no impacts, is run again from its first section point
+//! ([`of_attractor`]).
 
 use std::f64::consts::{PI, TAU};
 
