@@ -1,0 +1,164 @@
+//! Validated crossings of a section and the Poincaré map:
+//!
+//! ```text
+//! G(s) = g(φ(s, x)),   g(x) = n·x − a,   G'(s) = n·f(φ(s, x)) ∈ n·f(E),
+//! N(S) = s_m − G(s_m) / (n·f(E)),   N(S) ⊆ S  ⟹  a unique zero τ(x) ∈ S for every x,
+//! DP = (I − f nᵀ / (n·f)) V   at (φ(τ, x), τ)   (the saltation of the time to the section).
+//! ```
+//!
+//! Why: in a step whose a priori enclosure `E` meets the section, `G` is monotone when
+//! `0 ∉ n·f(E)` (transversality, proved or reported as [`ProofError::Transversality`],
+//! never passed over); the interval Newton operator, evaluated with `G(s_m)` enclosed over
+//! the whole set of initial conditions, contains the Newton operator of each member, so
+//! `N(S) ⊆ S` proves a unique crossing for each of them (and `N(S) ∩ S = ∅` proves none).
+//! Differentiating `P(x) = φ(τ(x), x)` with `n·φ(τ(x), x) = a` gives `Dτ = −nᵀV / (n·f)`
+//! and `DP = V + f Dτ`.
+
+use crate::interval::Interval;
+use crate::matrix::{IMat, IVec};
+use crate::taylor::lohner::{C1Set, Integrator, ProofError, Step};
+use crate::taylor::series::VectorField;
+
+/// The direction of the crossing that counts as an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// `g` increases through zero.
+    Increasing,
+    /// `g` decreases through zero.
+    Decreasing,
+}
+
+/// A hyperplane section `g(x) = n·x − a = 0`, crossed in one direction.
+#[derive(Clone, Debug)]
+pub struct Section {
+    /// The normal `n`.
+    pub normal: Vec<f64>,
+    /// The offset `a`.
+    pub offset: f64,
+    /// The direction of the crossings that count.
+    pub direction: Direction,
+}
+
+impl Section {
+    /// `n·v` in interval arithmetic.
+    pub fn dot(&self, v: &[Interval]) -> Interval {
+        self.normal
+            .iter()
+            .zip(v)
+            .fold(Interval::ZERO, |s, (&ni, &vi)| s + ni * vi)
+    }
+
+    /// `g(x) = n·x − a` in interval arithmetic.
+    pub fn gap(&self, x: &[Interval]) -> Interval {
+        self.dot(x) - self.offset
+    }
+}
+
+/// A validated crossing of a section by every member of a set of initial conditions.
+#[derive(Clone, Debug)]
+pub struct Crossing {
+    /// An enclosure of the crossing times (from the start of the integration).
+    pub t: Interval,
+    /// An enclosure of the states at the crossing.
+    pub x: IVec,
+    /// An enclosure of `n·f` at the crossing (bounded away from zero).
+    pub dg: Interval,
+    /// An enclosure of the derivative of the flow at the crossing, if carried.
+    pub v: Option<IMat>,
+    /// An enclosure of the derivative of the map to the section, `(I − f nᵀ/(n·f)) V`.
+    pub dp: Option<IMat>,
+}
+
+/// The crossing in one step, if any: `Ok(None)` when one is excluded (no zero of `g`
+/// on the step, or one in the other direction), an error when neither is proved.
+pub fn crossing_in_step<F: VectorField>(
+    f: &F,
+    step: &Step,
+    section: &Section,
+) -> Result<Option<Crossing>, ProofError> {
+    let t_step = step.start.t + Interval::from_zero(step.h);
+    if !section.gap(&step.e).contains(0.0) {
+        return Ok(None);
+    }
+    let dg = section.dot(&f.eval(&step.e));
+    if dg.contains(0.0) {
+        return Err(ProofError::Transversality { t: t_step, dg });
+    }
+    let increasing = dg.is_positive();
+    if increasing != (section.direction == Direction::Increasing) {
+        return Ok(None);
+    }
+    // Interval Newton on S ⊆ [0, h]; every member's zero stays in N(S) ∩ S.
+    let mut s = Interval::from_zero(step.h);
+    let mut proved = false;
+    for _ in 0..40 {
+        let sm = Interval::point(s.mid());
+        let g = section.gap(&step.hull_at(sm));
+        let n = sm - g / dg;
+        proved = proved || n.subset(s);
+        match n.intersect(s) {
+            None if !proved => return Ok(None),
+            None => return Err(ProofError::Crossing { t: t_step }),
+            Some(next) => {
+                let stalled = next.width() >= s.width();
+                s = next;
+                if proved && stalled {
+                    break;
+                }
+            }
+        }
+    }
+    if !proved {
+        return Err(ProofError::Crossing { t: t_step });
+    }
+    let x = step.hull_at(s);
+    let v = step.derivative_at(s);
+    let fx = f.eval(&x);
+    let dgx = section.dot(&fx);
+    let dgx = dgx.intersect(dg).unwrap_or(dg);
+    let dp = v.as_ref().map(|v| {
+        let nv: IVec = (0..v.len())
+            .map(|j| {
+                section
+                    .normal
+                    .iter()
+                    .zip(v)
+                    .fold(Interval::ZERO, |acc, (&ni, vi)| acc + ni * vi[j])
+            })
+            .collect();
+        (0..v.len())
+            .map(|i| (0..v.len()).map(|j| v[i][j] - fx[i] * nv[j] / dgx).collect())
+            .collect()
+    });
+    Ok(Some(Crossing {
+        t: step.start.t + s,
+        x,
+        dg: dgx,
+        v,
+        dp,
+    }))
+}
+
+/// The first crossing of `section` in a step that starts at or after `t_min` (the
+/// Poincaré map), integrating `set` with `integrator` until `t_max`. Every step after
+/// `t_min` either excludes a crossing or encloses it; an unprovable step is an error.
+pub fn first_crossing<F: VectorField>(
+    f: &F,
+    integrator: &Integrator,
+    set: &C1Set,
+    section: &Section,
+    t_min: f64,
+    t_max: f64,
+) -> Result<Crossing, ProofError> {
+    let mut cur = set.clone();
+    while cur.t.hi() < t_max {
+        let step = integrator.step(f, &cur, t_max)?;
+        if cur.t.lo() >= t_min {
+            if let Some(c) = crossing_in_step(f, &step, section)? {
+                return Ok(c);
+            }
+        }
+        cur = step.advance(step.h)?;
+    }
+    Err(ProofError::NoReturn { t_max })
+}

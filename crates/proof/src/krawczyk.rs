@@ -1,0 +1,95 @@
+//! The Krawczyk test for a zero of `F` (a fixed point of `P`, `F = P − id`) on a box `X`:
+//!
+//! ```text
+//! K(X) = m − C F(m) + (I − C DF(X)) (X − m),   K(X) ⊂ int X  ⟹  a unique zero of F in X,
+//! ```
+//!
+//! for `m ∈ X` and any invertible `C` (here `mid(DF(X))⁻¹` in floating point).
+//! Why: `K(X)` encloses the image of `X` under the Newton-like map `x ↦ x − C F(x)` (mean
+//! value theorem), which then maps `X` into its interior and is a contraction there
+//! (Krawczyk 1969, Moore 1977). The multipliers of the fixed point are the eigenvalues of
+//! `DP(x*)` with `x* ∈ X`, hence of a member of the enclosure `DP(X)`; Gershgorin's
+//! theorem puts them in the union of the discs `|λ − aᵢᵢ| ≤ Σ_{j≠i} |aᵢⱼ|`.
+
+use crate::interval::Interval;
+use crate::matrix::{self, IMat, IVec};
+
+/// The outcome of a Krawczyk test.
+#[derive(Clone, Debug)]
+pub struct Krawczyk {
+    /// The Krawczyk operator `K(X)`.
+    pub k: IVec,
+    /// Whether `K(X) ⊂ int X`: a unique zero of `F` lies in `X` (and in `K(X)`).
+    pub proved: bool,
+}
+
+/// `K(X)` from `F(m)` enclosed at the midpoint `m = mid X` and `DF(X)` enclosed on `X`.
+/// `proved` is false (never an error) if `mid DF(X)` cannot be inverted.
+pub fn krawczyk(x: &[Interval], f_mid: &[Interval], df: &IMat) -> Krawczyk {
+    let n = x.len();
+    let m: IVec = x.iter().map(|xi| Interval::point(xi.mid())).collect();
+    let Some(c) = matrix::inverse(&matrix::mid(df)) else {
+        return Krawczyk {
+            k: x.to_vec(),
+            proved: false,
+        };
+    };
+    let ci = matrix::point(&c);
+    let cf = matrix::mat_vec(&ci, f_mid);
+    let cdf = matrix::mat_mul(&ci, df);
+    let a: IMat = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| Interval::point(if i == j { 1.0 } else { 0.0 }) - cdf[i][j])
+                .collect()
+        })
+        .collect();
+    let dx = matrix::vec_sub(x, &m);
+    let k = matrix::vec_add(&matrix::vec_sub(&m, &cf), &matrix::mat_vec(&a, &dx));
+    let proved = k.iter().zip(x).all(|(ki, xi)| ki.interior(*xi));
+    Krawczyk { k, proved }
+}
+
+/// The Krawczyk test for a fixed point of `P` on `X`, from `P(m)` and `DP(X)`.
+pub fn krawczyk_fixed_point(x: &[Interval], p_mid: &[Interval], dp: &IMat) -> Krawczyk {
+    let m: IVec = x.iter().map(|xi| Interval::point(xi.mid())).collect();
+    let f_mid = matrix::vec_sub(p_mid, &m);
+    let df: IMat = dp
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.iter()
+                .enumerate()
+                .map(|(j, &a)| if i == j { a - Interval::ONE } else { a })
+                .collect()
+        })
+        .collect();
+    krawczyk(x, &f_mid, &df)
+}
+
+/// Gershgorin discs `(centre aᵢᵢ, radius ≥ Σ_{j≠i} |aᵢⱼ|)`: every eigenvalue of every
+/// member of the interval matrix lies in their union (a centre is an interval: the disc
+/// about each of its points).
+pub fn gershgorin(a: &IMat) -> Vec<(Interval, f64)> {
+    a.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let rad = r
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .fold(Interval::ZERO, |s, (_, x)| s + Interval::point(x.mag()));
+            (r[i], rad.hi())
+        })
+        .collect()
+}
+
+/// An upper bound of the spectral radius of every member of `A` (the largest
+/// `|aᵢᵢ| + radius` over the Gershgorin discs): below one proves every multiplier inside
+/// the unit circle.
+pub fn spectral_radius_bound(a: &IMat) -> f64 {
+    gershgorin(a)
+        .into_iter()
+        .map(|(c, r)| (Interval::point(c.mag()) + Interval::point(r)).hi())
+        .fold(0.0, f64::max)
+}
