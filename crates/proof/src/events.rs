@@ -127,7 +127,11 @@ pub fn crossing_in_step<F: VectorField>(
             })
             .collect();
         (0..v.len())
-            .map(|i| (0..v.len()).map(|j| v[i][j] - fx[i] * nv[j] / dgx).collect())
+            .map(|i| {
+                (0..v.len())
+                    .map(|j| v[i][j] - fx[i] * nv[j] / dgx)
+                    .collect()
+            })
             .collect()
     });
     Ok(Some(Crossing {

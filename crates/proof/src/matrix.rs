@@ -36,7 +36,9 @@ pub fn point(m: &Mat) -> IMat {
 
 /// The midpoint matrix.
 pub fn mid(m: &IMat) -> Mat {
-    m.iter().map(|r| r.iter().map(|x| x.mid()).collect()).collect()
+    m.iter()
+        .map(|r| r.iter().map(|x| x.mid()).collect())
+        .collect()
 }
 
 /// `A x` in interval arithmetic.

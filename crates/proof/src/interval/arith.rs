@@ -17,6 +17,14 @@
 //! `−∞`. Real `x ∘ y` over the box is attained (for `÷` with `0 ∉ Y`) on the corners, so
 //! the hull of the widened corner values encloses it. A `NaN` corner (`0 × ∞`) is read as
 //! the limit `0`; division by an interval that contains zero returns the whole line.
+//!
+//! Tighter where the rounding error is known exactly: for `+ −` the error of `fl(a + b)`
+//! is computed exactly by TwoSum (Knuth; exact in round-to-nearest without overflow),
+//! and for `×` by `fma(a, b, −fl(ab))` (exact when the product does not underflow, which
+//! is ensured by `|fl(ab)| ≥ 2⁻⁹⁰⁰`, far above the bound `2^(emin + p − 1) = 2⁻⁹⁷⁰` on the
+//! exponents; Rust's `mul_add` rounds once). The endpoint then moves one ulp outward only
+//! if the exact result lies on that side (`r = fl + err`), and not at all if `err = 0`.
+//! Otherwise (overflow, tiny products, `÷`, `√`) the one-ulp widening above applies.
 
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -40,10 +48,68 @@ pub(crate) fn up(x: f64) -> f64 {
     x.next_up()
 }
 
-/// The product of two endpoints, `0 × ±∞ = 0` (the limit of the set product).
+/// A lower bound of `a + b`: `fl(a + b)`, moved down one ulp unless TwoSum proves the
+/// exact sum is not below it.
 #[inline]
-fn mul_end(a: f64, b: f64) -> f64 {
-    if a == 0.0 || b == 0.0 { 0.0 } else { a * b }
+fn add_down(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    if !s.is_finite() {
+        return down(s);
+    }
+    if two_sum_err(a, b, s) < 0.0 {
+        down(s)
+    } else {
+        s
+    }
+}
+
+/// An upper bound of `a + b` (see [`add_down`]).
+#[inline]
+fn add_up(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    if !s.is_finite() {
+        return up(s);
+    }
+    if two_sum_err(a, b, s) > 0.0 { up(s) } else { s }
+}
+
+/// TwoSum: the exact `a + b − fl(a + b)` when `fl(a + b)` is finite.
+#[inline]
+fn two_sum_err(a: f64, b: f64, s: f64) -> f64 {
+    let bb = s - a;
+    (a - (s - bb)) + (b - bb)
+}
+
+/// `a × b` rounded to nearest, with the sign of the exact error (`None` if unknown).
+#[inline]
+fn mul_err(a: f64, b: f64) -> (f64, Option<f64>) {
+    if a == 0.0 || b == 0.0 {
+        return (0.0, Some(0.0));
+    }
+    let p = a * b;
+    if p.is_finite() && p.abs() >= 2f64.powi(-900) {
+        (p, Some(a.mul_add(b, -p)))
+    } else {
+        (p, None)
+    }
+}
+
+/// A lower bound of the endpoint product `a × b`.
+#[inline]
+fn mul_down(a: f64, b: f64) -> f64 {
+    match mul_err(a, b) {
+        (p, Some(e)) if e >= 0.0 => p,
+        (p, _) => down(p),
+    }
+}
+
+/// An upper bound of the endpoint product `a × b`.
+#[inline]
+fn mul_up(a: f64, b: f64) -> f64 {
+    match mul_err(a, b) {
+        (p, Some(e)) if e <= 0.0 => p,
+        (p, _) => up(p),
+    }
 }
 
 impl Interval {
@@ -59,8 +125,7 @@ impl Interval {
 
     /// `[lo, hi]`; `None` if `lo > hi`, either is NaN, `lo = +∞` or `hi = −∞`.
     pub fn new(lo: f64, hi: f64) -> Option<Interval> {
-        if lo.is_nan() || hi.is_nan() || lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY
-        {
+        if lo.is_nan() || hi.is_nan() || lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
             None
         } else {
             Some(Interval { lo, hi })
@@ -265,29 +330,47 @@ impl Neg for Interval {
 impl Add for Interval {
     type Output = Interval;
     fn add(self, o: Interval) -> Interval {
-        Interval::raw(down(self.lo + o.lo), up(self.hi + o.hi))
+        Interval::raw(add_down(self.lo, o.lo), add_up(self.hi, o.hi))
     }
 }
 
 impl Sub for Interval {
     type Output = Interval;
     fn sub(self, o: Interval) -> Interval {
-        Interval::raw(down(self.lo - o.hi), up(self.hi - o.lo))
+        Interval::raw(add_down(self.lo, -o.hi), add_up(self.hi, -o.lo))
     }
 }
 
 impl Mul for Interval {
     type Output = Interval;
     fn mul(self, o: Interval) -> Interval {
-        let p = [
-            mul_end(self.lo, o.lo),
-            mul_end(self.lo, o.hi),
-            mul_end(self.hi, o.lo),
-            mul_end(self.hi, o.hi),
+        let corners = [
+            (self.lo, o.lo),
+            (self.lo, o.hi),
+            (self.hi, o.lo),
+            (self.hi, o.hi),
         ];
-        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Interval::raw(down(lo), up(hi))
+        let lo = corners
+            .iter()
+            .map(|&(a, b)| {
+                if a == 0.0 || b == 0.0 {
+                    0.0
+                } else {
+                    mul_down(a, b)
+                }
+            })
+            .fold(f64::INFINITY, f64::min);
+        let hi = corners
+            .iter()
+            .map(|&(a, b)| {
+                if a == 0.0 || b == 0.0 {
+                    0.0
+                } else {
+                    mul_up(a, b)
+                }
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        Interval::raw(lo, hi)
     }
 }
 

@@ -59,22 +59,33 @@ fn pi_half_parts() -> (f64, f64, Interval) {
     (p1, p2, tail)
 }
 
-/// An enclosure of π/2.
+/// An enclosure of π/2, one ulp wide: `[FRAC_PI_2, up(FRAC_PI_2)]`, since the tail
+/// `π/2 − FRAC_PI_2` is positive and below `6.2e-17`, less than the ulp `2.2e-16`.
 pub fn pi_half() -> Interval {
-    let (p1, p2, tail) = pi_half_parts();
-    (Interval::point(p1) + Interval::point(p2)) + tail
+    let p = std::f64::consts::FRAC_PI_2;
+    let (_, _, tail) = pi_half_parts();
+    debug_assert!(tail.lo() > 0.0 && p + tail.hi() < up(p));
+    Interval::unchecked(p, up(p))
 }
 
-/// An enclosure of π.
+/// An enclosure of π, one ulp wide: `[PI, up(PI)]` (`PI = 2 FRAC_PI_2` exactly and
+/// `π − PI = 2 (π/2 − FRAC_PI_2) ∈ (0, 1.3e-16)`, less than the ulp `4.4e-16`).
 pub fn pi() -> Interval {
-    pi_half() * 2.0
+    let p = std::f64::consts::PI;
+    Interval::unchecked(p, up(p))
 }
 
 /// `sin y` on the reduced argument by the Taylor polynomial and its remainder.
 fn sin_taylor(y: Interval) -> Interval {
     let f = inv_fact();
     let y2 = y.sqr();
-    let coef = |j: usize| if j % 2 == 0 { f[2 * j + 1] } else { -f[2 * j + 1] };
+    let coef = |j: usize| {
+        if j % 2 == 0 {
+            f[2 * j + 1]
+        } else {
+            -f[2 * j + 1]
+        }
+    };
     let mut p = coef(N);
     for j in (0..N).rev() {
         p = coef(j) + y2 * p;
@@ -145,8 +156,8 @@ fn eval(x: Interval, phase: u8) -> Interval {
     if x.lo() == x.hi() {
         return eval_point(x, phase);
     }
-    let mut r = eval_point(Interval::point(x.lo()), phase)
-        .hull(eval_point(Interval::point(x.hi()), phase));
+    let mut r =
+        eval_point(Interval::point(x.lo()), phase).hull(eval_point(Interval::point(x.hi()), phase));
     // Critical points of sin(x + phase π/2): x = nπ/2 with n + phase odd; the value there
     // is +1 for n + phase ≡ 1 (mod 4) and −1 for n + phase ≡ 3 (mod 4).
     let t = x / pi_half();

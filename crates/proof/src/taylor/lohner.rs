@@ -68,7 +68,10 @@ impl fmt::Display for ProofError {
                 "transversality not proved at t = {t}: g'(x) f(x) ∈ {dg} contains zero"
             ),
             ProofError::Crossing { t } => {
-                write!(f, "a crossing could neither be isolated nor excluded at t = {t}")
+                write!(
+                    f,
+                    "a crossing could neither be isolated nor excluded at t = {t}"
+                )
             }
             ProofError::NoReturn { t_max } => write!(f, "no return to the section before {t_max}"),
         }
@@ -200,7 +203,10 @@ impl Step {
         let s = self.clip(s);
         let sp = s.powi(self.order() as u32 + 1);
         let t = horner_vec(&self.fc, s);
-        t.iter().zip(&self.fe).map(|(&ti, &ri)| ti + sp * ri).collect()
+        t.iter()
+            .zip(&self.fe)
+            .map(|(&ti, &ri)| ti + sp * ri)
+            .collect()
     }
 
     /// `DT(X)` at `s`.
@@ -309,12 +315,7 @@ pub struct Integrator {
 
 impl Integrator {
     /// One validated step of at most `h_max` (at most `self.h`) from `set`.
-    pub fn step<F: VectorField>(
-        &self,
-        f: &F,
-        set: &C1Set,
-        h_max: f64,
-    ) -> Result<Step, ProofError> {
+    pub fn step<F: VectorField>(&self, f: &F, set: &C1Set, h_max: f64) -> Result<Step, ProofError> {
         let n = f.dim();
         let x = set.hull();
         let variational = set.v.is_some();
