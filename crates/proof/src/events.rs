@@ -93,7 +93,10 @@ pub fn crossing_in_step<F: VectorField>(
     let mut proved = false;
     for _ in 0..40 {
         let sm = Interval::point(s.mid());
-        let g = section.gap(&step.hull_at(sm));
+        let Some(x) = step.hull_at(sm) else {
+            return Err(ProofError::Crossing { t: t_step });
+        };
+        let g = section.gap(&x);
         let n = sm - g / dg;
         proved = proved || n.subset(s);
         match n.intersect(s) {
@@ -111,7 +114,9 @@ pub fn crossing_in_step<F: VectorField>(
     if !proved {
         return Err(ProofError::Crossing { t: t_step });
     }
-    let x = step.hull_at(s);
+    let Some(x) = step.hull_at(s) else {
+        return Err(ProofError::Crossing { t: t_step });
+    };
     let v = step.derivative_at(s);
     let fx = f.eval(&x);
     let dgx = section.dot(&fx);

@@ -192,15 +192,8 @@ impl Step {
         self.fc.len() - 1
     }
 
-    /// `s ∈ [0, h]` clipped to the step (interval arithmetic may widen past it).
-    fn clip(&self, s: Interval) -> Interval {
-        s.intersect(Interval::from_zero(self.h))
-            .unwrap_or(Interval::from_zero(self.h))
-    }
-
-    /// `T(c)` at `s` plus the remainder `s^{p+1} x_{p+1}(E)`.
+    /// `T(c)` at `s ⊆ [0, h]` plus the remainder `s^{p+1} x_{p+1}(E)`.
     fn centre_at(&self, s: Interval) -> IVec {
-        let s = self.clip(s);
         let sp = s.powi(self.order() as u32 + 1);
         let t = horner_vec(&self.fc, s);
         t.iter()
@@ -211,13 +204,21 @@ impl Step {
 
     /// `DT(X)` at `s`.
     fn dt_at(&self, s: Interval) -> IMat {
-        horner_mat(&self.dfx, self.clip(s))
+        horner_mat(&self.dfx, s)
     }
 
-    /// An enclosure of `Dφ(s, x)` for all `x` of the step's start set.
+    /// Whether `s ⊆ [0, h]`, where the step's enclosures hold.
+    pub fn covers(&self, s: Interval) -> bool {
+        s.subset(Interval::from_zero(self.h))
+    }
+
+    /// An enclosure of `Dφ(s, x)` for all `x` of the step's start set; `None` if the
+    /// derivative is not carried or `s ⊄ [0, h]`.
     pub fn flow_derivative_at(&self, s: Interval) -> Option<IMat> {
         let (dfe, ev) = (self.dfe.as_ref()?, self.ev.as_ref()?);
-        let s = self.clip(s);
+        if !self.covers(s) {
+            return None;
+        }
         let sp = s.powi(self.order() as u32 + 1);
         let rem = matrix::mat_mul(dfe, ev);
         let dt = self.dt_at(s);
@@ -229,15 +230,20 @@ impl Step {
         )
     }
 
-    /// An enclosure of `φ(s, x)` for all `x` of the step's start set.
-    pub fn hull_at(&self, s: Interval) -> IVec {
+    /// An enclosure of `φ(s, x)` for all `x` of the step's start set; `None` if
+    /// `s ⊄ [0, h]`.
+    pub fn hull_at(&self, s: Interval) -> Option<IVec> {
+        if !self.covers(s) {
+            return None;
+        }
         let y = self.centre_at(s);
         let a = matrix::mat_mul(&self.dt_at(s), &matrix::point(&self.start.x.b));
         let ar = matrix::mat_mul(&a, &self.start.x.r);
-        y.iter().zip(&ar).map(|(&yi, ri)| yi + ri[0]).collect()
+        Some(y.iter().zip(&ar).map(|(&yi, ri)| yi + ri[0]).collect())
     }
 
-    /// An enclosure of the derivative of the flow from the integration's start at `s`.
+    /// An enclosure of the derivative of the flow from the integration's start at `s`;
+    /// `None` if it is not carried or `s ⊄ [0, h]`.
     pub fn derivative_at(&self, s: Interval) -> Option<IMat> {
         let m = self.flow_derivative_at(s)?;
         let v = self.start.v.as_ref()?;
@@ -251,6 +257,9 @@ impl Step {
         let si = Interval::point(s);
         let t = self.start.t + si;
         let err = ProofError::Basis { t };
+        if !self.covers(si) {
+            return Err(err);
+        }
         let y: IMat = self.centre_at(si).into_iter().map(|v| vec![v]).collect();
         let a = matrix::mat_mul(&self.dt_at(si), &matrix::point(&self.start.x.b));
         let x = lohner_update(&y, &a, &self.start.x.r).ok_or(err.clone())?;
