@@ -35,7 +35,7 @@ pub fn a_priori<F: VectorField>(f: &F, x: &[Interval], h: f64) -> Option<Vec<Int
         if y.iter().zip(&cand).all(|(yi, ci)| yi.interior(*ci)) {
             return Some(y);
         }
-        e = y.iter().zip(&cand).map(|(yi, ci)| yi.hull(*ci)).collect();
+        e = y;
     }
     None
 }
