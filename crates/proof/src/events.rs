@@ -171,3 +171,32 @@ pub fn first_crossing<F: VectorField>(
     }
     Err(ProofError::NoReturn { t_max })
 }
+
+/// Impacts of a hybrid system: flow until the section is crossed (in its direction),
+/// apply `reset` to the enclosure of the state there, and go on, `count` times, each
+/// within `t_max` of the start. Returns the crossings (the states before the reset).
+///
+/// Every crossing encloses the true impact of every initial condition of `set`: the
+/// reset state is enclosed by `reset` of the enclosure at the crossing times, and the
+/// time of the next flight starts from the enclosure of the impact time (the field is
+/// autonomous).
+pub fn impacts<F: VectorField>(
+    f: &F,
+    integrator: &Integrator,
+    set: &C1Set,
+    section: &Section,
+    reset: impl Fn(&[Interval]) -> IVec,
+    count: usize,
+    t_max: f64,
+) -> Result<Vec<Crossing>, ProofError> {
+    let mut out = Vec::with_capacity(count);
+    let mut cur = set.clone();
+    for _ in 0..count {
+        let c = first_crossing(f, integrator, &cur, section, cur.t.lo(), t_max)?;
+        let mut next = C1Set::from_box(&reset(&c.x), false);
+        next.t = c.t;
+        out.push(c);
+        cur = next;
+    }
+    Ok(out)
+}

@@ -1,0 +1,132 @@
+//! Validated impacts: the bouncing ball, and a grazing section reported as an error.
+//!
+//! Oracles: the bouncing ball `x'' = −g`, impact at `x = 0` with `v⁺ = −e v⁻`, dropped
+//! from rest at height `h₀`, has the closed-form impact times `t₁ = √(2h₀/g)`,
+//! `t_{k+1} = t_k + 2 eᵏ v₁ / g`, `v₁ = √(2 g h₀)` (evaluated by astro-float at 512 bits
+//! with the floating point parameters exactly); the harmonic oscillator started at its
+//! maximum `x = 1` touches `x = 1` again tangentially after `2π`, where transversality is
+//! false, so the crossing must be reported as
+//! [`ProofError::Transversality`], never passed over.
+
+use astro_float::{BigFloat, RoundingMode};
+use proof::Interval;
+use proof::events::{Direction, Section, first_crossing, impacts};
+use proof::taylor::{C1Set, Integrator, ProofError, Scalar, VectorField};
+
+const P: usize = 512;
+const RM: RoundingMode = RoundingMode::ToEven;
+
+struct FreeFall {
+    g: f64,
+}
+
+impl VectorField for FreeFall {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn eval<S: Scalar>(&self, u: &[S]) -> Vec<S> {
+        vec![u[1].clone(), u[0].konst(Interval::point(-self.g))]
+    }
+}
+
+fn big(x: f64) -> BigFloat {
+    BigFloat::from_f64(x, P)
+}
+
+fn contains_big(iv: Interval, r: &BigFloat) -> bool {
+    let d = big(2f64.powi(-400));
+    big(iv.lo()).cmp(&r.sub(&d, P, RM)).is_some_and(|c| c <= 0)
+        && big(iv.hi()).cmp(&r.add(&d, P, RM)).is_some_and(|c| c >= 0)
+}
+
+#[test]
+fn bouncing_ball_impact_times_contain_the_closed_form() {
+    let (g, e, h0) = (9.81, 0.75, 1.0);
+    let ball = FreeFall { g };
+    let integ = Integrator {
+        order: 8,
+        h: 1.0 / 16.0,
+        h_min: 1.0 / 4096.0,
+    };
+    let ground = Section {
+        normal: vec![1.0, 0.0],
+        offset: 0.0,
+        direction: Direction::Decreasing,
+    };
+    let start = C1Set::from_box(&[Interval::point(h0), Interval::ZERO], false);
+    let reset = |x: &[Interval]| vec![x[0], x[1] * (-e)];
+    let n = 6;
+    let hits = impacts(&ball, &integ, &start, &ground, reset, n, 10.0).expect("validated impacts");
+    // The closed form.
+    let two = BigFloat::from_i64(2, P);
+    let t1 = two.mul(&big(h0), P, RM).div(&big(g), P, RM).sqrt(P, RM);
+    let v1 = big(g).mul(&t1, P, RM);
+    let mut t = t1.clone();
+    let mut ek = BigFloat::from_i64(1, P);
+    for (k, hit) in hits.iter().enumerate() {
+        println!(
+            "impact {}: t ∈ {} (width {:e}), v ∈ {}",
+            k + 1,
+            hit.t,
+            hit.t.width(),
+            hit.x[1]
+        );
+        assert!(
+            contains_big(hit.t, &t),
+            "impact {}: t ∈ {} misses the closed form",
+            k + 1,
+            hit.t
+        );
+        let vk = ek.mul(&v1, P, RM).neg();
+        assert!(
+            contains_big(hit.x[1], &vk),
+            "impact {}: v ∈ {} misses -e^k v1",
+            k + 1,
+            hit.x[1]
+        );
+        ek = ek.mul(&big(e), P, RM);
+        t = t.add(
+            &two.mul(&ek, P, RM).mul(&v1, P, RM).div(&big(g), P, RM),
+            P,
+            RM,
+        );
+    }
+    assert_eq!(hits.len(), n);
+}
+
+struct Harmonic;
+
+impl VectorField for Harmonic {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn eval<S: Scalar>(&self, u: &[S]) -> Vec<S> {
+        vec![u[1].clone(), -u[0].clone()]
+    }
+}
+
+#[test]
+fn a_grazing_section_is_reported_not_passed_over() {
+    let integ = Integrator {
+        order: 16,
+        h: 1.0 / 8.0,
+        h_min: 1.0 / 1024.0,
+    };
+    let top = Section {
+        normal: vec![1.0, 0.0],
+        offset: 1.0,
+        direction: Direction::Increasing,
+    };
+    let start = C1Set::from_box(&[Interval::ONE, Interval::ZERO], false);
+    let r = first_crossing(&Harmonic, &integ, &start, &top, 1.0, 10.0);
+    match r {
+        Err(ProofError::Transversality { t, dg }) => {
+            println!("grazing reported at t ∈ {t}, g' f ∈ {dg}");
+            assert!(
+                t.lo() <= 2.0 * std::f64::consts::PI + 0.2
+                    && t.hi() >= 2.0 * std::f64::consts::PI - 0.2
+            );
+        }
+        other => panic!("grazing not reported: {other:?}"),
+    }
+}
