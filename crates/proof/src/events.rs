@@ -162,10 +162,10 @@ pub fn first_crossing<F: VectorField>(
     let mut cur = set.clone();
     while cur.t.hi() < t_max {
         let step = integrator.step(f, &cur, t_max)?;
-        if cur.t.lo() >= t_min {
-            if let Some(c) = crossing_in_step(f, &step, section)? {
-                return Ok(c);
-            }
+        if cur.t.lo() >= t_min
+            && let Some(c) = crossing_in_step(f, &step, section)?
+        {
+            return Ok(c);
         }
         cur = step.advance(step.h)?;
     }

@@ -101,7 +101,7 @@ pub fn inverse(a: &Mat) -> Option<Mat> {
     let mut inv = identity(n);
     for col in 0..n {
         let piv = (col..n).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if !(m[piv][col].abs() > 0.0) {
+        if m[piv][col] == 0.0 || m[piv][col].is_nan() {
             return None;
         }
         m.swap(col, piv);
@@ -140,7 +140,7 @@ pub fn inverse_enclosure(a: &Mat, c: &Mat) -> Option<IMat> {
         })
         .collect();
     let delta = norm_inf(&e);
-    if !(delta < 1.0) {
+    if delta.is_nan() || delta >= 1.0 {
         return None;
     }
     let eps = (Interval::point(delta) / (Interval::ONE - Interval::point(delta))).hi();
@@ -170,7 +170,7 @@ pub fn qr_q(a: &Mat) -> Mat {
             }
         }
         let norm = q[j].iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(norm > 1e-300) || !norm.is_finite() {
+        if norm.is_nan() || norm <= 1e-300 || !norm.is_finite() {
             return identity(n);
         }
         for i in 0..n {

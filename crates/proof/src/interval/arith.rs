@@ -255,7 +255,7 @@ impl Interval {
             1 => self,
             _ => {
                 let h = self.powi(n / 2).sqr();
-                if n % 2 == 0 { h } else { h * self }
+                if n.is_multiple_of(2) { h } else { h * self }
             }
         }
     }
@@ -386,8 +386,8 @@ impl Div for Interval {
             self.hi / o.lo,
             self.hi / o.hi,
         ];
-        // ∞/∞ cannot occur: a divisor endpoint is infinite only with a finite one of the
-        // same sign, and then the NaN corner is dominated; read NaN as the limit 0.
+        // A NaN corner is ∞/∞: the quotients near it fill the range between 0 and ±∞,
+        // which reading it as 0 keeps inside the hull with the other corners.
         let lo = q
             .iter()
             .map(|&x| if x.is_nan() { 0.0 } else { x })

@@ -27,7 +27,7 @@
 //!   sin, even `n` for cos) inside `X`; between critical points the function is monotone.
 //!   A critical point `nπ/2 ∈ X` implies `n ∈ X ÷ [π/2]` (interval division by the
 //!   enclosure of π/2), so checking the integers of that enclosure never misses one. An
-//!   interval of width ≥ 6.28 (< 2π), a non-finite one, or one whose reduction index
+//!   interval of width ≥ 6.25 (< 2π), a non-finite one, or one whose reduction index
 //!   exceeds `2⁵²`, gets `[−1, 1]`, which is always valid.
 
 use std::sync::OnceLock;
@@ -80,7 +80,7 @@ fn sin_taylor(y: Interval) -> Interval {
     let f = inv_fact();
     let y2 = y.sqr();
     let coef = |j: usize| {
-        if j % 2 == 0 {
+        if j.is_multiple_of(2) {
             f[2 * j + 1]
         } else {
             -f[2 * j + 1]
@@ -98,7 +98,13 @@ fn sin_taylor(y: Interval) -> Interval {
 fn cos_taylor(y: Interval) -> Interval {
     let f = inv_fact();
     let y2 = y.sqr();
-    let coef = |j: usize| if j % 2 == 0 { f[2 * j] } else { -f[2 * j] };
+    let coef = |j: usize| {
+        if j.is_multiple_of(2) {
+            f[2 * j]
+        } else {
+            -f[2 * j]
+        }
+    };
     let mut p = coef(N);
     for j in (0..N).rev() {
         p = coef(j) + y2 * p;
@@ -150,7 +156,7 @@ fn clamp_unit(r: Interval) -> Interval {
 /// `sin(x + phase·π/2)` over an interval: endpoints and the extrema inside.
 fn eval(x: Interval, phase: u8) -> Interval {
     let unit = Interval::unchecked(-1.0, 1.0);
-    if !(x.lo().is_finite() && x.hi().is_finite()) || x.hi() - x.lo() >= 6.28 {
+    if !(x.lo().is_finite() && x.hi().is_finite()) || x.hi() - x.lo() >= 6.25 {
         return unit;
     }
     if x.lo() == x.hi() {
