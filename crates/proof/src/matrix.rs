@@ -7,7 +7,7 @@
 //!
 //! for any approximate inverse `C`: `A⁻¹ = (CA)⁻¹C = (I − E)⁻¹C` and
 //! `(I − E)⁻¹ = I + Σ_{k≥1} Eᵏ`, whose tail has `‖·‖∞ ≤ δ/(1 − δ)`, which bounds every
-//! entry. The floating point helpers (`inverse`, `qr_q`) only choose bases and
+//! entry. The floating point routines (`inverse`, `qr_q`) only choose bases and
 //! preconditioners; no enclosure depends on their accuracy.
 
 use crate::interval::Interval;
