@@ -202,3 +202,64 @@ fn pendulum_conserves_energy_and_returns_after_the_elliptic_period() {
         x[0], x[1]
     );
 }
+
+#[test]
+fn low_order_enclosures_carry_the_truncation_error() {
+    // Order 3 with h = 1/8: the Lagrange remainder (about h⁴/4! a step) is far above the
+    // rounding errors, so the closed form is contained only if it is accounted for.
+    let mut cc = Consts::new().expect("constants");
+    let integ = Integrator {
+        order: 3,
+        h: 0.125,
+        h_min: 1.0 / 1024.0,
+    };
+    let t = 10.0;
+    let end = integ
+        .integrate(
+            &Harmonic,
+            &C1Set::from_box(&[Interval::ONE, Interval::ZERO], false),
+            t,
+        )
+        .expect("validated integration");
+    let x = end.hull();
+    let (c, s) = (big(t).cos(P, RM, &mut cc), big(t).sin(P, RM, &mut cc));
+    assert!(contains_big(x[0], &c), "x({t}) = {:?} misses cos {t}", x[0]);
+    assert!(
+        contains_big(x[1], &s.neg()),
+        "y({t}) = {:?} misses -sin {t}",
+        x[1]
+    );
+    println!("harmonic order 3, T = {t}: widths {:?}", widths(&x));
+}
+
+#[test]
+fn variational_equations_enclose_the_rotation_matrix() {
+    // Oracle: the derivative of the harmonic oscillator's flow is the rotation
+    // [[cos t, sin t], [−sin t, cos t]] whatever the initial state.
+    let mut cc = Consts::new().expect("constants");
+    let integ = integrator();
+    let r = 1e-6;
+    let x0 = [
+        Interval::new(1.0 - r, 1.0 + r).expect("box"),
+        Interval::new(-r, r).expect("box"),
+    ];
+    for t in [10.0, 100.0] {
+        let end = integ
+            .integrate(&Harmonic, &C1Set::from_box(&x0, true), t)
+            .expect("validated integration");
+        let v = end.derivative().expect("derivative carried");
+        let (c, s) = (big(t).cos(P, RM, &mut cc), big(t).sin(P, RM, &mut cc));
+        let exact = [[c.clone(), s.clone()], [s.neg(), c]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    contains_big(v[i][j], &exact[i][j]),
+                    "V({t})[{i}][{j}] = {:?} misses the rotation",
+                    v[i][j]
+                );
+            }
+        }
+        let w = v.iter().flatten().map(|x| x.width()).fold(0.0, f64::max);
+        println!("harmonic T = {t}: derivative enclosure, largest width {w:e}");
+    }
+}
