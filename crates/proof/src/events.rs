@@ -161,7 +161,7 @@ pub fn first_crossing<F: VectorField>(
 ) -> Result<Crossing, ProofError> {
     let mut cur = set.clone();
     while cur.t.hi() < t_max {
-        let step = integrator.step(f, &cur, t_max)?;
+        let step = integrator.step(f, &cur, integrator.h)?;
         if cur.t.lo() >= t_min
             && let Some(c) = crossing_in_step(f, &step, section)?
         {

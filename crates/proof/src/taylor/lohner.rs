@@ -323,13 +323,16 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// One validated step of at most `h_max` (at most `self.h`) from `set`.
+    /// One validated step of at most `h_max` (at most `self.h`) from `set`, halved until
+    /// the a priori enclosure is verified (and, with the derivative, `h‖Df(E)‖∞ < 1/2`).
     pub fn step<F: VectorField>(&self, f: &F, set: &C1Set, h_max: f64) -> Result<Step, ProofError> {
         let n = f.dim();
         let x = set.hull();
         let variational = set.v.is_some();
-        let mut h = self.h.min(h_max);
-        while h >= self.h_min {
+        let h0 = self.h.min(h_max);
+        let mut h = h0;
+        // The first try may be below `h_min` (the last piece of a duration).
+        while h >= self.h_min || h == h0 {
             if let Some(e) = a_priori(f, &x, h) {
                 let dual = |v: &[Interval]| -> Vec<Dual> {
                     v.iter()
