@@ -3,7 +3,9 @@
 //! ```text
 //! G(s) = g(φ(s, x)),   g(x) = n·x − a,   G'(s) = n·f(φ(s, x)) ∈ n·f(E),
 //! N(S) = s_m − G(s_m) / (n·f(E)),   N(S) ⊆ S  ⟹  a unique zero τ(x) ∈ S for every x,
-//! DP = (I − f nᵀ / (n·f)) V   at (φ(τ, x), τ)   (the saltation of the time to the section).
+//! DP = (I − f nᵀ / (n·f)) V   at (φ(τ, x), τ)   (the saltation of the time to the section),
+//! Dτ = −nᵀV / (n·f),
+//! V⁺ = S V⁻,   S = DR + (f⁺ − DR f⁻) nᵀ / (n·f⁻)   (an impact x⁺ = R(x⁻) on the section).
 //! ```
 //!
 //! Why: in a step whose a priori enclosure `E` meets the section, `G` is monotone when
@@ -12,12 +14,15 @@
 //! the whole set of initial conditions, contains the Newton operator of each member, so
 //! `N(S) ⊆ S` proves a unique crossing for each of them (and `N(S) ∩ S = ∅` proves none).
 //! Differentiating `P(x) = φ(τ(x), x)` with `n·φ(τ(x), x) = a` gives `Dτ = −nᵀV / (n·f)`
-//! and `DP = V + f Dτ`.
+//! and `DP = V + f Dτ`. At an impact the derivative at a fixed time after it is that of
+//! `R(φ(τ(x), x))` flowed on by `t − τ(x)`: `DR (V⁻ + f⁻ Dτ) − f⁺ Dτ`, which is `S V⁻`.
 
 use crate::interval::Interval;
+use crate::matrix;
 use crate::matrix::{IMat, IVec};
+use crate::taylor::lohner::LohnerSet;
 use crate::taylor::lohner::{C1Set, Integrator, ProofError, Step};
-use crate::taylor::series::VectorField;
+use crate::taylor::series::{Dual, Scalar, VectorField};
 
 /// The direction of the crossing that counts as an event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,6 +72,8 @@ pub struct Crossing {
     pub v: Option<IMat>,
     /// An enclosure of the derivative of the map to the section, `(I − f nᵀ/(n·f)) V`.
     pub dp: Option<IMat>,
+    /// An enclosure of the gradient of the crossing time, `−nᵀV/(n·f)`.
+    pub dt: Option<IVec>,
 }
 
 /// The crossing in one step, if any: `Ok(None)` when one is excluded (no zero of `g`
@@ -121,22 +128,21 @@ pub fn crossing_in_step<F: VectorField>(
     let fx = f.eval(&x);
     let dgx = section.dot(&fx);
     let dgx = dgx.intersect(dg).unwrap_or(dg);
-    let dp = v.as_ref().map(|v| {
-        let nv: IVec = (0..v.len())
+    let dt: Option<IVec> = v.as_ref().map(|v| {
+        (0..v.len())
             .map(|j| {
-                section
+                let nv = section
                     .normal
                     .iter()
                     .zip(v)
-                    .fold(Interval::ZERO, |acc, (&ni, vi)| acc + ni * vi[j])
+                    .fold(Interval::ZERO, |acc, (&ni, vi)| acc + ni * vi[j]);
+                -(nv / dgx)
             })
-            .collect();
+            .collect()
+    });
+    let dp = v.as_ref().zip(dt.as_ref()).map(|(v, dt)| {
         (0..v.len())
-            .map(|i| {
-                (0..v.len())
-                    .map(|j| v[i][j] - fx[i] * nv[j] / dgx)
-                    .collect()
-            })
+            .map(|i| (0..v.len()).map(|j| v[i][j] + fx[i] * dt[j]).collect())
             .collect()
     });
     Ok(Some(Crossing {
@@ -145,6 +151,7 @@ pub fn crossing_in_step<F: VectorField>(
         dg: dgx,
         v,
         dp,
+        dt,
     }))
 }
 
@@ -172,20 +179,56 @@ pub fn first_crossing<F: VectorField>(
     Err(ProofError::NoReturn { t_max })
 }
 
+/// The reset map `x⁺ = R(x⁻)` of an impact, written once for every [`Scalar`].
+pub trait Reset {
+    /// `R(x)`.
+    fn apply<S: Scalar>(&self, x: &[S]) -> Vec<S>;
+}
+
+/// The saltation matrix `S = DR + (f⁺ − DR f⁻) nᵀ / (n·f⁻)` on the enclosure `x` of the
+/// state at the impact (module docs).
+pub fn saltation<F: VectorField, R: Reset>(
+    f: &F,
+    reset: &R,
+    section: &Section,
+    x: &[Interval],
+) -> IMat {
+    let n = x.len();
+    let duals: Vec<Dual> = x
+        .iter()
+        .enumerate()
+        .map(|(i, &xi)| Dual::variable(xi, i, n))
+        .collect();
+    let dr: IMat = reset.apply(&duals).into_iter().map(|d| d.d).collect();
+    let fm = f.eval(x);
+    let fp = f.eval(&reset.apply(x));
+    let nf = section.dot(&fm);
+    let drf = matrix::mat_vec(&dr, &fm);
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| dr[i][j] + (fp[i] - drf[i]) * section.normal[j] / nf)
+                .collect()
+        })
+        .collect()
+}
+
 /// Impacts of a hybrid system: flow until the section is crossed (in its direction),
 /// apply `reset` to the enclosure of the state there, and go on, `count` times, each
 /// within `t_max` of the start. Returns the crossings (the states before the reset).
+/// With the derivative carried, it jumps by the saltation matrix at each impact, so each
+/// crossing's `v` and `dt` are derivatives with respect to the initial state of `set`.
 ///
 /// Every crossing encloses the true impact of every initial condition of `set`: the
 /// reset state is enclosed by `reset` of the enclosure at the crossing times, and the
 /// time of the next flight starts from the enclosure of the impact time (the field is
 /// autonomous).
-pub fn impacts<F: VectorField>(
+pub fn impacts<F: VectorField, R: Reset>(
     f: &F,
     integrator: &Integrator,
     set: &C1Set,
     section: &Section,
-    reset: impl Fn(&[Interval]) -> IVec,
+    reset: &R,
     count: usize,
     t_max: f64,
 ) -> Result<Vec<Crossing>, ProofError> {
@@ -193,8 +236,27 @@ pub fn impacts<F: VectorField>(
     let mut cur = set.clone();
     for _ in 0..count {
         let c = first_crossing(f, integrator, &cur, section, cur.t.lo(), t_max)?;
-        let mut next = C1Set::from_box(&reset(&c.x), false);
+        let mut next = C1Set::from_box(&reset.apply(&c.x), false);
         next.t = c.t;
+        if let Some(v) = &c.v {
+            let vp = matrix::mat_mul(&saltation(f, reset, section, &c.x), v);
+            let centre = matrix::mid(&vp);
+            let r = vp
+                .iter()
+                .zip(&centre)
+                .map(|(row, cr)| {
+                    row.iter()
+                        .zip(cr)
+                        .map(|(&a, &b)| a - Interval::point(b))
+                        .collect()
+                })
+                .collect();
+            next.v = Some(LohnerSet {
+                c: centre,
+                b: matrix::identity(v.len()),
+                r,
+            });
+        }
         out.push(c);
         cur = next;
     }
