@@ -95,6 +95,21 @@ pub struct Transition {
     pub interval_peak: f64,
 }
 
+/// One event a contact law owns ([`ContactLaw::n_law_events`]), as handed to observers
+/// after it: a ball loaded or unloaded, a damped contact's force clamped or released.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LawTransition {
+    /// Index of the event among the law's own ([`ContactLaw::law_event`]).
+    pub event: usize,
+    /// What the event is ([`ContactLaw::law_event_label`]).
+    pub label: &'static str,
+    /// Its identifier (a ball's number).
+    pub id: i64,
+    /// Whether the event function rose through zero (a ball loading, a clamp
+    /// releasing) rather than fell.
+    pub rising: bool,
+}
+
 /// The rotor with the discrete state of its contacts: the system the integrator runs.
 #[derive(Clone, Debug)]
 pub struct RotorSystem<C: ContactLaw = Bearing, D: DriveLaw = Drive> {
@@ -102,6 +117,7 @@ pub struct RotorSystem<C: ContactLaw = Bearing, D: DriveLaw = Drive> {
     modes: Vec<ContactMode>,
     peak: Vec<f64>,
     transitions: Vec<Transition>,
+    law_transitions: Vec<LawTransition>,
     trial: Vec<ContactMode>,
 }
 
@@ -130,6 +146,7 @@ impl<C: ContactLaw, D: DriveLaw> RotorSystem<C, D> {
             modes: vec![ContactMode::Open; nc],
             peak: vec![f64::NAN; nc],
             transitions: Vec::with_capacity(3 * nc + 4),
+            law_transitions: Vec::new(),
             trial: vec![ContactMode::Open; nc],
         };
         for j in 0..nc {
@@ -138,7 +155,23 @@ impl<C: ContactLaw, D: DriveLaw> RotorSystem<C, D> {
                 sys.modes[j] = ContactMode::Slip(SlipDir::of(kin.slip));
             }
         }
+        // A closed contact at exactly zero slip (a ball bearing's race at rest) starts in
+        // the mode the flow there selects: sticking, or slipping the way the flow goes.
+        if sys.rotor.friction == FrictionLaw::Coulomb {
+            for j in 0..nc {
+                if sys.modes[j].is_closed() && sys.rotor.contacts.kinematics(j, x0).slip == 0.0 {
+                    let new = sys.resolve_zero_slip(x0, j, None);
+                    sys.modes[j] = new;
+                }
+            }
+        }
         sys
+    }
+
+    /// The law's own events ([`LawTransition`]) of the last
+    /// [`HybridSystem::on_events`] call, in order.
+    pub fn last_law_transitions(&self) -> &[LawTransition] {
+        &self.law_transitions
     }
 
     /// The rotor.
@@ -208,7 +241,7 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
     }
 
     fn n_events(&self) -> usize {
-        3 * self.modes.len()
+        3 * self.modes.len() + self.rotor.contacts.n_law_events()
     }
 
     #[inline]
@@ -255,6 +288,9 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
     }
 
     fn direction(&self, i: usize) -> Direction {
+        if i >= 3 * self.modes.len() {
+            return Direction::Either;
+        }
         let closed = self.modes[i / 3].is_closed();
         match (i % 3, closed) {
             (0, false) => Direction::Falling,
@@ -275,17 +311,39 @@ impl<C: ContactLaw, D: DriveLaw> HybridSystem for RotorSystem<C, D> {
 
     /// Force peaks are only observed: they are logged without cutting the step.
     fn switches(&self, i: usize) -> bool {
+        if i >= 3 * self.modes.len() {
+            return self
+                .rotor
+                .contacts
+                .law_event_switches(i - 3 * self.modes.len());
+        }
         i % 3 != 2
     }
 
     fn on_events(&mut self, _t: f64, x: &mut [f64], fired: &[usize]) -> EventAction {
         self.transitions.clear();
+        self.law_transitions.clear();
+        let nc = self.modes.len();
         for &i in fired {
+            if i >= 3 * nc {
+                let event = i - 3 * nc;
+                let (label, id) = self.rotor.contacts.law_event_label(event);
+                let n = self.rotor.dim();
+                let mut f = [0.0; MAX_DIM];
+                self.rotor.field(x, &self.modes, &mut f[..n]);
+                let rate = self.event_rate(i, 0.0, x, &f[..n], &mut []);
+                self.law_transitions.push(LawTransition {
+                    event,
+                    label,
+                    id,
+                    rising: rate > 0.0,
+                });
+                continue;
+            }
             let j = i / 3;
             let mode = self.modes[j];
-            let surface = self.rotor.contacts.surface(j);
             let kin = self.rotor.contacts.kinematics(j, x);
-            let normal_force = (-kin.gap * surface.stiffness).max(0.0);
+            let normal_force = self.rotor.contacts.normal_force(j, x, &kin).max(0.0);
             match (i % 3, mode) {
                 (0, ContactMode::Open) => {
                     let new = match self.rotor.friction {

@@ -26,10 +26,11 @@ pub mod state;
 pub mod whirl;
 
 pub use contact::{
-    Bearing, ContactLaw, Kinematics, PinnedBearing, Pins, Ring, Surface, TurningRace,
+    BallBearing, Bearing, ContactLaw, Kinematics, NormalLaw, PinnedBearing, Pins, Ring, Surface,
+    TurningRace,
 };
 pub use drive::{Drive, DriveLaw, LinearMotor, QuadraticDrag};
-pub use hybrid::{EventKind, RotorSystem, Transition};
+pub use hybrid::{EventKind, LawTransition, RotorSystem, Transition};
 pub use params::{BearingKind, ParamError, Params};
 pub use rig::{RigData, Scales};
 pub use rotor::{ContactMode, Energy, PowerBalance, Rotor, SlipDir};

@@ -68,15 +68,19 @@ pub enum BearingKind {
     Free,
     /// The ring on a freely turning race.
     TurningRace,
+    /// The ball bearing ([`crate::contact::BallBearing`]): the disk in the bore of an
+    /// inner race on a set of balls (value `"ball"`).
+    Ball,
 }
 
 impl BearingKind {
     /// Every bearing, in the order its name is listed in errors.
-    pub const ALL: [BearingKind; 4] = [
+    pub const ALL: [BearingKind; 5] = [
         BearingKind::Pins,
         BearingKind::Ring,
         BearingKind::Free,
         BearingKind::TurningRace,
+        BearingKind::Ball,
     ];
 
     /// The value of the key `bearing`.
@@ -86,6 +90,7 @@ impl BearingKind {
             BearingKind::Ring => "ring",
             BearingKind::Free => "none",
             BearingKind::TurningRace => "turning_race",
+            BearingKind::Ball => "ball",
         }
     }
 
@@ -108,6 +113,7 @@ impl BearingKind {
     pub fn parameter_keys(self) -> &'static [(KeyInfo, f64)] {
         match self {
             BearingKind::TurningRace => &crate::contact::turning_race::PARAMETER_KEYS,
+            BearingKind::Ball => &crate::contact::ball_bearing::PARAMETER_KEYS,
             _ => &[],
         }
     }
@@ -117,6 +123,7 @@ impl BearingKind {
     pub fn initial_keys(self) -> &'static [(KeyInfo, f64)] {
         match self {
             BearingKind::TurningRace => &crate::contact::turning_race::INITIAL_KEYS,
+            BearingKind::Ball => &crate::contact::ball_bearing::INITIAL_KEYS,
             _ => &[],
         }
     }
@@ -499,7 +506,7 @@ pub const KEYS: &[KeyInfo] = &[
 pub const OTHER_KEYS: &[&str] = &["ring", "drive", "pin_angles", "bearing"];
 
 /// What the key `bearing` takes.
-const BEARING_EXPECTED: &str = "one of \"pins\", \"ring\", \"none\", \"turning_race\"";
+const BEARING_EXPECTED: &str = "one of \"pins\", \"ring\", \"none\", \"turning_race\", \"ball\"";
 
 /// The passes over a parameters file: `bearing` first, then every other key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -820,6 +827,19 @@ impl Params {
             _ => {
                 if let Some(i) = STATE_KEYS.iter().position(|k| *k == key) {
                     self.initial[i] = num("a number")?;
+                } else if crate::contact::ball_bearing::FLAG_KEYS.contains(&key) {
+                    let x = match &value {
+                        Value::Bool(b) => f64::from(u8::from(*b)),
+                        Value::Number(x) if *x == 0.0 || *x == 1.0 => *x,
+                        other => {
+                            return Err(ParamError::WrongType {
+                                key: key.into(),
+                                expected: "true or false",
+                                value: other.to_string(),
+                            });
+                        }
+                    };
+                    self.law_values.insert(key.to_string(), x);
                 } else if law_key(key) {
                     let x = num("a number")?;
                     self.law_values.insert(key.to_string(), x);
@@ -900,14 +920,28 @@ impl Params {
             .iter()
             .chain(b.initial_keys())
             .find(|(k, _)| k.key == key)?;
-        Some(self.law_values.get(key).copied().unwrap_or(*default))
+        if let Some(v) = self.law_values.get(key) {
+            return Some(*v);
+        }
+        if b == BearingKind::Ball && key == "bb_clearance" {
+            // The ball bearing's default clearance: the free area of the pin tips.
+            return Some(self.pin_gap());
+        }
+        Some(*default)
     }
 
-    /// Initial values of the bearing law's own states (none for rigid obstacles).
+    /// Initial values of the bearing law's own states (none for rigid obstacles; the ball
+    /// bearing's race without translation has only `psi, psi'`).
     pub fn law_initial(&self) -> Vec<f64> {
-        self.bearing_kind()
-            .initial_keys()
+        let b = self.bearing_kind();
+        let n = if b == BearingKind::Ball {
+            crate::contact::ball_bearing::state_count(self)
+        } else {
+            b.initial_keys().len()
+        };
+        b.initial_keys()
             .iter()
+            .take(n)
             .map(|(k, d)| self.law_values.get(k.key).copied().unwrap_or(*d))
             .collect()
     }
@@ -1120,7 +1154,12 @@ impl Params {
                     "conflicts with {}: the pins bearing needs a pin (bearing \"ring\" is the ring alone, \"none\" no bearing)",
                     with_pins()
                 )),
-                BearingKind::Ring | BearingKind::Free | BearingKind::TurningRace if pins > 0 => {
+                BearingKind::Ring
+                | BearingKind::Free
+                | BearingKind::TurningRace
+                | BearingKind::Ball
+                    if pins > 0 =>
+                {
                     conflict(format!(
                         "conflicts with {}: this bearing has no pins (bearing \"pins\" has)",
                         with_pins()
@@ -1170,6 +1209,9 @@ impl Params {
                 });
             }
         }
+        if b == BearingKind::Ball {
+            crate::contact::ball_bearing::validate(self, problems);
+        }
     }
 
     /// The parameters as TOML text that [`Params::from_toml_str`] reads back to `self`.
@@ -1181,6 +1223,8 @@ impl Params {
             }
             if info.key == "n_pins" {
                 s.push_str(&format!("{} = {}\n", info.key, value as usize));
+            } else if crate::contact::ball_bearing::FLAG_KEYS.contains(&info.key) {
+                s.push_str(&format!("{} = {}\n", info.key, value != 0.0));
             } else {
                 s.push_str(&format!("{} = {:?}\n", info.key, value));
             }

@@ -54,6 +54,8 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// Hyperbolic tangent.
     fn tanh(self) -> Self;
+    /// `self^e` of a non-negative argument (a Hertz law's `delta^(3/2)`).
+    fn powf(self, e: f64) -> Self;
     /// Absolute value; its derivative at zero is taken as zero.
     fn abs(self) -> Self {
         if self.value() < 0.0 { -self } else { self }
@@ -84,6 +86,10 @@ impl Real for f64 {
     #[inline]
     fn tanh(self) -> Self {
         f64::tanh(self)
+    }
+    #[inline]
+    fn powf(self, e: f64) -> Self {
+        f64::powf(self, e)
     }
     #[inline]
     fn abs(self) -> Self {
@@ -226,6 +232,10 @@ impl<R: Real> Real for Dual<R> {
     fn tanh(self) -> Self {
         let t = self.re.tanh();
         Self::new(t, self.du * (-(t * t) + 1.0))
+    }
+    #[inline]
+    fn powf(self, e: f64) -> Self {
+        Self::new(self.re.powf(e), self.du * self.re.powf(e - 1.0) * e)
     }
 }
 
@@ -391,6 +401,11 @@ impl<const K: usize> Real for Duals<K> {
     fn tanh(self) -> Self {
         let t = self.re.tanh();
         Self::map(t, self.du, |d| d * (-(t * t) + 1.0))
+    }
+    #[inline]
+    fn powf(self, e: f64) -> Self {
+        let slope = self.re.powf(e - 1.0);
+        Self::map(self.re.powf(e), self.du, |d| d * slope * e)
     }
 }
 

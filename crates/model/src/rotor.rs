@@ -9,7 +9,8 @@
 //!     v''   = -phi'' cos(phi) + phi'^2 sin(phi) - 2 zeta v' - v + fy
 //! ```
 //!
-//! Contact `j` closed with normal force `fN = K delta` and tangential force `lambda`
+//! Contact `j` closed with normal force `fN` (`K delta` for the pins and the ring, see
+//! [`ContactLaw::normal_force`]) and tangential force `lambda`
 //! contributes `-fN n + lambda t` to `f` and `lambda l` to `tc`, where
 //!
 //! ```text
@@ -129,12 +130,15 @@ pub struct PowerBalance {
     pub damping: f64,
     /// Friction `sum lambda vt` over closed contacts (non-positive while slipping).
     pub friction: f64,
+    /// The contact laws' other dissipation ([`ContactLaw::dissipation`]: contact and
+    /// ball damping; zero for elastic contacts).
+    pub contact_damping: f64,
 }
 
 impl PowerBalance {
-    /// `drive + damping + friction`.
+    /// `drive + damping + friction + contact_damping`.
     pub fn total(&self) -> f64 {
-        self.drive + self.damping + self.friction
+        self.drive + self.damping + self.friction + self.contact_damping
     }
 }
 
@@ -285,7 +289,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             }
             let kin = self.contacts.kinematics(j, x);
             let surf = self.contacts.surface(j);
-            let normal_force = -(kin.gap * surf.stiffness);
+            let normal_force = self.contacts.normal_force(j, x, &kin);
             let tangential = match mode {
                 ContactMode::Slip(dir) => match self.friction {
                     FrictionLaw::Coulomb => normal_force * (-surf.friction * dir.sign()),
@@ -446,8 +450,8 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         let mut contact = R::zero();
         for (j, mode) in modes.iter().enumerate() {
             if mode.is_closed() {
-                let delta = -self.contacts.kinematics(j, x).gap;
-                contact += delta * delta * (0.5 * self.contacts.surface(j).stiffness);
+                let kin = self.contacts.kinematics(j, x);
+                contact += self.contacts.contact_energy(j, x, &kin);
             }
         }
         Energy {
@@ -466,6 +470,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             drive: self.drive.torque(x[DPHI]) * x[DPHI] / self.k,
             damping: -2.0 * self.zeta * (x[DU] * x[DU] + x[DV] * x[DV]),
             friction,
+            contact_damping: self.contacts.dissipation(ROTOR_DIM, x, modes),
         }
     }
 
@@ -489,6 +494,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             sink(3 * j + 1, R::cst(1.0));
             sink(3 * j + 2, R::cst(1.0));
         }
+        for i in 0..self.contacts.n_law_events() {
+            sink(3 * modes.len() + i, self.contacts.law_event(i, x, modes));
+        }
         self.visit_contacts(x, None, modes, |j, kin, normal_force, lambda| {
             sink(3 * j + 2, kin.penetration_rate);
             let slip = match (modes[j], self.friction) {
@@ -507,6 +515,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// friction margin needs the tangential forces of every sticking contact; that one is
     /// taken from the full pass.
     pub fn event_function<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
+        if i >= 3 * modes.len() {
+            return self.contacts.law_event(i - 3 * modes.len(), x, modes);
+        }
         let j = i / 3;
         match (i % 3, modes[j], self.friction) {
             (0, _, _) => self.contacts.event_gap(j, x),

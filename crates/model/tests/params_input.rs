@@ -286,9 +286,9 @@ fn override_error(overrides: &[&str]) -> String {
 
 #[test]
 fn a_bad_bearing_is_refused_naming_it_and_the_accepted_ones() {
-    let e = override_error(&["bearing=ball"]);
+    let e = override_error(&["bearing=ballz"]);
     assert!(
-        e.contains("parameter `bearing`") && e.contains("\"ball\""),
+        e.contains("parameter `bearing`") && e.contains("\"ballz\""),
         "{e}"
     );
     for b in BearingKind::ALL {
@@ -339,8 +339,8 @@ fn a_law_key_is_refused_unless_the_bearing_declares_it() {
         "{e}"
     );
     // A key no bearing declares stays unknown.
-    let e = override_error(&["bearing=turning_race", "xr0=1"]);
-    assert!(e.contains("unknown parameter key `xr0`"), "{e}");
+    let e = override_error(&["bearing=turning_race", "zr0=1"]);
+    assert!(e.contains("unknown parameter key `zr0`"), "{e}");
     // The declared keys are accepted with their bearing, in any order.
     let mut p = Params::baseline();
     p.apply_overrides(&[

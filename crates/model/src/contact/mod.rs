@@ -18,19 +18,26 @@
 //! New bearings are one new type implementing [`ContactLaw`]; laws combine as tuples,
 //! and `()` is "no bearing". [`Bearing`] is the law a parameter set selects with its
 //! `bearing` key: the pinned bearing of the paper (pins, ring, both or neither) or the
-//! [`TurningRace`], a law with states of its own.
+//! [`TurningRace`] and the [`BallBearing`], laws with states of their own. A law chooses
+//! its normal-force law ([`NormalLaw`]: linear, Hertz, Hunt-Crossley) through
+//! [`ContactLaw::normal_force`]; the pins and the ring keep the linear default.
 
+pub mod ball_bearing;
 mod geometry;
+pub mod normal;
 mod pins;
 mod ring;
 pub mod turning_race;
 
+pub use ball_bearing::BallBearing;
+pub use normal::NormalLaw;
 pub use pins::Pins;
 pub use ring::Ring;
 pub use turning_race::TurningRace;
 
 use crate::params::{BearingKind, Params};
 use crate::real::Real;
+use crate::rotor::ContactMode;
 
 /// The kinematics of one contact point at one state.
 #[derive(Clone, Copy, Debug)]
@@ -119,6 +126,50 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
     /// rigid obstacles.
     fn extra_energy<R: Real>(&self, _offset: usize, _x: &[R]) -> R {
         R::zero()
+    }
+
+    /// The normal force of closed contact `j` at state `x` (kinematics `kin`): the linear
+    /// law `K delta` by default, a law of its own ([`NormalLaw`]) otherwise.
+    #[inline]
+    fn normal_force<R: Real>(&self, j: usize, _x: &[R], kin: &Kinematics<R>) -> R {
+        -(kin.gap * self.surface(j).stiffness)
+    }
+
+    /// The elastic energy of closed contact `j`: `K delta^2 / 2` by default.
+    #[inline]
+    fn contact_energy<R: Real>(&self, j: usize, _x: &[R], kin: &Kinematics<R>) -> R {
+        let delta = -kin.gap;
+        delta * delta * (0.5 * self.surface(j).stiffness)
+    }
+
+    /// The power of the law's dissipative forces other than friction (contact damping,
+    /// the damping of a ball set) at state `x` with the contacts in `modes`: zero for
+    /// elastic contacts.
+    fn dissipation(&self, _offset: usize, _x: &[f64], _modes: &[ContactMode]) -> f64 {
+        0.0
+    }
+
+    /// Number of event functions the law owns beyond the three of each contact (a
+    /// damped contact's force clamp, a ball's loading); they follow the contacts' events.
+    fn n_law_events(&self) -> usize {
+        0
+    }
+
+    /// The law's event function `i` at state `x` with the contacts in `modes`.
+    fn law_event<R: Real>(&self, _i: usize, _x: &[R], _modes: &[ContactMode]) -> R {
+        R::cst(1.0)
+    }
+
+    /// Whether the law's event `i` switches (cuts the step, the default) or is only
+    /// observed (logged).
+    fn law_event_switches(&self, _i: usize) -> bool {
+        true
+    }
+
+    /// What the law's event `i` is, for logs: a short name and an identifier (a ball's
+    /// number, say).
+    fn law_event_label(&self, i: usize) -> (&'static str, i64) {
+        ("law", i as i64)
     }
 }
 
@@ -218,6 +269,48 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
     fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
         self.0.extra_energy(offset, x) + self.1.extra_energy(offset + self.0.extra_dim(), x)
     }
+    #[inline]
+    fn normal_force<R: Real>(&self, j: usize, x: &[R], kin: &Kinematics<R>) -> R {
+        pick!(self, j, |law, j| law.normal_force(j, x, kin))
+    }
+    #[inline]
+    fn contact_energy<R: Real>(&self, j: usize, x: &[R], kin: &Kinematics<R>) -> R {
+        pick!(self, j, |law, j| law.contact_energy(j, x, kin))
+    }
+    fn dissipation(&self, offset: usize, x: &[f64], modes: &[ContactMode]) -> f64 {
+        let na = self.0.n_contacts();
+        self.0.dissipation(offset, x, &modes[..na])
+            + self
+                .1
+                .dissipation(offset + self.0.extra_dim(), x, &modes[na..])
+    }
+    fn n_law_events(&self) -> usize {
+        self.0.n_law_events() + self.1.n_law_events()
+    }
+    fn law_event<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
+        let (na, ea) = (self.0.n_contacts(), self.0.n_law_events());
+        if i < ea {
+            self.0.law_event(i, x, &modes[..na])
+        } else {
+            self.1.law_event(i - ea, x, &modes[na..])
+        }
+    }
+    fn law_event_switches(&self, i: usize) -> bool {
+        let ea = self.0.n_law_events();
+        if i < ea {
+            self.0.law_event_switches(i)
+        } else {
+            self.1.law_event_switches(i - ea)
+        }
+    }
+    fn law_event_label(&self, i: usize) -> (&'static str, i64) {
+        let ea = self.0.n_law_events();
+        if i < ea {
+            self.0.law_event_label(i)
+        } else {
+            self.1.law_event_label(i - ea)
+        }
+    }
 }
 
 /// The bearing of the paper: pins inside a ring (either may be empty).
@@ -233,6 +326,9 @@ pub enum Bearing {
     Pinned(PinnedBearing),
     /// The ring on a freely turning race (bearing `"turning_race"`), two states of its own.
     TurningRace(TurningRace),
+    /// The ball bearing (bearing `"ball"`): the disk in the bore of an inner race on a
+    /// set of balls, two or six states of its own.
+    Ball(BallBearing),
 }
 
 impl Bearing {
@@ -240,6 +336,7 @@ impl Bearing {
     pub fn from_params(p: &Params) -> Self {
         match p.bearing_kind() {
             BearingKind::TurningRace => Bearing::TurningRace(TurningRace::from_params(p)),
+            BearingKind::Ball => Bearing::Ball(BallBearing::from_params(p)),
             BearingKind::Pins | BearingKind::Ring | BearingKind::Free => {
                 Bearing::Pinned((Pins::from_params(p), Ring::from_params(p)))
             }
@@ -252,6 +349,7 @@ macro_rules! dispatch {
         match $self {
             Bearing::Pinned($law) => $e,
             Bearing::TurningRace($law) => $e,
+            Bearing::Ball($law) => $e,
         }
     };
 }
@@ -304,5 +402,29 @@ impl ContactLaw for Bearing {
     }
     fn extra_energy<R: Real>(&self, offset: usize, x: &[R]) -> R {
         dispatch!(self, law => law.extra_energy(offset, x))
+    }
+    #[inline]
+    fn normal_force<R: Real>(&self, j: usize, x: &[R], kin: &Kinematics<R>) -> R {
+        dispatch!(self, law => law.normal_force(j, x, kin))
+    }
+    #[inline]
+    fn contact_energy<R: Real>(&self, j: usize, x: &[R], kin: &Kinematics<R>) -> R {
+        dispatch!(self, law => law.contact_energy(j, x, kin))
+    }
+    fn dissipation(&self, offset: usize, x: &[f64], modes: &[ContactMode]) -> f64 {
+        dispatch!(self, law => law.dissipation(offset, x, modes))
+    }
+    #[inline]
+    fn n_law_events(&self) -> usize {
+        dispatch!(self, law => law.n_law_events())
+    }
+    fn law_event<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
+        dispatch!(self, law => law.law_event(i, x, modes))
+    }
+    fn law_event_switches(&self, i: usize) -> bool {
+        dispatch!(self, law => law.law_event_switches(i))
+    }
+    fn law_event_label(&self, i: usize) -> (&'static str, i64) {
+        dispatch!(self, law => law.law_event_label(i))
     }
 }
