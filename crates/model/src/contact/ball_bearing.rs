@@ -27,7 +27,10 @@
 //! ```
 //!
 //! (the cage angle is counted from the race angle zero: `theta_c0 = 0`, the cage's
-//! initial angle is set through `psi0`). Each ball's loading and unloading (`delta_j = 0`)
+//! initial angle is set through `psi0`). The balls also exert the torque
+//! `M_b = -sum_j Q_j d(delta_j)/d(psi)` on the race ([`BallBearing::ball_load`]): moving
+//! loaded balls round costs work, and without it the varying compliance would create
+//! energy. Each ball's loading and unloading (`delta_j = 0`)
 //! is an observed event: logged, not a switch (the force is C1 there).
 //!
 //! **Spin drag** (Palmgren form) `M = -(M0 + mu_b |F_b| d_m/2) sgn(psi')`, exact like
@@ -399,18 +402,31 @@ impl BallBearing {
     /// The force of the balls on the race, `F_b` (zero without translation).
     #[inline]
     pub fn ball_force<R: Real>(&self, x: &[R]) -> Vector2<R> {
+        self.ball_load(x).0
+    }
+
+    /// The force `F_b` of the balls on the race and their torque on it,
+    /// `-sum_j Q_j d(delta_j)/d(psi) = -sum_j Q_j (1 - gamma)/2 (y_r cos - x_r sin)(theta_j)`:
+    /// the cage carries the loaded balls round with the race, and the torque is what the
+    /// race spends to move them (it makes the ball forces derive from their elastic
+    /// energy, so the energy balance is exact).
+    #[inline]
+    pub fn ball_load<R: Real>(&self, x: &[R]) -> (Vector2<R>, R) {
         let mut f = Vector2::zeros();
+        let mut torque = R::zero();
         if !self.translation {
-            return f;
+            return (f, torque);
         }
+        let pos = self.race(x).0;
         for j in 0..self.n_balls {
             let (delta, rate, e) = self.ball(j, x);
             if delta.value() > 0.0 {
                 let q = self.balls.force(delta, rate);
                 f -= e * q;
+                torque -= q * (pos.y * e.x - pos.x * e.y) * self.cage_ratio;
             }
         }
-        f
+        (f, torque)
     }
 
     /// The drag's limit `M0 + mu_b |F_b| d_m/2`.
@@ -526,7 +542,8 @@ impl ContactLaw for BallBearing {
         dx[offset] = x[offset + 1];
         dx[offset + 1] = R::zero();
         if self.translation {
-            let f = self.ball_force(x);
+            let (f, torque) = self.ball_load(x);
+            dx[offset + 1] = torque / self.inertia;
             dx[offset + 2] = x[offset + 3];
             dx[offset + 3] = f.x / self.race_mass;
             dx[offset + 4] = x[offset + 5];
