@@ -644,3 +644,142 @@ fn bad_ball_bearing_values_are_refused_naming_key_value_and_why() {
         }
     }
 }
+
+/// The system's law events seen in a run: per transition, its label, whether it rose,
+/// whether the event switches, and the law's event function at the located state.
+#[derive(Default)]
+struct LawEvents {
+    seen: Vec<(&'static str, bool, bool, f64)>,
+    drag_sticks: Vec<f64>,
+}
+
+impl Observer<RotorSystem> for LawEvents {
+    fn on_event(&mut self, t: f64, _xb: &[f64], xa: &[f64], _f: &[usize], s: &RotorSystem) {
+        let nc = s.modes().len();
+        for tr in s.last_law_transitions() {
+            let i = 3 * nc + tr.event;
+            let g = s.rotor().event_function(i, xa, s.modes());
+            use integrator::HybridSystem;
+            self.seen.push((tr.label, tr.rising, s.switches(i), g));
+        }
+        for tr in s.last_transitions() {
+            if tr.index == model::contact::ball_bearing::DRAG && tr.kind == model::EventKind::Stick
+            {
+                self.drag_sticks.push(t);
+            }
+        }
+    }
+}
+
+#[test]
+fn drag_the_race_stops_and_stays() {
+    // The race spun up alone (the disk at rest, clear of the bore), the drag M0 constant:
+    // psi' falls linearly to zero at t* = J psi'0 / M0, and the race stays stopped.
+    let p = ball_params(&[
+        "race_translation=false",
+        "torque_ratio=0",
+        "drag_m0=0.01",
+        "dpsi0=1",
+    ]);
+    let law = BallBearing::from_params(&p);
+    let t_stop = law.inertia * 1.0 / 0.01;
+    let (sys, x0) = RotorSystem::from_params(&p);
+    let mut it = tight_integrator(sys, &x0);
+    let mut events = LawEvents::default();
+    it.integrate(2.0 * t_stop, &mut events).unwrap();
+    let x = it.state();
+    println!("drag: stop at {:?}, expected {t_stop}", events.drag_sticks);
+    assert_eq!(events.drag_sticks.len(), 1, "{:?}", events.drag_sticks);
+    assert!(
+        ((events.drag_sticks[0] - t_stop) / t_stop).abs() < 1e-9,
+        "drag: the race stopped at {} instead of {t_stop}",
+        events.drag_sticks[0]
+    );
+    assert!(
+        x[W].abs() < 1e-12,
+        "drag: the race moves again, psi' = {}",
+        x[W]
+    );
+    let angle = t_stop / 2.0;
+    assert!(
+        ((x[ROTOR_DIM] - angle) / angle).abs() < 1e-9,
+        "drag: the race turned {} instead of {angle}",
+        x[ROTOR_DIM]
+    );
+}
+
+#[test]
+fn each_ball_loading_and_unloading_is_an_observed_event() {
+    let p = ball_params(&[
+        "ball_clearance=0.001",
+        "zeta=0",
+        "torque_ratio=0",
+        "cq_hat=0",
+        "dphi0=3",
+        "du0=1",
+    ]);
+    let (sys, x0) = RotorSystem::from_params(&p);
+    let mut it = tight_integrator(sys, &x0);
+    let mut events = LawEvents::default();
+    it.integrate(100.0, &mut events).unwrap();
+    let balls: Vec<_> = events.seen.iter().filter(|e| e.0 == "ball").collect();
+    let loads = balls.iter().filter(|e| e.1).count();
+    println!("{loads} loadings, {} unloadings", balls.len() - loads);
+    assert!(
+        loads > 0 && balls.len() > loads,
+        "balls must load and unload: {balls:?}"
+    );
+    for (_, rising, switches, g) in balls {
+        assert!(!switches, "a ball's event must be observed, not switch");
+        assert!(
+            g.abs() < 1e-9,
+            "a ball event located at delta_j = {g:e} ({rising})"
+        );
+    }
+}
+
+#[test]
+fn hunt_crossley_the_force_is_clamped_at_zero_and_the_clamp_is_an_event() {
+    let law = model::NormalLaw {
+        stiffness: 100.0,
+        exponent: 1.5,
+        damping: 2.0,
+    };
+    // Continuous at onset, K delta^e (1 + 1.5 alpha delta') inside, zero past the clamp.
+    assert_eq!(law.force(0.0, 3.0), 0.0);
+    let (d, r) = (0.04_f64, 0.1);
+    let f = law.force(d, r);
+    let expected = 100.0 * d.powf(1.5) * (1.0 + 1.5 * 2.0 * r);
+    assert!(
+        (f - expected).abs() < 1e-15 * expected,
+        "{f} against {expected}"
+    );
+    assert_eq!(law.force(d, -1.0 / 3.0 - 1e-9), 0.0);
+    assert!(law.force(d, -1.0 / 3.0 + 1e-6) > 0.0);
+    // In a run the clamp of the disk-race force is a switching event at 1 + 1.5 alpha delta' = 0.
+    let p = ball_params(&[
+        "race_translation=false",
+        "alpha_c=2",
+        "kc_exponent=1.5",
+        "kc=30000",
+        "zeta=0",
+        "torque_ratio=0",
+        "cq_hat=0",
+        "dphi0=3",
+        "du0=2",
+    ]);
+    let (sys, x0) = RotorSystem::from_params(&p);
+    let mut it = tight_integrator(sys, &x0);
+    let mut events = LawEvents::default();
+    it.integrate(100.0, &mut events).unwrap();
+    let clamps: Vec<_> = events.seen.iter().filter(|e| e.0 == "clamp").collect();
+    println!("{} clamp events", clamps.len());
+    assert!(!clamps.is_empty(), "the damped force must clamp");
+    for (_, _, switches, g) in clamps {
+        assert!(switches, "the clamp must switch");
+        assert!(
+            g.abs() < 1e-9,
+            "a clamp located at 1 + 1.5 alpha delta' = {g:e}"
+        );
+    }
+}
