@@ -32,5 +32,5 @@ pub use contact::{
 pub use drive::{Drive, DriveLaw, LinearMotor, QuadraticDrag};
 pub use hybrid::{EventKind, LawTransition, RotorSystem, Transition};
 pub use params::{BearingKind, ParamError, Params};
-pub use rig::{RigData, Scales};
+pub use rig::{BallBearingData, RigData, Scales};
 pub use rotor::{ContactMode, Energy, PowerBalance, Rotor, SlipDir};

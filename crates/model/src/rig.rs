@@ -8,7 +8,7 @@
 //!
 //! (the drag `cq thetadot^2` becomes `cq omega^2 phi'^2`, divided by the torque unit
 //! `m Rg^2 omega^2`). Going back needs the three scales `m`, `k1`, `eps`, kept in
-//! [`Scales`].
+//! [`Scales`]. [`BallBearingData`] converts a ball bearing's data on such a rotor.
 
 use crate::params::{ParamError, Params, Problem, minimum_torque};
 
@@ -150,6 +150,91 @@ impl RigData {
             clearance: p.r0 * eps,
             pin_length: p.lp * eps,
         }
+    }
+}
+
+/// Dimensional data of a ball bearing (SI units), for bearing `"ball"`
+/// ([`crate::contact::BallBearing`]).
+///
+/// ```text
+///     bb_clearance = c/eps,  race_mass = m_r/m,  race_inertia = J_r/(m Rg^2),
+///     kc = Kc eps^(e-1)/k1,  alpha_c = alpha eps omega,  ball_ratio = D_b/d_m,
+///     kb = Kb eps^(1/2)/k1,  alpha_b = alpha_b eps omega,  ball_clearance = c_r/(2 eps),
+///     drag_m0 = M0/(k1 eps^2),  pitch_diameter = d_m/eps
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BallBearingData {
+    /// Free radial clearance from the disk rim to the inner race's bore `c` (m).
+    pub clearance: f64,
+    /// Inner race mass `m_r` (kg).
+    pub race_mass: f64,
+    /// Inner race polar inertia `J_r` (kg m^2).
+    pub race_inertia: f64,
+    /// Disk-race contact stiffness `Kc` (N/m^e).
+    pub contact_stiffness: f64,
+    /// Exponent `e` of the disk-race contact law (1 linear, 1.5 Hertz).
+    pub contact_exponent: f64,
+    /// Hunt-Crossley damping of the disk-race contact `alpha` (s/m).
+    pub contact_damping: f64,
+    /// Disk-race friction coefficient.
+    pub contact_friction: f64,
+    /// Number of balls `Z`.
+    pub n_balls: usize,
+    /// Ball diameter `D_b` (m).
+    pub ball_diameter: f64,
+    /// Pitch diameter `d_m` (m).
+    pub pitch_diameter: f64,
+    /// Ball contact stiffness `Kb`, inner and outer contacts in series (N/m^1.5).
+    pub ball_stiffness: f64,
+    /// Hunt-Crossley damping of the ball contacts `alpha_b` (s/m).
+    pub ball_damping: f64,
+    /// Radial internal clearance `c_r` (m); `c_b` is half of it.
+    pub radial_clearance: f64,
+    /// Load-independent drag torque `M0` (N m).
+    pub drag_torque: f64,
+    /// Load-dependent drag coefficient `mu_b`.
+    pub drag_coefficient: f64,
+}
+
+impl BallBearingData {
+    /// The bearing's dimensionless keys (BALL-BEARING.md §4) on the rotor `rig`.
+    pub fn keys(&self, rig: &RigData) -> Vec<(&'static str, f64)> {
+        let (m, k1, eps) = (rig.mass, rig.shaft_stiffness, rig.eccentricity);
+        let omega = rig.scales().omega();
+        let e = self.contact_exponent;
+        vec![
+            ("bb_clearance", self.clearance / eps),
+            ("race_mass", self.race_mass / m),
+            (
+                "race_inertia",
+                self.race_inertia / (m * rig.gyration_radius.powi(2)),
+            ),
+            ("kc", self.contact_stiffness * eps.powf(e - 1.0) / k1),
+            ("kc_exponent", e),
+            ("alpha_c", self.contact_damping * eps * omega),
+            ("mu_c", self.contact_friction),
+            ("n_balls", self.n_balls as f64),
+            ("ball_ratio", self.ball_diameter / self.pitch_diameter),
+            ("kb", self.ball_stiffness * eps.sqrt() / k1),
+            ("alpha_b", self.ball_damping * eps * omega),
+            ("ball_clearance", self.radial_clearance / 2.0 / eps),
+            ("drag_m0", self.drag_torque / (k1 * eps * eps)),
+            ("drag_mu", self.drag_coefficient),
+            ("pitch_diameter", self.pitch_diameter / eps),
+        ]
+    }
+
+    /// The dimensionless parameters of the rotor `rig` in this bearing: `rig`'s
+    /// ([`RigData::to_dimensionless`] of `template`) with bearing `"ball"` and
+    /// [`keys`](Self::keys), validated.
+    pub fn to_dimensionless(&self, rig: &RigData, template: &Params) -> Result<Params, ParamError> {
+        let mut p = rig.to_dimensionless(template)?;
+        p.set("bearing", crate::params::Value::Text("ball".into()))?;
+        for (key, value) in self.keys(rig) {
+            p.set(key, crate::params::Value::Number(value))?;
+        }
+        p.validate()?;
+        Ok(p)
     }
 }
 

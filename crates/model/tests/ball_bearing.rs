@@ -783,3 +783,94 @@ fn hunt_crossley_the_force_is_clamped_at_zero_and_the_clamp_is_an_event() {
         );
     }
 }
+
+/// The parameters directory of the repository.
+fn params_file(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/params")
+        .join(name)
+}
+
+/// The SI scales of the example: the bore of a 6204 bearing (radius 10 mm) is the disk's
+/// rim plus the free clearance `R0 - lp` of the calibrated rotor, `(rho + R0 - lp) eps`.
+fn example_scales(p: &Params) -> model::Scales {
+    model::Scales {
+        mass: 0.6,
+        shaft_stiffness: 2.4e5,
+        eccentricity: 0.010 / (p.disk_radius() + p.pin_gap()),
+    }
+}
+
+/// A 6204-size deep-groove ball bearing (BALL-BEARING.md §4) on the rotor `rig`, the
+/// disk-race contact as stiff as the ring.
+fn bearing_6204(rig: &model::RigData, p: &Params) -> model::BallBearingData {
+    model::BallBearingData {
+        clearance: p.pin_gap() * rig.eccentricity,
+        race_mass: 0.04,
+        race_inertia: 5e-6,
+        contact_stiffness: p.ring_stiffness() * rig.shaft_stiffness,
+        contact_exponent: 1.0,
+        contact_damping: 0.0,
+        contact_friction: 0.2,
+        n_balls: 8,
+        ball_diameter: 7.94e-3,
+        pitch_diameter: 33.5e-3,
+        ball_stiffness: 1e10,
+        ball_damping: 0.2,
+        radial_clearance: 10e-6,
+        drag_torque: 0.01,
+        drag_coefficient: 0.002,
+    }
+}
+
+#[test]
+fn the_6204_example_file_is_its_rig_data() {
+    let calibrated = Params::from_toml_file(&params_file("calibrated.toml")).unwrap();
+    let rig = model::RigData::from_dimensionless(&calibrated, &example_scales(&calibrated));
+    let bearing = bearing_6204(&rig, &calibrated);
+    let expected = bearing.to_dimensionless(&rig, &calibrated).unwrap();
+    println!("{rig:#?}");
+    println!("{}", expected.to_toml());
+    let file = Params::from_toml_file(&params_file("ball-bearing.toml")).unwrap();
+    assert_eq!(file.bearing_kind(), model::BearingKind::Ball);
+    assert_eq!(file.resolved().len(), expected.resolved().len());
+    for ((k, a), (_, b)) in file.resolved().iter().zip(expected.resolved()) {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs(),
+            "ball-bearing.toml: {} = {a}, the rig data give {b}",
+            k.key
+        );
+    }
+    // The rotor is the calibrated one.
+    for key in [
+        "kappa",
+        "zeta",
+        "torque_ratio",
+        "cq_hat",
+        "R0",
+        "lp",
+        "kp",
+        "kw",
+        "mu",
+    ] {
+        let (a, b) = (file.get(key).unwrap(), calibrated.get(key).unwrap());
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs(),
+            "ball-bearing.toml: {key} = {a}, calibrated.toml {b}"
+        );
+    }
+}
+
+#[test]
+fn the_6204_example_runs_through_its_impacts() {
+    let mut p = Params::from_toml_file(&params_file("ball-bearing.toml")).unwrap();
+    p.apply_overrides(&["u0=2.5", "dphi0=1"]).unwrap();
+    let (sys, x0) = RotorSystem::from_params(&p);
+    let mut it = dop853(sys, 1e-9, 1e-12, &x0);
+    let mut log = EventLog::default();
+    it.integrate(60.0, &mut log).unwrap();
+    let x = it.state();
+    println!("{} event records, state {x:?}", log.records.len());
+    assert!(!log.records.is_empty(), "the disk must hit the race");
+    assert!(x.iter().all(|v| v.is_finite()), "{x:?}");
+}
