@@ -181,6 +181,13 @@ fn committed_files_read_to_the_values_written_in_them() {
         for (k, v) in &stated {
             match k.as_str() {
                 "ring" => assert_eq!(p.ring.to_string(), *v),
+                // The ball bearing's flags, stored as 1 and 0.
+                flag if model::contact::ball_bearing::FLAG_KEYS.contains(&flag) => assert_eq!(
+                    p.get(flag).map(|x| x != 0.0).map(|b| b.to_string()),
+                    Some(v.clone()),
+                    "{}: {flag}",
+                    path.display()
+                ),
                 "bearing" => assert_eq!(format!("\"{}\"", p.bearing_kind().name()), *v),
                 "drive" => assert_eq!(
                     p.drive,
