@@ -188,7 +188,9 @@ fn varying_compliance_the_race_vibrates_at_the_ball_pass_frequency() {
     };
     let mut y = [settled_displacement(&law, w_load), 0.0, 0.0, 0.0];
     let dt = 0.002;
-    let expected = law.n_balls as f64 * law.cage_ratio * spin;
+    // Z (1 - gamma)/2 psi' from the parameters as given.
+    let gamma = p.get("ball_ratio").unwrap();
+    let expected = p.get("n_balls").unwrap() * (1.0 - gamma) / 2.0 * spin;
     let period = std::f64::consts::TAU / expected;
     let (settle, record) = (60.0, 200.0 * period);
     let mut samples = Vec::new();
@@ -232,30 +234,49 @@ fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
 
 #[test]
 fn a_locked_race_is_the_ring() {
+    // From u0 = 3, at rest and whirling backwards.
+    for start in [["u0=3", "dv0=0"], ["u0=3", "dv0=-3"]] {
+        locked_race_against_ring(&start);
+    }
+}
+
+fn locked_race_against_ring(start: &[&str]) {
     let mut ring = Params::baseline();
-    ring.apply_overrides(&["bearing=ring", "u0=3"]).unwrap();
+    let mut o = vec!["bearing=ring"];
+    o.extend(start);
+    ring.apply_overrides(&o).unwrap();
     let kw = ring.ring_stiffness().to_string();
     let r0 = ring.r0.to_string();
     let mu = ring.ring_friction().to_string();
-    let race = ball_params(&[
+    let (kc, c, mu_c) = (
+        format!("kc={kw}"),
+        format!("bb_clearance={r0}"),
+        format!("mu_c={mu}"),
+    );
+    let mut o = vec![
         "race_locked=true",
         "kc_exponent=1",
         "alpha_c=0",
-        &format!("kc={kw}"),
-        &format!("bb_clearance={r0}"),
-        &format!("mu_c={mu}"),
-        "u0=3",
-    ]);
+        &kc,
+        &c,
+        &mu_c,
+    ];
+    o.extend(start);
+    let race = ball_params(&o);
     let a = event_times(&ring, 120.0);
     let b = event_times(&race, 120.0);
     let n = 50;
     assert!(a.len() >= n, "only {} ring events", a.len());
     assert!(b.len() >= n, "only {} locked-race events", b.len());
     for (i, (ea, eb)) in a.iter().zip(&b).take(n).enumerate() {
-        assert_eq!(ea.1, eb.1, "event {i}: fired {:?} against {:?}", ea.1, eb.1);
+        assert_eq!(
+            ea.1, eb.1,
+            "{start:?}, event {i}: fired {:?} against {:?}",
+            ea.1, eb.1
+        );
         assert!(
             (ea.0 - eb.0).abs() < 1e-8,
-            "locked race = ring, event {i}: ring at {} and race at {} ({:e})",
+            "locked race = ring, {start:?}, event {i}: ring at {} and race at {} ({:e})",
             ea.0,
             eb.0,
             ea.0 - eb.0
