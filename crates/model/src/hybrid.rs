@@ -13,6 +13,11 @@
 //! At `vt = 0` the contact sticks when the flow on both sides points into the surface,
 //! `vt' < 0` with friction of the positive slip and `vt' > 0` with that of the negative
 //! slip; otherwise the slip reverses.
+//!
+//! A contact law may own further event functions ([`ContactLaw::n_law_events`]), after
+//! the contacts' `3 nc`: the ball bearing's force clamp (switching) and its balls'
+//! loading (observed). They change no mode; each is logged as a [`LawTransition`]
+//! ([`RotorSystem::last_law_transitions`]).
 
 use integrator::{Direction, EventAction, HybridSystem, TangentSystem};
 
@@ -86,7 +91,8 @@ pub struct Transition {
     pub kind: EventKind,
     /// Index of the contact among all contact points.
     pub index: usize,
-    /// The contact's identifier in logs: pins `0..np-1`, ring `-1`.
+    /// The contact's identifier in logs: pins `0..np-1`, ring `-1`; the ball bearing's
+    /// disk-race contact `-1` and its race's drag `-2`.
     pub contact: i64,
     /// Normal force at the event (at a force peak, the peak force).
     pub normal_force: f64,

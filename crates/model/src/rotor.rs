@@ -30,6 +30,11 @@
 //!     G' = (u' - phi' sin phi, v' + phi' cos phi),
 //!     dE/dtau = T(phi') phi'/k - 2 zeta |B'|^2 + sum_closed lambda vt .
 //! ```
+//!
+//! A law with a normal-force law of its own stores `K delta^(e+1)/(e+1)` instead of
+//! `K delta^2/2` ([`ContactLaw::contact_energy`]), its states' energy is
+//! [`ContactLaw::extra_energy`], and its damping adds [`ContactLaw::dissipation`] to the
+//! balance ([`PowerBalance::contact_damping`]).
 
 use crate::contact::{Bearing, ContactLaw, Kinematics};
 use crate::drive::{Drive, DriveLaw};

@@ -70,7 +70,8 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
     /// Number of contact points.
     fn n_contacts(&self) -> usize;
 
-    /// The identifier of contact `j` in event logs: pins `0..np-1`, the ring `-1`.
+    /// The identifier of contact `j` in event logs: pins `0..np-1`, the ring `-1` (the
+    /// ball bearing: its disk-race contact `-1`, its race's drag `-2`).
     fn id(&self, j: usize) -> i64;
 
     /// Stiffness and friction of contact `j`.
