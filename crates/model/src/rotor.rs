@@ -43,6 +43,19 @@ use crate::real::{Dual, Real};
 use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V, with_scratch};
 use nalgebra::{SMatrix, SVector};
 
+/// A slip event function `sgn vt` that is exactly zero (a contact that entered its slip
+/// mode at rest with nothing to choose its direction: a race at rest, its drag zero)
+/// moved to the smallest positive number, so that leaving zero the wrong way is a
+/// crossing the integrator sees (it reports crossings from a strict side only).
+#[inline]
+fn off_zero<R: Real>(g: R) -> R {
+    if g.value() == 0.0 {
+        g + f64::MIN_POSITIVE
+    } else {
+        g
+    }
+}
+
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
 
@@ -327,10 +340,10 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             let mut lambda = [R::zero(); MAX_STICK];
             let out = &mut lambda[..stick.n];
             match stick.n {
-                1 => self.solve_stick::<R, 1>(x, trig, &w, &stick, out),
-                2 => self.solve_stick::<R, 2>(x, trig, &w, &stick, out),
-                3 | 4 => self.solve_stick::<R, 4>(x, trig, &w, &stick, out),
-                _ => self.solve_stick::<R, MAX_STICK>(x, trig, &w, &stick, out),
+                1 => self.solve_stick::<R, 1>(x, trig, modes, &w, &stick, out),
+                2 => self.solve_stick::<R, 2>(x, trig, modes, &w, &stick, out),
+                3 | 4 => self.solve_stick::<R, 4>(x, trig, modes, &w, &stick, out),
+                _ => self.solve_stick::<R, MAX_STICK>(x, trig, modes, &w, &stick, out),
             }
             for s in 0..stick.n {
                 let kin = stick.kin[s].as_ref().expect("filled above");
@@ -347,6 +360,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         &self,
         x: &[R],
         trig: (R, R),
+        modes: &[ContactMode],
         w0: &Wrench<R>,
         stick: &StickSet<R>,
         lambda: &mut [R],
@@ -366,6 +380,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         });
         with_scratch(n, R::zero(), |f0| {
             self.rates(x, trig, w0, f0);
+            if self.contacts.extra_dim() > 0 {
+                self.add_known_reactions(x, modes, f0);
+            }
             for i in 0..m {
                 b[i] = -self.slip_rate(stick.index[i], x, f0);
             }
@@ -401,6 +418,31 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
                 acc -= a[(r, cc)] * lambda[cc];
             }
             lambda[r] = acc / a[(r, r)];
+        }
+    }
+
+    /// Add to `dx` the reactions on the contact law's own states of the forces known
+    /// before the stick solve: every closed contact's normal force, and the friction of
+    /// the slipping ones (a race's drag slipping while the disk rolls on the race, say).
+    fn add_known_reactions<R: Real>(&self, x: &[R], modes: &[ContactMode], dx: &mut [R]) {
+        for (j, &mode) in modes.iter().enumerate() {
+            let dir = match mode {
+                ContactMode::Open => continue,
+                ContactMode::Slip(dir) => Some(dir),
+                ContactMode::Stick => None,
+            };
+            let kin = self.contacts.kinematics(j, x);
+            let surf = self.contacts.surface(j);
+            let normal_force = self.contacts.normal_force(j, x, &kin);
+            let tangential = match (dir, self.friction) {
+                (None, _) => R::zero(),
+                (Some(dir), FrictionLaw::Coulomb) => normal_force * (-surf.friction * dir.sign()),
+                (Some(_), FrictionLaw::Tanh { v0 }) => {
+                    -(normal_force * (kin.slip / v0).tanh() * surf.friction)
+                }
+            };
+            self.contacts
+                .add_reaction(ROTOR_DIM, j, &kin, normal_force, tangential, dx);
         }
     }
 
@@ -505,7 +547,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         self.visit_contacts(x, None, modes, |j, kin, normal_force, lambda| {
             sink(3 * j + 2, kin.penetration_rate);
             let slip = match (modes[j], self.friction) {
-                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => kin.slip * dir.sign(),
+                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => off_zero(kin.slip * dir.sign()),
                 (ContactMode::Stick, _) => {
                     normal_force * self.contacts.surface(j).friction - lambda.abs()
                 }
@@ -529,7 +571,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             (_, ContactMode::Open, _) => R::cst(1.0),
             (2, _, _) => self.contacts.kinematics(j, x).penetration_rate,
             (_, ContactMode::Slip(dir), FrictionLaw::Coulomb) => {
-                self.contacts.kinematics(j, x).slip * dir.sign()
+                off_zero(self.contacts.kinematics(j, x).slip * dir.sign())
             }
             (_, ContactMode::Slip(_), _) => R::cst(1.0),
             (_, ContactMode::Stick, _) => {

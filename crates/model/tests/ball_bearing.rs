@@ -442,6 +442,33 @@ fn rolling_keeps_the_slip_zero_inside_the_friction_cone() {
             assert!(a.abs() < 1e-10, "rolling, drag {drag:?}: vt' = {a:e}");
         }
     }
+    // And with every force, the race translating and its drag slipping or stopped too:
+    // the stick solve must count the reactions of the forces known before it.
+    let p = ball_params(&EVERY_FORCE);
+    let rotor = self::rotor(&p);
+    for _ in 0..50 {
+        let x = pressing_the_bore(&p, &mut rng, true);
+        for drag in [
+            ContactMode::Slip(SlipDir::Positive),
+            ContactMode::Slip(SlipDir::Negative),
+            ContactMode::Stick,
+        ] {
+            let modes = [ContactMode::Stick, drag];
+            let scale = x[DPHI].abs() * p.disk_radius();
+            let a = rotor.slip_acceleration(&x, &modes, 0);
+            assert!(
+                a.abs() < 1e-10 * scale.max(1.0),
+                "rolling, every force, drag {drag:?}: vt' = {a:e}"
+            );
+            if drag == ContactMode::Stick {
+                let a = rotor.slip_acceleration(&x, &modes, 1);
+                assert!(
+                    a.abs() < 1e-10,
+                    "rolling, every force, the race stopped: psi'' = {a:e}"
+                );
+            }
+        }
+    }
 }
 
 /// A random state with the disk pressing the race's bore: the race centre (with
@@ -894,4 +921,61 @@ fn the_6204_example_runs_through_its_impacts() {
     println!("{} event records, state {x:?}", log.records.len());
     assert!(!log.records.is_empty(), "the disk must hit the race");
     assert!(x.iter().all(|v| v.is_finite()), "{x:?}");
+}
+
+/// The drag's largest power over the accepted steps while the race turns: the drag must
+/// never drive the race.
+#[derive(Default)]
+struct DragPower {
+    worst: f64,
+    slipping: usize,
+    stopped: usize,
+}
+
+impl Observer<RotorSystem> for DragPower {
+    fn on_accepted(&mut self, _t0: f64, _x0: &[f64], _t1: f64, x1: &[f64], s: &RotorSystem) {
+        let drag = model::contact::ball_bearing::DRAG;
+        match s.modes()[drag] {
+            ContactMode::Stick => self.stopped += 1,
+            _ => self.slipping += 1,
+        }
+        s.rotor()
+            .contact_forces(x1, s.modes(), |j, kin, _, lambda| {
+                // While turning: stopped, or leaving the stop (|psi'| up to the stick's
+                // drift, 1e-9), the power is that drift times lambda.
+                if j == drag && s.modes()[drag] != ContactMode::Stick && kin.slip.abs() > 1e-8 {
+                    self.worst = self.worst.max(lambda * kin.slip);
+                }
+            });
+    }
+}
+
+#[test]
+fn drag_never_drives_the_race() {
+    // The race starts at rest with its balls unloaded and no load-independent drag, so
+    // the drag is zero until the disk loads the balls.
+    for m0 in ["drag_m0=0", "drag_m0=0.05"] {
+        let p = ball_params(&[
+            m0,
+            "drag_mu=0.005",
+            "ball_clearance=0.001",
+            "mu_c=0.3",
+            "dphi0=3",
+            "du0=1",
+        ]);
+        let (sys, x0) = RotorSystem::from_params(&p);
+        let mut it = tight_integrator(sys, &x0);
+        let mut watch = DragPower::default();
+        it.integrate(40.0, &mut watch).unwrap();
+        println!(
+            "{m0}: {} slipping and {} stopped steps, largest drag power {:e}",
+            watch.slipping, watch.stopped, watch.worst
+        );
+        assert!(watch.slipping > 0, "{m0}: the race must turn");
+        assert!(
+            watch.worst <= 0.0,
+            "{m0}: the drag drove the race, power {:e}",
+            watch.worst
+        );
+    }
 }
