@@ -9,7 +9,8 @@
 //!     v''   = -phi'' cos(phi) + phi'^2 sin(phi) - 2 zeta v' - v + fy
 //! ```
 //!
-//! Contact `j` closed with normal force `fN = K delta` and tangential force `lambda`
+//! Contact `j` closed with normal force `fN` (`K delta` for the pins and the ring, see
+//! [`ContactLaw::normal_force`]) and tangential force `lambda`
 //! contributes `-fN n + lambda t` to `f` and `lambda l` to `tc`, where
 //!
 //! ```text
@@ -29,6 +30,11 @@
 //!     G' = (u' - phi' sin phi, v' + phi' cos phi),
 //!     dE/dtau = T(phi') phi'/k - 2 zeta |B'|^2 + sum_closed lambda vt .
 //! ```
+//!
+//! A law with a normal-force law of its own stores `K delta^(e+1)/(e+1)` instead of
+//! `K delta^2/2` ([`ContactLaw::contact_energy`]), its states' energy is
+//! [`ContactLaw::extra_energy`], and its damping adds [`ContactLaw::dissipation`] to the
+//! balance ([`PowerBalance::contact_damping`]).
 
 use crate::contact::{Bearing, ContactLaw, Kinematics};
 use crate::drive::{Drive, DriveLaw};
@@ -36,6 +42,19 @@ use crate::params::{FrictionLaw, Params};
 use crate::real::{Dual, Real};
 use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V, with_scratch};
 use nalgebra::{SMatrix, SVector};
+
+/// A slip event function `sgn vt` that is exactly zero (a contact that entered its slip
+/// mode at rest with nothing to choose its direction: a race at rest, its drag zero)
+/// moved to the smallest positive number, so that leaving zero the wrong way is a
+/// crossing the integrator sees (it reports crossings from a strict side only).
+#[inline]
+fn off_zero<R: Real>(g: R) -> R {
+    if g.value() == 0.0 {
+        g + f64::MIN_POSITIVE
+    } else {
+        g
+    }
+}
 
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
@@ -129,12 +148,15 @@ pub struct PowerBalance {
     pub damping: f64,
     /// Friction `sum lambda vt` over closed contacts (non-positive while slipping).
     pub friction: f64,
+    /// The contact laws' other dissipation ([`ContactLaw::dissipation`]: contact and
+    /// ball damping; zero for elastic contacts).
+    pub contact_damping: f64,
 }
 
 impl PowerBalance {
-    /// `drive + damping + friction`.
+    /// `drive + damping + friction + contact_damping`.
     pub fn total(&self) -> f64 {
-        self.drive + self.damping + self.friction
+        self.drive + self.damping + self.friction + self.contact_damping
     }
 }
 
@@ -285,7 +307,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             }
             let kin = self.contacts.kinematics(j, x);
             let surf = self.contacts.surface(j);
-            let normal_force = -(kin.gap * surf.stiffness);
+            let normal_force = self.contacts.normal_force(j, x, &kin);
             let tangential = match mode {
                 ContactMode::Slip(dir) => match self.friction {
                     FrictionLaw::Coulomb => normal_force * (-surf.friction * dir.sign()),
@@ -318,10 +340,10 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             let mut lambda = [R::zero(); MAX_STICK];
             let out = &mut lambda[..stick.n];
             match stick.n {
-                1 => self.solve_stick::<R, 1>(x, trig, &w, &stick, out),
-                2 => self.solve_stick::<R, 2>(x, trig, &w, &stick, out),
-                3 | 4 => self.solve_stick::<R, 4>(x, trig, &w, &stick, out),
-                _ => self.solve_stick::<R, MAX_STICK>(x, trig, &w, &stick, out),
+                1 => self.solve_stick::<R, 1>(x, trig, modes, &w, &stick, out),
+                2 => self.solve_stick::<R, 2>(x, trig, modes, &w, &stick, out),
+                3 | 4 => self.solve_stick::<R, 4>(x, trig, modes, &w, &stick, out),
+                _ => self.solve_stick::<R, MAX_STICK>(x, trig, modes, &w, &stick, out),
             }
             for s in 0..stick.n {
                 let kin = stick.kin[s].as_ref().expect("filled above");
@@ -338,6 +360,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         &self,
         x: &[R],
         trig: (R, R),
+        modes: &[ContactMode],
         w0: &Wrench<R>,
         stick: &StickSet<R>,
         lambda: &mut [R],
@@ -357,6 +380,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         });
         with_scratch(n, R::zero(), |f0| {
             self.rates(x, trig, w0, f0);
+            if self.contacts.extra_dim() > 0 {
+                self.add_known_reactions(x, modes, f0);
+            }
             for i in 0..m {
                 b[i] = -self.slip_rate(stick.index[i], x, f0);
             }
@@ -392,6 +418,31 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
                 acc -= a[(r, cc)] * lambda[cc];
             }
             lambda[r] = acc / a[(r, r)];
+        }
+    }
+
+    /// Add to `dx` the reactions on the contact law's own states of the forces known
+    /// before the stick solve: every closed contact's normal force, and the friction of
+    /// the slipping ones (a race's drag slipping while the disk rolls on the race, say).
+    fn add_known_reactions<R: Real>(&self, x: &[R], modes: &[ContactMode], dx: &mut [R]) {
+        for (j, &mode) in modes.iter().enumerate() {
+            let dir = match mode {
+                ContactMode::Open => continue,
+                ContactMode::Slip(dir) => Some(dir),
+                ContactMode::Stick => None,
+            };
+            let kin = self.contacts.kinematics(j, x);
+            let surf = self.contacts.surface(j);
+            let normal_force = self.contacts.normal_force(j, x, &kin);
+            let tangential = match (dir, self.friction) {
+                (None, _) => R::zero(),
+                (Some(dir), FrictionLaw::Coulomb) => normal_force * (-surf.friction * dir.sign()),
+                (Some(_), FrictionLaw::Tanh { v0 }) => {
+                    -(normal_force * (kin.slip / v0).tanh() * surf.friction)
+                }
+            };
+            self.contacts
+                .add_reaction(ROTOR_DIM, j, &kin, normal_force, tangential, dx);
         }
     }
 
@@ -446,8 +497,8 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         let mut contact = R::zero();
         for (j, mode) in modes.iter().enumerate() {
             if mode.is_closed() {
-                let delta = -self.contacts.kinematics(j, x).gap;
-                contact += delta * delta * (0.5 * self.contacts.surface(j).stiffness);
+                let kin = self.contacts.kinematics(j, x);
+                contact += self.contacts.contact_energy(j, x, &kin);
             }
         }
         Energy {
@@ -466,6 +517,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             drive: self.drive.torque(x[DPHI]) * x[DPHI] / self.k,
             damping: -2.0 * self.zeta * (x[DU] * x[DU] + x[DV] * x[DV]),
             friction,
+            contact_damping: self.contacts.dissipation(ROTOR_DIM, x, modes),
         }
     }
 
@@ -489,10 +541,13 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             sink(3 * j + 1, R::cst(1.0));
             sink(3 * j + 2, R::cst(1.0));
         }
+        for i in 0..self.contacts.n_law_events() {
+            sink(3 * modes.len() + i, self.contacts.law_event(i, x, modes));
+        }
         self.visit_contacts(x, None, modes, |j, kin, normal_force, lambda| {
             sink(3 * j + 2, kin.penetration_rate);
             let slip = match (modes[j], self.friction) {
-                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => kin.slip * dir.sign(),
+                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => off_zero(kin.slip * dir.sign()),
                 (ContactMode::Stick, _) => {
                     normal_force * self.contacts.surface(j).friction - lambda.abs()
                 }
@@ -507,13 +562,16 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
     /// friction margin needs the tangential forces of every sticking contact; that one is
     /// taken from the full pass.
     pub fn event_function<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
+        if i >= 3 * modes.len() {
+            return self.contacts.law_event(i - 3 * modes.len(), x, modes);
+        }
         let j = i / 3;
         match (i % 3, modes[j], self.friction) {
             (0, _, _) => self.contacts.event_gap(j, x),
             (_, ContactMode::Open, _) => R::cst(1.0),
             (2, _, _) => self.contacts.kinematics(j, x).penetration_rate,
             (_, ContactMode::Slip(dir), FrictionLaw::Coulomb) => {
-                self.contacts.kinematics(j, x).slip * dir.sign()
+                off_zero(self.contacts.kinematics(j, x).slip * dir.sign())
             }
             (_, ContactMode::Slip(_), _) => R::cst(1.0),
             (_, ContactMode::Stick, _) => {
