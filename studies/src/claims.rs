@@ -316,7 +316,7 @@ pub fn fit_params_toml(
     s.push_str(&format!("#   free: {}\n\n", free.join(", ")));
     let keys: Vec<&str> = fit.ranges.iter().map(|r| r.key.as_str()).collect();
     s.push_str(&model::params_toml::annotated(p, |k| {
-        if keys.contains(&k) { "fitted" } else { "" }
+        if keys.contains(&k) { "  # fitted" } else { "" }
     }));
     s
 }

@@ -43,19 +43,6 @@ use crate::real::{Dual, Real};
 use crate::state::{DPHI, DU, DV, MAX_DIM, NAMES, PHI, ROTOR_DIM, U, V, with_scratch};
 use nalgebra::{SMatrix, SVector};
 
-/// A slip event function `sgn vt` that is exactly zero (a contact that entered its slip
-/// mode at rest with nothing to choose its direction: a race at rest, its drag zero)
-/// moved to the smallest positive number, so that leaving zero the wrong way is a
-/// crossing the integrator sees (it reports crossings from a strict side only).
-#[inline]
-fn off_zero<R: Real>(g: R) -> R {
-    if g.value() == 0.0 {
-        g + f64::MIN_POSITIVE
-    } else {
-        g
-    }
-}
-
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
 
@@ -547,7 +534,9 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         self.visit_contacts(x, None, modes, |j, kin, normal_force, lambda| {
             sink(3 * j + 2, kin.penetration_rate);
             let slip = match (modes[j], self.friction) {
-                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => off_zero(kin.slip * dir.sign()),
+                (ContactMode::Slip(dir), FrictionLaw::Coulomb) => {
+                    self.off_zero(kin.slip * dir.sign())
+                }
                 (ContactMode::Stick, _) => {
                     normal_force * self.contacts.surface(j).friction - lambda.abs()
                 }
@@ -555,6 +544,21 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             };
             sink(3 * j + 1, slip);
         });
+    }
+
+    /// A slip event function `sgn vt` that is exactly zero (a contact that entered its
+    /// slip mode at rest with nothing to choose its direction: a race at rest, its drag
+    /// zero) moved to the smallest positive number, for the laws that ask for it
+    /// ([`ContactLaw::nudges_zero_slip`]), so that leaving zero the wrong way is a
+    /// crossing the integrator sees (it reports crossings from a strict side only). The
+    /// pins and the ring keep theirs unchanged.
+    #[inline]
+    fn off_zero<R: Real>(&self, g: R) -> R {
+        if g.value() == 0.0 && self.contacts.nudges_zero_slip() {
+            g + f64::MIN_POSITIVE
+        } else {
+            g
+        }
     }
 
     /// Event function `i` of [`event_functions`](Self::event_functions) alone: the same
@@ -571,7 +575,7 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
             (_, ContactMode::Open, _) => R::cst(1.0),
             (2, _, _) => self.contacts.kinematics(j, x).penetration_rate,
             (_, ContactMode::Slip(dir), FrictionLaw::Coulomb) => {
-                off_zero(self.contacts.kinematics(j, x).slip * dir.sign())
+                self.off_zero(self.contacts.kinematics(j, x).slip * dir.sign())
             }
             (_, ContactMode::Slip(_), _) => R::cst(1.0),
             (_, ContactMode::Stick, _) => {

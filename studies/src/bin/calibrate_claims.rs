@@ -126,7 +126,14 @@ fn run(cli: Cli) -> Result<()> {
     let text = studies::claims::fit_params_toml(&fit, &p, best, &loaded.source, &plan);
     studies::cli::write_atomically(&params_out, text.as_bytes())
         .with_context(|| format!("writing {}", params_out.display()))?;
-    std::fs::remove_file(&journal).ok();
+    if result.stopped_by_budget {
+        eprintln!(
+            "calibrate_claims: stopped by the budget; the journal {} is kept: the same command with a larger --budget continues from it",
+            journal.display()
+        );
+    } else {
+        std::fs::remove_file(&journal).ok();
+    }
     print!("{}", studies::claims::fit_summary(&fit, &result));
     println!(
         "calibrate_claims -> {} and {} ({:.0} CPU s)",

@@ -626,6 +626,9 @@ impl ContactLaw for BallBearing {
     fn n_law_events(&self) -> usize {
         1 + if self.translation { self.n_balls } else { 0 }
     }
+    fn nudges_zero_slip(&self) -> bool {
+        true
+    }
     fn law_event<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
         if i == 0 {
             if self.contact.damping > 0.0 && modes[0].is_closed() {

@@ -156,6 +156,14 @@ pub trait ContactLaw: Clone + std::fmt::Debug + Send + Sync {
         0
     }
 
+    /// Whether a slip event function of this law that is exactly zero is moved to the
+    /// smallest positive number (a contact that enters its slip mode at rest, a race
+    /// whose drag is zero, must see leaving zero the wrong way as a crossing). False by
+    /// default: the pins and the ring keep their event functions as they were.
+    fn nudges_zero_slip(&self) -> bool {
+        false
+    }
+
     /// The law's event function `i` at state `x` with the contacts in `modes`.
     fn law_event<R: Real>(&self, _i: usize, _x: &[R], _modes: &[ContactMode]) -> R {
         R::cst(1.0)
@@ -288,6 +296,9 @@ impl<A: ContactLaw, B: ContactLaw> ContactLaw for (A, B) {
     fn n_law_events(&self) -> usize {
         self.0.n_law_events() + self.1.n_law_events()
     }
+    fn nudges_zero_slip(&self) -> bool {
+        self.0.nudges_zero_slip() || self.1.nudges_zero_slip()
+    }
     fn law_event<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
         let (na, ea) = (self.0.n_contacts(), self.0.n_law_events());
         if i < ea {
@@ -418,6 +429,10 @@ impl ContactLaw for Bearing {
     #[inline]
     fn n_law_events(&self) -> usize {
         dispatch!(self, law => law.n_law_events())
+    }
+    #[inline]
+    fn nudges_zero_slip(&self) -> bool {
+        dispatch!(self, law => law.nudges_zero_slip())
     }
     fn law_event<R: Real>(&self, i: usize, x: &[R], modes: &[ContactMode]) -> R {
         dispatch!(self, law => law.law_event(i, x, modes))

@@ -1,0 +1,196 @@
+//! The `claims` and `calibrate_claims` binaries as a user runs them: the table in HDF5
+//! and Markdown, exit status 2 when a required claim fails, the calibration's files, and
+//! one-line refusals that write nothing. The checks and the fit are tested in
+//! `crates/rotor/tests/claims.rs`.
+
+mod common;
+
+use common::{assert_nothing_written, assert_refused, assert_schema, bin, run_ok, study, text};
+use model::Params;
+use store::FileReader;
+
+/// Two cheap claims, one that holds on calibrated.toml and one that cannot (a lemon
+/// settles at 14.45 from u(0) = 1, so "whirl" fails).
+const TWO: &str = r#"
+[[claim]]
+id = "lemon"
+words = "the disk impacts only in two pins describing the biconvex trajectory"
+source = "Fig. 5"
+paper = "lemon"
+required = true
+cost = "cheap"
+check = { kind = "signature", torque_ratio = 14.45, u0 = 1.0, expect = "lemon" }
+
+[[claim]]
+id = "whirl"
+words = "not the paper's: a check that fails"
+source = "test"
+paper = "whirl"
+required = REQUIRED
+cost = "cheap"
+check = { kind = "signature", torque_ratio = 14.45, u0 = 1.0, expect = "whirl" }
+"#;
+
+#[test]
+fn claims_writes_the_table_and_fails_on_a_required_claim() {
+    let dir = tempfile::tempdir().unwrap();
+    for (required, status) in [("false", 0), ("true", 2)] {
+        let file = dir.path().join(format!("claims-{required}.toml"));
+        std::fs::write(&file, TWO.replace("REQUIRED", required)).unwrap();
+        let (h5, md) = (
+            dir.path().join(format!("c-{required}.h5")),
+            dir.path().join(format!("c-{required}.md")),
+        );
+        let out = study(bin("claims"))
+            .arg("--claims")
+            .arg(&file)
+            .arg("--out")
+            .arg(&h5)
+            .arg("--md")
+            .arg(&md)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(status), "{}", text(&out));
+        assert_schema("claims", &h5, &[]);
+        let f = FileReader::open(&h5).unwrap();
+        assert_eq!(f.read_i64("/claims/holds").unwrap().data, vec![1, 0]);
+        assert_eq!(
+            f.read_i64("/claims/required").unwrap().data,
+            vec![1, i64::from(required == "true")]
+        );
+        let page = std::fs::read_to_string(&md).unwrap();
+        assert!(
+            page.contains("| `lemon` |")
+                && page.contains("**holds**")
+                && page.contains("**fails**"),
+            "{page}"
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.contains("lemon") && stdout.contains("ours:"),
+            "{stdout}"
+        );
+        if status == 2 {
+            assert!(String::from_utf8_lossy(&out.stderr).contains("required claims fail: whirl"));
+        }
+    }
+}
+
+#[test]
+fn claims_refuses_bad_files_and_options_writing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        TWO.replace("REQUIRED", "true")
+            .replace("\"whirl\" }", "\"square\" }"),
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    let h5 = out_dir.join("c.h5");
+    let cases: [(&str, Vec<String>, Vec<&str>); 3] = [
+        (
+            "bad orbit type",
+            vec!["--claims".into(), bad.display().to_string()],
+            vec!["\"square\" is not an orbit type"],
+        ),
+        (
+            "missing file",
+            vec!["--claims".into(), "no/such.toml".into()],
+            vec!["cannot read claims file no/such.toml"],
+        ),
+        (
+            "unknown id",
+            vec!["--only".into(), "nosuch".into()],
+            vec!["--only: no claim \"nosuch\""],
+        ),
+    ];
+    for (what, args, needles) in cases {
+        let out = study(bin("claims"))
+            .args(&args)
+            .arg("--out")
+            .arg(&h5)
+            .output()
+            .unwrap();
+        assert_refused(what, &out, 1, &needles);
+        assert_nothing_written(what, &out_dir);
+    }
+}
+
+#[test]
+fn calibrate_claims_quick_writes_every_evaluation_and_a_parameter_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("two.toml");
+    std::fs::write(&file, TWO.replace("REQUIRED", "false")).unwrap();
+    let (h5, toml) = (dir.path().join("cc.h5"), dir.path().join("cc.toml"));
+    let out = run_ok(
+        study(bin("calibrate_claims"))
+            .args(["--quick", "--free", "zeta,mu", "--claims"])
+            .arg(&file)
+            .arg("--out")
+            .arg(&h5)
+            .arg("--params-out")
+            .arg(&toml),
+    );
+    assert_schema("calibrate_claims", &h5, &[]);
+    let f = FileReader::open(&h5).unwrap();
+    let values = f.read_f64("/evaluations/values").unwrap();
+    // --quick: 6 global points, then one Nelder-Mead run of 3 iterations.
+    assert_eq!(values.shape[1], 2);
+    assert!(values.shape[0] > 6, "{:?}", values.shape);
+    let stage = f.read_i64("/evaluations/stage").unwrap().data;
+    assert_eq!(stage.iter().filter(|&&s| s == 0).count(), 6);
+    // The parameter file reads back, and its free values are the best evaluation's.
+    let p = Params::from_toml_file(&toml).unwrap();
+    let best = f.read_i64("/best/index").unwrap().data[0] as usize;
+    assert_eq!(
+        [p.zeta, p.mu],
+        [values.data[2 * best], values.data[2 * best + 1]]
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("conflict"));
+    // The journal is gone once the file is written.
+    assert!(!dir.path().join("cc.h5.journal").exists());
+}
+
+#[test]
+fn calibrate_claims_refuses_bad_ranges_and_budgets_writing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    let cases: [(&str, &str, &[&str]); 5] = [
+        (
+            "reversed range",
+            "--range-of mu=0.4:0.1",
+            &["--range-of mu", "lo must be less than hi"],
+        ),
+        (
+            "range the model refuses",
+            "--range-of mu=-0.5:0.1",
+            &["mu = -0.5 is refused"],
+        ),
+        (
+            "range of a key not free",
+            "--free zeta --range-of mu=0:0.1",
+            &["mu is not free"],
+        ),
+        ("unknown key", "--free rho", &["cannot fit \"rho\""]),
+        (
+            "zero budget",
+            "--budget 0",
+            &["--budget must be a positive number of CPU seconds, got 0"],
+        ),
+    ];
+    for (what, args, needles) in cases {
+        let out = study(bin("calibrate_claims"))
+            .args(args.split_whitespace())
+            .arg("--out")
+            .arg(out_dir.join("cc.h5"))
+            .arg("--params-out")
+            .arg(out_dir.join("cc.toml"))
+            .output()
+            .unwrap();
+        assert_refused(what, &out, 1, needles);
+        assert_nothing_written(what, &out_dir);
+    }
+}
