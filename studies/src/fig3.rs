@@ -20,6 +20,7 @@ pub use rotor::torque_sweep::{
     DotClass, Point, REGIME_LABELS, REGIME_MAPPING, RegimeInfo, Status, Summary, Sweep, Tolerances,
     compare_across_machines,
 };
+pub use rotor::whirl_direction::WHIRL_MAPPING;
 
 /// The default of `--zoom`: the enlargements placed where the diagram has structure
 /// ([`Zoom::auto`]).
@@ -258,6 +259,18 @@ pub fn write(
             "1",
             "period on the rotor-angle section (returns); 0 if none",
         ));
+        ints.push((
+            "whirl",
+            i(|p| p.regime.map_or(-1, |r| r.whirl)),
+            "1",
+            "whirl direction of the disk centre over the analysed steady part (rotor::whirl_direction)",
+        ));
+        floats.push((
+            "whirl_ratio",
+            regime(|r| r.whirl_ratio),
+            "1",
+            "whirl ratio w/W of the disk centre over the analysed steady part: +1 synchronous forward whirl, about -rho/R0 rolling dry whip",
+        ));
     }
     let sigs = of_points(ps, &loaded.params, &SignatureSettings::default());
     let by_sig = |g: fn(&Signature) -> i64| -> Vec<i64> {
@@ -296,6 +309,7 @@ pub fn write(
     )?;
     if regimes {
         w.set_attr("/sweep/regime", mapping, REGIME_MAPPING)?;
+        w.set_attr("/sweep/whirl", mapping, WHIRL_MAPPING)?;
     }
     w.set_attr("/sweep/signature", "kinds", OrbitKind::mapping())?;
     w.set_attr("/sweep/signature", mapping, OrbitKind::mapping())?;
@@ -425,6 +439,13 @@ pub fn read(path: &Path) -> Result<Sweep> {
     } else {
         None
     };
+    // A file written before the whirl was classified has none: read as not computed
+    // (-1, NaN).
+    let whirls = if r.exists("/sweep/whirl") {
+        Some((i("/sweep/whirl")?, f("/sweep/whirl_ratio")?))
+    } else {
+        None
+    };
     anyhow::ensure!(
         offsets.len() == n + 1,
         "{}: /impacts/offsets has {} entries for {n} runs",
@@ -461,6 +482,8 @@ pub fn read(path: &Path) -> Result<Sweep> {
                     period: p[k],
                     largest_exponent: l[k],
                     zero_one_k: z[k],
+                    whirl: whirls.as_ref().map_or(-1, |(w, _)| w[k]),
+                    whirl_ratio: whirls.as_ref().map_or(f64::NAN, |(_, q)| q[k]),
                 }),
             }
         })

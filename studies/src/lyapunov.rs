@@ -83,5 +83,6 @@ pub fn write(
     w.set_attr("/", "regime_support", r.classification.support as i64)?;
     w.set_attr("/", "mean_speed", r.mean_speed)?;
     w.set_attr("/", "settled", i64::from(r.settled))?;
+    w.set_attr("/", "whirl", r.whirl.direction.name())?;
     Ok(period)
 }

@@ -131,7 +131,7 @@ pub fn write(
         "gap parameter of each row",
     )?;
     w.set_attr("/regimes/gap", "parameter", c.gap_param.key())?;
-    let per_cell: [Column<f64, &str>; 7] = [
+    let per_cell: [Column<f64, &str>; 8] = [
         (
             "impacts_per_revolution",
             |c| c.impacts_per_revolution,
@@ -174,12 +174,18 @@ pub fn write(
             "1/omega",
             "end of the transient of the steady run",
         ),
+        (
+            "whirl_ratio",
+            |c| c.whirl_ratio,
+            "1",
+            "whirl ratio w/W of the disk centre over the analysed steady part: +1 synchronous forward whirl, about -rho/R0 rolling dry whip; NaN if the analysis failed",
+        ),
     ];
     for (name, get, unit, desc) in per_cell {
         let data: Vec<f64> = m.cells.iter().map(get).collect();
         w.put(&format!("{r}/{name}"), &data, &[ng, nr], unit, desc)?;
     }
-    let codes: [Column<i64, Option<&str>>; 3] = [
+    let codes: [Column<i64, Option<&str>>; 4] = [
         (
             "regime",
             |c| c.regime,
@@ -197,6 +203,12 @@ pub fn write(
             |c| c.status,
             Some("1=settled,0=not_settled,-1=failed"),
             "steady criterion of the run met, not met by the limit, run failed",
+        ),
+        (
+            "whirl",
+            |c| c.whirl,
+            Some(rotor::whirl_direction::WHIRL_MAPPING),
+            "whirl direction of the disk centre over the analysed steady part (rotor::whirl_direction)",
         ),
     ];
     for (name, get, mapping, desc) in codes {

@@ -13,6 +13,7 @@
 //!     basins (the attractor of each initial condition of a grid, basin entropy)
 //!     torque_sweep (the runs from rest over T/Ta of Figures 3 and 4, compared across machines)
 //!     signature (the name of a settled orbit: whirl, lemon, star, ring-rub, periodic, irregular)
+//!     whirl_direction (forward, backward or no whirl of the disk centre, the whirl ratio)
 //! ```
 //!
 //! The studies (`studies/`) drive these over grids, journal them, store them in HDF5
@@ -32,6 +33,7 @@ pub mod signature;
 pub mod steady;
 pub mod ta;
 pub mod torque_sweep;
+pub mod whirl_direction;
 
 /// Default relative tolerance of the runs of the sweeps over torque, gap and initial
 /// conditions (`fig3`, `regimes`, `basins`).

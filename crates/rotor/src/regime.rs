@@ -20,7 +20,7 @@
 //! [`poincare::classify()`] decides; disagreements stay visible in its `dissent`.
 
 use anyhow::{Context, Result};
-use integrator::{Direction, IntegrateOutcome, Method, Settings, TangentSystem};
+use integrator::{Direction, IntegrateOutcome, Method, Settings, StepOutcome, TangentSystem};
 use model::state::{DPHI, PHI};
 use model::{Params, RotorSystem};
 use poincare::{
@@ -31,6 +31,7 @@ use poincare::{
 
 use crate::run::rotor_integrator;
 use crate::steady::{SteadyCriteria, steady_run_settled};
+use crate::whirl_direction::{Whirl, WhirlAngle};
 
 /// How the transient is skipped.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,6 +141,9 @@ pub struct RegimeReport {
     /// The classification (from the spectrum's largest transverse exponent, `K`, the
     /// period).
     pub classification: Classification,
+    /// The whirl direction and ratio of the disk centre over the same steady part, from
+    /// the section run's steps ([`crate::whirl_direction`]).
+    pub whirl: Whirl,
 }
 
 impl RegimeReport {
@@ -255,27 +259,14 @@ pub fn analyse_from(
                         .map(Some)
                         .context("computing the clone estimate")
                 },
-                || -> Result<Vec<(f64, Vec<f64>)>> {
-                    // The rotor-angle section.
-                    let map = ReturnMap::new(
-                        sys.clone(),
-                        section,
-                        s.method,
-                        section_settings,
-                        t0,
-                        x0,
-                        t0 + s.t_total,
-                    )?;
-                    map.map(|pt| {
-                        let pt = pt.context("integrating the section run")?;
-                        Ok((pt.t, pt.x))
-                    })
-                    .collect()
+                || -> Result<(Vec<(f64, Vec<f64>)>, Whirl)> {
+                    // The rotor-angle section, and the whirl on the same steps.
+                    section_run(&sys, section, s, section_settings, t0, x0)
                 },
             )
         },
     );
-    let (spectrum, clone, section_points) = (spectrum?, clone?, section_points?);
+    let (spectrum, clone, (section_points, whirl)) = (spectrum?, clone?, section_points?);
     let speeds: Vec<f64> = section_points.iter().map(|(_, x)| x[DPHI]).collect();
     let zero_one = if speeds.len() >= poincare::zero_one::MIN_SAMPLES {
         Some(poincare::zero_one_test(&speeds, &s.zero_one)?)
@@ -322,7 +313,59 @@ pub fn analyse_from(
         mean_speed,
         cyclic,
         classification,
+        whirl,
     })
+}
+
+/// The section run of [`analyse_from`]: the crossings of `section` over `[t0, t0 +
+/// t_total]`, stepped as [`ReturnMap`] steps them (one [`integrator::Integrator::step`]
+/// at a time towards the end, the crossings drained after each), and the whirl of the
+/// disk centre ([`crate::whirl_direction`]) from the state at the end of every step.
+fn section_run(
+    sys: &RotorSystem,
+    section: Section,
+    s: &RegimeSettings,
+    settings: Settings,
+    t0: f64,
+    x0: &[f64],
+) -> Result<(Vec<(f64, Vec<f64>)>, Whirl)> {
+    let t_end = t0 + s.t_total;
+    let mut angle = WhirlAngle::new(t0, x0, crate::whirl_direction::axis_radius(sys, x0));
+    // ReturnMap's own setup and checks.
+    let map = ReturnMap::new(sys.clone(), section, s.method, settings, t0, x0, t_end)?;
+    let mut it = map.into_integrator();
+    let mut points = Vec::new();
+    loop {
+        points.extend(
+            it.system_mut()
+                .take_crossings()
+                .into_iter()
+                .filter(|p| p.section == 0)
+                .map(|p| (p.t, p.x)),
+        );
+        if it.t() >= t_end {
+            break;
+        }
+        let outcome = it
+            .step(t_end)
+            .map_err(poincare::Error::from)
+            .context("integrating the section run")?;
+        angle.push(it.t(), it.state());
+        match outcome {
+            StepOutcome::Step { .. } | StepOutcome::Events { .. } => {}
+            StepOutcome::ReachedStop { .. } | StepOutcome::Terminated { .. } => {
+                points.extend(
+                    it.system_mut()
+                        .take_crossings()
+                        .into_iter()
+                        .filter(|p| p.section == 0)
+                        .map(|p| (p.t, p.x)),
+                );
+                break;
+            }
+        }
+    }
+    Ok((points, angle.whirl()))
 }
 
 /// The cyclic coordinates of the state at `(t, x)` in the system's contact modes: the

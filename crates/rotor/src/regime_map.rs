@@ -11,6 +11,8 @@
 //!     largest exponent         lambda_1 of the Lyapunov spectrum with saltation
 //!     max multiplier           max |mu| of the Floquet multipliers of P^k, if periodic(k)
 //!                              (k = 1 also for a contact-free steady part)
+//!     whirl                    direction and ratio w / W of the disk centre's whirl over
+//!                              the analysed part (crate::whirl_direction)
 //! ```
 //!
 //! The multipliers are those of the fixed point of `P^k` on the section `phi = 0 mod 2 pi`,
@@ -144,6 +146,11 @@ pub struct Cell {
     pub window_events: f64,
     /// Settle time of the steady run.
     pub settle_time: f64,
+    /// Whirl direction of the disk centre over the analysed steady part
+    /// ([`crate::whirl_direction::WHIRL_MAPPING`]; -1 failed).
+    pub whirl: i64,
+    /// Whirl ratio `w / W` over the same part (NaN if the analysis failed).
+    pub whirl_ratio: f64,
 }
 
 impl Cell {
@@ -159,12 +166,15 @@ impl Cell {
         max_multiplier: f64::NAN,
         window_events: f64::NAN,
         settle_time: f64::NAN,
+        whirl: -1,
+        whirl_ratio: f64::NAN,
     };
 }
 
 impl sweep::Record for Cell {
     const NAME: &'static str = "regimes.Cell";
-    const SCHEMA: u32 = 1;
+    // 2: the whirl direction and ratio.
+    const SCHEMA: u32 = 2;
 }
 
 /// Impacts per revolution of a steady run.
@@ -249,6 +259,8 @@ pub fn cell(p: &Params, c: &RegimeMapConfig, progress: &dyn Progress) -> Cell {
     out.largest_exponent = rep.spectrum.largest();
     out.zero_one_k = rep.zero_one.map_or(f64::NAN, |z| z.k);
     out.window_events = rep.spectrum.events as f64;
+    out.whirl = rep.whirl.direction.code();
+    out.whirl_ratio = rep.whirl.ratio;
     // A contact-free steady part is the free whirl, a fixed point of P whose slow
     // approach (rate zeta) the period test may not yet see: shoot for it too.
     let k = if period > 0 {

@@ -73,6 +73,12 @@ pub struct RegimeInfo {
     pub largest_exponent: f64,
     /// 0-1 test `K` (NaN if not computed).
     pub zero_one_k: f64,
+    /// Whirl direction of the disk centre over the analysed steady part
+    /// ([`crate::whirl_direction::WHIRL_MAPPING`]): -1 analysis failed, 0 none,
+    /// 1 forward, 2 backward.
+    pub whirl: i64,
+    /// Whirl ratio `w / W` over the same part (NaN if the analysis failed).
+    pub whirl_ratio: f64,
 }
 
 /// The enum mapping of `/sweep/regime`.
@@ -120,6 +126,8 @@ fn classify(p: &Params, c: &RunSettings, run: &Result<(SteadyResult, HybridState
                 period,
                 largest_exponent: rep.spectrum.largest(),
                 zero_one_k: rep.zero_one.map_or(f64::NAN, |z| z.k),
+                whirl: rep.whirl.direction.code(),
+                whirl_ratio: rep.whirl.ratio,
             }
         }
         Err(e) => {
@@ -132,6 +140,8 @@ fn classify(p: &Params, c: &RunSettings, run: &Result<(SteadyResult, HybridState
                 period: 0,
                 largest_exponent: f64::NAN,
                 zero_one_k: f64::NAN,
+                whirl: -1,
+                whirl_ratio: f64::NAN,
             }
         }
     }
@@ -183,7 +193,8 @@ pub struct Summary {
 
 impl sweep::Record for Point {
     const NAME: &'static str = "fig3.Point";
-    const SCHEMA: u32 = 1;
+    // 2: the regime's whirl direction and ratio.
+    const SCHEMA: u32 = 2;
 }
 
 /// The point of torque ratio `r` from its run (and its regime, if classified).

@@ -46,7 +46,8 @@ struct Cli {
     #[arg(long, default_value = fig3::DEFAULT_ZOOM)]
     zoom: String,
     /// Also classify every run (Lyapunov spectrum with saltation, 0-1 test, period):
-    /// records `/sweep/regime`, `/sweep/largest_exponent`, ...; several times slower.
+    /// records `/sweep/regime`, `/sweep/whirl`, `/sweep/largest_exponent`, ...; several
+    /// times slower.
     #[arg(long)]
     regimes: bool,
     /// Colour the dots by the run's orbit `signature` (lemon, star, ...), by `contact`
