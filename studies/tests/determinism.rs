@@ -93,6 +93,7 @@ fn fig3_is_the_same_for_any_thread_count() {
             "/sweep/period",
             "/sweep/largest_exponent",
             "/sweep/zero_one_k",
+            "/sweep/whirl",
         ],
     );
 }

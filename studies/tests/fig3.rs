@@ -261,6 +261,31 @@ fn regimes_are_recorded_per_torque_value() {
     // Read back through the library too.
     let s = fig3::read(&out).unwrap();
     assert_eq!(s.points[0].regime.map(|g| g.code), Some(3));
+    // The whirl of each run: an enum with its mapping, and the direction the rule gives
+    // for the stored ratio (forward at or above 0.05, backward at or below -0.05).
+    common::assert_schema("fig3", &out, &[]);
+    let whirl = r.read_i64("/sweep/whirl").unwrap().data;
+    let ratio = r.read_f64("/sweep/whirl_ratio").unwrap().data;
+    assert_eq!(
+        r.attr_str("/sweep/whirl", store::schema::ENUM_MAPPING_ATTR)
+            .unwrap(),
+        "-1=failed,0=none,1=forward,2=backward"
+    );
+    assert_eq!((whirl.len(), ratio.len()), (2, 2));
+    for (w, q) in whirl.iter().zip(&ratio) {
+        let rule = if *q >= 0.05 {
+            1
+        } else if *q <= -0.05 {
+            2
+        } else {
+            0
+        };
+        assert_eq!(*w, rule, "whirl {whirl:?}, ratios {ratio:?}");
+    }
+    for (p, (w, q)) in s.points.iter().zip(whirl.iter().zip(&ratio)) {
+        let g = p.regime.unwrap();
+        assert_eq!((g.whirl, g.whirl_ratio.to_bits()), (*w, q.to_bits()));
+    }
 }
 
 /// `--zoom auto` (the default) records the three windows it chose from the swept data:
@@ -328,6 +353,7 @@ fn each_run_has_its_orbit_signature() {
             "/sweep/period",
             "/sweep/largest_exponent",
             "/sweep/zero_one_k",
+            "/sweep/whirl",
         ],
     );
     assert!(dir.path().join("signatures.png").exists(), "figure drawn");

@@ -52,4 +52,31 @@ fn map_is_the_same_for_one_and_two_threads_and_agrees_with_independent_runs() {
         assert_eq!(speed[i], s.mean_speed, "T/Ta = {r}");
     }
     assert!(ipr.iter().any(|&n| n > 0.0), "no impacting cell: {ipr:?}");
+    // The whirl of each cell: at T/Ta = 30 the disk clears the pins (lp = 1: gap 3.47)
+    // in the unbalance whirl, synchronous and forward, w/W = 1.
+    let whirl = ra.read_i64("/regimes/whirl").unwrap();
+    let ratio = ra.read_f64("/regimes/whirl_ratio").unwrap();
+    assert_eq!(
+        (whirl.shape.clone(), ratio.shape.clone()),
+        (vec![1, 2], vec![1, 2])
+    );
+    assert_eq!(
+        ra.attr_str("/regimes/whirl", store::schema::ENUM_MAPPING_ATTR)
+            .unwrap(),
+        "-1=failed,0=none,1=forward,2=backward"
+    );
+    assert_eq!(torques[1], 30.0);
+    assert_eq!(ipr[1], 0.0, "T/Ta = 30 should be contact-free");
+    assert_eq!(whirl.data[1], 1, "T/Ta = 30: whirl {:?}", whirl.data);
+    assert!(
+        (ratio.data[1] - 1.0).abs() <= 1e-3,
+        "T/Ta = 30: whirl ratio {}",
+        ratio.data[1]
+    );
+    assert!(
+        (0..=2).contains(&whirl.data[0]) && ratio.data[0].is_finite(),
+        "T/Ta = 6.8: whirl {}, ratio {}",
+        whirl.data[0],
+        ratio.data[0]
+    );
 }
