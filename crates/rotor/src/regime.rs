@@ -259,7 +259,7 @@ pub fn analyse_from(
                         .map(Some)
                         .context("computing the clone estimate")
                 },
-                || -> Result<(Vec<(f64, Vec<f64>)>, Whirl)> {
+                || -> Result<(SectionPoints, Whirl)> {
                     // The rotor-angle section, and the whirl on the same steps.
                     section_run(&sys, section, s, section_settings, t0, x0)
                 },
@@ -317,6 +317,9 @@ pub fn analyse_from(
     })
 }
 
+/// Section points `(t, state)`, in time order.
+type SectionPoints = Vec<(f64, Vec<f64>)>;
+
 /// The section run of [`analyse_from`]: the crossings of `section` over `[t0, t0 +
 /// t_total]`, stepped as [`ReturnMap`] steps them (one [`integrator::Integrator::step`]
 /// at a time towards the end, the crossings drained after each), and the whirl of the
@@ -328,7 +331,7 @@ fn section_run(
     settings: Settings,
     t0: f64,
     x0: &[f64],
-) -> Result<(Vec<(f64, Vec<f64>)>, Whirl)> {
+) -> Result<(SectionPoints, Whirl)> {
     let t_end = t0 + s.t_total;
     let mut angle = WhirlAngle::new(t0, x0, crate::whirl_direction::axis_radius(sys, x0));
     // ReturnMap's own setup and checks.

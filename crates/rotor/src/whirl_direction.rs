@@ -88,7 +88,7 @@ impl Direction {
 
     /// The direction of whirl rate `w` at mean rotor speed `big_w` (see the module docs).
     pub fn of(w: f64, big_w: f64) -> Self {
-        if !(big_w > 0.0) || !w.is_finite() {
+        if big_w.is_nan() || big_w <= 0.0 || !w.is_finite() {
             Direction::None
         } else if w >= DIRECTION_THRESHOLD * big_w {
             Direction::Forward
@@ -170,7 +170,7 @@ impl WhirlAngle {
         } else {
             (f64::NAN, f64::NAN)
         };
-        let on_axis = !(self.max_radius >= self.axis_radius);
+        let on_axis = self.max_radius.is_nan() || self.max_radius < self.axis_radius;
         let direction = if on_axis {
             Direction::None
         } else {
