@@ -12,6 +12,8 @@
 //!     section    phi = phi0 (mod 2 pi), phi rising: points p_j = (u, u', v, v', phi')
 //!     0-1 test   K on the series phi'_j (the speed on the section)
 //!     period     smallest k with |p_{j+k} - p_j| <= tol over the tail
+//!     whirl      w / W, the disk centre's unwrapped angle rate over the rotor's mean
+//!                speed, on the section run's steps (crate::whirl_direction)
 //! ```
 //!
 //! All three time averages run over the same interval `[t_s, t_s + t_total]` (the

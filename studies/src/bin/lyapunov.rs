@@ -11,8 +11,8 @@
 //! `[n, 1 + dim]` (column 0 the averaging time since the frame was aligned, then the
 //! running estimates), `/lyapunov/clone_history` `[n, 2]`, `/zero_one_k` `[1]`,
 //! `/section/points` `[m, 1 + dim]` (tau then the state at each crossing of
-//! `phi = 0 mod 2 pi`), `/period` `[1]` (0: none found, -1: not tested); root attribute
-//! `regime`.
+//! `phi = 0 mod 2 pi`), `/period` `[1]` (0: none found, -1: not tested); root attributes
+//! `regime` and `whirl` (`forward`, `backward` or `none`: `rotor::whirl_direction`).
 
 use anyhow::{Context, Result};
 use clap::Parser;
