@@ -262,7 +262,10 @@ fn primes(d: usize) -> Vec<u64> {
     let mut out = Vec::new();
     let mut k = 2u64;
     while out.len() < d {
-        if (2..k).take_while(|q| q * q <= k).all(|q| k % q != 0) {
+        if (2..k)
+            .take_while(|q| q * q <= k)
+            .all(|q| !k.is_multiple_of(q))
+        {
             out.push(k);
         }
         k += 1;

@@ -7,7 +7,7 @@
 //!     finding = check(params) -> (ours, margin);  holds <=> margin >= 0
 //! ```
 //!
-//! The checks and their margins are in [`checks`]; the file format in [`file`].
+//! The checks and their margins are in [`checks`]; the file format in [`file`](mod@file).
 
 pub mod checks;
 pub mod file;
