@@ -80,12 +80,12 @@ pub fn text_table(set: &ClaimSet, which: &[usize], findings: &[Finding]) -> Stri
 }
 
 /// `paper/claims.md`: how it was made, and the table.
-pub fn markdown_page(loaded: &LoadedParams, claims: &Path, table: &str, seconds: f64) -> String {
+pub fn markdown_page(loaded: &LoadedParams, claims: &Path, table: &str) -> String {
     let set = loaded.source.as_str();
     format!(
         "# The paper's claims, checked\n\n\
-         Every claim of `{}` evaluated on {set} by\n\
-         `cargo run --release -p studies --bin claims` ({seconds:.0} s). The rules of each\n\
+         Every claim of `{}` evaluated on `{set}` by\n\
+         `cargo run --release -p studies --bin claims`. The rules of each\n\
          check and its margin are in `crates/rotor/src/claims/checks.rs`; the orbit types\n\
          in `crates/rotor/src/signature.rs`.\n\n{table}",
         claims.display()

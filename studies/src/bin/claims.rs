@@ -92,7 +92,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let written = w.commit()?;
     let table = rotor::claims::markdown_table(&set, &which, &findings);
     if let Some(md) = &md {
-        let text = studies::claims::markdown_page(&loaded, &cli.claims, &table, seconds);
+        let text = studies::claims::markdown_page(&loaded, &cli.claims, &table);
         studies::cli::write_atomically(md, text.as_bytes())
             .with_context(|| format!("writing {}", md.display()))?;
     }

@@ -322,7 +322,13 @@ pub fn evaluate(id: &str, c: &Check, p: &Params, s: &ClaimSettings) -> anyhow::R
             let ours = if found.is_empty() {
                 "no doubling between neighbouring torques".to_string()
             } else {
-                format!("doubling at T/Ta {}", found.join(", "))
+                let more = found.len().saturating_sub(4);
+                let shown = found[..found.len() - more].join(", ");
+                if more > 0 {
+                    format!("doubling at T/Ta {shown} and {more} more")
+                } else {
+                    format!("doubling at T/Ta {shown}")
+                }
             };
             finding(ours, pm(!found.is_empty()), rs.len())
         }
