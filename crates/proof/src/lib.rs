@@ -14,6 +14,9 @@
 //!   transversality proved or reported as an error; the Poincaré map and its derivative.
 //! - [`krawczyk`]: the Krawczyk test for a fixed point on a box, and enclosures of the
 //!   multipliers.
+//! - [`rotor`]: the rotor in its pinned bearing over [`taylor::Scalar`] (the field of each
+//!   contact mode, the gaps as event functions), its Poincaré map through a mode sequence
+//!   with the saltation matrices, and the proof of a periodic orbit.
 //!
 //! Scope: the arithmetic assumes IEEE 754 binary64 with round-to-nearest, as Rust
 //! guarantees on its tier-1 targets (no x87 extended precision).
@@ -23,6 +26,7 @@ pub mod events;
 pub mod interval;
 pub mod krawczyk;
 pub mod matrix;
+pub mod rotor;
 pub mod taylor;
 
 pub use interval::Interval;

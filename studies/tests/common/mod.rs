@@ -113,6 +113,7 @@ pub fn bin(name: &str) -> &'static str {
         fig9,
         lyapunov,
         orbit,
+        prove,
         regimes,
         ta
     )

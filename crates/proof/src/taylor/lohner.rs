@@ -56,6 +56,14 @@ pub enum ProofError {
         /// The time limit.
         t_max: f64,
     },
+    /// An event that must not happen on a step (a contact that must stay open, a slip
+    /// that must keep its sign) could not be excluded there.
+    Unexcluded {
+        /// The time interval of the step.
+        t: Interval,
+        /// The event, in words.
+        event: String,
+    },
 }
 
 impl fmt::Display for ProofError {
@@ -74,6 +82,9 @@ impl fmt::Display for ProofError {
                 )
             }
             ProofError::NoReturn { t_max } => write!(f, "no return to the section before {t_max}"),
+            ProofError::Unexcluded { t, event } => {
+                write!(f, "{event} could not be excluded at t = {t}")
+            }
         }
     }
 }

@@ -3,8 +3,13 @@
 //! ```text
 //! x(t₀ + s) = Σ_k x_k s^k,   x_{k+1} = f(x)_k / (k + 1),
 //! (uv)_k = Σ_{j≤k} u_j v_{k−j},
-//! (sin u)_k = (1/k) Σ_{j=1}^{k} j u_j (cos u)_{k−j},   (cos u)_k = −(1/k) Σ_{j=1}^{k} j u_j (sin u)_{k−j}.
+//! (sin u)_k = (1/k) Σ_{j=1}^{k} j u_j (cos u)_{k−j},   (cos u)_k = −(1/k) Σ_{j=1}^{k} j u_j (sin u)_{k−j},
+//! (1/u)_k = −(1/u_0) Σ_{j=1}^{k} u_j (1/u)_{k−j},   (√u)_k = (u_k − Σ_{j=1}^{k−1} (√u)_j (√u)_{k−j}) / (2 (√u)_0).
 //! ```
+//!
+//! The last two follow from `u · (1/u) = 1` and `√u · √u = u` by comparing coefficients;
+//! over intervals they enclose the coefficients wherever `u_0` is bounded away from zero
+//! (a divisor enclosing zero gives the whole line, never a wrong bound).
 //!
 //! The coefficients are of any [`Scalar`]: intervals ([`Interval`]) for the solution, or
 //! first-order duals over intervals ([`Dual`]) for the solution and its derivative with
@@ -34,6 +39,10 @@ pub trait Scalar:
     fn sin_cos(&self) -> (Self, Self) {
         (self.sin(), self.cos())
     }
+    /// `1 / self`.
+    fn recip(&self) -> Self;
+    /// `√self`.
+    fn sqrt(&self) -> Self;
 }
 
 impl Scalar for Interval {
@@ -48,6 +57,12 @@ impl Scalar for Interval {
     }
     fn cos(&self) -> Interval {
         Interval::cos(*self)
+    }
+    fn recip(&self) -> Interval {
+        Interval::ONE / *self
+    }
+    fn sqrt(&self) -> Interval {
+        Interval::sqrt(*self)
     }
 }
 
@@ -148,6 +163,24 @@ impl Scalar for Dual {
             },
         )
     }
+    // (1/u)' = −u' / u².
+    fn recip(&self) -> Dual {
+        let r = Interval::ONE / self.v;
+        let r2 = r * r;
+        Dual {
+            v: r,
+            d: self.d.iter().map(|&a| -(r2 * a)).collect(),
+        }
+    }
+    // (√u)' = u' / (2 √u).
+    fn sqrt(&self) -> Dual {
+        let q = self.v.sqrt();
+        let h = Interval::ONE / (Interval::point(2.0) * q);
+        Dual {
+            v: q,
+            d: self.d.iter().map(|&a| h * a).collect(),
+        }
+    }
 }
 
 /// A truncated Taylor series `Σ_{k<L} c_k s^k` with coefficients in `T`.
@@ -244,6 +277,33 @@ impl<T: Scalar> Scalar for Series<T> {
             c.push((-cc).scale(inv_k));
         }
         (Series { c: s }, Series { c })
+    }
+    fn recip(&self) -> Series<T> {
+        let n = self.c.len();
+        let r0 = self.c[0].recip();
+        let mut r = vec![r0.clone()];
+        for k in 1..n {
+            let mut acc = self.c[1].clone() * r[k - 1].clone();
+            for j in 2..=k {
+                acc = acc + self.c[j].clone() * r[k - j].clone();
+            }
+            r.push(-(r0.clone() * acc));
+        }
+        Series { c: r }
+    }
+    fn sqrt(&self) -> Series<T> {
+        let n = self.c.len();
+        let q0 = self.c[0].sqrt();
+        let inv2q0 = (q0.clone() + q0.clone()).recip();
+        let mut q = vec![q0];
+        for k in 1..n {
+            let mut acc = self.c[k].clone();
+            for j in 1..k {
+                acc = acc - q[j].clone() * q[k - j].clone();
+            }
+            q.push(acc * inv2q0.clone());
+        }
+        Series { c: q }
     }
 }
 

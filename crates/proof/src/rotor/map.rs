@@ -1,0 +1,453 @@
+//! The rotor's Poincaré map on `φ = φ₀ (mod 2π)` through a mode sequence, and the proof
+//! of a periodic orbit:
+//!
+//! ```text
+//! legs: mode M₀ until g₀(x) = 0, mode M₁ until g₁(x) = 0, …, mode M_last until φ = φ₀ + 2π,
+//! G(s) = g(φ(s, x)),   G'(s) = ∇g(φ(s, x))·f(φ(s, x)) ∈ ∇g(E)·f(E)   (one step, a priori E),
+//! Dτ = −∇gᵀV / (∇g·f),   V⁺ = S V⁻,   S = I + (f⁺ − f⁻) ∇gᵀ / (∇g·f⁻)   (each switching),
+//! DP = (I − f e_φᵀ / φ') V   (at the section).
+//! ```
+//!
+//! Why: a switching is a crossing of a smooth gap function, found by interval Newton as in
+//! [`crate::events`] with the linear gap replaced by `g` (`G` is monotone on the step when
+//! `0 ∉ ∇g(E)·f(E)`, proved or reported as [`ProofError::Transversality`]); the state is
+//! continuous through it (no reset), so the saltation matrix is that of
+//! [`crate::events::saltation`] with `R = id`. On every step each event that must *not*
+//! happen (another pin touching, the ring touching, a slip reversing, the spin stopping)
+//! is excluded by `0 ∉ g(E)`, or the proof stops with [`ProofError::Unexcluded`]. The
+//! start section is `φ = φ₀ + 2π − [2π]` with `[2π]` the interval enclosure of `2π`, so
+//! the start box contains the true section's points and the map is the true return map.
+
+use crate::events::{self, Crossing, Direction, Section};
+use crate::interval::{Interval, elementary};
+use crate::krawczyk::{self, Krawczyk};
+use crate::matrix::{self, IMat, IVec};
+use crate::rotor::{DPHI, GapKind, PHI, PinMode, RotorConstants, RotorField};
+use crate::taylor::lohner::LohnerSet;
+use crate::taylor::series::{Dual, VectorField};
+use crate::taylor::{C1Set, Integrator, ProofError, Step};
+
+/// One leg of the mode sequence: a mode, and the switching that ends it (`None` for the
+/// last leg, which ends on the section).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    /// The pins' modes.
+    pub modes: Vec<PinMode>,
+    /// The gap whose zero ends the leg, and the direction it crosses zero in.
+    pub end: Option<(GapKind, Direction)>,
+}
+
+/// The Poincaré map of the rotor through a mode sequence.
+#[derive(Clone, Debug)]
+pub struct RotorMap {
+    /// The constants.
+    pub c: RotorConstants,
+    /// The section phase `φ₀` (the map goes from `φ = φ₀ − 2π` to `φ = φ₀`).
+    pub phase: f64,
+    /// The mode sequence.
+    pub legs: Vec<Leg>,
+    /// The validated integrator.
+    pub integrator: Integrator,
+    /// The longest return time tried.
+    pub t_max: f64,
+}
+
+/// The image of a box under the map.
+#[derive(Clone, Debug)]
+pub struct MapImage {
+    /// The crossing of the section (state, time, derivative of the map).
+    pub crossing: Crossing,
+    /// The time enclosures of the switchings, in order.
+    pub switches: Vec<Interval>,
+}
+
+/// Index of the five section coordinates `(u, u', v, v', φ')` in the state.
+pub const SECTION_COORDS: [usize; 5] = [0, 1, 2, 3, DPHI];
+
+fn gap_gradient(c: &RotorConstants, g: GapKind, x: &[Interval]) -> (Interval, IVec) {
+    let n = x.len();
+    let d: Vec<Dual> = x
+        .iter()
+        .enumerate()
+        .map(|(i, &xi)| Dual::variable(xi, i, n))
+        .collect();
+    let r = g.eval(c, &d);
+    (r.v, r.d)
+}
+
+fn dot(a: &[Interval], b: &[Interval]) -> Interval {
+    a.iter()
+        .zip(b)
+        .fold(Interval::ZERO, |s, (&x, &y)| s + x * y)
+}
+
+/// The crossing of the smooth gap `g` in one step (`Ok(None)` when excluded), with the
+/// derivative of the flow at it (module docs).
+pub fn gap_crossing(
+    field: &RotorField,
+    step: &Step,
+    g: GapKind,
+    direction: Direction,
+) -> Result<Option<Crossing>, ProofError> {
+    let c = &field.c;
+    let t_step = step.start.t + Interval::from_zero(step.h);
+    if !g.eval(c, &step.e).contains(0.0) {
+        return Ok(None);
+    }
+    let (_, grad_e) = gap_gradient(c, g, &step.e);
+    let dg = dot(&grad_e, &field.eval(&step.e));
+    if dg.contains(0.0) {
+        return Err(ProofError::Transversality { t: t_step, dg });
+    }
+    if dg.is_positive() != (direction == Direction::Increasing) {
+        return Ok(None);
+    }
+    let mut s = Interval::from_zero(step.h);
+    let mut proved = false;
+    for _ in 0..40 {
+        let sm = Interval::point(s.mid());
+        let Some(x) = step.hull_at(sm) else {
+            return Err(ProofError::Crossing { t: t_step });
+        };
+        let n = sm - g.eval(c, &x) / dg;
+        proved = proved || n.subset(s);
+        match n.intersect(s) {
+            None if !proved => return Ok(None),
+            None => return Err(ProofError::Crossing { t: t_step }),
+            Some(next) => {
+                let stalled = next.width() >= s.width();
+                s = next;
+                if proved && stalled {
+                    break;
+                }
+            }
+        }
+    }
+    if !proved {
+        return Err(ProofError::Crossing { t: t_step });
+    }
+    let Some(x) = step.hull_at(s) else {
+        return Err(ProofError::Crossing { t: t_step });
+    };
+    let v = step.derivative_at(s);
+    let fx = field.eval(&x);
+    let (_, grad) = gap_gradient(c, g, &x);
+    let dgx = dot(&grad, &fx).intersect(dg).unwrap_or(dg);
+    let dt: Option<IVec> = v.as_ref().map(|v| {
+        (0..v.len())
+            .map(|j| {
+                let gv = grad
+                    .iter()
+                    .zip(v)
+                    .fold(Interval::ZERO, |acc, (&gi, vi)| acc + gi * vi[j]);
+                -(gv / dgx)
+            })
+            .collect()
+    });
+    let dp = v.as_ref().zip(dt.as_ref()).map(|(v, dt)| {
+        (0..v.len())
+            .map(|i| (0..v.len()).map(|j| v[i][j] + fx[i] * dt[j]).collect())
+            .collect()
+    });
+    Ok(Some(Crossing {
+        t: step.start.t + s,
+        x,
+        dg: dgx,
+        v,
+        dp,
+        dt,
+    }))
+}
+
+/// The saltation matrix `S = I + (f⁺ − f⁻) ∇gᵀ / (∇g·f⁻)` of a switching from `before`
+/// to `after` on the gap `g` at the enclosure `x`.
+pub fn switching_saltation(
+    before: &RotorField,
+    after: &RotorField,
+    g: GapKind,
+    x: &[Interval],
+) -> IMat {
+    let n = x.len();
+    let (_, grad) = gap_gradient(&before.c, g, x);
+    let fm = before.eval(x);
+    let fp = after.eval(x);
+    let nf = dot(&grad, &fm);
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let id = if i == j { Interval::ONE } else { Interval::ZERO };
+                    id + (fp[i] - fm[i]) * grad[j] / nf
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The events that must not happen in a mode: every pin's gap but `except` (contact
+/// onset or release), the slip of every slipping pin, the ring, the spin.
+fn guards(c: &RotorConstants, modes: &[PinMode], except: Option<GapKind>) -> Vec<GapKind> {
+    let mut g = Vec::new();
+    for (j, m) in modes.iter().enumerate() {
+        if Some(GapKind::Pin(j)) != except {
+            g.push(GapKind::Pin(j));
+        }
+        if matches!(m, PinMode::Slip(_)) && Some(GapKind::Slip(j)) != except {
+            g.push(GapKind::Slip(j));
+        }
+    }
+    if c.ring.is_some() {
+        g.push(GapKind::Ring);
+    }
+    g.push(GapKind::Speed);
+    g
+}
+
+fn describe(g: GapKind) -> String {
+    match g {
+        GapKind::Pin(j) => format!("a contact change at pin {j}"),
+        GapKind::Slip(j) => format!("a slip reversal at pin {j}"),
+        GapKind::Ring => "a ring contact".to_string(),
+        GapKind::Speed => "a stop of the spin".to_string(),
+    }
+}
+
+impl RotorMap {
+    /// The start section's angle, `φ₀ − [2π]` (module docs).
+    pub fn start_angle(&self) -> Interval {
+        Interval::point(self.phase) - Interval::point(2.0) * elementary::pi()
+    }
+
+    /// The image of the box `x` (six coordinates, `φ` set to [`RotorMap::start_angle`])
+    /// under the map, with its derivative if `variational`.
+    pub fn image(&self, x: &[Interval], variational: bool) -> Result<MapImage, ProofError> {
+        let mut start = x.to_vec();
+        start[PHI] = self.start_angle();
+        let mut cur = C1Set::from_box(&start, variational);
+        let mut switches = Vec::new();
+        let section = Section {
+            normal: (0..6).map(|i| if i == PHI { 1.0 } else { 0.0 }).collect(),
+            offset: self.phase,
+            direction: Direction::Increasing,
+        };
+        let mut leaving: Option<(GapKind, Direction)> = None;
+        for (li, leg) in self.legs.iter().enumerate() {
+            let field = RotorField {
+                c: self.c.clone(),
+                modes: leg.modes.clone(),
+            };
+            let watch = guards(&self.c, &leg.modes, leg.end.map(|e| e.0));
+            loop {
+                if cur.t.hi() > self.t_max {
+                    return Err(ProofError::NoReturn { t_max: self.t_max });
+                }
+                let step = self.integrator.step(&field, &cur, self.integrator.h)?;
+                let t_step = step.start.t + Interval::from_zero(step.h);
+                for &g in &watch {
+                    if !g.eval(&self.c, &step.e).contains(0.0) {
+                        if leaving.is_some_and(|(g0, _)| g0 == g) {
+                            leaving = None;
+                        }
+                        continue;
+                    }
+                    // The gap just switched on starts at zero: it stays away from zero
+                    // while it moves strictly in the direction it crossed in.
+                    if let Some((g0, d0)) = leaving
+                        && g0 == g
+                    {
+                        let (_, grad) = gap_gradient(&self.c, g, &step.e);
+                        let dg = dot(&grad, &field.eval(&step.e));
+                        let away = match d0 {
+                            Direction::Increasing => dg.is_positive(),
+                            Direction::Decreasing => dg.is_negative(),
+                        };
+                        if away {
+                            continue;
+                        }
+                    }
+                    return Err(ProofError::Unexcluded {
+                        t: t_step,
+                        event: format!("{} (leg {li})", describe(g)),
+                    });
+                }
+                match leg.end {
+                    Some((g, dir)) => {
+                        if let Some(cr) = gap_crossing(&field, &step, g, dir)? {
+                            switches.push(cr.t);
+                            leaving = Some((g, dir));
+                            let next = &self.legs[(li + 1).min(self.legs.len() - 1)];
+                            let after = RotorField {
+                                c: self.c.clone(),
+                                modes: next.modes.clone(),
+                            };
+                            cur = restart(&cr, cr.v.as_ref().map(|v| {
+                                matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
+                            }));
+                            break;
+                        }
+                    }
+                    None => {
+                        if let Some(cr) = events::crossing_in_step(&field, &step, &section)? {
+                            return Ok(MapImage {
+                                crossing: cr,
+                                switches,
+                            });
+                        }
+                    }
+                }
+                cur = step.advance(step.h)?;
+            }
+        }
+        Err(ProofError::NoReturn { t_max: self.t_max })
+    }
+}
+
+/// The set after a switching: the state enclosure at the crossing, its time, and the
+/// derivative `V⁺` (if carried).
+fn restart(cr: &Crossing, vp: Option<IMat>) -> C1Set {
+    let mut next = C1Set::from_box(&cr.x, false);
+    next.t = cr.t;
+    if let Some(vp) = vp {
+        let centre = matrix::mid(&vp);
+        let r = vp
+            .iter()
+            .zip(&centre)
+            .map(|(row, cr)| {
+                row.iter()
+                    .zip(cr)
+                    .map(|(&a, &b)| a - Interval::point(b))
+                    .collect()
+            })
+            .collect();
+        next.v = Some(LohnerSet {
+            c: centre,
+            b: matrix::identity(vp.len()),
+            r,
+        });
+    }
+    next
+}
+
+/// The outcome of a proof attempt.
+#[derive(Clone, Debug)]
+pub struct OrbitProof {
+    /// The box in the five section coordinates.
+    pub x: IVec,
+    /// The period: the return time of the box's centre (every return time of the box is
+    /// in [`OrbitProof::period_box`]).
+    pub period: Option<Interval>,
+    /// The return times of the whole box.
+    pub period_box: Option<Interval>,
+    /// The switching times of the centre's return, in order.
+    pub switches: Vec<Interval>,
+    /// The Krawczyk operator on the box.
+    pub k: Option<IVec>,
+    /// The derivative of the map on the box (five coordinates).
+    pub dp: Option<IMat>,
+    /// Gershgorin discs `(centre, radius)` of `dp`.
+    pub discs: Vec<(Interval, f64)>,
+    /// A bound of the spectral radius of every member of `dp`: `min_k ‖dpᵏ‖∞^{1/k}`.
+    pub spectral_bound: Option<f64>,
+    /// `Ok(())` for proved, or why not.
+    pub verdict: Result<(), String>,
+}
+
+impl OrbitProof {
+    /// `proved` or `not proved: why`.
+    pub fn verdict_text(&self) -> String {
+        match &self.verdict {
+            Ok(()) => "proved".to_string(),
+            Err(why) => format!("not proved: {why}"),
+        }
+    }
+}
+
+/// `min_{k ≤ k_max} ‖Aᵏ‖∞^{1/k}` (upward): `ρ(A)ᵏ = ρ(Aᵏ) ≤ ‖Aᵏ‖∞` for every member `A`,
+/// and the interval power encloses every member's power.
+pub fn spectral_bound(a: &IMat, k_max: usize) -> f64 {
+    let mut p = a.clone();
+    let mut best = matrix::norm_inf(a);
+    for k in 2..=k_max {
+        p = matrix::mat_mul(&p, a);
+        let nrm = matrix::norm_inf(&p);
+        // x^{1/k} rounded up: one ulp above the float root (powf is within an ulp or so,
+        // and the bound is compared with one by a wide margin), then checked by powering.
+        let mut r = nrm.powf(1.0 / k as f64);
+        r = r * (1.0 + 4.0 * f64::EPSILON);
+        if Interval::point(r).powi(k as u32).lo() >= nrm && r < best {
+            best = r;
+        }
+    }
+    best
+}
+
+/// The proof for the box `centre ± radius` (five section coordinates): Krawczyk on `P −
+/// id`, the return time, and the multipliers.
+pub fn prove(map: &RotorMap, centre: &[f64; 5], radius: &[f64; 5]) -> OrbitProof {
+    let x: IVec = centre
+        .iter()
+        .zip(radius)
+        .map(|(&c, &r)| Interval::point(c) + Interval::symmetric(r))
+        .collect();
+    let full = |v: &[Interval]| -> IVec {
+        let mut s = vec![Interval::ZERO; 6];
+        for (k, &i) in SECTION_COORDS.iter().enumerate() {
+            s[i] = v[k];
+        }
+        s
+    };
+    let mut out = OrbitProof {
+        x: x.clone(),
+        period: None,
+        period_box: None,
+        switches: Vec::new(),
+        k: None,
+        dp: None,
+        discs: Vec::new(),
+        spectral_bound: None,
+        verdict: Err(String::new()),
+    };
+    let m: IVec = centre.iter().map(|&c| Interval::point(c)).collect();
+    let pm = match map.image(&full(&m), false) {
+        Ok(i) => i,
+        Err(e) => {
+            out.verdict = Err(format!("the centre's return: {e}"));
+            return out;
+        }
+    };
+    out.period = Some(pm.crossing.t);
+    out.switches = pm.switches.clone();
+    let pb = match map.image(&full(&x), true) {
+        Ok(i) => i,
+        Err(e) => {
+            out.verdict = Err(format!("the box's return: {e}"));
+            return out;
+        }
+    };
+    out.period_box = Some(pb.crossing.t);
+    let Some(dp6) = pb.crossing.dp.as_ref() else {
+        out.verdict = Err("no derivative".to_string());
+        return out;
+    };
+    let dp: IMat = SECTION_COORDS
+        .iter()
+        .map(|&i| SECTION_COORDS.iter().map(|&j| dp6[i][j]).collect())
+        .collect();
+    let p_mid: IVec = SECTION_COORDS.iter().map(|&i| pm.crossing.x[i]).collect();
+    let kr: Krawczyk = krawczyk::krawczyk_fixed_point(&x, &p_mid, &dp);
+    out.k = Some(kr.k.clone());
+    out.discs = krawczyk::gershgorin(&dp);
+    let rho = spectral_bound(&dp, 64);
+    out.spectral_bound = Some(rho);
+    out.dp = Some(dp);
+    out.verdict = if !kr.proved {
+        Err("the Krawczyk operator is not inside the box".to_string())
+    } else if rho >= 1.0 {
+        Err(format!(
+            "the multipliers are not proved inside the unit circle (bound {rho})"
+        ))
+    } else {
+        Ok(())
+    };
+    out
+}
