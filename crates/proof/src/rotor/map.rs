@@ -25,6 +25,7 @@ use crate::matrix::{self, IMat, IVec};
 use crate::rotor::{DPHI, GapKind, PHI, PinMode, RotorConstants, RotorField};
 use crate::taylor::lohner::LohnerSet;
 use crate::taylor::series::{Dual, VectorField};
+use crate::taylor::enclosure;
 use crate::taylor::{C1Set, Integrator, ProofError, Step};
 
 /// One leg of the mode sequence: a mode, and the switching that ends it (`None` for the
@@ -237,11 +238,12 @@ impl RotorMap {
                 modes: leg.modes.clone(),
             };
             let watch = guards(&self.c, &leg.modes, leg.end.map(|e| e.0));
+            let mut h_try = self.integrator.h;
             loop {
                 if cur.t.hi() > self.t_max {
                     return Err(ProofError::NoReturn { t_max: self.t_max });
                 }
-                let step = self.integrator.step(&field, &cur, self.integrator.h)?;
+                let step = self.integrator.step(&field, &cur, h_try)?;
                 let t_step = step.start.t + Interval::from_zero(step.h);
                 for &g in &watch {
                     if !g.eval(&self.c, &step.e).contains(0.0) {
@@ -270,35 +272,177 @@ impl RotorMap {
                         event: format!("{} (leg {li})", describe(g)),
                     });
                 }
-                match leg.end {
-                    Some((g, dir)) => {
-                        if let Some(cr) = gap_crossing(&field, &step, g, dir)? {
+                let found = match leg.end {
+                    Some((g, dir)) => gap_crossing(&field, &step, g, dir),
+                    None => events::crossing_in_step(&field, &step, &section),
+                };
+                // A step whose end falls among the crossing times of the set (or whose
+                // enclosure is too wide to prove transversality) is retried shorter: the
+                // shorter step either excludes the crossing or holds all of it.
+                let found = match found {
+                    Err(ProofError::Crossing { .. } | ProofError::Transversality { .. })
+                        if step.h * 0.5 >= self.integrator.h_min =>
+                    {
+                        h_try = step.h * 0.5;
+                        continue;
+                    }
+                    other => other?,
+                };
+                match (leg.end, found) {
+                    (_, None) => {}
+                    (None, Some(cr)) => {
+                        return Ok(MapImage {
+                            crossing: cr,
+                            switches,
+                        });
+                    }
+                    (Some((g, dir)), Some(cr)) => {
+                        {
                             switches.push(cr.t);
+                            if std::env::var_os("PROOF_DEBUG").is_some() {
+                                let w: Vec<f64> = cr.x.iter().map(|x| x.width()).collect();
+                                let vw = cr.v.as_ref().map(|v| matrix::norm_inf(v));
+                                eprintln!("switch {li} t {} x widths {w:?} |V| {vw:?}", cr.t);
+                            }
                             leaving = Some((g, dir));
                             let next = &self.legs[(li + 1).min(self.legs.len() - 1)];
                             let after = RotorField {
                                 c: self.c.clone(),
                                 modes: next.modes.clone(),
                             };
-                            cur = restart(&cr, cr.v.as_ref().map(|v| {
+                            let local = cr.t - step.start.t;
+                            let s_loc = Interval::unchecked(
+                                local.lo().max(0.0),
+                                local.hi().min(step.h),
+                            );
+                            let vp = cr.v.as_ref().map(|v| {
                                 matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
-                            }));
-                            break;
-                        }
-                    }
-                    None => {
-                        if let Some(cr) = events::crossing_in_step(&field, &step, &section)? {
-                            return Ok(MapImage {
-                                crossing: cr,
-                                switches,
                             });
+                            cur = match switch_through(
+                                &field,
+                                &after,
+                                &step,
+                                s_loc,
+                                &self.integrator,
+                                vp.as_ref(),
+                            ) {
+                                Ok(set) => set,
+                                Err(_) => restart(&cr, vp),
+                            };
+                            break;
                         }
                     }
                 }
                 cur = step.advance(step.h)?;
+                // The next step starts from twice the last accepted size (each rejected
+                // size costs a full evaluation of the variational coefficients).
+                h_try = self.integrator.h.min(2.0 * step.h);
             }
         }
         Err(ProofError::NoReturn { t_max: self.t_max })
+    }
+}
+
+/// The set just after every member of the step's start set has switched from `old` to
+/// `new` within the step-local times `s`: the old mode's Lohner set advanced to
+/// `s_lo + Δs` (`Δs ≥ width s`), widened by the distance between the old mode's solution
+/// and the switched one, `‖x − y‖∞ ≤ M Δs / (1 − L Δs)` with `M = ‖f_new − f_old‖∞` and
+/// `L = ‖Df_old‖∞` on an a priori enclosure `E'` of both (`|e|' ≤ M + L|e|`, `e(s_lo) =
+/// 0`); the derivative `(I + [−δ, δ]) V⁺`, `δ = L' Δs / (1 − L' Δs)` with
+/// `L' = ‖Df_new(E')‖∞`, carries `V⁺ = S V⁻` from the switching to `s_lo + Δs` (Grönwall).
+/// The Lohner form is kept, so no re-boxing at the switching.
+fn switch_through(
+    old: &RotorField,
+    new: &RotorField,
+    step: &Step,
+    s: Interval,
+    integrator: &Integrator,
+    vp: Option<&IMat>,
+) -> Result<C1Set, ProofError> {
+    let n = old.dim();
+    let s_lo = s.lo();
+    let ds = (Interval::point(s.hi()) - Interval::point(s_lo)).hi();
+    let mut pre = step.advance(s_lo)?;
+    pre.v = None;
+    let t = pre.t;
+    let err = ProofError::Crossing { t };
+    if ds <= 0.0 {
+        return Err(err);
+    }
+    let old_step = integrator.step(old, &pre, ds)?;
+    if old_step.h != ds {
+        return Err(err);
+    }
+    let y = old_step.advance(ds)?;
+    let e_new = enclosure::a_priori(new, &old_step.e, ds).ok_or(err.clone())?;
+    let fo = old.eval(&e_new);
+    let fnew = new.eval(&e_new);
+    let m = fo
+        .iter()
+        .zip(&fnew)
+        .map(|(&a, &b)| (b - a).mag())
+        .fold(0.0_f64, f64::max);
+    let jac = |f: &RotorField| -> f64 {
+        let d: Vec<Dual> = e_new
+            .iter()
+            .enumerate()
+            .map(|(i, &xi)| Dual::variable(xi, i, n))
+            .collect();
+        let j: IMat = f.eval(&d).into_iter().map(|r| r.d).collect();
+        matrix::norm_inf(&j)
+    };
+    let dsi = Interval::point(ds);
+    let u = Interval::point(jac(old)) * dsi;
+    let u_new = Interval::point(jac(new)) * dsi;
+    if u.hi() >= 0.5 || u_new.hi() >= 0.5 {
+        return Err(err);
+    }
+    let gap = (Interval::point(m) * dsi / (Interval::ONE - u)).hi();
+    let b = &y.x.b;
+    let bt: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| b[j][i]).collect()).collect();
+    let binv = matrix::inverse_enclosure(b, &bt).ok_or(err.clone())?;
+    let ball: IMat = (0..n).map(|_| vec![Interval::symmetric(gap)]).collect();
+    let shift = matrix::mat_mul(&binv, &ball);
+    let r = matrix::mat_add(&y.x.r, &shift);
+    let x = LohnerSet {
+        c: y.x.c.clone(),
+        b: b.clone(),
+        r,
+    };
+    let v = vp.map(|vp| {
+        let delta = (u_new / (Interval::ONE - u_new)).hi();
+        let grow: IMat = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let d = Interval::symmetric(delta);
+                        if i == j { Interval::ONE + d } else { d }
+                    })
+                    .collect()
+            })
+            .collect();
+        boxed(&matrix::mat_mul(&grow, vp))
+    });
+    Ok(C1Set { t: y.t, x, v })
+}
+
+/// A matrix enclosure as a Lohner set of basis `I`.
+fn boxed(vp: &IMat) -> LohnerSet {
+    let centre = matrix::mid(vp);
+    let r = vp
+        .iter()
+        .zip(&centre)
+        .map(|(row, cr)| {
+            row.iter()
+                .zip(cr)
+                .map(|(&a, &b)| a - Interval::point(b))
+                .collect()
+        })
+        .collect();
+    LohnerSet {
+        c: centre,
+        b: matrix::identity(vp.len()),
+        r,
     }
 }
 
@@ -307,24 +451,7 @@ impl RotorMap {
 fn restart(cr: &Crossing, vp: Option<IMat>) -> C1Set {
     let mut next = C1Set::from_box(&cr.x, false);
     next.t = cr.t;
-    if let Some(vp) = vp {
-        let centre = matrix::mid(&vp);
-        let r = vp
-            .iter()
-            .zip(&centre)
-            .map(|(row, cr)| {
-                row.iter()
-                    .zip(cr)
-                    .map(|(&a, &b)| a - Interval::point(b))
-                    .collect()
-            })
-            .collect();
-        next.v = Some(LohnerSet {
-            c: centre,
-            b: matrix::identity(vp.len()),
-            r,
-        });
-    }
+    next.v = vp.as_ref().map(boxed);
     next
 }
 
