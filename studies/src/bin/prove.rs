@@ -224,14 +224,50 @@ fn run(cli: Cli) -> Result<()> {
 
     let mut w = studies::output::create(&path, &loaded, Method::Dop853, &set.shoot.integration)?;
     let (lo, hi) = bounds(&result.x);
-    w.put("/box/lower", &lo, &[5], "", "box lower bounds (u, du, v, dv, dphi)")?;
-    w.put("/box/upper", &hi, &[5], "", "box upper bounds (u, du, v, dv, dphi)")?;
-    w.put("/box/centre", &centre, &[5], "", "box centre (u, du, v, dv, dphi)")?;
-    w.put("/box/radius", &radius, &[5], "", "box radius per coordinate")?;
+    w.put(
+        "/box/lower",
+        &lo,
+        &[5],
+        "",
+        "box lower bounds (u, du, v, dv, dphi)",
+    )?;
+    w.put(
+        "/box/upper",
+        &hi,
+        &[5],
+        "",
+        "box upper bounds (u, du, v, dv, dphi)",
+    )?;
+    w.put(
+        "/box/centre",
+        &centre,
+        &[5],
+        "",
+        "box centre (u, du, v, dv, dphi)",
+    )?;
+    w.put(
+        "/box/radius",
+        &radius,
+        &[5],
+        "",
+        "box radius per coordinate",
+    )?;
     if let Some(kk) = &result.k {
         let (lo, hi) = bounds(kk);
-        w.put("/krawczyk/lower", &lo, &[5], "", "Krawczyk operator lower bounds")?;
-        w.put("/krawczyk/upper", &hi, &[5], "", "Krawczyk operator upper bounds")?;
+        w.put(
+            "/krawczyk/lower",
+            &lo,
+            &[5],
+            "",
+            "Krawczyk operator lower bounds",
+        )?;
+        w.put(
+            "/krawczyk/upper",
+            &hi,
+            &[5],
+            "",
+            "Krawczyk operator upper bounds",
+        )?;
     }
     if let Some(t) = result.period {
         let doc = "return time of the box's centre [lower, upper]";
@@ -241,7 +277,8 @@ fn run(cli: Cli) -> Result<()> {
         let doc = "return times of the whole box [lower, upper]";
         w.put("/period_box", &[t.lo(), t.hi()], &[2], "1/omega", doc)?;
     }
-    let disc = |f: &dyn Fn(&(Interval, f64)) -> f64| -> Vec<f64> { result.discs.iter().map(f).collect() };
+    let disc =
+        |f: &dyn Fn(&(Interval, f64)) -> f64| -> Vec<f64> { result.discs.iter().map(f).collect() };
     let nd = result.discs.len();
     let doc = "Gershgorin disc bounding boxes of the map's derivative on the box";
     let re_lo = disc(&|(c, r)| (*c - Interval::point(*r)).lo());
@@ -256,7 +293,11 @@ fn run(cli: Cli) -> Result<()> {
         let doc = "upper bound of every multiplier's modulus";
         w.put("/multipliers/spectral_radius_bound", &[b], &[1], "", doc)?;
     }
-    let nm: Vec<f64> = orbit.multipliers.iter().flat_map(|&(a, b)| [a, b]).collect();
+    let nm: Vec<f64> = orbit
+        .multipliers
+        .iter()
+        .flat_map(|&(a, b)| [a, b])
+        .collect();
     let doc = "multipliers (re, im) of the numerical orbit (branches)";
     w.put("/multipliers/numerical", &nm, &[nm.len() / 2, 2], "", doc)?;
     let m: Vec<i64> = legs
@@ -271,9 +312,27 @@ fn run(cli: Cli) -> Result<()> {
     w.set_attr("/modes", "description", doc)?;
     let sw = result.switches.clone();
     let (lo, hi) = bounds(&sw);
-    w.put("/switch_times/lower", &lo, &[sw.len()], "1/omega", "switching times, lower")?;
-    w.put("/switch_times/upper", &hi, &[sw.len()], "1/omega", "switching times, upper")?;
-    w.put("/numerical/x", &orbit.x, &[6], "", "section point of the numerical orbit")?;
+    w.put(
+        "/switch_times/lower",
+        &lo,
+        &[sw.len()],
+        "1/omega",
+        "switching times, lower",
+    )?;
+    w.put(
+        "/switch_times/upper",
+        &hi,
+        &[sw.len()],
+        "1/omega",
+        "switching times, upper",
+    )?;
+    w.put(
+        "/numerical/x",
+        &orbit.x,
+        &[6],
+        "",
+        "section point of the numerical orbit",
+    )?;
     w.set_attr("/", "verdict", verdict.clone())?;
     w.set_attr("/", "phase", phase)?;
     w.set_attr("/", "proof_seconds", seconds)?;

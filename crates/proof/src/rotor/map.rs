@@ -23,9 +23,9 @@ use crate::interval::{Interval, elementary};
 use crate::krawczyk::{self, Krawczyk};
 use crate::matrix::{self, IMat, IVec};
 use crate::rotor::{DPHI, GapKind, PHI, PinMode, RotorConstants, RotorField};
+use crate::taylor::enclosure;
 use crate::taylor::lohner::LohnerSet;
 use crate::taylor::series::{Dual, VectorField};
-use crate::taylor::enclosure;
 use crate::taylor::{C1Set, Integrator, ProofError, Step};
 
 /// One leg of the mode sequence: a mode, and the switching that ends it (`None` for the
@@ -177,7 +177,11 @@ pub fn switching_saltation(
         .map(|i| {
             (0..n)
                 .map(|j| {
-                    let id = if i == j { Interval::ONE } else { Interval::ZERO };
+                    let id = if i == j {
+                        Interval::ONE
+                    } else {
+                        Interval::ZERO
+                    };
                     id + (fp[i] - fm[i]) * grad[j] / nf
                 })
                 .collect()
@@ -297,40 +301,31 @@ impl RotorMap {
                         });
                     }
                     (Some((g, dir)), Some(cr)) => {
-                        {
-                            switches.push(cr.t);
-                            if std::env::var_os("PROOF_DEBUG").is_some() {
-                                let w: Vec<f64> = cr.x.iter().map(|x| x.width()).collect();
-                                let vw = cr.v.as_ref().map(|v| matrix::norm_inf(v));
-                                eprintln!("switch {li} t {} x widths {w:?} |V| {vw:?}", cr.t);
-                            }
-                            leaving = Some((g, dir));
-                            let next = &self.legs[(li + 1).min(self.legs.len() - 1)];
-                            let after = RotorField {
-                                c: self.c.clone(),
-                                modes: next.modes.clone(),
-                            };
-                            let local = cr.t - step.start.t;
-                            let s_loc = Interval::unchecked(
-                                local.lo().max(0.0),
-                                local.hi().min(step.h),
-                            );
-                            let vp = cr.v.as_ref().map(|v| {
-                                matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
-                            });
-                            cur = match switch_through(
-                                &field,
-                                &after,
-                                &step,
-                                s_loc,
-                                &self.integrator,
-                                vp.as_ref(),
-                            ) {
-                                Ok(set) => set,
-                                Err(_) => restart(&cr, vp),
-                            };
-                            break;
-                        }
+                        switches.push(cr.t);
+                        leaving = Some((g, dir));
+                        let next = &self.legs[(li + 1).min(self.legs.len() - 1)];
+                        let after = RotorField {
+                            c: self.c.clone(),
+                            modes: next.modes.clone(),
+                        };
+                        let local = cr.t - step.start.t;
+                        let s_loc =
+                            Interval::unchecked(local.lo().max(0.0), local.hi().min(step.h));
+                        let vp = cr.v.as_ref().map(|v| {
+                            matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
+                        });
+                        cur = match switch_through(
+                            &field,
+                            &after,
+                            &step,
+                            s_loc,
+                            &self.integrator,
+                            vp.as_ref(),
+                        ) {
+                            Ok(set) => set,
+                            Err(_) => restart(&cr, vp),
+                        };
+                        break;
                     }
                 }
                 cur = step.advance(step.h)?;
