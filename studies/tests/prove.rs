@@ -36,6 +36,20 @@ fn a_shifted_box_is_not_proved_and_the_file_says_why() {
         verdict_line.starts_with("verdict: not proved: "),
         "{verdict_line}"
     );
+    // A refused candidate has no Krawczyk operator if its return could not be enclosed.
+    common::assert_schema(
+        "prove",
+        &out,
+        &[
+            "/krawczyk/lower",
+            "/krawczyk/upper",
+            "/period",
+            "/period_box",
+            "/multipliers/spectral_radius_bound",
+            "/switch_times/lower",
+            "/switch_times/upper",
+        ],
+    );
     let f = store::FileReader::open(&out).expect("reading the output");
     let verdict = f.attr_str("/", "verdict").unwrap();
     assert!(verdict.starts_with("not proved: "), "{verdict}");

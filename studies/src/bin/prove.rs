@@ -39,6 +39,11 @@ use rotor::branches::{
 };
 use studies::cli::{CommonArgs, output_path};
 
+/// Units of the five section coordinates `(u, u', v, v', phi')`.
+const COORD_UNITS: &str = "eps, eps omega, eps, eps omega, omega";
+/// Units of the state `(u, u', v, v', phi, phi')`.
+const STATE_UNITS: &str = "eps, eps omega, eps, eps omega, rad, omega";
+
 /// A proof of the periodic orbit the steady run from the initial state settles on.
 #[derive(Parser, Debug)]
 #[command(version)]
@@ -285,13 +290,13 @@ fn run(cli: Cli) -> Result<()> {
     let re_hi = disc(&|(c, r)| (*c + Interval::point(*r)).hi());
     let im_lo = disc(&|(_, r)| -*r);
     let im_hi = disc(&|(_, r)| *r);
-    w.put("/multipliers/re_lower", &re_lo, &[nd], "", doc)?;
-    w.put("/multipliers/re_upper", &re_hi, &[nd], "", doc)?;
-    w.put("/multipliers/im_lower", &im_lo, &[nd], "", doc)?;
-    w.put("/multipliers/im_upper", &im_hi, &[nd], "", doc)?;
+    w.put("/multipliers/re_lower", &re_lo, &[nd], "1", doc)?;
+    w.put("/multipliers/re_upper", &re_hi, &[nd], "1", doc)?;
+    w.put("/multipliers/im_lower", &im_lo, &[nd], "1", doc)?;
+    w.put("/multipliers/im_upper", &im_hi, &[nd], "1", doc)?;
     if let Some(b) = result.spectral_bound {
         let doc = "upper bound of every multiplier's modulus";
-        w.put("/multipliers/spectral_radius_bound", &[b], &[1], "", doc)?;
+        w.put("/multipliers/spectral_radius_bound", &[b], &[1], "1", doc)?;
     }
     let nm: Vec<f64> = orbit
         .multipliers
@@ -299,7 +304,7 @@ fn run(cli: Cli) -> Result<()> {
         .flat_map(|&(a, b)| [a, b])
         .collect();
     let doc = "multipliers (re, im) of the numerical orbit (branches)";
-    w.put("/multipliers/numerical", &nm, &[nm.len() / 2, 2], "", doc)?;
+    w.put("/multipliers/numerical", &nm, &[nm.len() / 2, 2], "1", doc)?;
     let m: Vec<i64> = legs
         .iter()
         .flat_map(|l| match l.modes.iter().position(|m| *m != PinMode::Open) {

@@ -492,10 +492,9 @@ pub fn spectral_bound(a: &IMat, k_max: usize) -> f64 {
     for k in 2..=k_max {
         p = matrix::mat_mul(&p, a);
         let nrm = matrix::norm_inf(&p);
-        // x^{1/k} rounded up: one ulp above the float root (powf is within an ulp or so,
-        // and the bound is compared with one by a wide margin), then checked by powering.
-        let mut r = nrm.powf(1.0 / k as f64);
-        r = r * (1.0 + 4.0 * f64::EPSILON);
+        // A candidate for nrm^{1/k}, a few ulps above the float root, kept only if its
+        // k-th power is proved (in interval arithmetic) to be at least nrm.
+        let r = nrm.powf(1.0 / k as f64) * (1.0 + 4.0 * f64::EPSILON);
         if Interval::point(r).powi(k as u32).lo() >= nrm && r < best {
             best = r;
         }
