@@ -8,11 +8,14 @@
 //! `data/params/calibrated.toml`, whose period and section point the validated return of
 //! its section point must reproduce to the shooting tolerance. The full proof (a box of
 //! radius `1e-6`, the derivative carried through the contacts) takes minutes and is
-//! `#[ignore]`d:
+//! `#[ignore]`d (existence at radius `1e-9`, and the 100-radii-shifted box refused):
 //!
 //! ```text
 //! cargo test --offline --release -p proof --test rotor -- --ignored
 //! ```
+//!
+//! The acceptance (radius `1e-6`, multipliers inside the unit circle) is not met yet
+//! (paper/proof.md).
 
 use std::path::Path;
 
@@ -236,4 +239,21 @@ fn a_box_shifted_by_a_hundred_radii_is_not_proved() {
     let out = prove(&map, &centre, &radius);
     println!("{}", out.verdict_text());
     assert!(out.verdict.is_err(), "a wrong candidate was proved");
+}
+
+#[test]
+#[ignore = "minutes: the derivative through both contacts on a box"]
+fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit() {
+    let orbit = lemon();
+    let map = lemon_map(&orbit, constants(&params()));
+    let (centre, radius) = centre_and_radius(&orbit, 0.0, 1e-9);
+    let out = prove(&map, &centre, &radius);
+    println!("{}", out.verdict_text());
+    assert!(out.exists, "Krawczyk not proved: {}", out.verdict_text());
+    let k = out.k.as_ref().expect("the Krawczyk operator");
+    for (ki, xi) in k.iter().zip(&out.x) {
+        assert!(ki.interior(*xi), "K = {ki} not inside {xi}");
+    }
+    let t = out.period.expect("the period");
+    assert!((t.mid() - orbit.period).abs() <= 1e-7, "period {t}");
 }

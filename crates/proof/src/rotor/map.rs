@@ -464,6 +464,8 @@ pub struct OrbitProof {
     pub switches: Vec<Interval>,
     /// The Krawczyk operator on the box.
     pub k: Option<IVec>,
+    /// Whether the Krawczyk test passed: a unique fixed point of the map in the box.
+    pub exists: bool,
     /// The derivative of the map on the box (five coordinates).
     pub dp: Option<IMat>,
     /// Gershgorin discs `(centre, radius)` of `dp`.
@@ -523,6 +525,7 @@ pub fn prove(map: &RotorMap, centre: &[f64; 5], radius: &[f64; 5]) -> OrbitProof
         period_box: None,
         switches: Vec::new(),
         k: None,
+        exists: false,
         dp: None,
         discs: Vec::new(),
         spectral_bound: None,
@@ -557,6 +560,7 @@ pub fn prove(map: &RotorMap, centre: &[f64; 5], radius: &[f64; 5]) -> OrbitProof
     let p_mid: IVec = SECTION_COORDS.iter().map(|&i| pm.crossing.x[i]).collect();
     let kr: Krawczyk = krawczyk::krawczyk_fixed_point(&x, &p_mid, &dp);
     out.k = Some(kr.k.clone());
+    out.exists = kr.proved;
     out.discs = krawczyk::gershgorin(&dp);
     let rho = spectral_bound(&dp, 64);
     out.spectral_bound = Some(rho);
