@@ -233,28 +233,28 @@ fn run(cli: Cli) -> Result<()> {
         "/box/lower",
         &lo,
         &[5],
-        "",
+        COORD_UNITS,
         "box lower bounds (u, du, v, dv, dphi)",
     )?;
     w.put(
         "/box/upper",
         &hi,
         &[5],
-        "",
+        COORD_UNITS,
         "box upper bounds (u, du, v, dv, dphi)",
     )?;
     w.put(
         "/box/centre",
         &centre,
         &[5],
-        "",
+        COORD_UNITS,
         "box centre (u, du, v, dv, dphi)",
     )?;
     w.put(
         "/box/radius",
         &radius,
         &[5],
-        "",
+        COORD_UNITS,
         "box radius per coordinate",
     )?;
     if let Some(kk) = &result.k {
@@ -263,14 +263,14 @@ fn run(cli: Cli) -> Result<()> {
             "/krawczyk/lower",
             &lo,
             &[5],
-            "",
+            COORD_UNITS,
             "Krawczyk operator lower bounds",
         )?;
         w.put(
             "/krawczyk/upper",
             &hi,
             &[5],
-            "",
+            COORD_UNITS,
             "Krawczyk operator upper bounds",
         )?;
     }
@@ -335,7 +335,7 @@ fn run(cli: Cli) -> Result<()> {
         "/numerical/x",
         &orbit.x,
         &[6],
-        "",
+        STATE_UNITS,
         "section point of the numerical orbit",
     )?;
     w.set_attr("/", "verdict", verdict.clone())?;
