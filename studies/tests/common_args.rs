@@ -11,11 +11,14 @@ use std::process::Command;
 const REFUSED: &str = "
 basins     --range
 calibrate  --fresh --range
+calibrate_claims --no-plot --range
+claims     --quick --no-plot --fresh --range
 fig4       --no-plot --fresh --range
 fig5       --quick --no-plot --fresh --range
 fig9       --quick --fresh --range
 lyapunov   --quick --no-plot --fresh --range
 orbit      --quick --fresh --range            needs --t-end 1
+prove      --quick --no-plot --fresh --range
 regimes    --range
 ta         --fresh --range
 ";

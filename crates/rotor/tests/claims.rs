@@ -297,3 +297,53 @@ fn bad_ranges_and_budgets_are_refused_with_the_value() {
     p.global = 0;
     assert!(format!("{}", p.validate().unwrap_err()).contains("--global must be at least 1"));
 }
+
+const THRESHOLDS: &str = r#"
+[[claim]]
+id = "lower"
+words = "w"
+source = "s"
+paper = "1.5"
+required = true
+cost = "cheap"
+check = { kind = "lower_threshold", target = 1.5, rel_tol = 0.02 }
+
+[[claim]]
+id = "upper"
+words = "w"
+source = "s"
+paper = "27.5"
+required = true
+cost = "cheap"
+check = { kind = "upper_threshold", target = 27.5, rel_tol = 0.02 }
+"#;
+
+/// At a shaft damping far from the start set's (zeta in [0.075, 0.085], where the start
+/// set's upper threshold is about 22.7), the global stage's completion of `kappa` and
+/// `cq_hat` brings both thresholds within 2 % of the paper's 1.5 and 27.5.
+#[test]
+fn the_completion_meets_the_papers_thresholds_at_another_damping() {
+    let base = calibrated();
+    let mut ranges: Vec<Range> = ["kappa", "cq_hat"]
+        .iter()
+        .map(|k| Range::default_for(k, &base).unwrap())
+        .collect();
+    ranges.push(Range::checked("zeta", 0.075, 0.085, true, &base).unwrap());
+    let set = ClaimSet::from_toml_str(THRESHOLDS, "thresholds").unwrap();
+    let fit = ClaimsFit::new(set, base.clone(), ranges, ClaimSettings::default()).unwrap();
+    assert!(fit.completion.is_some());
+    let raw = fit.global_point(1, 3);
+    let mut uncompleted = raw.clone();
+    uncompleted[..2].copy_from_slice(&fit.start_values()[..2]);
+    let before = fit.evaluate(&uncompleted, Stage::Global, 0);
+    assert!(
+        before.margins[1] < 0.0,
+        "upper threshold met without completion: {before:?}"
+    );
+    let v = fit.global_candidate(1, 3);
+    assert_eq!(v[2], raw[2], "zeta is the Halton point's");
+    let after = fit.evaluate(&v, Stage::Global, 0);
+    assert!(after.margins.iter().all(|&m| m >= 0.0), "{after:?}");
+    // The start set itself (index 0) is evaluated as it is.
+    assert_eq!(fit.global_candidate(0, 3), fit.start_values());
+}

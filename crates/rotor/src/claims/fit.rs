@@ -13,7 +13,19 @@
 //! 1. **Global stage.** The start set (index 0) and `global - 1` points of a Halton
 //!    sequence over the box (bases 2, 3, 5, 7, 11, 13, ..., shifted modulo 1 by a
 //!    seeded random vector), in log coordinates where a range is logarithmic; evaluated in
-//!    parallel in batches, each batch journaled in index order.
+//!    parallel in batches, each batch journaled in index order. When `kappa` and
+//!    `cq_hat` are free and both threshold claims are fitted, each global point takes
+//!    them from the start set and **completes** them to the thresholds before its claims
+//!    are checked: three steps of the scaling laws of the thresholds
+//!    (`r_up ~ kappa^-1.2`, `r_lo ~ cq_hat`; `paper/calibration.md`),
+//!
+//!    ```text
+//!        kappa <- kappa (r_up / 27.5)^(1/1.2),    cq_hat <- cq_hat (1.5 / r_lo),
+//!    ```
+//!
+//!    clamped to their ranges, so that the global stage explores the other parameters
+//!    on sets that meet the thresholds (the shaft damping moves the upper threshold:
+//!    `zeta` 0.05 to 0.08 takes it from 27.5 to 22.7).
 //! 2. **Local stage.** Nelder-Mead (argmin) from each of the `starts` best distinct global
 //!    points, the initial simplex of [`crate::calibrate::initial_simplex`]; one evaluation
 //!    at a time, each journaled under the next index.
@@ -63,14 +75,14 @@ pub struct Range {
 pub const FREE_KEYS: [&str; 6] = ["kappa", "cq_hat", "zeta", "mu", "kp", "lp"];
 
 impl Range {
-    /// The default range of `key` around the start set `start` (see `paper/calibration.md`,
-    /// "Against the claims"): `kappa` and `cq_hat` within 3 % of the start (the two
-    /// threshold claims fix them to that), `zeta` [0.005, 0.1], `mu` [0.02, 0.4], `kp`
-    /// [200, 5000], `lp` [1.3, 1.8].
-    pub fn default_for(key: &str, start: &Params) -> Result<Range> {
+    /// The default range of `key` (see `paper/calibration.md`, "Against the claims"):
+    /// `kappa` [0.01, 0.1], `cq_hat` [0.5, 6] (as `calibrate`), `zeta` [0.005, 0.1], `mu`
+    /// [0.02, 0.4], `kp` [200, 5000], `lp` [1.3, 1.8]. `start` is the set the fit starts
+    /// from (kept for ranges that will depend on it).
+    pub fn default_for(key: &str, _start: &Params) -> Result<Range> {
         let (lo, hi, log) = match key {
-            "kappa" => (0.97 * start.kappa, 1.03 * start.kappa, true),
-            "cq_hat" => (0.97 * start.cq_hat, 1.03 * start.cq_hat, true),
+            "kappa" => (0.01, 0.1, true),
+            "cq_hat" => (0.5, 6.0, true),
             "zeta" => (0.005, 0.1, true),
             "mu" => (0.02, 0.4, false),
             "kp" => (200.0, 5000.0, true),
@@ -222,7 +234,27 @@ pub struct ClaimsFit {
     pub ranges: Vec<Range>,
     /// How the runs are made.
     pub settings: ClaimSettings,
+    /// Where the global stage completes `kappa` and `cq_hat` to the thresholds: their
+    /// indices in `ranges` and the thresholds' targets (upper, lower); `None` when they
+    /// are not both free or the threshold claims are not both fitted.
+    pub completion: Option<Completion>,
 }
+
+/// The completion of `kappa` and `cq_hat` to the two thresholds (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Completion {
+    /// Index of `kappa` in the ranges.
+    pub kappa: usize,
+    /// Index of `cq_hat` in the ranges.
+    pub cq_hat: usize,
+    /// The upper threshold's target.
+    pub upper: f64,
+    /// The lower threshold's target.
+    pub lower: f64,
+}
+
+/// Steps of the completion.
+pub const COMPLETION_STEPS: usize = 3;
 
 /// The process's CPU time (user + system, all threads) in seconds, from
 /// `/proc/self/stat` (clock ticks of 1/100 s); `None` where that file does not exist.
@@ -329,12 +361,32 @@ impl ClaimsFit {
                 r.key
             );
         }
+        let at = |key: &str| ranges.iter().position(|r| r.key == key);
+        let target = |upper: bool| {
+            fitted
+                .iter()
+                .find_map(|&i| match (&set.claims[i].check, upper) {
+                    (Check::UpperThreshold { target, .. }, true) => Some(*target),
+                    (Check::LowerThreshold { target, .. }, false) => Some(*target),
+                    _ => None,
+                })
+        };
+        let completion = match (at("kappa"), at("cq_hat"), target(true), target(false)) {
+            (Some(kappa), Some(cq_hat), Some(upper), Some(lower)) => Some(Completion {
+                kappa,
+                cq_hat,
+                upper,
+                lower,
+            }),
+            _ => None,
+        };
         Ok(ClaimsFit {
             set,
             fitted,
             base,
             ranges,
             settings,
+            completion,
         })
     }
 
@@ -453,11 +505,63 @@ impl ClaimsFit {
             .collect()
     }
 
+    /// `values` with `kappa` and `cq_hat` completed to the thresholds ([`Completion`]);
+    /// unchanged without a completion, or where a threshold run fails or a set is
+    /// refused (the evaluation then says why).
+    pub fn complete(&self, values: &[f64]) -> Vec<f64> {
+        let mut v = values.to_vec();
+        let Some(c) = self.completion else { return v };
+        let s = &self.settings;
+        for _ in 0..COMPLETION_STEPS {
+            let Ok(p) = self.params_of(&v) else { break };
+            let (up, lo) = rayon::join(
+                || {
+                    crate::calibrate::upper_threshold(
+                        &p,
+                        s.threshold_method,
+                        &s.threshold_settings,
+                        &s.thresholds,
+                    )
+                },
+                || {
+                    crate::calibrate::lower_threshold(
+                        &p,
+                        s.threshold_method,
+                        &s.threshold_settings,
+                        &s.thresholds,
+                    )
+                },
+            );
+            if !(up.value.is_finite() && lo.value.is_finite() && up.value > 0.0 && lo.value > 0.0) {
+                break;
+            }
+            let (rk, rc) = (&self.ranges[c.kappa], &self.ranges[c.cq_hat]);
+            v[c.kappa] = (v[c.kappa] * (up.value / c.upper).powf(1.0 / 1.2)).clamp(rk.lo, rk.hi);
+            v[c.cq_hat] = (v[c.cq_hat] * (c.lower / lo.value)).clamp(rc.lo, rc.hi);
+        }
+        v
+    }
+
+    /// The global stage's point `i` as evaluated: [`ClaimsFit::global_point`], with
+    /// `kappa` and `cq_hat` from the start set and completed ([`ClaimsFit::complete`])
+    /// where there is a completion (index 0, the start set, is left as it is).
+    pub fn global_candidate(&self, i: usize, seed: u64) -> Vec<f64> {
+        let mut v = self.global_point(i, seed);
+        if let (Some(c), true) = (self.completion, i > 0) {
+            let start = self.start_values();
+            v[c.kappa] = start[c.kappa];
+            v[c.cq_hat] = start[c.cq_hat];
+            v = self.complete(&v);
+        }
+        v
+    }
+
     /// What determines the evaluations (the journal's fingerprint).
     pub fn description(&self, plan: &Plan) -> String {
         let fitted: Vec<_> = self.fitted.iter().map(|&i| &self.set.claims[i]).collect();
         format!(
-            "claims fit v1; claims {fitted:?}; base {:?}; ranges {:?}; global {} starts {} iters {} step {} seed {}; settings {:?}",
+            "claims fit v2; completion {:?}; claims {fitted:?}; base {:?}; ranges {:?}; global {} starts {} iters {} step {} seed {}; settings {:?}",
+            self.completion,
             self.base,
             self.ranges,
             plan.global,
