@@ -10,33 +10,22 @@ use model::Params;
 use store::FileReader;
 
 /// Two cheap claims, one that holds on calibrated.toml and one that cannot (a lemon
-/// settles at 14.45 from u(0) = 1, so "whirl" fails).
-const TWO: &str = r#"
-[[claim]]
-id = "lemon"
-words = "the disk impacts only in two pins describing the biconvex trajectory"
-source = "Fig. 5"
-paper = "lemon"
-required = true
-cost = "cheap"
-check = { kind = "signature", torque_ratio = 14.45, u0 = 1.0, expect = "lemon" }
-
-[[claim]]
-id = "whirl"
-words = "not the paper's: a check that fails"
-source = "test"
-paper = "whirl"
-required = REQUIRED
-cost = "cheap"
-check = { kind = "signature", torque_ratio = 14.45, u0 = 1.0, expect = "whirl" }
-"#;
+/// settles at 14.45 from u(0) = 1, so "whirl" fails), the second `required` or not.
+fn two(required: bool) -> String {
+    let claim = |id: &str, required: bool, expect: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\nwords = \"the disk impacts only in two pins\"\nsource = \"Fig. 5\"\npaper = \"{expect}\"\nrequired = {required}\ncost = \"cheap\"\ncheck = {{ kind = \"signature\", torque_ratio = 14.45, u0 = 1.0, expect = \"{expect}\" }}\n"
+        )
+    };
+    claim("lemon", true, "lemon") + &claim("whirl", required, "whirl")
+}
 
 #[test]
 fn claims_writes_the_table_and_fails_on_a_required_claim() {
     let dir = tempfile::tempdir().unwrap();
     for (required, status) in [("false", 0), ("true", 2)] {
         let file = dir.path().join(format!("claims-{required}.toml"));
-        std::fs::write(&file, TWO.replace("REQUIRED", required)).unwrap();
+        std::fs::write(&file, two(required == "true")).unwrap();
         let (h5, md) = (
             dir.path().join(format!("c-{required}.h5")),
             dir.path().join(format!("c-{required}.md")),
@@ -82,8 +71,7 @@ fn claims_refuses_bad_files_and_options_writing_nothing() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(
         &bad,
-        TWO.replace("REQUIRED", "true")
-            .replace("\"whirl\" }", "\"square\" }"),
+        two(true).replace("expect = \"whirl\" }", "expect = \"square\" }"),
     )
     .unwrap();
     let out_dir = dir.path().join("out");
@@ -122,7 +110,7 @@ fn claims_refuses_bad_files_and_options_writing_nothing() {
 fn calibrate_claims_quick_writes_every_evaluation_and_a_parameter_file() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("two.toml");
-    std::fs::write(&file, TWO.replace("REQUIRED", "false")).unwrap();
+    std::fs::write(&file, two(false)).unwrap();
     let (h5, toml) = (dir.path().join("cc.h5"), dir.path().join("cc.toml"));
     let out = run_ok(
         study(bin("calibrate_claims"))

@@ -505,10 +505,12 @@ impl FreeParam {
             log,
         })
     }
-    fn to_x(&self, v: f64) -> f64 {
+    /// The search coordinate of the value `v`: `ln v` for a logarithmic range.
+    pub(crate) fn to_x(&self, v: f64) -> f64 {
         if self.log { v.ln() } else { v }
     }
-    fn value_of(&self, x: f64) -> f64 {
+    /// The value at the search coordinate `x`.
+    pub(crate) fn value_of(&self, x: f64) -> f64 {
         if self.log { x.exp() } else { x }
     }
 }

@@ -16,6 +16,13 @@ fn calibrated() -> Params {
     Params::from_toml_file(&root().join("data/params/calibrated.toml")).unwrap()
 }
 
+/// One `[[claim]]` table of a claims file: identifier, whether required, the check.
+fn claim(id: &str, required: bool, check: &str) -> String {
+    format!(
+        "[[claim]]\nid = \"{id}\"\nwords = \"w\"\nsource = \"s\"\npaper = \"p\"\nrequired = {required}\ncost = \"cheap\"\ncheck = {check}\n"
+    )
+}
+
 fn committed() -> ClaimSet {
     ClaimSet::from_file(&root().join("paper/claims.toml")).unwrap()
 }
@@ -54,11 +61,7 @@ fn the_committed_claims_file_holds_every_claim_the_issue_lists() {
 
 #[test]
 fn a_bad_claims_file_is_refused_naming_the_value() {
-    let claim = |check: &str| {
-        format!(
-            "[[claim]]\nid = \"a\"\nwords = \"w\"\nsource = \"s\"\npaper = \"p\"\nrequired = true\ncost = \"cheap\"\ncheck = {check}\n"
-        )
-    };
+    let claim = |check: &str| claim("a", true, check);
     let cases = [
         (claim("{ kind = \"wobble\" }"), "wobble"),
         (
@@ -128,33 +131,23 @@ fn the_threshold_claims_check_the_papers_numbers() {
     assert!(!f[0].pass && (8.0..16.0).contains(&r), "{f:?}");
 }
 
-const FAST: &str = r#"
-[[claim]]
-id = "lemon"
-words = "w"
-source = "s"
-paper = "p"
-required = true
-cost = "cheap"
-check = { kind = "signature", torque_ratio = 14.45, u0 = 1.0, expect = "lemon" }
-
-[[claim]]
-id = "star"
-words = "w"
-source = "s"
-paper = "p"
-required = false
-cost = "cheap"
-check = { kind = "signature", torque_ratio = 14.45, expect = "star" }
-"#;
+/// A lemon from u(0) = 1 at 14.45 (required) and a star from rest there.
+fn fast() -> String {
+    let signature = |u0: f64, expect: &str| {
+        format!(
+            "{{ kind = \"signature\", torque_ratio = 14.45, u0 = {u0:?}, expect = \"{expect}\" }}"
+        )
+    };
+    claim("lemon", true, &signature(1.0, "lemon")) + &claim("star", false, &signature(0.0, "star"))
+}
 
 fn fast_fit() -> ClaimsFit {
     let base = calibrated();
     let ranges = ["zeta", "mu"]
         .iter()
-        .map(|k| Range::default_for(k, &base).unwrap())
+        .map(|k| Range::for_claims(k).unwrap())
         .collect();
-    let set = ClaimSet::from_toml_str(FAST, "fast").unwrap();
+    let set = ClaimSet::from_toml_str(&fast(), "fast").unwrap();
     ClaimsFit::new(set, base, ranges, ClaimSettings::default()).unwrap()
 }
 
@@ -285,7 +278,7 @@ fn bad_ranges_and_budgets_are_refused_with_the_value() {
     );
     assert!(msg(Range::checked("zeta", -0.1, 0.1, true, &base)).contains("log coordinates"));
     assert!(msg(Range::checked("mu", -0.5, 0.1, false, &base)).contains("mu = -0.5 is refused"));
-    assert!(msg(Range::default_for("rho", &base)).contains("cannot fit \"rho\""));
+    assert!(msg(Range::for_claims("rho")).contains("cannot fit \"rho\""));
     for (budget, needle) in [(0.0, "got 0"), (f64::NAN, "got NaN"), (-5.0, "got -5")] {
         let e = plan(budget).validate().unwrap_err();
         assert!(
@@ -298,25 +291,18 @@ fn bad_ranges_and_budgets_are_refused_with_the_value() {
     assert!(format!("{}", p.validate().unwrap_err()).contains("--global must be at least 1"));
 }
 
-const THRESHOLDS: &str = r#"
-[[claim]]
-id = "lower"
-words = "w"
-source = "s"
-paper = "1.5"
-required = true
-cost = "cheap"
-check = { kind = "lower_threshold", target = 1.5, rel_tol = 0.02 }
-
-[[claim]]
-id = "upper"
-words = "w"
-source = "s"
-paper = "27.5"
-required = true
-cost = "cheap"
-check = { kind = "upper_threshold", target = 27.5, rel_tol = 0.02 }
-"#;
+/// The paper's two thresholds, each within 2 %.
+fn thresholds() -> String {
+    claim(
+        "lower",
+        true,
+        "{ kind = \"lower_threshold\", target = 1.5, rel_tol = 0.02 }",
+    ) + &claim(
+        "upper",
+        true,
+        "{ kind = \"upper_threshold\", target = 27.5, rel_tol = 0.02 }",
+    )
+}
 
 /// At a shaft damping far from the start set's (zeta in [0.075, 0.085], where the start
 /// set's upper threshold is about 22.7), the global stage's completion of `kappa` and
@@ -326,10 +312,10 @@ fn the_completion_meets_the_papers_thresholds_at_another_damping() {
     let base = calibrated();
     let mut ranges: Vec<Range> = ["kappa", "cq_hat"]
         .iter()
-        .map(|k| Range::default_for(k, &base).unwrap())
+        .map(|k| Range::for_claims(k).unwrap())
         .collect();
     ranges.push(Range::checked("zeta", 0.075, 0.085, true, &base).unwrap());
-    let set = ClaimSet::from_toml_str(THRESHOLDS, "thresholds").unwrap();
+    let set = ClaimSet::from_toml_str(&thresholds(), "thresholds").unwrap();
     let fit = ClaimsFit::new(set, base.clone(), ranges, ClaimSettings::default()).unwrap();
     assert!(fit.completion.is_some());
     let raw = fit.global_point(1, 3);

@@ -43,7 +43,7 @@ struct Cli {
         default_value = "kappa,cq_hat,zeta,mu,kp"
     )]
     free: Vec<String>,
-    /// The range of a free parameter, `key=lo:hi` (repeatable; defaults in rotor::claims::fit::Range).
+    /// The range of a free parameter, `key=lo:hi` (repeatable; defaults in rotor::claims::fit::Range::for_claims).
     #[arg(long = "range-of", value_name = "KEY=LO:HI")]
     ranges: Vec<String>,
     /// Points of the global stage (the start set included).
@@ -77,7 +77,7 @@ fn run(cli: Cli) -> Result<()> {
     let start = &loaded.params;
     let mut ranges = Vec::new();
     for key in &cli.free {
-        ranges.push(Range::default_for(key.trim(), start)?);
+        ranges.push(Range::for_claims(key.trim())?);
     }
     for spec in &cli.ranges {
         let (key, lohi) = spec

@@ -57,19 +57,11 @@ use sweep::{Progress, Record};
 
 use super::file::Check;
 use super::{ClaimSet, ClaimSettings, Finding};
+use crate::calibrate::FreeParam;
 
-/// A free parameter and its range.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Range {
-    /// Parameter key (MODEL.md §4).
-    pub key: String,
-    /// Lower end.
-    pub lo: f64,
-    /// Upper end.
-    pub hi: f64,
-    /// Whether the search works on `ln(value)`.
-    pub log: bool,
-}
+/// A free parameter and its range: the calibration's [`FreeParam`] (key, ends, whether
+/// the search works on its logarithm), with the ranges of this fit.
+pub type Range = FreeParam;
 
 /// The keys the fit may free.
 pub const FREE_KEYS: [&str; 6] = ["kappa", "cq_hat", "zeta", "mu", "kp", "lp"];
@@ -77,9 +69,8 @@ pub const FREE_KEYS: [&str; 6] = ["kappa", "cq_hat", "zeta", "mu", "kp", "lp"];
 impl Range {
     /// The default range of `key` (see `paper/calibration.md`, "Against the claims"):
     /// `kappa` [0.01, 0.1], `cq_hat` [0.5, 6] (as `calibrate`), `zeta` [0.005, 0.1], `mu`
-    /// [0.02, 0.4], `kp` [200, 5000], `lp` [1.3, 1.8]. `start` is the set the fit starts
-    /// from (kept for ranges that will depend on it).
-    pub fn default_for(key: &str, _start: &Params) -> Result<Range> {
+    /// [0.02, 0.4], `kp` [200, 5000], `lp` [1.3, 1.8].
+    pub fn for_claims(key: &str) -> Result<Range> {
         let (lo, hi, log) = match key {
             "kappa" => (0.01, 0.1, true),
             "cq_hat" => (0.5, 6.0, true),
@@ -123,14 +114,6 @@ impl Range {
             hi,
             log,
         })
-    }
-
-    fn to_x(&self, v: f64) -> f64 {
-        if self.log { v.ln() } else { v }
-    }
-
-    fn value_of(&self, x: f64) -> f64 {
-        if self.log { x.exp() } else { x }
     }
 
     /// The value at the fraction `s` in `[0, 1]` of the range (in its coordinates).
