@@ -6,10 +6,10 @@
 
 mod common;
 
-use common::{Rng, assert_jacobian_columns, dop853};
+use common::{Rng, angular_momentum, assert_jacobian_columns, dop853};
 use integrator::{EventLog, Integrator, Observer};
 use model::real::{Dual, seed};
-use model::state::{DPHI, DU, DV, PHI, ROTOR_DIM, U, V};
+use model::state::{DPHI, ROTOR_DIM, U, V};
 use model::{BallBearing, ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir};
 
 /// The race's speed.
@@ -282,15 +282,6 @@ fn locked_race_against_ring(start: &[&str]) {
             ea.0 - eb.0
         );
     }
-}
-
-/// `L` of the disk and the race about the bearing's axis, with the race's inertia as the
-/// key `race_inertia` gives it (unit `m Rg^2`).
-fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
-    let (s, c) = x[PHI].sin_cos();
-    let (gx, gy) = (x[U] + c, x[V] + s);
-    let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
-    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[W] / k
 }
 
 /// The largest change of `L` over the accepted steps, the contact transitions seen, and

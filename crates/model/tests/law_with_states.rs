@@ -19,10 +19,11 @@
 
 mod common;
 
-use common::{Rng, assert_jacobian_columns, at_race_states, dop853, pressing_the_race};
+use common::{
+    Rng, angular_momentum, assert_jacobian_columns, at_race_states, dop853, pressing_the_race,
+};
 use integrator::{EventLog, Integrator, Observer};
 use model::real::{Dual, seed};
-use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::{ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir, TurningRace};
 
 /// The race's speed.
@@ -117,15 +118,6 @@ fn energy_rate_equals_the_power_balance_with_the_race() {
             assert!(energy.bearing.du != 0.0, "{mode:?}: the race took no power");
         }
     }
-}
-
-/// `L` of the disk and the race about the bearing's axis, with the race's inertia as the
-/// key `race_inertia` gives it (unit `m Rg^2`).
-fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
-    let (s, c) = x[PHI].sin_cos();
-    let (gx, gy) = (x[U] + c, x[V] + s);
-    let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
-    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[W] / k
 }
 
 /// The largest change of `L` over the accepted steps, and the contact transitions seen.

@@ -252,3 +252,13 @@ pub fn dop853<S: HybridSystem>(sys: S, rtol: f64, atol: f64, x0: &[f64]) -> Inte
     let settings = Settings::with_tolerances(rtol, atol);
     Integrator::new(sys, Method::Dop853, settings, 0.0, x0).unwrap()
 }
+
+/// `L` of the disk and the race about the bearing's axis (the race's speed the second
+/// law state, `x[ROTOR_DIM + 1]`), with the race's inertia as the key `race_inertia`
+/// gives it (unit `m Rg^2`).
+pub fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
+    let (s, c) = x[PHI].sin_cos();
+    let (gx, gy) = (x[U] + c, x[V] + s);
+    let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
+    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[ROTOR_DIM + 1] / k
+}
