@@ -28,7 +28,7 @@ use model::{Params, RotorSystem};
 use poincare::{
     Classification, ClassifySettings, CloneEstimate, CloneSettings, Indicators, LyapunovEvidence,
     LyapunovSettings, LyapunovSpectrum, Period, PeriodSettings, Regime, ReturnMap, Section,
-    ZeroOneResult, ZeroOneSettings,
+    SectionPoint, ZeroOneResult, ZeroOneSettings,
 };
 
 use crate::run::rotor_integrator;
@@ -322,6 +322,14 @@ pub fn analyse_from(
 /// Section points `(t, state)`, in time order.
 type SectionPoints = Vec<(f64, Vec<f64>)>;
 
+/// The crossings of section 0 among `crossings`, as `(t, x)`.
+fn on_section_zero(crossings: Vec<SectionPoint>) -> impl Iterator<Item = (f64, Vec<f64>)> {
+    crossings
+        .into_iter()
+        .filter(|p| p.section == 0)
+        .map(|p| (p.t, p.x))
+}
+
 /// The section run of [`analyse_from`]: the crossings of `section` over `[t0, t0 +
 /// t_total]`, stepped as [`ReturnMap`] steps them (one [`integrator::Integrator::step`]
 /// at a time towards the end, the crossings drained after each), and the whirl of the
@@ -341,13 +349,7 @@ fn section_run(
     let mut it = map.into_integrator();
     let mut points = Vec::new();
     loop {
-        points.extend(
-            it.system_mut()
-                .take_crossings()
-                .into_iter()
-                .filter(|p| p.section == 0)
-                .map(|p| (p.t, p.x)),
-        );
+        points.extend(on_section_zero(it.system_mut().take_crossings()));
         if it.t() >= t_end {
             break;
         }
@@ -359,13 +361,7 @@ fn section_run(
         match outcome {
             StepOutcome::Step { .. } | StepOutcome::Events { .. } => {}
             StepOutcome::ReachedStop { .. } | StepOutcome::Terminated { .. } => {
-                points.extend(
-                    it.system_mut()
-                        .take_crossings()
-                        .into_iter()
-                        .filter(|p| p.section == 0)
-                        .map(|p| (p.t, p.x)),
-                );
+                points.extend(on_section_zero(it.system_mut().take_crossings()));
                 break;
             }
         }
