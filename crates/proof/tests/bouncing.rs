@@ -10,13 +10,13 @@
 //! false, so the crossing must be reported as
 //! [`ProofError::Transversality`], never passed over.
 
-use astro_float::{BigFloat, RoundingMode};
+use astro_float::BigFloat;
 use proof::Interval;
 use proof::events::{Direction, Reset, Section, first_crossing, impacts};
 use proof::taylor::{C1Set, Integrator, ProofError, Scalar, VectorField};
 
-const P: usize = 512;
-const RM: RoundingMode = RoundingMode::ToEven;
+mod common;
+use common::{P, RM, big, contains_big};
 
 struct FreeFall {
     g: f64,
@@ -39,16 +39,6 @@ impl Reset for Bounce {
     fn apply<S: Scalar>(&self, x: &[S]) -> Vec<S> {
         vec![x[0].clone(), x[1].scale(Interval::point(-self.e))]
     }
-}
-
-fn big(x: f64) -> BigFloat {
-    BigFloat::from_f64(x, P)
-}
-
-fn contains_big(iv: Interval, r: &BigFloat) -> bool {
-    let d = big(2f64.powi(-400));
-    big(iv.lo()).cmp(&r.sub(&d, P, RM)).is_some_and(|c| c <= 0)
-        && big(iv.hi()).cmp(&r.add(&d, P, RM)).is_some_and(|c| c >= 0)
 }
 
 #[test]

@@ -7,12 +7,12 @@
 //! elliptic integral by the arithmetic-geometric mean, at 512 bits); after exactly one
 //! period the state is back at `(θ₀, 0)`.
 
-use astro_float::{BigFloat, Consts, RoundingMode};
+use astro_float::{BigFloat, Consts};
 use proof::Interval;
 use proof::taylor::{C1Set, Integrator, Scalar, VectorField};
 
-const P: usize = 512;
-const RM: RoundingMode = RoundingMode::ToEven;
+mod common;
+use common::{P, RM, big, contains_big};
 
 struct Harmonic;
 
@@ -34,17 +34,6 @@ impl VectorField for Pendulum {
     fn eval<S: Scalar>(&self, u: &[S]) -> Vec<S> {
         vec![u[1].clone(), -u[0].sin()]
     }
-}
-
-fn big(x: f64) -> BigFloat {
-    BigFloat::from_f64(x, P)
-}
-
-/// `lo < r < hi` with a margin of `2⁻⁴⁰⁰` (far above the reference's error).
-fn contains_big(iv: Interval, r: &BigFloat) -> bool {
-    let d = big(2f64.powi(-400));
-    big(iv.lo()).cmp(&r.sub(&d, P, RM)).is_some_and(|c| c <= 0)
-        && big(iv.hi()).cmp(&r.add(&d, P, RM)).is_some_and(|c| c >= 0)
 }
 
 fn integrator() -> Integrator {
