@@ -69,15 +69,20 @@ fn prove(y: f64, r: f64) -> Result<(bool, Interval, Interval, Interval), ProofEr
     Ok((k.proved, k.k[0], t, dp))
 }
 
-#[test]
-fn van_der_pol_limit_cycle_is_proved_with_its_period_and_multiplier() {
-    // The candidate: a few iterations of the (contracting) map from a rough guess,
-    // midpoints only; the proof below does not depend on how it was found.
+/// The candidate: a few iterations of the (contracting) map from a rough guess, midpoints
+/// only; the proofs do not depend on how it was found.
+fn candidate() -> f64 {
     let mut y = 2.17;
     for _ in 0..4 {
         let (_, p, _) = poincare(Interval::point(y), false).expect("return");
         y = p.mid();
     }
+    y
+}
+
+#[test]
+fn van_der_pol_limit_cycle_is_proved_with_its_period_and_multiplier() {
+    let y = candidate();
     let r = 1e-7;
     let (proved, k, t, dp) = prove(y, r).expect("validated return map");
     println!("candidate y* = {y:.15}, box radius {r:e}");
@@ -119,11 +124,7 @@ fn van_der_pol_limit_cycle_is_proved_with_its_period_and_multiplier() {
 
 #[test]
 fn a_box_shifted_by_100_radii_is_not_proved() {
-    let mut y = 2.17;
-    for _ in 0..4 {
-        let (_, p, _) = poincare(Interval::point(y), false).expect("return");
-        y = p.mid();
-    }
+    let y = candidate();
     let r = 1e-7;
     match prove(y + 100.0 * r, r) {
         Ok((proved, k, _, _)) => {
