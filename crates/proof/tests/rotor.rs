@@ -21,9 +21,8 @@ use std::path::Path;
 
 use model::{ContactMode, Params, Rotor, SlipDir};
 use proof::Interval;
-use proof::events::Direction;
-use proof::rotor::map::{Leg, RotorMap, SECTION_COORDS, prove};
-use proof::rotor::{GapKind, PinMode, RotorConstants, RotorField};
+use proof::rotor::map::{RotorMap, SECTION_COORDS, prove, slip_sequence};
+use proof::rotor::{PinMode, RotorConstants, RotorField};
 use proof::taylor::{Integrator, VectorField};
 use rotor::branches::{
     BranchParameter, OrbitSettings, RotorFamily, RotorOrbit, find_rotor_orbit, section_phase,
@@ -152,25 +151,11 @@ fn lemon_map(orbit: &RotorOrbit, c: RotorConstants) -> RotorMap {
     let n_pins = c.tips.len();
     let mut peaks = orbit.contacts.peaks.clone();
     peaks.sort_by(|a, b| a.phi_onset.total_cmp(&b.phi_onset));
-    let open = vec![PinMode::Open; n_pins];
-    let mut legs = Vec::new();
-    for q in &peaks {
-        let j = usize::try_from(q.contact).expect("a pin");
-        legs.push(Leg {
-            modes: open.clone(),
-            end: Some((GapKind::Pin(j), Direction::Decreasing)),
-        });
-        let mut m = open.clone();
-        m[j] = PinMode::Slip(true);
-        legs.push(Leg {
-            modes: m,
-            end: Some((GapKind::Pin(j), Direction::Increasing)),
-        });
-    }
-    legs.push(Leg {
-        modes: open,
-        end: None,
-    });
+    let pins: Vec<usize> = peaks
+        .iter()
+        .map(|q| usize::try_from(q.contact).expect("a pin"))
+        .collect();
+    let legs = slip_sequence(&pins, n_pins).expect("a pin");
     RotorMap {
         c,
         phase: section_phase(&orbit.section),

@@ -30,9 +30,8 @@ use model::contact::Pins;
 use model::params::{DriveKind, FrictionLaw};
 use model::{Drive, Params};
 use proof::Interval;
-use proof::events::Direction;
-use proof::rotor::map::{Leg, OrbitProof, RotorMap, SECTION_COORDS, prove};
-use proof::rotor::{GapKind, PinMode, RotorConstants};
+use proof::rotor::map::{Leg, OrbitProof, RotorMap, SECTION_COORDS, prove, slip_sequence};
+use proof::rotor::{PinMode, RotorConstants};
 use proof::taylor::Integrator;
 use rotor::branches::{
     BranchParameter, OrbitSettings, RotorFamily, RotorOrbit, find_rotor_orbit, section_phase,
@@ -100,8 +99,7 @@ fn constants(p: &Params) -> Result<RotorConstants> {
 fn mode_sequence(orbit: &RotorOrbit, n_pins: usize) -> Result<Vec<Leg>> {
     let mut peaks = orbit.contacts.peaks.clone();
     peaks.sort_by(|a, b| a.phi_onset.total_cmp(&b.phi_onset));
-    let open = vec![PinMode::Open; n_pins];
-    let mut legs = Vec::new();
+    let mut pins = Vec::new();
     for q in &peaks {
         let Ok(j) = usize::try_from(q.contact) else {
             bail!("the orbit touches the ring (contact {})", q.contact);
@@ -109,22 +107,9 @@ fn mode_sequence(orbit: &RotorOrbit, n_pins: usize) -> Result<Vec<Leg>> {
         if j >= n_pins {
             bail!("contact {j} is not a pin");
         }
-        legs.push(Leg {
-            modes: open.clone(),
-            end: Some((GapKind::Pin(j), Direction::Decreasing)),
-        });
-        let mut m = open.clone();
-        m[j] = PinMode::Slip(true);
-        legs.push(Leg {
-            modes: m,
-            end: Some((GapKind::Pin(j), Direction::Increasing)),
-        });
+        pins.push(j);
     }
-    legs.push(Leg {
-        modes: open,
-        end: None,
-    });
-    Ok(legs)
+    slip_sequence(&pins, n_pins).context("a contact is not a pin")
 }
 
 fn describe_legs(legs: &[Leg]) -> String {

@@ -38,6 +38,35 @@ pub struct Leg {
     pub end: Option<(GapKind, Direction)>,
 }
 
+/// The mode sequence of an orbit whose pins touch one at a time, slipping forward: for
+/// each pin `j` of `pins` in order, a free flight ending on pin `j`'s contact (`g`
+/// decreasing), then pin `j` slipping until it lifts off (`g` increasing); a last free leg
+/// to the section. `None` if a pin is not below `n_pins`.
+pub fn slip_sequence(pins: &[usize], n_pins: usize) -> Option<Vec<Leg>> {
+    let open = vec![PinMode::Open; n_pins];
+    let mut legs = Vec::new();
+    for &j in pins {
+        if j >= n_pins {
+            return None;
+        }
+        legs.push(Leg {
+            modes: open.clone(),
+            end: Some((GapKind::Pin(j), Direction::Decreasing)),
+        });
+        let mut m = open.clone();
+        m[j] = PinMode::Slip(true);
+        legs.push(Leg {
+            modes: m,
+            end: Some((GapKind::Pin(j), Direction::Increasing)),
+        });
+    }
+    legs.push(Leg {
+        modes: open,
+        end: None,
+    });
+    Some(legs)
+}
+
 /// The Poincaré map of the rotor through a mode sequence.
 #[derive(Clone, Debug)]
 pub struct RotorMap {
