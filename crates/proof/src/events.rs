@@ -83,16 +83,41 @@ pub fn crossing_in_step<F: VectorField>(
     step: &Step,
     section: &Section,
 ) -> Result<Option<Crossing>, ProofError> {
+    newton_crossing(
+        f,
+        step,
+        section.direction,
+        |x| section.gap(x),
+        |_| |w: &[Interval]| section.dot(w),
+    )
+}
+
+/// The crossing in one step of the zero of a gap `g` (`gap`), in `direction`, by interval
+/// Newton (module docs): `normal_at(x)` is `w ↦ ∇g(x)·w` on the enclosure `x`. Shared by
+/// the linear sections and the smooth gaps of the rotor's switchings.
+pub(crate) fn newton_crossing<F, G, N, D>(
+    f: &F,
+    step: &Step,
+    direction: Direction,
+    gap: G,
+    normal_at: N,
+) -> Result<Option<Crossing>, ProofError>
+where
+    F: VectorField,
+    G: Fn(&[Interval]) -> Interval,
+    N: Fn(&[Interval]) -> D,
+    D: Fn(&[Interval]) -> Interval,
+{
     let t_step = step.start.t + Interval::from_zero(step.h);
-    if !section.gap(&step.e).contains(0.0) {
+    if !gap(&step.e).contains(0.0) {
         return Ok(None);
     }
-    let dg = section.dot(&f.eval(&step.e));
+    let dg = normal_at(&step.e)(&f.eval(&step.e));
     if dg.contains(0.0) {
         return Err(ProofError::Transversality { t: t_step, dg });
     }
     let increasing = dg.is_positive();
-    if increasing != (section.direction == Direction::Increasing) {
+    if increasing != (direction == Direction::Increasing) {
         return Ok(None);
     }
     // Interval Newton on S ⊆ [0, h]; every member's zero stays in N(S) ∩ S.
@@ -103,7 +128,7 @@ pub fn crossing_in_step<F: VectorField>(
         let Some(x) = step.hull_at(sm) else {
             return Err(ProofError::Crossing { t: t_step });
         };
-        let g = section.gap(&x);
+        let g = gap(&x);
         let n = sm - g / dg;
         proved = proved || n.subset(s);
         match n.intersect(s) {
@@ -126,17 +151,14 @@ pub fn crossing_in_step<F: VectorField>(
     };
     let v = step.derivative_at(s);
     let fx = f.eval(&x);
-    let dgx = section.dot(&fx);
+    let normal = normal_at(&x);
+    let dgx = normal(&fx);
     let dgx = dgx.intersect(dg).unwrap_or(dg);
     let dt: Option<IVec> = v.as_ref().map(|v| {
         (0..v.len())
             .map(|j| {
-                let nv = section
-                    .normal
-                    .iter()
-                    .zip(v)
-                    .fold(Interval::ZERO, |acc, (&ni, vi)| acc + ni * vi[j]);
-                -(nv / dgx)
+                let column: IVec = v.iter().map(|vi| vi[j]).collect();
+                -(normal(&column) / dgx)
             })
             .collect()
     });
@@ -240,22 +262,7 @@ pub fn impacts<F: VectorField, R: Reset>(
         next.t = c.t;
         if let Some(v) = &c.v {
             let vp = matrix::mat_mul(&saltation(f, reset, section, &c.x), v);
-            let centre = matrix::mid(&vp);
-            let r = vp
-                .iter()
-                .zip(&centre)
-                .map(|(row, cr)| {
-                    row.iter()
-                        .zip(cr)
-                        .map(|(&a, &b)| a - Interval::point(b))
-                        .collect()
-                })
-                .collect();
-            next.v = Some(LohnerSet {
-                c: centre,
-                b: matrix::identity(v.len()),
-                r,
-            });
+            next.v = Some(LohnerSet::boxed(&vp));
         }
         out.push(c);
         cur = next;

@@ -26,7 +26,6 @@ pub struct Krawczyk {
 /// `K(X)` from `F(m)` enclosed at the midpoint `m = mid X` and `DF(X)` enclosed on `X`.
 /// `proved` is false (never an error) if `mid DF(X)` cannot be inverted.
 pub fn krawczyk(x: &[Interval], f_mid: &[Interval], df: &IMat) -> Krawczyk {
-    let n = x.len();
     let m: IVec = x.iter().map(|xi| Interval::point(xi.mid())).collect();
     let Some(c) = matrix::inverse(&matrix::mid(df)) else {
         return Krawczyk {
@@ -37,13 +36,7 @@ pub fn krawczyk(x: &[Interval], f_mid: &[Interval], df: &IMat) -> Krawczyk {
     let ci = matrix::point(&c);
     let cf = matrix::mat_vec(&ci, f_mid);
     let cdf = matrix::mat_mul(&ci, df);
-    let a: IMat = (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| Interval::point(if i == j { 1.0 } else { 0.0 }) - cdf[i][j])
-                .collect()
-        })
-        .collect();
+    let a = matrix::identity_minus(&cdf);
     let dx = matrix::vec_sub(x, &m);
     let k = matrix::vec_add(&matrix::vec_sub(&m, &cf), &matrix::mat_vec(&a, &dx));
     let proved = k.iter().zip(x).all(|(ki, xi)| ki.interior(*xi));

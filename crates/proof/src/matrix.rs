@@ -126,34 +126,58 @@ pub fn inverse(a: &Mat) -> Option<Mat> {
         .then_some(inv)
 }
 
+/// `A − C` entrywise, `C` a point matrix of the same shape.
+pub fn sub_point(a: &IMat, c: &Mat) -> IMat {
+    a.iter()
+        .zip(c)
+        .map(|(ar, cr)| {
+            ar.iter()
+                .zip(cr)
+                .map(|(&x, &y)| x - Interval::point(y))
+                .collect()
+        })
+        .collect()
+}
+
+/// `I − A` for a square `A`, with the identity's entries as point intervals.
+pub fn identity_minus(a: &IMat) -> IMat {
+    let n = a.len();
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| Interval::point(if i == j { 1.0 } else { 0.0 }) - a[i][j])
+                .collect()
+        })
+        .collect()
+}
+
+/// `I + [−r, r]ⁿˣⁿ`: the `n × n` identity with every entry widened by `±r`.
+pub fn identity_ball(n: usize, r: f64) -> IMat {
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let d = Interval::symmetric(r);
+                    if i == j { Interval::ONE + d } else { d }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// An enclosure of `A⁻¹` from the approximate inverse `c` (module docs); `None` unless
 /// `‖I − C A‖∞ < 1` is proved.
 pub fn inverse_enclosure(a: &Mat, c: &Mat) -> Option<IMat> {
     let n = a.len();
     let ci = point(c);
     let ca = mat_mul(&ci, &point(a));
-    let e: IMat = (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| Interval::point(if i == j { 1.0 } else { 0.0 }) - ca[i][j])
-                .collect()
-        })
-        .collect();
+    let e = identity_minus(&ca);
     let delta = norm_inf(&e);
     if delta.is_nan() || delta >= 1.0 {
         return None;
     }
     let eps = (Interval::point(delta) / (Interval::ONE - Interval::point(delta))).hi();
-    let s: IMat = (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    let d = Interval::symmetric(eps);
-                    if i == j { Interval::ONE + d } else { d }
-                })
-                .collect()
-        })
-        .collect();
+    let s = identity_ball(n, eps);
     Some(mat_mul(&s, &ci))
 }
 

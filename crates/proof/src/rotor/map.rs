@@ -120,73 +120,16 @@ pub fn gap_crossing(
     direction: Direction,
 ) -> Result<Option<Crossing>, ProofError> {
     let c = &field.c;
-    let t_step = step.start.t + Interval::from_zero(step.h);
-    if !g.eval(c, &step.e).contains(0.0) {
-        return Ok(None);
-    }
-    let (_, grad_e) = gap_gradient(c, g, &step.e);
-    let dg = dot(&grad_e, &field.eval(&step.e));
-    if dg.contains(0.0) {
-        return Err(ProofError::Transversality { t: t_step, dg });
-    }
-    if dg.is_positive() != (direction == Direction::Increasing) {
-        return Ok(None);
-    }
-    let mut s = Interval::from_zero(step.h);
-    let mut proved = false;
-    for _ in 0..40 {
-        let sm = Interval::point(s.mid());
-        let Some(x) = step.hull_at(sm) else {
-            return Err(ProofError::Crossing { t: t_step });
-        };
-        let n = sm - g.eval(c, &x) / dg;
-        proved = proved || n.subset(s);
-        match n.intersect(s) {
-            None if !proved => return Ok(None),
-            None => return Err(ProofError::Crossing { t: t_step }),
-            Some(next) => {
-                let stalled = next.width() >= s.width();
-                s = next;
-                if proved && stalled {
-                    break;
-                }
-            }
-        }
-    }
-    if !proved {
-        return Err(ProofError::Crossing { t: t_step });
-    }
-    let Some(x) = step.hull_at(s) else {
-        return Err(ProofError::Crossing { t: t_step });
-    };
-    let v = step.derivative_at(s);
-    let fx = field.eval(&x);
-    let (_, grad) = gap_gradient(c, g, &x);
-    let dgx = dot(&grad, &fx).intersect(dg).unwrap_or(dg);
-    let dt: Option<IVec> = v.as_ref().map(|v| {
-        (0..v.len())
-            .map(|j| {
-                let gv = grad
-                    .iter()
-                    .zip(v)
-                    .fold(Interval::ZERO, |acc, (&gi, vi)| acc + gi * vi[j]);
-                -(gv / dgx)
-            })
-            .collect()
-    });
-    let dp = v.as_ref().zip(dt.as_ref()).map(|(v, dt)| {
-        (0..v.len())
-            .map(|i| (0..v.len()).map(|j| v[i][j] + fx[i] * dt[j]).collect())
-            .collect()
-    });
-    Ok(Some(Crossing {
-        t: step.start.t + s,
-        x,
-        dg: dgx,
-        v,
-        dp,
-        dt,
-    }))
+    events::newton_crossing(
+        field,
+        step,
+        direction,
+        |x| g.eval(c, x),
+        |x| {
+            let (_, grad) = gap_gradient(c, g, x);
+            move |w: &[Interval]| dot(&grad, w)
+        },
+    )
 }
 
 /// The saltation matrix `S = I + (f⁺ − f⁻) ∇gᵀ / (∇g·f⁻)` of a switching from `before`
@@ -435,39 +378,10 @@ fn switch_through(
     };
     let v = vp.map(|vp| {
         let delta = (u_new / (Interval::ONE - u_new)).hi();
-        let grow: IMat = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| {
-                        let d = Interval::symmetric(delta);
-                        if i == j { Interval::ONE + d } else { d }
-                    })
-                    .collect()
-            })
-            .collect();
-        boxed(&matrix::mat_mul(&grow, vp))
+        let grow = matrix::identity_ball(n, delta);
+        LohnerSet::boxed(&matrix::mat_mul(&grow, vp))
     });
     Ok(C1Set { t: y.t, x, v })
-}
-
-/// A matrix enclosure as a Lohner set of basis `I`.
-fn boxed(vp: &IMat) -> LohnerSet {
-    let centre = matrix::mid(vp);
-    let r = vp
-        .iter()
-        .zip(&centre)
-        .map(|(row, cr)| {
-            row.iter()
-                .zip(cr)
-                .map(|(&a, &b)| a - Interval::point(b))
-                .collect()
-        })
-        .collect();
-    LohnerSet {
-        c: centre,
-        b: matrix::identity(vp.len()),
-        r,
-    }
 }
 
 /// The set after a switching: the state enclosure at the crossing, its time, and the
@@ -475,7 +389,7 @@ fn boxed(vp: &IMat) -> LohnerSet {
 fn restart(cr: &Crossing, vp: Option<IMat>) -> C1Set {
     let mut next = C1Set::from_box(&cr.x, false);
     next.t = cr.t;
-    next.v = vp.as_ref().map(boxed);
+    next.v = vp.as_ref().map(LohnerSet::boxed);
     next
 }
 

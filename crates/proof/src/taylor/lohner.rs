@@ -104,6 +104,17 @@ pub struct LohnerSet {
 }
 
 impl LohnerSet {
+    /// A matrix enclosure `A` as a Lohner set of basis `I`: `c = mid(A)`, `R = A − c`.
+    pub fn boxed(a: &IMat) -> LohnerSet {
+        let c = matrix::mid(a);
+        let r = matrix::sub_point(a, &c);
+        LohnerSet {
+            c,
+            b: matrix::identity(a.len()),
+            r,
+        }
+    }
+
     /// The interval hull `c + B R`.
     pub fn hull(&self) -> IMat {
         let br = matrix::mat_mul(&matrix::point(&self.b), &self.r);
@@ -306,16 +317,7 @@ fn lohner_update(y: &IMat, a: &IMat, r: &IMat) -> Option<LohnerSet> {
     let qt: Mat = (0..n).map(|i| (0..n).map(|j| q[j][i]).collect()).collect();
     let qinv = matrix::inverse_enclosure(&q, &qt)?;
     let c = matrix::mid(y);
-    let z: IMat = y
-        .iter()
-        .zip(&c)
-        .map(|(yr, cr)| {
-            yr.iter()
-                .zip(cr)
-                .map(|(&yi, &ci)| yi - Interval::point(ci))
-                .collect()
-        })
-        .collect();
+    let z = matrix::sub_point(y, &c);
     let qa = matrix::mat_mul(&qinv, &ap);
     let r_new = matrix::mat_add(&matrix::mat_mul(&qa, &rp), &matrix::mat_mul(&qinv, &z));
     Some(LohnerSet { c, b: q, r: r_new })
@@ -358,16 +360,7 @@ impl Integrator {
                     let u = Interval::point(h) * Interval::point(l);
                     if u.hi() < 0.5 {
                         let delta = (u / (Interval::ONE - u)).hi();
-                        let ev: IMat = (0..n)
-                            .map(|i| {
-                                (0..n)
-                                    .map(|j| {
-                                        let d = Interval::symmetric(delta);
-                                        if i == j { Interval::ONE + d } else { d }
-                                    })
-                                    .collect()
-                            })
-                            .collect();
+                        let ev = matrix::identity_ball(n, delta);
                         let top = &ce[self.order + 1];
                         (
                             top.iter().map(|d| d.v).collect(),
