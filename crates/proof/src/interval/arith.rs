@@ -350,26 +350,14 @@ impl Mul for Interval {
             (self.hi, o.lo),
             (self.hi, o.hi),
         ];
-        let lo = corners
-            .iter()
-            .map(|&(a, b)| {
-                if a == 0.0 || b == 0.0 {
-                    0.0
-                } else {
-                    mul_down(a, b)
-                }
-            })
-            .fold(f64::INFINITY, f64::min);
-        let hi = corners
-            .iter()
-            .map(|&(a, b)| {
-                if a == 0.0 || b == 0.0 {
-                    0.0
-                } else {
-                    mul_up(a, b)
-                }
-            })
-            .fold(f64::NEG_INFINITY, f64::max);
+        // A zero factor gives an exact zero (no `0 · ∞ = NaN`).
+        let products = |mul: fn(f64, f64) -> f64| {
+            corners
+                .iter()
+                .map(move |&(a, b)| if a == 0.0 || b == 0.0 { 0.0 } else { mul(a, b) })
+        };
+        let lo = products(mul_down).fold(f64::INFINITY, f64::min);
+        let hi = products(mul_up).fold(f64::NEG_INFINITY, f64::max);
         Interval::raw(lo, hi)
     }
 }
