@@ -6,8 +6,10 @@
 
 mod common;
 
-use common::{Rng, angular_momentum, assert_jacobian_columns, dop853};
-use integrator::{EventLog, Integrator, Observer};
+use common::{
+    Rng, angular_momentum, assert_jacobian_columns, dop853, event_times, tight_integrator,
+};
+use integrator::{EventLog, Observer};
 use model::real::{Dual, seed};
 use model::state::{DPHI, ROTOR_DIM, U, V};
 use model::{BallBearing, ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir};
@@ -216,20 +218,6 @@ fn varying_compliance_the_race_vibrates_at_the_ball_pass_frequency() {
         err < 1e-3,
         "varying compliance: dominant frequency {found}, expected {expected} ({err:e})"
     );
-}
-
-/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
-fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
-    dop853(sys, 1e-12, 1e-14, x0)
-}
-
-/// Event times and fired events of a run of `p`'s system up to `t_end`.
-fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
-    let (sys, x0) = RotorSystem::from_params(p);
-    let mut it = tight_integrator(sys, &x0);
-    let mut log = EventLog::default();
-    it.integrate(t_end, &mut log).unwrap();
-    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
 }
 
 #[test]

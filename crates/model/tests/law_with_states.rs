@@ -20,9 +20,10 @@
 mod common;
 
 use common::{
-    Rng, angular_momentum, assert_jacobian_columns, at_race_states, dop853, pressing_the_race,
+    Rng, angular_momentum, assert_jacobian_columns, at_race_states, event_times, pressing_the_race,
+    tight_integrator,
 };
-use integrator::{EventLog, Integrator, Observer};
+use integrator::Observer;
 use model::real::{Dual, seed};
 use model::{ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir, TurningRace};
 
@@ -190,20 +191,6 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
         "|L - L0| up to {:e}",
         watch.worst
     );
-}
-
-/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
-fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
-    dop853(sys, 1e-12, 1e-14, x0)
-}
-
-/// Event times and fired events of a run of `p`'s system up to `t_end`.
-fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
-    let (sys, x0) = RotorSystem::from_params(p);
-    let mut it = tight_integrator(sys, &x0);
-    let mut log = EventLog::default();
-    it.integrate(t_end, &mut log).unwrap();
-    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
 }
 
 #[test]

@@ -262,3 +262,17 @@ pub fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
     let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
     gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[ROTOR_DIM + 1] / k
 }
+
+/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
+pub fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
+    dop853(sys, 1e-12, 1e-14, x0)
+}
+
+/// Event times and fired events of a run of `p`'s system up to `t_end`.
+pub fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
+    let (sys, x0) = RotorSystem::from_params(p);
+    let mut it = tight_integrator(sys, &x0);
+    let mut log = integrator::EventLog::default();
+    it.integrate(t_end, &mut log).unwrap();
+    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
+}
