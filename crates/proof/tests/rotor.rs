@@ -21,7 +21,7 @@ use std::path::Path;
 
 use model::{ContactMode, Params, Rotor, SlipDir};
 use proof::Interval;
-use proof::rotor::map::{RotorMap, SECTION_COORDS, prove, slip_sequence};
+use proof::rotor::map::{OrbitProof, RotorMap, SECTION_COORDS, prove, slip_sequence};
 use proof::rotor::{PinMode, RotorConstants, RotorField};
 use proof::taylor::{Integrator, VectorField};
 use rotor::branches::{
@@ -215,25 +215,28 @@ fn centre_and_radius(orbit: &RotorOrbit, shift: f64, r: f64) -> ([f64; 5], [f64;
     (centre, [r; 5])
 }
 
+/// The lemon and the proof on the box of radius `r` about it shifted by `shift` radii
+/// (verdict printed).
+fn prove_about_the_lemon(shift: f64, r: f64) -> (RotorOrbit, OrbitProof) {
+    let orbit = lemon();
+    let map = lemon_map(&orbit, constants(&params()));
+    let (centre, radius) = centre_and_radius(&orbit, shift, r);
+    let out = prove(&map, &centre, &radius);
+    println!("{}", out.verdict_text());
+    (orbit, out)
+}
+
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
 fn a_box_shifted_by_a_hundred_radii_is_not_proved() {
-    let orbit = lemon();
-    let map = lemon_map(&orbit, constants(&params()));
-    let (centre, radius) = centre_and_radius(&orbit, 100.0, 1e-6);
-    let out = prove(&map, &centre, &radius);
-    println!("{}", out.verdict_text());
+    let (_, out) = prove_about_the_lemon(100.0, 1e-6);
     assert!(out.verdict.is_err(), "a wrong candidate was proved");
 }
 
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
 fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit() {
-    let orbit = lemon();
-    let map = lemon_map(&orbit, constants(&params()));
-    let (centre, radius) = centre_and_radius(&orbit, 0.0, 1e-9);
-    let out = prove(&map, &centre, &radius);
-    println!("{}", out.verdict_text());
+    let (orbit, out) = prove_about_the_lemon(0.0, 1e-9);
     assert!(out.exists, "Krawczyk not proved: {}", out.verdict_text());
     let k = out.k.as_ref().expect("the Krawczyk operator");
     for (ki, xi) in k.iter().zip(&out.x) {
