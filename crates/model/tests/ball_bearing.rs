@@ -6,10 +6,12 @@
 
 mod common;
 
-use common::{Rng, assert_jacobian_columns, dop853};
-use integrator::{EventLog, Integrator, Observer};
+use common::{
+    Rng, angular_momentum, assert_jacobian_columns, dop853, event_times, tight_integrator,
+};
+use integrator::{EventLog, Observer};
 use model::real::{Dual, seed};
-use model::state::{DPHI, DU, DV, PHI, ROTOR_DIM, U, V};
+use model::state::{DPHI, ROTOR_DIM, U, V};
 use model::{BallBearing, ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir};
 
 /// The race's speed.
@@ -218,20 +220,6 @@ fn varying_compliance_the_race_vibrates_at_the_ball_pass_frequency() {
     );
 }
 
-/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
-fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
-    dop853(sys, 1e-12, 1e-14, x0)
-}
-
-/// Event times and fired events of a run of `p`'s system up to `t_end`.
-fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
-    let (sys, x0) = RotorSystem::from_params(p);
-    let mut it = tight_integrator(sys, &x0);
-    let mut log = EventLog::default();
-    it.integrate(t_end, &mut log).unwrap();
-    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
-}
-
 #[test]
 fn a_locked_race_is_the_ring() {
     // From u0 = 3, at rest and whirling backwards.
@@ -282,15 +270,6 @@ fn locked_race_against_ring(start: &[&str]) {
             ea.0 - eb.0
         );
     }
-}
-
-/// `L` of the disk and the race about the bearing's axis, with the race's inertia as the
-/// key `race_inertia` gives it (unit `m Rg^2`).
-fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
-    let (s, c) = x[PHI].sin_cos();
-    let (gx, gy) = (x[U] + c, x[V] + s);
-    let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
-    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[W] / k
 }
 
 /// The largest change of `L` over the accepted steps, the contact transitions seen, and

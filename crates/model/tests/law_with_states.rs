@@ -19,10 +19,12 @@
 
 mod common;
 
-use common::{Rng, assert_jacobian_columns, at_race_states, dop853, pressing_the_race};
-use integrator::{EventLog, Integrator, Observer};
+use common::{
+    Rng, angular_momentum, assert_jacobian_columns, at_race_states, event_times, pressing_the_race,
+    tight_integrator,
+};
+use integrator::Observer;
 use model::real::{Dual, seed};
-use model::state::{DPHI, DU, DV, PHI, U, V};
 use model::{ContactLaw, ContactMode, Params, Rotor, RotorSystem, SlipDir, TurningRace};
 
 /// The race's speed.
@@ -119,15 +121,6 @@ fn energy_rate_equals_the_power_balance_with_the_race() {
     }
 }
 
-/// `L` of the disk and the race about the bearing's axis, with the race's inertia as the
-/// key `race_inertia` gives it (unit `m Rg^2`).
-fn angular_momentum(k: f64, race_inertia: f64, x: &[f64]) -> f64 {
-    let (s, c) = x[PHI].sin_cos();
-    let (gx, gy) = (x[U] + c, x[V] + s);
-    let (dgx, dgy) = (x[DU] - x[DPHI] * s, x[DV] + x[DPHI] * c);
-    gx * dgy - gy * dgx + x[DPHI] / k + race_inertia * x[W] / k
-}
-
 /// The largest change of `L` over the accepted steps, and the contact transitions seen.
 struct Watch {
     k: f64,
@@ -198,20 +191,6 @@ fn angular_momentum_is_conserved_through_impacts_slip_and_stick() {
         "|L - L0| up to {:e}",
         watch.worst
     );
-}
-
-/// An integrator of `sys` from `x0` at `t = 0` (DOP853, tolerances `1e-12`, `1e-14`).
-fn tight_integrator(sys: RotorSystem, x0: &[f64]) -> Integrator<RotorSystem> {
-    dop853(sys, 1e-12, 1e-14, x0)
-}
-
-/// Event times and fired events of a run of `p`'s system up to `t_end`.
-fn event_times(p: &Params, t_end: f64) -> Vec<(f64, Vec<usize>)> {
-    let (sys, x0) = RotorSystem::from_params(p);
-    let mut it = tight_integrator(sys, &x0);
-    let mut log = EventLog::default();
-    it.integrate(t_end, &mut log).unwrap();
-    log.records.into_iter().map(|r| (r.t, r.fired)).collect()
 }
 
 #[test]

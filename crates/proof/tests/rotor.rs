@@ -21,9 +21,8 @@ use std::path::Path;
 
 use model::{ContactMode, Params, Rotor, SlipDir};
 use proof::Interval;
-use proof::events::Direction;
-use proof::rotor::map::{Leg, RotorMap, SECTION_COORDS, prove};
-use proof::rotor::{GapKind, PinMode, RotorConstants, RotorField};
+use proof::rotor::map::{OrbitProof, RotorMap, SECTION_COORDS, prove, slip_sequence};
+use proof::rotor::{PinMode, RotorConstants, RotorField};
 use proof::taylor::{Integrator, VectorField};
 use rotor::branches::{
     BranchParameter, OrbitSettings, RotorFamily, RotorOrbit, find_rotor_orbit, section_phase,
@@ -152,25 +151,11 @@ fn lemon_map(orbit: &RotorOrbit, c: RotorConstants) -> RotorMap {
     let n_pins = c.tips.len();
     let mut peaks = orbit.contacts.peaks.clone();
     peaks.sort_by(|a, b| a.phi_onset.total_cmp(&b.phi_onset));
-    let open = vec![PinMode::Open; n_pins];
-    let mut legs = Vec::new();
-    for q in &peaks {
-        let j = usize::try_from(q.contact).expect("a pin");
-        legs.push(Leg {
-            modes: open.clone(),
-            end: Some((GapKind::Pin(j), Direction::Decreasing)),
-        });
-        let mut m = open.clone();
-        m[j] = PinMode::Slip(true);
-        legs.push(Leg {
-            modes: m,
-            end: Some((GapKind::Pin(j), Direction::Increasing)),
-        });
-    }
-    legs.push(Leg {
-        modes: open,
-        end: None,
-    });
+    let pins: Vec<usize> = peaks
+        .iter()
+        .map(|q| usize::try_from(q.contact).expect("a pin"))
+        .collect();
+    let legs = slip_sequence(&pins, n_pins).expect("a pin");
     RotorMap {
         c,
         phase: section_phase(&orbit.section),
@@ -230,25 +215,28 @@ fn centre_and_radius(orbit: &RotorOrbit, shift: f64, r: f64) -> ([f64; 5], [f64;
     (centre, [r; 5])
 }
 
+/// The lemon and the proof on the box of radius `r` about it shifted by `shift` radii
+/// (verdict printed).
+fn prove_about_the_lemon(shift: f64, r: f64) -> (RotorOrbit, OrbitProof) {
+    let orbit = lemon();
+    let map = lemon_map(&orbit, constants(&params()));
+    let (centre, radius) = centre_and_radius(&orbit, shift, r);
+    let out = prove(&map, &centre, &radius);
+    println!("{}", out.verdict_text());
+    (orbit, out)
+}
+
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
 fn a_box_shifted_by_a_hundred_radii_is_not_proved() {
-    let orbit = lemon();
-    let map = lemon_map(&orbit, constants(&params()));
-    let (centre, radius) = centre_and_radius(&orbit, 100.0, 1e-6);
-    let out = prove(&map, &centre, &radius);
-    println!("{}", out.verdict_text());
+    let (_, out) = prove_about_the_lemon(100.0, 1e-6);
     assert!(out.verdict.is_err(), "a wrong candidate was proved");
 }
 
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
 fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit() {
-    let orbit = lemon();
-    let map = lemon_map(&orbit, constants(&params()));
-    let (centre, radius) = centre_and_radius(&orbit, 0.0, 1e-9);
-    let out = prove(&map, &centre, &radius);
-    println!("{}", out.verdict_text());
+    let (orbit, out) = prove_about_the_lemon(0.0, 1e-9);
     assert!(out.exists, "Krawczyk not proved: {}", out.verdict_text());
     let k = out.k.as_ref().expect("the Krawczyk operator");
     for (ki, xi) in k.iter().zip(&out.x) {
