@@ -146,7 +146,12 @@ fn calibrate_claims_refuses_bad_ranges_and_budgets_writing_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("out");
     std::fs::create_dir(&out_dir).unwrap();
-    let cases: [(&str, &str, &[&str]); 5] = [
+    let cases: [(&str, &str, &[&str]); 6] = [
+        (
+            "unknown claim required",
+            "--require fig5-star",
+            &["--require fig5-star: no such claim", "fig5-star-from-rest"],
+        ),
         (
             "reversed range",
             "--range-of mu=0.4:0.1",

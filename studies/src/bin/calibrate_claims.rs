@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! cargo run --release -p studies --bin calibrate_claims -- [--params FILE] [--set key=value ...] \
-//!     [--claims paper/claims.toml] [--free kappa,cq_hat,zeta,mu,kp] [--range key=lo:hi ...] \
+//!     [--claims paper/claims.toml] [--require ID,...] [--free kappa,cq_hat,zeta,mu,kp] [--range key=lo:hi ...] \
 //!     [--global 200] [--starts 2] [--local-iters 40] [--step 0.1] [--seed 1] \
 //!     [--budget 3600] [--quick] [--out data/out/calibrate_claims.h5] [--params-out FILE] [--fresh]
 //! ```
@@ -35,6 +35,10 @@ struct Cli {
     /// The claims file.
     #[arg(long, value_name = "FILE", default_value = "paper/claims.toml")]
     claims: PathBuf,
+    /// Treat these claims as required in this run's objective (comma-separated ids), e.g.
+    /// `--require fig5-star-from-rest` to search for Fig. 5's pair with the thresholds.
+    #[arg(long, value_name = "IDS", value_delimiter = ',')]
+    require: Vec<String>,
     /// Free parameters (comma-separated; of kappa, cq_hat, zeta, mu, kp, lp).
     #[arg(
         long,
@@ -72,7 +76,23 @@ struct Cli {
 studies::study_main!(Cli, refuses: ["--no-plot", "--range"]);
 
 fn run(cli: Cli) -> Result<()> {
-    let set = ClaimSet::from_file(&cli.claims)?;
+    let mut set = ClaimSet::from_file(&cli.claims)?;
+    for id in &cli.require {
+        let id = id.trim();
+        let known = set
+            .claims
+            .iter()
+            .map(|c| c.id.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let Some(claim) = set.claims.iter_mut().find(|c| c.id == id) else {
+            anyhow::bail!(
+                "--require {id}: no such claim in {} (its claims: {known})",
+                cli.claims.display()
+            );
+        };
+        claim.required = true;
+    }
     let loaded = cli.common.load_params()?;
     let start = &loaded.params;
     let mut ranges = Vec::new();
