@@ -156,7 +156,7 @@ fn point_of<'a>(
     move |i| {
         let mut p = loaded.params.clone();
         p.torque_ratio = grid[i];
-        sweep_point(&p, &run, regimes)
+        sweep_point(&p, &run, regimes, "fig3")
     }
 }
 

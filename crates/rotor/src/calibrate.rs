@@ -486,6 +486,27 @@ pub struct FreeParam {
 }
 
 impl FreeParam {
+    /// Why `v` is not a value of this parameter, with its squared distance outside the
+    /// range in the search coordinate, as a fraction of the range's width (`1` for a
+    /// non-finite value); `None` for a value inside `[lo, hi]`. A search's penalty for a
+    /// candidate outside its ranges grows with the sum of these distances.
+    pub fn outside(&self, v: f64) -> Option<(String, f64)> {
+        if !v.is_finite() {
+            return Some((format!("{} = {v} is not finite", self.key), 1.0));
+        }
+        if v >= self.lo && v <= self.hi {
+            return None;
+        }
+        let reason = format!("{} = {v} outside [{}, {}]", self.key, self.lo, self.hi);
+        let (a, b, x) = (
+            self.to_x(self.lo),
+            self.to_x(self.hi),
+            self.to_x(v.max(self.lo * 1e-300)),
+        );
+        let d = if v < self.lo { a - x } else { x - b } / (b - a).max(1e-300);
+        Some((reason, if d.is_finite() { d * d } else { 1.0 }))
+    }
+
     /// The default bounds of a key (`kappa`, `cq_hat`, `kp`, `mu`; see `paper/calibration.md`).
     pub fn default_for(key: &str) -> Result<FreeParam> {
         let (lo, hi, log) = match key {
@@ -714,14 +735,9 @@ impl Calibration {
         let mut dist = 0.0;
         let mut why = Vec::new();
         for (f, &v) in self.free.iter().zip(values) {
-            if !v.is_finite() {
-                why.push(format!("{} = {v} is not finite", f.key));
-                dist += 1.0;
-            } else if v < f.lo || v > f.hi {
-                why.push(format!("{} = {v} outside [{}, {}]", f.key, f.lo, f.hi));
-                let (a, b, x) = (f.to_x(f.lo), f.to_x(f.hi), f.to_x(v.max(f.lo * 1e-300)));
-                let d = if v < f.lo { a - x } else { x - b } / (b - a).max(1e-300);
-                dist += if d.is_finite() { d * d } else { 1.0 };
+            if let Some((reason, d2)) = f.outside(v) {
+                why.push(reason);
+                dist += d2;
             }
         }
         if !why.is_empty() {

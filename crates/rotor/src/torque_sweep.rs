@@ -97,7 +97,12 @@ pub const REGIME_LABELS: [&str; 5] = [
 /// time of a steady run with the regime analysis's own tolerance (`1e-10`, tighter than
 /// the sweep's), integrated once; the analysis continues that trajectory. (When the
 /// sweep's run has the same method and tolerance, its own state is that state.)
-fn classify(p: &Params, c: &RunSettings, run: &Result<(SteadyResult, HybridState)>) -> RegimeInfo {
+fn classify(
+    p: &Params,
+    c: &RunSettings,
+    run: &Result<(SteadyResult, HybridState)>,
+    who: &str,
+) -> RegimeInfo {
     let settings = RegimeSettings {
         transient: Transient::Steady(c.criteria),
         clone_estimate: false,
@@ -132,7 +137,7 @@ fn classify(p: &Params, c: &RunSettings, run: &Result<(SteadyResult, HybridState
         }
         Err(e) => {
             eprintln!(
-                "fig3: regime analysis at T/Ta = {} failed: {e:#}",
+                "{who}: regime analysis at T/Ta = {} failed: {e:#}",
                 p.torque_ratio
             );
             RegimeInfo {
@@ -233,13 +238,14 @@ fn point(r: f64, res: &Result<SteadyResult>, regime: Option<RegimeInfo>) -> Poin
 
 /// The point of the rotor of `p` (its torque ratio set): its run from rest to the
 /// steady regime, and with `regimes` the regime of the steady part. A failed run is
-/// reported on stderr and recorded as [`Status::Failed`].
-pub fn sweep_point(p: &Params, c: &RunSettings, regimes: bool) -> Point {
+/// reported on stderr, its line led by `who` (the study or claim that asked), and
+/// recorded as [`Status::Failed`].
+pub fn sweep_point(p: &Params, c: &RunSettings, regimes: bool, who: &str) -> Point {
     let run = steady_run_settled(p, c.method, &c.settings, &c.criteria);
     if let Err(e) = &run {
-        eprintln!("fig3: run at T/Ta = {} failed: {e:#}", p.torque_ratio);
+        eprintln!("{who}: run at T/Ta = {} failed: {e:#}", p.torque_ratio);
     }
-    let regime = regimes.then(|| classify(p, c, &run));
+    let regime = regimes.then(|| classify(p, c, &run, who));
     point(p.torque_ratio, &run.map(|(r, _)| r), regime)
 }
 

@@ -49,7 +49,7 @@ fn at(p: &Params, r: f64, u0: f64) -> anyhow::Result<Params> {
 
 fn run(p: &Params, r: f64, u0: f64, s: &ClaimSettings, regimes: bool) -> anyhow::Result<Run> {
     let q = at(p, r, u0)?;
-    let point = sweep_point(&q, &s.run, regimes);
+    let point = sweep_point(&q, &s.run, regimes, "claims");
     let signature = (point.status != Status::Failed).then(|| {
         let revolutions = point.mean_speed * point.duration / std::f64::consts::TAU;
         classify(

@@ -430,20 +430,9 @@ impl ClaimsFit {
         let mut dist = 0.0;
         let mut why = Vec::new();
         for (r, &v) in self.ranges.iter().zip(values) {
-            if !(v >= r.lo && v <= r.hi) {
-                why.push(format!("{} = {v} outside [{}, {}]", r.key, r.lo, r.hi));
-                let (a, b) = (r.to_x(r.lo), r.to_x(r.hi));
-                let x = if v.is_finite() {
-                    r.to_x(v.max(1e-300))
-                } else {
-                    b + (b - a)
-                };
-                let d = if v < r.lo {
-                    (a - x) / (b - a)
-                } else {
-                    (x - b) / (b - a)
-                };
-                dist += if d.is_finite() { d * d } else { 1.0 };
+            if let Some((reason, d2)) = r.outside(v) {
+                why.push(reason);
+                dist += d2;
             }
         }
         if !why.is_empty() {
