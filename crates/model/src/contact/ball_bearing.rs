@@ -399,6 +399,25 @@ impl BallBearing {
         (delta, rate, Vector2::new(c, s))
     }
 
+    /// Visit every ball with its deflection `delta_j`, its rate and its direction
+    /// `(cos, sin)(theta_j)`, in the order `j = 0, 1, ...`: the same quantities as
+    /// [`BallBearing::ball`], the directions by one `sin_cos` of the cage angle and a
+    /// rotation by the pitch `2 pi/Z` from ball to ball (instead of one `sin_cos` per
+    /// ball; the directions agree to a few units of the last place per ball).
+    #[inline]
+    fn for_each_ball<R: Real>(&self, x: &[R], mut visit: impl FnMut(R, R, Vector2<R>)) {
+        let (theta, dtheta) = self.ball_angle(0, x);
+        let (mut s, mut c) = theta.sin_cos();
+        let (sp, cp) = (std::f64::consts::TAU / self.n_balls as f64).sin_cos();
+        let (pos, vel) = self.race(x);
+        for _ in 0..self.n_balls {
+            let delta = pos.x * c + pos.y * s - self.ball_clearance;
+            let rate = vel.x * c + vel.y * s + (pos.y * c - pos.x * s) * dtheta;
+            visit(delta, rate, Vector2::new(c, s));
+            (c, s) = (c * cp - s * sp, s * cp + c * sp);
+        }
+    }
+
     /// The force of the balls on the race, `F_b` (zero without translation).
     #[inline]
     pub fn ball_force<R: Real>(&self, x: &[R]) -> Vector2<R> {
@@ -418,14 +437,13 @@ impl BallBearing {
             return (f, torque);
         }
         let pos = self.race(x).0;
-        for j in 0..self.n_balls {
-            let (delta, rate, e) = self.ball(j, x);
+        self.for_each_ball(x, |delta, rate, e| {
             if delta.value() > 0.0 {
                 let q = self.balls.force(delta, rate);
                 f -= e * q;
                 torque -= q * (pos.y * e.x - pos.x * e.y) * self.cage_ratio;
             }
-        }
+        });
         (f, torque)
     }
 
@@ -580,12 +598,11 @@ impl ContactLaw for BallBearing {
         if self.translation {
             let (_, vel) = self.race(x);
             e += vel.dot(&vel) * (0.5 * self.race_mass);
-            for j in 0..self.n_balls {
-                let (delta, _, _) = self.ball(j, x);
+            self.for_each_ball(x, |delta, _, _| {
                 if delta.value() > 0.0 {
                     e += self.balls.energy(delta);
                 }
-            }
+            });
         }
         e
     }
@@ -612,12 +629,11 @@ impl ContactLaw for BallBearing {
             p += self.contact.dissipation(-kin.gap, kin.penetration_rate);
         }
         if self.translation && !self.locked {
-            for j in 0..self.n_balls {
-                let (delta, rate, _) = self.ball(j, x);
+            self.for_each_ball(x, |delta, rate, _| {
                 if delta > 0.0 {
                     p += self.balls.dissipation(delta, rate);
                 }
-            }
+            });
         }
         p
     }

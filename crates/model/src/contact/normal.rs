@@ -47,7 +47,13 @@ impl NormalLaw {
         if self.exponent == 1.0 {
             delta
         } else if delta.value() > 0.0 {
-            delta.powf(self.exponent)
+            if self.exponent == 1.5 {
+                // Hertz's point contact: a square root instead of `powf` (the ball set's
+                // hot loop).
+                delta.sqrt() * delta
+            } else {
+                delta.powf(self.exponent)
+            }
         } else {
             R::zero()
         }
@@ -83,7 +89,11 @@ impl NormalLaw {
         let p = if self.exponent == 1.0 {
             delta * delta
         } else if delta.value() > 0.0 {
-            delta.powf(e)
+            if self.exponent == 1.5 {
+                delta.sqrt() * delta * delta
+            } else {
+                delta.powf(e)
+            }
         } else {
             R::zero()
         };
