@@ -46,6 +46,10 @@ use nalgebra::{SMatrix, SVector};
 /// Most contacts that can stick at the same time.
 pub const MAX_STICK: usize = 8;
 
+/// Most contacts of a law with states of its own whose forces the field keeps for the
+/// reactions (more take a second pass over the contacts).
+const MAX_RECORDED: usize = 8;
+
 /// Direction of slip at a contact: the sign of the slip velocity `vt`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SlipDir {
@@ -446,6 +450,22 @@ impl<C: ContactLaw, D: DriveLaw> Rotor<C, D> {
         debug_assert_eq!(modes.len(), self.n_contacts());
         // sin and cos of the angle once per evaluation, shared with the stick solve.
         let trig = x[PHI].sin_cos();
+        if self.contacts.extra_dim() > 0 && modes.len() <= MAX_RECORDED {
+            // A law with states of its own (a race): one pass over the contacts, their
+            // forces kept for the reactions (the same values, added in the same order, as
+            // a second pass would give; the stick solve and the ball set run once).
+            let mut seen = [None; MAX_RECORDED];
+            let mut n = 0;
+            let w = self.visit_contacts(x, Some(trig), modes, |j, kin, f, t| {
+                seen[n] = Some((j, *kin, f, t));
+                n += 1;
+            });
+            self.rates(x, trig, &w, dx);
+            for (j, kin, f, t) in seen[..n].iter().flatten() {
+                self.contacts.add_reaction(ROTOR_DIM, *j, kin, *f, *t, dx);
+            }
+            return;
+        }
         let w = self.visit_contacts(x, Some(trig), modes, |_, _, _, _| {});
         self.rates(x, trig, &w, dx);
         if self.contacts.extra_dim() > 0 {
