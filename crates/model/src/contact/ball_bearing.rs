@@ -320,12 +320,17 @@ pub struct BallBearing {
     pub drag_m0: f64,
     /// Load-dependent drag: `mu_b d_m / 2`.
     pub drag_arm: f64,
+    /// The number of balls and the `(sin, cos)` of its pitch `2 pi/Z`, computed once (the
+    /// ball loop recomputes them if `n_balls` has changed since).
+    pitch: (usize, f64, f64),
 }
 
 impl BallBearing {
     /// The ball bearing of a parameter set (the keys of BALL-BEARING.md §4).
     pub fn from_params(p: &Params) -> Self {
         let v = |k: &str| value(p, k);
+        let n_balls = v("n_balls") as usize;
+        let (sp, cp) = Self::pitch_of(n_balls);
         BallBearing {
             clearance: v("bb_clearance"),
             rho: p.disk_radius(),
@@ -339,7 +344,7 @@ impl BallBearing {
             inertia: v("race_inertia") / p.k(),
             translation: v("race_translation") != 0.0,
             locked: v("race_locked") != 0.0,
-            n_balls: v("n_balls") as usize,
+            n_balls,
             cage_ratio: (1.0 - v("ball_ratio")) / 2.0,
             balls: NormalLaw {
                 stiffness: v("kb"),
@@ -349,7 +354,13 @@ impl BallBearing {
             ball_clearance: v("ball_clearance"),
             drag_m0: v("drag_m0"),
             drag_arm: v("drag_mu") * v("pitch_diameter") / 2.0,
+            pitch: (n_balls, sp, cp),
         }
+    }
+
+    /// `(sin, cos)` of the pitch `2 pi/Z` of `Z` balls.
+    fn pitch_of(n_balls: usize) -> (f64, f64) {
+        (std::f64::consts::TAU / n_balls as f64).sin_cos()
     }
 
     /// The race centre `C` and its velocity `C'` (zero without translation).
@@ -408,7 +419,10 @@ impl BallBearing {
     fn for_each_ball<R: Real>(&self, x: &[R], mut visit: impl FnMut(R, R, Vector2<R>)) {
         let (theta, dtheta) = self.ball_angle(0, x);
         let (mut s, mut c) = theta.sin_cos();
-        let (sp, cp) = (std::f64::consts::TAU / self.n_balls as f64).sin_cos();
+        let (sp, cp) = match self.pitch {
+            (n, sp, cp) if n == self.n_balls => (sp, cp),
+            _ => Self::pitch_of(self.n_balls),
+        };
         let (pos, vel) = self.race(x);
         for _ in 0..self.n_balls {
             let delta = pos.x * c + pos.y * s - self.ball_clearance;
