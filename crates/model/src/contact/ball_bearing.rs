@@ -320,12 +320,17 @@ pub struct BallBearing {
     pub drag_m0: f64,
     /// Load-dependent drag: `mu_b d_m / 2`.
     pub drag_arm: f64,
+    /// The number of balls and the `(sin, cos)` of its pitch `2 pi/Z`, computed once (the
+    /// ball loop recomputes them if `n_balls` has changed since).
+    pitch: (usize, f64, f64),
 }
 
 impl BallBearing {
     /// The ball bearing of a parameter set (the keys of BALL-BEARING.md §4).
     pub fn from_params(p: &Params) -> Self {
         let v = |k: &str| value(p, k);
+        let n_balls = v("n_balls") as usize;
+        let (sp, cp) = Self::pitch_of(n_balls);
         BallBearing {
             clearance: v("bb_clearance"),
             rho: p.disk_radius(),
@@ -339,7 +344,7 @@ impl BallBearing {
             inertia: v("race_inertia") / p.k(),
             translation: v("race_translation") != 0.0,
             locked: v("race_locked") != 0.0,
-            n_balls: v("n_balls") as usize,
+            n_balls,
             cage_ratio: (1.0 - v("ball_ratio")) / 2.0,
             balls: NormalLaw {
                 stiffness: v("kb"),
@@ -349,7 +354,13 @@ impl BallBearing {
             ball_clearance: v("ball_clearance"),
             drag_m0: v("drag_m0"),
             drag_arm: v("drag_mu") * v("pitch_diameter") / 2.0,
+            pitch: (n_balls, sp, cp),
         }
+    }
+
+    /// `(sin, cos)` of the pitch `2 pi/Z` of `Z` balls.
+    fn pitch_of(n_balls: usize) -> (f64, f64) {
+        (std::f64::consts::TAU / n_balls as f64).sin_cos()
     }
 
     /// The race centre `C` and its velocity `C'` (zero without translation).
@@ -399,6 +410,28 @@ impl BallBearing {
         (delta, rate, Vector2::new(c, s))
     }
 
+    /// Visit every ball with its deflection `delta_j`, its rate and its direction
+    /// `(cos, sin)(theta_j)`, in the order `j = 0, 1, ...`: the same quantities as
+    /// [`BallBearing::ball`], the directions by one `sin_cos` of the cage angle and a
+    /// rotation by the pitch `2 pi/Z` from ball to ball (instead of one `sin_cos` per
+    /// ball; the directions agree to a few units of the last place per ball).
+    #[inline]
+    fn for_each_ball<R: Real>(&self, x: &[R], mut visit: impl FnMut(R, R, Vector2<R>)) {
+        let (theta, dtheta) = self.ball_angle(0, x);
+        let (mut s, mut c) = theta.sin_cos();
+        let (sp, cp) = match self.pitch {
+            (n, sp, cp) if n == self.n_balls => (sp, cp),
+            _ => Self::pitch_of(self.n_balls),
+        };
+        let (pos, vel) = self.race(x);
+        for _ in 0..self.n_balls {
+            let delta = pos.x * c + pos.y * s - self.ball_clearance;
+            let rate = vel.x * c + vel.y * s + (pos.y * c - pos.x * s) * dtheta;
+            visit(delta, rate, Vector2::new(c, s));
+            (c, s) = (c * cp - s * sp, s * cp + c * sp);
+        }
+    }
+
     /// The force of the balls on the race, `F_b` (zero without translation).
     #[inline]
     pub fn ball_force<R: Real>(&self, x: &[R]) -> Vector2<R> {
@@ -418,14 +451,13 @@ impl BallBearing {
             return (f, torque);
         }
         let pos = self.race(x).0;
-        for j in 0..self.n_balls {
-            let (delta, rate, e) = self.ball(j, x);
+        self.for_each_ball(x, |delta, rate, e| {
             if delta.value() > 0.0 {
                 let q = self.balls.force(delta, rate);
                 f -= e * q;
                 torque -= q * (pos.y * e.x - pos.x * e.y) * self.cage_ratio;
             }
-        }
+        });
         (f, torque)
     }
 
@@ -580,12 +612,11 @@ impl ContactLaw for BallBearing {
         if self.translation {
             let (_, vel) = self.race(x);
             e += vel.dot(&vel) * (0.5 * self.race_mass);
-            for j in 0..self.n_balls {
-                let (delta, _, _) = self.ball(j, x);
+            self.for_each_ball(x, |delta, _, _| {
                 if delta.value() > 0.0 {
                     e += self.balls.energy(delta);
                 }
-            }
+            });
         }
         e
     }
@@ -612,12 +643,11 @@ impl ContactLaw for BallBearing {
             p += self.contact.dissipation(-kin.gap, kin.penetration_rate);
         }
         if self.translation && !self.locked {
-            for j in 0..self.n_balls {
-                let (delta, rate, _) = self.ball(j, x);
+            self.for_each_ball(x, |delta, rate, _| {
                 if delta > 0.0 {
                     p += self.balls.dissipation(delta, rate);
                 }
-            }
+            });
         }
         p
     }
