@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use rotor::claims::{ClaimSet, Finding};
 use store::FileWriter;
 
@@ -79,17 +79,232 @@ pub fn text_table(set: &ClaimSet, which: &[usize], findings: &[Finding]) -> Stri
     out
 }
 
-/// `paper/claims.md`: how it was made, and the table.
-pub fn markdown_page(loaded: &LoadedParams, claims: &Path, table: &str) -> String {
+/// `paper/claims.md`: how it was made, the table, then `conflicts` (the section of
+/// [`search_section`], or [`conflicts_pointer`] without a search file).
+pub fn markdown_page(loaded: &LoadedParams, claims: &Path, table: &str, conflicts: &str) -> String {
     let set = loaded.source.as_str();
     format!(
         "# The paper's claims, checked\n\n\
          Every claim of `{}` evaluated on `{set}` by\n\
          `cargo run --release -p studies --bin claims`. The rules of each\n\
          check and its margin are in `crates/rotor/src/claims/checks.rs`; the orbit types\n\
-         in `crates/rotor/src/signature.rs`.\n\n{table}",
+         in `crates/rotor/src/signature.rs`.\n\n{table}\n{conflicts}",
         claims.display()
     )
+}
+
+/// The heading of the section of `paper/claims.md` on the claims that conflict.
+pub const CONFLICTS_HEADING: &str = "## Conflicts found by the search";
+
+/// The section of `paper/claims.md` without a search file: where the conflicts are found
+/// and recorded.
+pub fn conflicts_pointer() -> String {
+    format!(
+        "{CONFLICTS_HEADING}\n\n\
+         Two claims conflict when each holds for some parameter set evaluated by the\n\
+         calibration against the claims and no evaluated set makes both hold\n\
+         (`rotor::claims::fit`). `cargo run --release -p studies --bin calibrate_claims`\n\
+         prints them and records them in its output (default\n\
+         `data/out/calibrate_claims.h5`: the root attribute `conflicts`, every evaluation's\n\
+         margins in `/evaluations/margins`); `claims --search FILE.h5` adds them here, with\n\
+         the size of the search.\n"
+    )
+}
+
+/// What a `calibrate_claims` output records of its search: its size, the claims fitted,
+/// how many sets satisfy each, and the pairs that conflict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    /// Evaluations made.
+    pub evaluations: usize,
+    /// Evaluations whose set was rejected (out of range or refused by the model).
+    pub rejected: usize,
+    /// CPU seconds of the search (all threads).
+    pub cpu_seconds: f64,
+    /// Whether the search was stopped by its CPU-time budget.
+    pub stopped_by_budget: bool,
+    /// The free parameters and their ranges, as the file records them (`key=[lo, hi]`,
+    /// ` log` for a logarithmic range).
+    pub ranges: Vec<String>,
+    /// Seed of the search.
+    pub seed: i64,
+    /// The command that made the file, the program by its name only.
+    pub command: String,
+    /// Commit of the code that made the file.
+    pub git_commit: String,
+    /// The fitted claims, in the columns' order of `/evaluations/margins`.
+    pub claims: Vec<String>,
+    /// For each fitted claim, the evaluated sets (not rejected) where it holds.
+    pub holding: Vec<usize>,
+    /// The fitted claims required in the search's objective, when the file records them.
+    pub required: Option<Vec<String>>,
+    /// The pairs of claims that conflict, as the search found them.
+    pub conflicts: Vec<(String, String)>,
+}
+
+/// The program's name and arguments of a provenance command line: its first word
+/// (the program, perhaps shell-quoted) reduced to the file name.
+fn command_of(line: &str) -> String {
+    let (program, rest) = if let Some(quoted) = line.strip_prefix('\'') {
+        match quoted.find('\'') {
+            Some(end) => (&quoted[..end], quoted[end + 1..].trim_start()),
+            None => (quoted, ""),
+        }
+    } else {
+        line.split_once(' ').unwrap_or((line, ""))
+    };
+    let name = Path::new(program)
+        .file_name()
+        .map_or_else(|| program.to_string(), |n| n.to_string_lossy().into_owned());
+    if rest.is_empty() {
+        name
+    } else {
+        format!("{name} {rest}")
+    }
+}
+
+impl Search {
+    /// Reads the search from a `calibrate_claims` output; refuses, in one line, a file
+    /// that is not one.
+    pub fn read(path: &Path) -> Result<Search> {
+        let f = store::FileReader::open(path)
+            .with_context(|| format!("--search {}: cannot open", path.display()))?;
+        let what = || {
+            format!(
+                "--search {}: not a calibrate_claims output",
+                path.display()
+            )
+        };
+        for name in ["/evaluations/margins", "/evaluations/rejected", "/best/index"] {
+            anyhow::ensure!(f.exists(name), "{} (no {name})", what());
+        }
+        for name in ["conflicts", "ranges", "seed", "cpu_seconds", "stopped_by_budget"] {
+            anyhow::ensure!(
+                f.attr("/", name).is_ok(),
+                "{} (no root attribute {name})",
+                what()
+            );
+        }
+        let margins = f.read_f64("/evaluations/margins").with_context(what)?;
+        let rejected = f.read_i64("/evaluations/rejected").with_context(what)?.data;
+        let claims: Vec<String> = f
+            .attr_str("/evaluations/margins", "columns")
+            .with_context(what)?
+            .split(',')
+            .filter(|s| !s.is_empty())
+            .map(str::to_string)
+            .collect();
+        let n = rejected.len();
+        anyhow::ensure!(
+            margins.shape == [n, claims.len()],
+            "{} (/evaluations/margins is {:?}, expected [{n}, {}])",
+            what(),
+            margins.shape,
+            claims.len()
+        );
+        let holding = (0..claims.len())
+            .map(|k| {
+                (0..n)
+                    .filter(|&i| rejected[i] == 0 && margins.data[i * claims.len() + k] >= 0.0)
+                    .count()
+            })
+            .collect();
+        let strings = |name: &str| -> Result<Vec<String>> {
+            match f.attr("/", name)? {
+                store::AttrValue::StrArray(v) => Ok(v),
+                store::AttrValue::Str(s) => Ok(vec![s]),
+                other => anyhow::bail!(
+                    "{} (root attribute {name} is a {}, not strings)",
+                    what(),
+                    other.type_name()
+                ),
+            }
+        };
+        let mut conflicts = Vec::new();
+        for pair in strings("conflicts")? {
+            let Some((a, b)) = pair.split_once(" x ") else {
+                anyhow::bail!("{} (conflict {pair:?} is not `a x b`)", what());
+            };
+            conflicts.push((a.to_string(), b.to_string()));
+        }
+        let required = f.attr("/", REQUIRED_ATTR).is_ok().then(|| strings(REQUIRED_ATTR));
+        Ok(Search {
+            evaluations: n,
+            rejected: rejected.iter().filter(|&&r| r != 0).count(),
+            cpu_seconds: f.attr_f64("/", "cpu_seconds")?,
+            stopped_by_budget: f.attr_i64("/", "stopped_by_budget")? != 0,
+            ranges: strings("ranges")?,
+            seed: f.attr_i64("/", "seed")?,
+            command: command_of(
+                &f.attr_str("/", store::schema::COMMAND_LINE_ATTR)
+                    .unwrap_or_default(),
+            ),
+            git_commit: f
+                .attr_str("/", store::schema::GIT_COMMIT_ATTR)
+                .unwrap_or_else(|_| "unknown".into()),
+            claims,
+            holding,
+            required: required.transpose()?,
+            conflicts,
+        })
+    }
+}
+
+/// Root attribute of a `calibrate_claims` output: the fitted claims required in the
+/// search's objective (those of the claims file and those of `--require`).
+pub const REQUIRED_ATTR: &str = "required_claims";
+
+/// The section of `paper/claims.md` from a search (`claims --search FILE`): the size of
+/// the search, how many sets satisfy each claim, and the pairs that conflict, one bullet
+/// `` - `a` and `b` `` each.
+pub fn search_section(s: &Search, file: &Path) -> String {
+    let name = file
+        .file_name()
+        .map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let mut out = format!(
+        "{CONFLICTS_HEADING}\n\n\
+         Two claims conflict when each holds for some parameter set the calibration against\n\
+         the claims evaluated and no evaluated set makes both hold (`rotor::claims::fit`).\n\
+         The search of `{name}` (commit {}): {} evaluations ({} rejected), {:.0} CPU s{}, seed {};\n\
+         free: {}. Made by\n\n\
+         ```text\ncargo run --release -p studies --bin {}\n```\n\n\
+         | claim | required in the search | sets where it holds |\n|---|---|---|\n",
+        s.git_commit,
+        s.evaluations,
+        s.rejected,
+        s.cpu_seconds,
+        if s.stopped_by_budget {
+            ", stopped by its budget"
+        } else {
+            ""
+        },
+        s.seed,
+        s.ranges.join(", "),
+        s.command.replacen(' ', " -- ", 1),
+    );
+    for (id, holding) in s.claims.iter().zip(&s.holding) {
+        let required = match &s.required {
+            Some(r) if r.contains(id) => "yes",
+            Some(_) => "no",
+            None => "not recorded",
+        };
+        out.push_str(&format!(
+            "| `{id}` | {required} | {holding} of {} |\n",
+            s.evaluations
+        ));
+    }
+    out.push('\n');
+    if s.conflicts.is_empty() {
+        out.push_str(
+            "No two claims conflict: any two that each hold for some evaluated set hold together for one.\n",
+        );
+    } else {
+        out.push_str("The claims that conflict (each holds for some evaluated set, never together):\n\n");
+        for (a, b) in &s.conflicts {
+            out.push_str(&format!("- `{a}` and `{b}`\n"));
+        }
+    }
+    out
 }
 
 /// Every evaluation of the calibration against the claims, the best sets and the conflicts.
@@ -194,6 +409,13 @@ pub fn write_fit(
         .map(|(a, b)| format!("{a} x {b}"))
         .collect();
     w.set_attr("/", "conflicts", conflicts)?;
+    let required: Vec<String> = fit
+        .fitted
+        .iter()
+        .filter(|&&i| fit.set.claims[i].required)
+        .map(|&i| fit.set.claims[i].id.clone())
+        .collect();
+    w.set_attr("/", REQUIRED_ATTR, required)?;
     let ranges: Vec<String> = fit
         .ranges
         .iter()

@@ -5,7 +5,8 @@
 //! parameters and shared writers), [`sweep`] (the `sweep` crate: parallel, resumable,
 //! deterministic sweeps). Studies: [`fig3`], [`fig6`], [`basins`] (basins of attraction over initial
 //! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`]; the writers and
-//! figures of [`branches`], [`fig4`], [`lyapunov`] and [`orbit`].
+//! figures of [`branches`], [`fig4`], [`lyapunov`] and [`orbit`]; the claims pages of
+//! [`claims`]; [`report`], the one-command report of the paper's figures.
 
 pub mod basins;
 pub mod branches;
@@ -19,6 +20,7 @@ pub mod lyapunov;
 pub mod orbit;
 pub mod output;
 pub mod regimes;
+pub mod report;
 pub mod run;
 pub mod runup;
 pub mod ta;

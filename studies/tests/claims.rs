@@ -187,3 +187,167 @@ fn calibrate_claims_refuses_bad_ranges_and_budgets_writing_nothing() {
         assert_nothing_written(what, &out_dir);
     }
 }
+
+/// Three cheap claims on the signature at 14.45: from u(0) = 1 a lemon, or a whirl, and
+/// from rest a star; none required, so the search's pairs depend on the sets it meets.
+fn three() -> String {
+    let claim = |id: &str, u0: f64, expect: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\nwords = \"the disk impacts\"\nsource = \"Fig. 5\"\npaper = \"{expect}\"\nrequired = false\ncost = \"cheap\"\ncheck = {{ kind = \"signature\", torque_ratio = 14.45, u0 = {u0}, expect = \"{expect}\" }}\n"
+        )
+    };
+    claim("lemon", 1.0, "lemon") + &claim("whirl", 1.0, "whirl") + &claim("star", 0.0, "star")
+}
+
+#[test]
+fn claims_search_lists_the_conflicts_the_evaluations_imply() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("three.toml");
+    std::fs::write(&file, three()).unwrap();
+    let (search, toml) = (dir.path().join("cc.h5"), dir.path().join("cc.toml"));
+    run_ok(
+        study(bin("calibrate_claims"))
+            .args(["--quick", "--free", "zeta,mu", "--claims"])
+            .arg(&file)
+            .arg("--out")
+            .arg(&search)
+            .arg("--params-out")
+            .arg(&toml),
+    );
+    // The oracle: the definition of a conflict on the file's evaluations. A claim holds
+    // for a set not rejected whose margin is >= 0; two conflict when each holds for some
+    // set and no set makes both hold.
+    let f = FileReader::open(&search).unwrap();
+    let margins = f.read_f64("/evaluations/margins").unwrap();
+    let rejected = f.read_i64("/evaluations/rejected").unwrap().data;
+    let ids: Vec<String> = f
+        .attr_str("/evaluations/margins", "columns")
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let (n, m) = (rejected.len(), ids.len());
+    assert_eq!(margins.shape, vec![n, m]);
+    let holds = |i: usize, k: usize| rejected[i] == 0 && margins.data[i * m + k] >= 0.0;
+    let mut expected = Vec::new();
+    for a in 0..m {
+        for b in a + 1..m {
+            let some = |k: usize| (0..n).any(|i| holds(i, k));
+            if some(a) && some(b) && !(0..n).any(|i| holds(i, a) && holds(i, b)) {
+                expected.push(format!("- `{}` and `{}`", ids[a], ids[b]));
+            }
+        }
+    }
+    let md = dir.path().join("claims.md");
+    let out = study(bin("claims"))
+        .arg("--claims")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.path().join("claims.h5"))
+        .arg("--md")
+        .arg(&md)
+        .arg("--search")
+        .arg(&search)
+        .output()
+        .unwrap();
+    assert!(matches!(out.status.code(), Some(0 | 2)), "{}", text(&out));
+    let page = std::fs::read_to_string(&md).unwrap();
+    let section = page
+        .split_once("## Conflicts found by the search")
+        .unwrap_or_else(|| panic!("no conflicts section: {page}"))
+        .1;
+    let listed: Vec<&str> = section.lines().filter(|l| l.starts_with("- `")).collect();
+    assert_eq!(listed, expected, "{section}");
+    if expected.is_empty() {
+        assert!(section.contains("No two claims conflict"), "{section}");
+    }
+    // The search's size and how many sets satisfy each claim.
+    assert!(
+        section.contains(&format!("{n} evaluations"))
+            && section.contains("seed 1")
+            && section.contains("zeta=[")
+            && section.contains("mu=[")
+            && section.contains("--bin calibrate_claims -- --quick --free zeta,mu"),
+        "{section}"
+    );
+    for (k, id) in ids.iter().enumerate() {
+        let count = (0..n).filter(|&i| holds(i, k)).count();
+        let row = format!("| `{id}` | no | {count} of {n} |");
+        assert!(section.contains(&row), "{row:?} missing: {section}");
+    }
+    // Without --search the page says where the conflicts are recorded.
+    let plain = dir.path().join("plain.md");
+    let out = study(bin("claims"))
+        .arg("--claims")
+        .arg(&file)
+        .args(["--only", "lemon", "--out"])
+        .arg(dir.path().join("plain.h5"))
+        .arg("--md")
+        .arg(&plain)
+        .output()
+        .unwrap();
+    assert!(matches!(out.status.code(), Some(0 | 2)), "{}", text(&out));
+    let page = std::fs::read_to_string(&plain).unwrap();
+    assert!(
+        page.contains("## Conflicts found by the search")
+            && page.contains("root attribute `conflicts`")
+            && page.contains("claims --search FILE.h5"),
+        "{page}"
+    );
+}
+
+#[test]
+fn claims_refuses_a_search_file_that_is_not_a_calibration() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("two.toml");
+    std::fs::write(&file, two(false)).unwrap();
+    // A claims output is an HDF5 file of the workbench, but not a calibrate_claims one.
+    let other = dir.path().join("claims.h5");
+    let out = study(bin("claims"))
+        .arg("--claims")
+        .arg(&file)
+        .args(["--only", "lemon", "--out"])
+        .arg(&other)
+        .arg("--md")
+        .arg(dir.path().join("first.md"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    for (what, search) in [
+        ("not a calibration", other.clone()),
+        ("missing file", dir.path().join("no-such.h5")),
+    ] {
+        let out = study(bin("claims"))
+            .arg("--claims")
+            .arg(&file)
+            .arg("--out")
+            .arg(out_dir.join("c.h5"))
+            .arg("--md")
+            .arg(out_dir.join("c.md"))
+            .arg("--search")
+            .arg(&search)
+            .output()
+            .unwrap();
+        assert_refused(what, &out, 1, &["--search", &search.display().to_string()]);
+        assert_nothing_written(what, &out_dir);
+    }
+    let out = study(bin("claims"))
+        .arg("--claims")
+        .arg(&file)
+        .arg("--out")
+        .arg(out_dir.join("c.h5"))
+        .arg("--md")
+        .arg(out_dir.join("c.md"))
+        .arg("--search")
+        .arg(&other)
+        .output()
+        .unwrap();
+    assert_refused(
+        "not a calibration",
+        &out,
+        1,
+        &["not a calibrate_claims output"],
+    );
+}

@@ -4,7 +4,7 @@
 //! ```text
 //! cargo run --release -p studies --bin claims -- [--params FILE] [--set key=value ...] \
 //!     [--claims paper/claims.toml] [--cheap] [--only ID,...] [--out data/out/claims.h5] \
-//!     [--md FILE]
+//!     [--md FILE] [--search data/out/calibrate_claims.h5]
 //! ```
 //!
 //! Exit status 0 when every required claim evaluated holds, 2 when one fails (the table
@@ -12,6 +12,12 @@
 //! evaluated and `--md` is not given; with `--cheap` or `--only`, only with `--md`.
 //! Writes `/claims/{margin,holds,required,runs}` `[n]` and a group `/claims/<id>` per
 //! claim with the attributes `words`, `source`, `paper`, `ours`, `verdict`, `cost`.
+//!
+//! The Markdown page ends with the section "Conflicts found by the search": with
+//! `--search FILE` (an output of `calibrate_claims`, refused in one line if it is not
+//! one), the pairs of claims the search found never holding together, its size
+//! (evaluations, CPU seconds, free keys and ranges, seed, command) and how many sets
+//! satisfied each claim; without it, where the conflicts are recorded.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -40,6 +46,9 @@ struct Cli {
     /// Also write the table in Markdown here (default: paper/claims.md when every claim is evaluated).
     #[arg(long, value_name = "FILE")]
     md: Option<PathBuf>,
+    /// A `calibrate_claims` output whose conflicts between claims the Markdown page lists.
+    #[arg(long, value_name = "FILE.h5")]
+    search: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -64,6 +73,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             cli.claims.display()
         );
     }
+    let search = match &cli.search {
+        Some(file) => Some((studies::claims::Search::read(file)?, file)),
+        None => None,
+    };
     let loaded = cli.common.load_params()?;
     let path = output_path(cli.common.out.as_deref(), "claims")?;
     let which: Vec<usize> = (0..set.claims.len())
@@ -92,7 +105,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let written = w.commit()?;
     let table = rotor::claims::markdown_table(&set, &which, &findings);
     if let Some(md) = &md {
-        let text = studies::claims::markdown_page(&loaded, &cli.claims, &table);
+        let conflicts = match &search {
+            Some((s, file)) => studies::claims::search_section(s, file),
+            None => studies::claims::conflicts_pointer(),
+        };
+        let text = studies::claims::markdown_page(&loaded, &cli.claims, &table, &conflicts);
         studies::cli::write_atomically(md, text.as_bytes())
             .with_context(|| format!("writing {}", md.display()))?;
     }

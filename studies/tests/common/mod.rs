@@ -115,6 +115,7 @@ pub fn bin(name: &str) -> &'static str {
         orbit,
         prove,
         regimes,
+        report,
         ta
     )
 }
