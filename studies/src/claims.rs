@@ -107,7 +107,8 @@ pub fn conflicts_pointer() -> String {
          prints them and records them in its output (default\n\
          `data/out/calibrate_claims.h5`: the root attribute `conflicts`, every evaluation's\n\
          margins in `/evaluations/margins`); `claims --search FILE.h5` adds them here, with\n\
-         the size of the search.\n"
+         the size of the search. The pairs the calibration of `data/params/claims-fit.toml`\n\
+         found are stated in [`calibration.md`](calibration.md) (\"Against the claims\").\n"
     )
 }
 
@@ -169,16 +170,21 @@ impl Search {
     pub fn read(path: &Path) -> Result<Search> {
         let f = store::FileReader::open(path)
             .with_context(|| format!("--search {}: cannot open", path.display()))?;
-        let what = || {
-            format!(
-                "--search {}: not a calibrate_claims output",
-                path.display()
-            )
-        };
-        for name in ["/evaluations/margins", "/evaluations/rejected", "/best/index"] {
+        let what = || format!("--search {}: not a calibrate_claims output", path.display());
+        for name in [
+            "/evaluations/margins",
+            "/evaluations/rejected",
+            "/best/index",
+        ] {
             anyhow::ensure!(f.exists(name), "{} (no {name})", what());
         }
-        for name in ["conflicts", "ranges", "seed", "cpu_seconds", "stopped_by_budget"] {
+        for name in [
+            "conflicts",
+            "ranges",
+            "seed",
+            "cpu_seconds",
+            "stopped_by_budget",
+        ] {
             anyhow::ensure!(
                 f.attr("/", name).is_ok(),
                 "{} (no root attribute {name})",
@@ -227,7 +233,10 @@ impl Search {
             };
             conflicts.push((a.to_string(), b.to_string()));
         }
-        let required = f.attr("/", REQUIRED_ATTR).is_ok().then(|| strings(REQUIRED_ATTR));
+        let required = f
+            .attr("/", REQUIRED_ATTR)
+            .is_ok()
+            .then(|| strings(REQUIRED_ATTR));
         Ok(Search {
             evaluations: n,
             rejected: rejected.iter().filter(|&&r| r != 0).count(),
@@ -258,9 +267,10 @@ pub const REQUIRED_ATTR: &str = "required_claims";
 /// the search, how many sets satisfy each claim, and the pairs that conflict, one bullet
 /// `` - `a` and `b` `` each.
 pub fn search_section(s: &Search, file: &Path) -> String {
-    let name = file
-        .file_name()
-        .map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let name = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     let mut out = format!(
         "{CONFLICTS_HEADING}\n\n\
          Two claims conflict when each holds for some parameter set the calibration against\n\
@@ -299,7 +309,9 @@ pub fn search_section(s: &Search, file: &Path) -> String {
             "No two claims conflict: any two that each hold for some evaluated set hold together for one.\n",
         );
     } else {
-        out.push_str("The claims that conflict (each holds for some evaluated set, never together):\n\n");
+        out.push_str(
+            "The claims that conflict (each holds for some evaluated set, never together):\n\n",
+        );
         for (a, b) in &s.conflicts {
             out.push_str(&format!("- `{a}` and `{b}`\n"));
         }

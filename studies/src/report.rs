@@ -186,10 +186,10 @@ pub fn run_step(bin_dir: &Path, cfg: &ReportConfig, step: &Step) -> Result<f64> 
             .find(|l| !l.trim().is_empty())
             .unwrap_or("no message");
         let last = last.strip_prefix("error: ").unwrap_or(last);
-        let status = out
-            .status
-            .code()
-            .map_or_else(|| "killed by a signal".to_string(), |c| format!("exit status {c}"));
+        let status = out.status.code().map_or_else(
+            || "killed by a signal".to_string(),
+            |c| format!("exit status {c}"),
+        );
         anyhow::bail!("{} failed ({status}): {last}", step.study);
     }
     Ok(seconds)
@@ -321,11 +321,13 @@ pub fn page(cfg: &ReportConfig, claims: &str, timings: &[(String, f64)]) -> Resu
          one after the other and writes this page; the measurements behind each figure are \
          in [`reproduction.md`](reproduction.md).",
     );
-    let params = cfg
-        .params
-        .as_ref()
-        .map_or_else(|| "the default parameters".to_string(), |p| format!("`{}`", p.display()));
-    s.push_str(&format!(" Parameters: {params}"));
+    let source = open(cfg, "fig3")?
+        .parameters(store::schema::MODEL_PARAMETERS_GROUP)?
+        .into_iter()
+        .find(|p| p.key == "params_source")
+        .and_then(|p| p.value.as_str().map(str::to_string))
+        .context("fig3: no params_source among the model parameters")?;
+    s.push_str(&format!(" Parameters: `{source}`"));
     if !cfg.set.is_empty() {
         s.push_str(&format!(" with `--set {}`", cfg.set.join(" --set ")));
     }

@@ -114,7 +114,11 @@ fn report_stops_at_a_failing_study_leaving_the_page() {
             && lines[0].contains("no_such_key"),
         "{stderr}"
     );
-    assert!(String::from_utf8_lossy(&out.stdout).trim().is_empty(), "{}", text(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).trim().is_empty(),
+        "{}",
+        text(&out)
+    );
     assert_eq!(
         std::fs::read_to_string(&page).unwrap(),
         "the previous report\n"
