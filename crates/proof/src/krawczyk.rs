@@ -86,3 +86,66 @@ pub fn spectral_radius_bound(a: &IMat) -> f64 {
         .map(|(c, r)| (Interval::point(c.mag()) + Interval::point(r)).hi())
         .fold(0.0, f64::max)
 }
+
+/// An upper bound of the spectral radius of every member of `A` after a similarity that
+/// nearly block-diagonalises `mid A` ([`matrix::real_eigenbasis`]):
+///
+/// ```text
+/// B = Q⁻¹ A Q,   ρ(A) = ρ(B) ≤ ‖B‖ ≤ max_I Σ_J ‖B_IJ‖₂,
+/// ```
+///
+/// with `Q⁻¹` enclosed by [`matrix::inverse_enclosure`], `B` in interval arithmetic, and
+/// the blocks `B_IJ` of the eigenbasis's partition (sizes 1 and 2). The middle inequality
+/// holds for the norm induced by `‖x‖ = max_I |x_I|₂`; a diagonal block's `‖·‖₂` is the
+/// exact largest singular value of a `2 × 2` matrix `[[a, b], [c, d]]`,
+/// `√(p² + q²) + √(r² + s²)`, `p = (a + d)/2`, `q = (c − b)/2`, `r = (a − d)/2`,
+/// `s = (b + c)/2` (the sum of a rotation-scaling and a reflection-scaling part), which is
+/// `|λ|` for the block `[[α, β], [−β, α]]` of a pair `α ± iβ`; an off-diagonal block's is
+/// bounded by its Frobenius norm. Every member's spectrum is bounded, not the midpoint's
+/// only. `None` if no basis is found or `Q` cannot be proved invertible.
+pub fn similarity_spectral_bound(a: &IMat) -> Option<f64> {
+    let (q, blocks) = matrix::real_eigenbasis(&matrix::mid(a))?;
+    let c = matrix::inverse(&q)?;
+    let q_inv = matrix::inverse_enclosure(&q, &c)?;
+    let b = matrix::mat_mul(&q_inv, &matrix::mat_mul(a, &matrix::point(&q)));
+    let mut parts = Vec::with_capacity(blocks.len());
+    let mut start = 0;
+    for &k in &blocks {
+        parts.push(start..start + k);
+        start += k;
+    }
+    let mut bound = 0.0_f64;
+    for ri in &parts {
+        let row = parts.iter().fold(Interval::ZERO, |s, cj| {
+            let nb = if ri == cj {
+                block_norm_2(&b, ri.start, ri.len())
+            } else {
+                let sq = ri
+                    .clone()
+                    .flat_map(|i| cj.clone().map(move |j| (i, j)))
+                    .fold(Interval::ZERO, |s, (i, j)| {
+                        s + Interval::point(b[i][j].mag()).sqr()
+                    });
+                sq.sqrt().hi()
+            };
+            s + Interval::point(nb)
+        });
+        bound = bound.max(row.hi());
+    }
+    bound.is_finite().then_some(bound)
+}
+
+/// An upper bound of `‖·‖₂` over the square diagonal block of size 1 or 2 at `i0`
+/// (see [`similarity_spectral_bound`]).
+fn block_norm_2(b: &IMat, i0: usize, k: usize) -> f64 {
+    if k == 1 {
+        return b[i0][i0].mag();
+    }
+    let (a, bb, c, d) = (b[i0][i0], b[i0][i0 + 1], b[i0 + 1][i0], b[i0 + 1][i0 + 1]);
+    let half = Interval::point(0.5);
+    let p = (a + d) * half;
+    let q = (c - bb) * half;
+    let r = (a - d) * half;
+    let s = (bb + c) * half;
+    ((p.sqr() + q.sqr()).sqrt() + (r.sqr() + s.sqr()).sqrt()).hi()
+}

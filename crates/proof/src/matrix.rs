@@ -203,3 +203,80 @@ pub fn qr_q(a: &Mat) -> Mat {
     }
     (0..n).map(|i| (0..n).map(|j| q[j][i]).collect()).collect()
 }
+
+/// A real block-diagonalising basis of `m` from its floating point eigenvectors: the
+/// columns of `Q` are, for each real eigenvalue, its eigenvector, and for each pair
+/// `a ± ib`, the real and imaginary parts `p, q` of the eigenvector of `a + ib`, so that
+/// `m Q ≈ Q D` with `D` block-diagonal, its `2 × 2` blocks `[[a, b], [−b, a]]` (from
+/// `m (p + iq) = (a + ib)(p + iq)`). Returns `Q` and the block sizes (1 or 2, in column
+/// order); `None` if an eigenvector is not found. A preconditioner only: no enclosure
+/// depends on its accuracy.
+pub fn real_eigenbasis(m: &Mat) -> Option<(Mat, Vec<usize>)> {
+    use nalgebra::{Complex, DMatrix, DVector};
+    let n = m.len();
+    if n == 0
+        || m.iter()
+            .any(|r| r.len() != n || r.iter().any(|x| !x.is_finite()))
+    {
+        return None;
+    }
+    let a = DMatrix::from_fn(n, n, |i, j| m[i][j]);
+    let lambdas = a.clone().complex_eigenvalues();
+    let scale = lambdas.iter().map(|l| l.norm()).fold(0.0_f64, f64::max);
+    let tiny = 1e-9 * scale.max(f64::MIN_POSITIVE);
+    let ac = a.map(|x| Complex::new(x, 0.0));
+    let mut cols: Vec<Vec<f64>> = Vec::new();
+    let mut blocks = Vec::new();
+    for l in lambdas.iter() {
+        if l.im < -tiny {
+            continue;
+        }
+        let lam = if l.im.abs() <= tiny {
+            Complex::new(l.re, 0.0)
+        } else {
+            *l
+        };
+        // Inverse iteration with a slightly shifted eigenvalue (an exact one is singular).
+        let shift = lam + Complex::new(1e-10 * (1.0 + scale), 0.0);
+        let lu = (&ac - DMatrix::identity(n, n) * shift).lu();
+        let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.0));
+        for _ in 0..3 {
+            v = lu.solve(&v)?;
+            let nv = v.norm();
+            if !nv.is_finite() || nv == 0.0 {
+                return None;
+            }
+            v /= Complex::new(nv, 0.0);
+        }
+        if lam.im == 0.0 {
+            // A real eigenvector: rotate the phase onto the real axis.
+            let k = (0..n).max_by(|&i, &j| v[i].norm().total_cmp(&v[j].norm()))?;
+            let ph = v[k].conj() / Complex::new(v[k].norm(), 0.0);
+            let col: Vec<f64> = (0..n).map(|i| (v[i] * ph).re).collect();
+            let nc = col.iter().map(|x| x * x).sum::<f64>().sqrt();
+            cols.push(col.iter().map(|x| x / nc).collect());
+            blocks.push(1);
+        } else {
+            // Choose the phase that makes p and q orthogonal (better conditioned Q).
+            let p: Vec<f64> = v.iter().map(|z| z.re).collect();
+            let q: Vec<f64> = v.iter().map(|z| z.im).collect();
+            let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+            let th = 0.5 * (-2.0 * dot(&p, &q)).atan2(dot(&p, &p) - dot(&q, &q));
+            let (s, c) = th.sin_cos();
+            let p2: Vec<f64> = (0..n).map(|i| c * p[i] - s * q[i]).collect();
+            let q2: Vec<f64> = (0..n).map(|i| s * p[i] + c * q[i]).collect();
+            cols.push(p2);
+            cols.push(q2);
+            blocks.push(2);
+        }
+    }
+    if cols.len() != n {
+        return None;
+    }
+    let qm: Mat = (0..n)
+        .map(|i| (0..n).map(|j| cols[j][i]).collect())
+        .collect();
+    qm.iter()
+        .all(|r| r.iter().all(|x| x.is_finite()))
+        .then_some((qm, blocks))
+}

@@ -11,13 +11,17 @@
 //! contact slipping forwards), and proves it with `proof::rotor::map::prove`: the
 //! Krawczyk test for the Poincaré map on the box `centre ± radius` in `(u, u', v, v',
 //! phi')`, the return time enclosed, the multipliers enclosed by Gershgorin discs and by a
-//! bound of the spectral radius. `--shift S` moves the box by `S` radii in every
+//! bound of the spectral radius; the verdict is `proved` only if the Krawczyk test passes
+//! and that bound is below one. `--shift S` moves the box by `S` radii in every
 //! coordinate (a wrong candidate, which must not be proved).
 //!
 //! Writes `/box/{lower,upper,centre,radius}` `[5]`, `/krawczyk/{lower,upper}` `[5]`,
 //! `/period` `[2]`, `/period_box` `[2]`, `/switch_times/{lower,upper}` `[m]`,
 //! `/multipliers/{re,im}_{lower,upper}` `[5]` (the Gershgorin discs' bounding boxes),
-//! `/multipliers/spectral_radius_bound`, `/multipliers/numerical` `[5, 2]`, `/modes`
+//! `/multipliers/spectral_radius_bound` (the least of `/multipliers/power_bound`, from the
+//! interval powers, and `/multipliers/similarity_bound`, after the similarity to the
+//! midpoint's real eigenbasis), `/derivative/{lower,upper}` `[5, 5]`,
+//! `/multipliers/numerical` `[5, 2]`, `/modes`
 //! `[legs, 2]` (pin in contact or `-1`, slip sign), `/numerical/x` `[6]`; root
 //! attributes `verdict`, `phase`.
 
@@ -200,6 +204,15 @@ fn run(cli: Cli) -> Result<()> {
     for (k, (cen, r)) in result.discs.iter().enumerate() {
         println!("multiplier disc {k}: |lambda - {cen}| <= {r:.3e}");
     }
+    if let Some(b) = result.power_bound {
+        println!("multiplier bound from the interval powers: |lambda| <= {b:.6}");
+    }
+    match result.similarity_bound {
+        Some(b) => println!("multiplier bound after the eigenbasis similarity: |lambda| <= {b:.6}"),
+        None => println!(
+            "multiplier bound after the eigenbasis similarity: none (basis not proved invertible)"
+        ),
+    }
     if let Some(b) = result.spectral_bound {
         println!("every multiplier |lambda| <= {b:.6}");
     }
@@ -282,6 +295,21 @@ fn run(cli: Cli) -> Result<()> {
     if let Some(b) = result.spectral_bound {
         let doc = "upper bound of every multiplier's modulus";
         w.put("/multipliers/spectral_radius_bound", &[b], &[1], "1", doc)?;
+    }
+    if let Some(b) = result.power_bound {
+        let doc = "upper bound of every multiplier's modulus from the interval powers";
+        w.put("/multipliers/power_bound", &[b], &[1], "1", doc)?;
+    }
+    if let Some(b) = result.similarity_bound {
+        let doc = "upper bound of every multiplier's modulus after the eigenbasis similarity";
+        w.put("/multipliers/similarity_bound", &[b], &[1], "1", doc)?;
+    }
+    if let Some(dp) = &result.dp {
+        let flat: Vec<Interval> = dp.iter().flatten().copied().collect();
+        let (lo, hi) = bounds(&flat);
+        let doc = "derivative of the map on the box (row-major, section coordinates)";
+        w.put("/derivative/lower", &lo, &[5, 5], "1", doc)?;
+        w.put("/derivative/upper", &hi, &[5, 5], "1", doc)?;
     }
     let nm: Vec<f64> = orbit
         .multipliers

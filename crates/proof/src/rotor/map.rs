@@ -413,8 +413,14 @@ pub struct OrbitProof {
     pub dp: Option<IMat>,
     /// Gershgorin discs `(centre, radius)` of `dp`.
     pub discs: Vec<(Interval, f64)>,
-    /// A bound of the spectral radius of every member of `dp`: `min_k ‖dpᵏ‖∞^{1/k}`.
+    /// A bound of the spectral radius of every member of `dp`: the least of
+    /// `min_k ‖dpᵏ‖∞^{1/k}` and [`OrbitProof::similarity_bound`].
     pub spectral_bound: Option<f64>,
+    /// The bound after the similarity to the midpoint's real eigenbasis
+    /// ([`krawczyk::similarity_spectral_bound`]), if the basis was proved invertible.
+    pub similarity_bound: Option<f64>,
+    /// The bound from the interval powers, `min_k ‖dpᵏ‖∞^{1/k}` ([`spectral_bound`]).
+    pub power_bound: Option<f64>,
     /// `Ok(())` for proved, or why not.
     pub verdict: Result<(), String>,
 }
@@ -472,6 +478,8 @@ pub fn prove(map: &RotorMap, centre: &[f64; 5], radius: &[f64; 5]) -> OrbitProof
         dp: None,
         discs: Vec::new(),
         spectral_bound: None,
+        similarity_bound: None,
+        power_bound: None,
         verdict: Err(String::new()),
     };
     let m: IVec = centre.iter().map(|&c| Interval::point(c)).collect();
@@ -505,7 +513,11 @@ pub fn prove(map: &RotorMap, centre: &[f64; 5], radius: &[f64; 5]) -> OrbitProof
     out.k = Some(kr.k.clone());
     out.exists = kr.proved;
     out.discs = krawczyk::gershgorin(&dp);
-    let rho = spectral_bound(&dp, 64);
+    let powers = spectral_bound(&dp, 64);
+    let similar = krawczyk::similarity_spectral_bound(&dp);
+    let rho = similar.map_or(powers, |b| b.min(powers));
+    out.power_bound = Some(powers);
+    out.similarity_bound = similar;
     out.spectral_bound = Some(rho);
     out.dp = Some(dp);
     out.verdict = if !kr.proved {
