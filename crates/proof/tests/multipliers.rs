@@ -19,6 +19,9 @@ use proof::matrix::{IMat, Mat};
 
 const N: usize = 5;
 
+/// A spectrum: the pairs `(a, b)` of the blocks `[[a, b], [−b, a]]`, then the real entries.
+type Spectrum = (&'static [(f64, f64)], &'static [f64]);
+
 /// `S = I + N` with a strictly upper triangular dyadic `N`, and its exact inverse.
 fn unipotent() -> (Mat, Mat) {
     let mut s = vec![vec![0.0; N]; N];
@@ -153,7 +156,7 @@ fn scaled_rotations_are_proved_inside_the_unit_circle_where_gershgorin_is_not() 
 
 #[test]
 fn a_multiplier_of_modulus_1_01_is_never_shown_inside_the_unit_circle() {
-    let cases: [(&[(f64, f64)], &[f64]); 3] = [
+    let cases: [Spectrum; 3] = [
         (&[(0.54, 0.72), (0.0, 0.3)], &[1.01]),
         (&[(0.606, 0.808), (0.51, 0.68)], &[0.5]),
         (&[(0.54, 0.72), (0.51, 0.68)], &[-1.01]),
@@ -190,7 +193,7 @@ impl Rng {
 #[test]
 fn sampled_members_have_their_spectral_radius_within_the_bound() {
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
-    let cases: [(&[(f64, f64)], &[f64]); 3] = [
+    let cases: [Spectrum; 3] = [
         (&[(0.54, 0.72), (0.51, 0.68)], &[0.5]),
         (&[(0.606, 0.808), (0.0, 0.3)], &[-0.2]),
         (&[(0.1, 0.2)], &[0.9, -0.85, 0.3]),

@@ -161,6 +161,24 @@ pub fn switching_saltation(
         .collect()
 }
 
+/// Whether the modes `a` and `b` differ at pin `j` only, one open and one slipping. The
+/// fields then differ by pin `j`'s contact force and torque, each a multiple of
+/// `fNⱼ = −hⱼ kp` ([`RotorField`]), so they agree wherever `hⱼ = 0`: at a crossing of
+/// `hⱼ = 0`, `f⁺ = f⁻` and the saltation matrix `I + (f⁺ − f⁻) ∇gᵀ / (∇g·f⁻)` is `I`.
+fn differs_only_at(a: &[PinMode], b: &[PinMode], j: usize) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).enumerate().all(|(i, (x, y))| {
+            if i == j {
+                matches!(
+                    (x, y),
+                    (PinMode::Open, PinMode::Slip(_)) | (PinMode::Slip(_), PinMode::Open)
+                )
+            } else {
+                x == y
+            }
+        })
+}
+
 /// The events that must not happen in a mode: every pin's gap but `except` (contact
 /// onset or release), the slip of every slipping pin, the ring, the spin.
 fn guards(c: &RotorConstants, modes: &[PinMode], except: Option<GapKind>) -> Vec<GapKind> {
@@ -283,8 +301,16 @@ impl RotorMap {
                         let local = cr.t - step.start.t;
                         let s_loc =
                             Interval::unchecked(local.lo().max(0.0), local.hi().min(step.h));
+                        // A pin's onset or release changes the field by the pin's force,
+                        // proportional to its gap, which is zero at the crossing: the field
+                        // is continuous there and the saltation matrix is exactly `I`.
+                        let continuous = matches!(g, GapKind::Pin(j) if differs_only_at(&leg.modes, &next.modes, j));
                         let vp = cr.v.as_ref().map(|v| {
-                            matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
+                            if continuous {
+                                v.clone()
+                            } else {
+                                matrix::mat_mul(&switching_saltation(&field, &after, g, &cr.x), v)
+                            }
                         });
                         cur = match switch_through(
                             &field,
