@@ -8,14 +8,14 @@
 //! `data/params/calibrated.toml`, whose period and section point the validated return of
 //! its section point must reproduce to the shooting tolerance. The full proof (a box of
 //! radius `1e-6`, the derivative carried through the contacts) takes minutes and is
-//! `#[ignore]`d (existence at radius `1e-9`, and the 100-radii-shifted box refused):
+//! `#[ignore]`d (existence and stability at radius `1e-9`, and the 100-radii-shifted box
+//! refused):
 //!
 //! ```text
 //! cargo test --offline --release -p proof --test rotor -- --ignored
 //! ```
 //!
-//! The acceptance (radius `1e-6`, multipliers inside the unit circle) is not met yet
-//! (paper/proof.md).
+//! The acceptance's radius `1e-6` is not met yet (paper/proof.md).
 
 use std::path::Path;
 
@@ -235,7 +235,7 @@ fn a_box_shifted_by_a_hundred_radii_is_not_proved() {
 
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
-fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit() {
+fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit_and_is_stable() {
     let (orbit, out) = prove_about_the_lemon(0.0, 1e-9);
     assert!(out.exists, "Krawczyk not proved: {}", out.verdict_text());
     let k = out.k.as_ref().expect("the Krawczyk operator");
@@ -244,4 +244,12 @@ fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit() {
     }
     let t = out.period.expect("the period");
     assert!((t.mid() - orbit.period).abs() <= 1e-7, "period {t}");
+    // Stability: every member of DP(X) has its spectrum inside the unit circle.
+    let rho = out.spectral_bound.expect("a multiplier bound");
+    assert!(
+        rho < 1.0,
+        "multipliers bounded by {rho}: {}",
+        out.verdict_text()
+    );
+    assert!(out.verdict.is_ok(), "{}", out.verdict_text());
 }
