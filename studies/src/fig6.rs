@@ -2,11 +2,15 @@
 //! pinned bearing, with the ring alone (pins removed) and with no bearing at all (the
 //! paper's hypothetical case). Where the pinned rotor's speed equals the free rotor's,
 //! it has reached the impactless circular orbit.
+//!
+//! With the ball bearing (`bearing = "ball"`) the ball bearing takes the pinned
+//! bearing's place: the three runs are the ball bearing (group `/ball`), the ring alone
+//! (the pinned bearing's ring at `R0`, `bearing = "ring"`) and no bearing.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use model::Params;
+use model::{BearingKind, Params};
 use plot::{Color, Figure, LegendPosition, Panel, Scatter};
 
 use crate::cli::LoadedParams;
@@ -24,11 +28,24 @@ pub enum Bearing {
     RingOnly = 1,
     /// No bearing (`n_pins = 0`, `ring = false`).
     Free = 2,
+    /// The ball bearing of the parameters (`bearing = "ball"`), in the pinned bearing's
+    /// place ([`Bearing::compared`]).
+    Ball = 3,
 }
 
 impl Bearing {
     /// All three, in code order.
     pub const ALL: [Bearing; 3] = [Bearing::Pinned, Bearing::RingOnly, Bearing::Free];
+
+    /// The three bearings compared on the parameters `p`: [`Bearing::ALL`], or with the
+    /// ball bearing (`bearing = "ball"`) the ball bearing, the ring alone and no bearing.
+    pub fn compared(p: &Params) -> [Bearing; 3] {
+        if p.bearing_kind() == BearingKind::Ball {
+            [Bearing::Ball, Bearing::RingOnly, Bearing::Free]
+        } else {
+            Bearing::ALL
+        }
+    }
 
     /// Short name (HDF5 group and legend).
     pub fn name(self) -> &'static str {
@@ -36,22 +53,35 @@ impl Bearing {
             Bearing::Pinned => "pinned",
             Bearing::RingOnly => "ring_only",
             Bearing::Free => "free",
+            Bearing::Ball => "ball",
         }
     }
 
-    /// The parameters of this bearing.
+    /// The parameters of this bearing. From the ball bearing's parameters, the ring
+    /// alone and no bearing drop the ball bearing (`bearing = "ring"`, `"none"`, without
+    /// its keys).
     pub fn apply(self, p: &Params) -> Params {
         let mut q = p.clone();
+        let from_ball = p.bearing_kind() == BearingKind::Ball;
         match self {
-            Bearing::Pinned => {}
+            Bearing::Pinned | Bearing::Ball => {}
             Bearing::RingOnly => {
                 q.n_pins = 0;
                 q.pin_angles = None;
+                if from_ball {
+                    q.ring = true;
+                    q.bearing = Some(BearingKind::Ring);
+                    q.law_values.clear();
+                }
             }
             Bearing::Free => {
                 q.n_pins = 0;
                 q.pin_angles = None;
                 q.ring = false;
+                if from_ball {
+                    q.bearing = Some(BearingKind::Free);
+                    q.law_values.clear();
+                }
             }
         }
         q
@@ -79,8 +109,10 @@ pub struct SpeedPoint {
 pub struct Fig6 {
     /// The torque ratios.
     pub r: Vec<f64>,
-    /// Per bearing (in [`Bearing::ALL`] order), per torque value.
+    /// Per bearing (in [`Bearing::compared`] order), per torque value.
     pub speeds: [Vec<SpeedPoint>; 3],
+    /// The bearings compared ([`Bearing::compared`]).
+    pub bearings: [Bearing; 3],
 }
 
 impl Record for SpeedPoint {
@@ -106,6 +138,7 @@ pub fn run(
     Ok(Fig6 {
         r: c.grid(),
         speeds,
+        bearings: Bearing::compared(&loaded.params),
     })
 }
 
@@ -124,14 +157,14 @@ pub fn run_shard(
 }
 
 /// The run of point `i = 3 k + b` of the sweep: from rest at the `k`-th torque ratio of
-/// the grid with bearing `b` ([`Bearing::ALL`]).
+/// the grid with bearing `b` ([`Bearing::compared`]).
 fn point_of<'a>(
     loaded: &'a LoadedParams,
     c: &'a Fig6Config,
 ) -> impl Fn(usize) -> SpeedPoint + Sync + 'a {
-    let r = c.grid();
+    let (r, bearings) = (c.grid(), Bearing::compared(&loaded.params));
     move |i| {
-        let (k, b) = (i / 3, Bearing::ALL[i % 3]);
+        let (k, b) = (i / 3, bearings[i % 3]);
         let mut p = b.apply(&loaded.params);
         p.torque_ratio = r[k];
         match steady_run(&p, c.method, &c.settings, &c.criteria) {
@@ -155,8 +188,8 @@ fn point_of<'a>(
 }
 
 impl Fig6 {
-    /// Where the pinned rotor ends impactless at the free rotor's speed (within 0.1 %):
-    /// the impactless orbit.
+    /// Where the pinned rotor (or the one in the ball bearing) ends impactless at the
+    /// free rotor's speed (within 0.1 %): the impactless orbit.
     pub fn pinned_matches_free(&self) -> Vec<bool> {
         let (pinned, free) = (&self.speeds[0], &self.speeds[2]);
         (pinned.iter().zip(free))
@@ -173,8 +206,7 @@ pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Re
     let mut w = crate::output::create(path, loaded, c.method, &c.settings)?;
     let n = f.r.len();
     w.put("/torque_ratio", &f.r, &[n], "Ta", "torque ratio T/Ta")?;
-    for b in Bearing::ALL {
-        let s = &f.speeds[b as usize];
+    for (s, b) in f.speeds.iter().zip(f.bearings) {
         let at = |name: &str| format!("/{}/{name}", b.name());
         let speed: Vec<f64> = s.iter().map(|p| p.mean_speed).collect();
         w.put(
@@ -217,8 +249,12 @@ pub fn write(path: &Path, loaded: &LoadedParams, c: &Fig6Config, f: &Fig6) -> Re
 
 /// Draws the three bearings' final mean speeds to `stem.png` and `stem.svg`.
 pub fn draw(f: &Fig6, stem: &Path) -> Result<()> {
+    let first = match f.bearings[0] {
+        Bearing::Ball => "ball bearing",
+        _ => "with pins (and ring)",
+    };
     let style = [
-        ("with pins (and ring)", Color::rgb(30, 80, 200), 5.0),
+        (first, Color::rgb(30, 80, 200), 5.0),
         ("ring only (pins removed)", Color::rgb(30, 150, 60), 3.5),
         ("no bearing", Color::rgb(210, 40, 40), 2.5),
     ];

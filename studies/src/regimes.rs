@@ -12,6 +12,25 @@ use crate::cli::LoadedParams;
 use crate::sweep::{self, SweepSpec};
 pub use rotor::regime_map::{Cell, RegimeMapConfig};
 
+/// Refuses a gap axis `key` (`lp` or `R0`) that would not move the bearing of `p`: the
+/// ball bearing's clearance `bb_clearance` follows `R0 - lp` only where the parameters
+/// leave it out (`--set bearing=ball` on the calibrated rotor; not
+/// `data/params/ball-bearing.toml`, which gives it).
+///
+/// # Errors
+///
+/// The ball bearing with `bb_clearance` given, naming the key, its value and why.
+pub fn ensure_gap_moves_the_bearing(p: &model::Params, key: &str) -> Result<()> {
+    if p.bearing_kind() == model::BearingKind::Ball
+        && let Some(c) = p.law_values.get("bb_clearance")
+    {
+        anyhow::bail!(
+            "bb_clearance = {c} is given in the parameters, so the gap axis {key} would not move the ball bearing's clearance (leave bb_clearance out: its default is R0 - lp)"
+        );
+    }
+    Ok(())
+}
+
 /// The map, cells in index order `j n_r + i`.
 #[derive(Clone, Debug)]
 pub struct RegimeMap {

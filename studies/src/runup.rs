@@ -110,9 +110,12 @@ pub fn run_up(p: &Params, bearing: Bearing, c: &RunUpConfig) -> Result<RunUp> {
     })
 }
 
-/// The run-ups of every bearing ([`Bearing::ALL`] order), run in parallel.
+/// The run-ups of every bearing compared ([`Bearing::compared`] order), run in parallel.
 pub fn run_all(p: &Params, c: &RunUpConfig) -> Result<Vec<RunUp>> {
-    Bearing::ALL.par_iter().map(|&b| run_up(p, b, c)).collect()
+    Bearing::compared(p)
+        .par_iter()
+        .map(|&b| run_up(p, b, c))
+        .collect()
 }
 
 /// Writes each run under `/<bearing name>`: `time`, `radius`, `speed` (`f64[n]`),

@@ -118,7 +118,7 @@ fn fig6_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_fig6"),
         &["--range", "1:30", "--n", "24", "--no-plot"],
         10,
-        &[],
+        &["/ball/"],
     );
 }
 
@@ -130,7 +130,7 @@ fn fig9_is_the_same_for_any_thread_count() {
         env!("CARGO_BIN_EXE_fig9"),
         &["--t-end", "2000", "--samples", "200", "--no-plot"],
         9,
-        &[],
+        &["/ball/"],
     );
 }
 

@@ -125,6 +125,8 @@ fn run(cli: Cli) -> Result<()> {
         });
     }
     if let Some(s) = &cli.gap_range {
+        let key = rotor::basins::GapParam::from(cli.gap_param).key();
+        studies::regimes::ensure_gap_moves_the_bearing(&loaded.params, key)?;
         continuations.push(Continuation {
             what: Continued::Gap(cli.gap_param.into()),
             range: studies::cli::parse_range_named("--gap-range", s)?,

@@ -10,7 +10,10 @@
 //! Writes `/pinned`, `/ring_only`, `/free`, each with `time`, `radius`, `speed`,
 //! `samples`, `onsets`, `final_state` and the attributes `impacts`, `final_speed`,
 //! `late_mean_speed`, `passage_time` ([`studies::runup::write`]); `torque_ratio` and
-//! `t_end` on the root. PNG and SVG beside the file.
+//! `t_end` on the root. PNG and SVG beside the file. With the ball bearing
+//! (`--set bearing=ball`, `--params data/params/ball-bearing.toml`) the ball bearing takes
+//! the pins' place: `/ball` instead of `/pinned`, its samples and final state with the
+//! race's columns ([`studies::fig6::Bearing::compared`]).
 
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -128,6 +131,7 @@ fn draw(runs: &[RunUp], torque_ratio: f64, t_end: f64) -> Figure {
         Bearing::Pinned => "with pins",
         Bearing::RingOnly => "ring only (pins removed)",
         Bearing::Free => "no bearing",
+        Bearing::Ball => "ball bearing",
     };
     let mut fig = Figure::new(1500, 800)
         .title(format!("Run-up from rest at T/Ta = {torque_ratio}"))

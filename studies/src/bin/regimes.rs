@@ -95,6 +95,7 @@ fn run(cli: Cli) -> Result<()> {
         criteria: Default::default(),
     };
     cfg.check(&loaded.params)?;
+    studies::regimes::ensure_gap_moves_the_bearing(&loaded.params, cfg.gap_param.key())?;
     cli.grid.start()?;
     studies::cli::warn_if_long(
         &format!("regimes --n-torque {nr} --n-gap {ng}"),
