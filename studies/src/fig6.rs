@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use model::Params;
 use plot::{Color, Figure, LegendPosition, Panel, Scatter};
 
 use crate::cli::LoadedParams;
@@ -15,48 +14,9 @@ use crate::sweep::{self, Record};
 use rotor::steady::steady_run;
 use serde::{Deserialize, Serialize};
 
-/// The three bearings compared.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Bearing {
-    /// Pins and ring, as in the parameters.
-    Pinned = 0,
-    /// The ring alone (`n_pins = 0`).
-    RingOnly = 1,
-    /// No bearing (`n_pins = 0`, `ring = false`).
-    Free = 2,
-}
-
-impl Bearing {
-    /// All three, in code order.
-    pub const ALL: [Bearing; 3] = [Bearing::Pinned, Bearing::RingOnly, Bearing::Free];
-
-    /// Short name (HDF5 group and legend).
-    pub fn name(self) -> &'static str {
-        match self {
-            Bearing::Pinned => "pinned",
-            Bearing::RingOnly => "ring_only",
-            Bearing::Free => "free",
-        }
-    }
-
-    /// The parameters of this bearing.
-    pub fn apply(self, p: &Params) -> Params {
-        let mut q = p.clone();
-        match self {
-            Bearing::Pinned => {}
-            Bearing::RingOnly => {
-                q.n_pins = 0;
-                q.pin_angles = None;
-            }
-            Bearing::Free => {
-                q.n_pins = 0;
-                q.pin_angles = None;
-                q.ring = false;
-            }
-        }
-        q
-    }
-}
+/// The three bearings compared ([`Bearing::ALL`]): the pinned bearing, the ring alone and
+/// no bearing.
+pub use rotor::bearing::Bearing;
 
 /// What the sweep computes.
 pub type Fig6Config = TorqueSweep;

@@ -10,6 +10,7 @@
 //!     curves (the whirl's grazing in one and two parameters)
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
+//!     bearing (one rotor in the pinned bearing, the ring alone, the ball bearing, none)
 //!     basins (the attractor of each initial condition of a grid, basin entropy)
 //!     torque_sweep (the runs from rest over T/Ta of Figures 3 and 4, compared across machines)
 //!     signature (the name of a settled orbit: whirl, lemon, star, ring-rub, periodic, irregular)
@@ -20,6 +21,7 @@
 //! and draw them.
 
 pub mod basins;
+pub mod bearing;
 pub mod bisect;
 pub mod branches;
 pub mod calibrate;

@@ -128,6 +128,8 @@ fn draw(runs: &[RunUp], torque_ratio: f64, t_end: f64) -> Figure {
         Bearing::Pinned => "with pins",
         Bearing::RingOnly => "ring only (pins removed)",
         Bearing::Free => "no bearing",
+        Bearing::Ring => "ring at the pins' clearance",
+        Bearing::Ball => "ball bearing",
     };
     let mut fig = Figure::new(1500, 800)
         .title(format!("Run-up from rest at T/Ta = {torque_ratio}"))

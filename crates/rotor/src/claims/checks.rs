@@ -25,6 +25,7 @@ use model::params::Value;
 
 use super::file::{Check, orbit_kind};
 use super::{ClaimSettings, Finding};
+use crate::bearing::Bearing;
 use crate::calibrate::{Bracket, Threshold, lower_threshold, upper_threshold};
 use crate::signature::{OrbitKind, Signature, classify};
 use crate::torque_sweep::{Point, Status, sweep_point};
@@ -274,10 +275,7 @@ pub fn evaluate(id: &str, c: &Check, p: &Params, s: &ClaimSettings) -> anyhow::R
             min_count,
         } => {
             let grid = crate::linspace((range[0], range[1]), *n);
-            let mut free = p.clone();
-            free.n_pins = 0;
-            free.pin_angles = None;
-            free.ring = false;
+            let free = Bearing::Free.apply(p);
             let cases: Vec<(f64, f64)> = grid.iter().map(|&r| (r, 0.0)).collect();
             let (pinned, alone) = rayon::join(
                 || runs(p, &cases, s, false),
@@ -333,9 +331,7 @@ pub fn evaluate(id: &str, c: &Check, p: &Params, s: &ClaimSettings) -> anyhow::R
             finding(ours, pm(!found.is_empty()), rs.len())
         }
         Check::RingAloneFails { torque_ratio } => {
-            let mut ring = p.clone();
-            ring.n_pins = 0;
-            ring.pin_angles = None;
+            let ring = Bearing::RingOnly.apply(p);
             let (a, b) = rayon::join(
                 || run(p, *torque_ratio, 0.0, s, false),
                 || run(&ring, *torque_ratio, 0.0, s, false),
