@@ -3,11 +3,12 @@
 //! The rotor's analysis is the `rotor` crate; this crate drives it. Plumbing: [`cli`]
 //! (command-line conventions), [`run`] (the solver options), [`output`] (provenance,
 //! parameters and shared writers), [`sweep`] (the `sweep` crate: parallel, resumable,
-//! deterministic sweeps). Studies: [`fig3`], [`fig6`], [`basins`] (basins of attraction over initial
+//! deterministic sweeps). Studies: [`fig3`], [`fig6`], [`bearings`] (pins, ring alone and ball bearing on one clearance), [`basins`] (basins of attraction over initial
 //! conditions), [`regimes`] (regime map over T/Ta and the gap), [`runup`]; the writers and
 //! figures of [`branches`], [`fig4`], [`lyapunov`] and [`orbit`].
 
 pub mod basins;
+pub mod bearings;
 pub mod branches;
 pub mod calibrate;
 pub mod claims;

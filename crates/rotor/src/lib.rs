@@ -11,6 +11,7 @@
 //!     ta (the passage torque Ta and its threshold bisection)
 //!     calibrate (the unpublished parameters against the paper's thresholds)
 //!     bearing (one rotor in the pinned bearing, the ring alone, the ball bearing, none)
+//!     bearings (a run from rest in one bearing: passage, forces, dissipation, whirl)
 //!     basins (the attractor of each initial condition of a grid, basin entropy)
 //!     torque_sweep (the runs from rest over T/Ta of Figures 3 and 4, compared across machines)
 //!     signature (the name of a settled orbit: whirl, lemon, star, ring-rub, periodic, irregular)
@@ -22,6 +23,7 @@
 
 pub mod basins;
 pub mod bearing;
+pub mod bearings;
 pub mod bisect;
 pub mod branches;
 pub mod calibrate;
