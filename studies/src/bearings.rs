@@ -128,12 +128,18 @@ pub fn write(
     w.set_attr("/", "window", c.spec.window)?;
     w.set_attr("/", "max_steps", c.spec.max_steps as i64)?;
     w.set_attr("/", "ball_keys_from", c.ball_source.clone())?;
-    let floats: [(&str, fn(&BearingRun) -> f64, &str, &str); 12] = [
+    let floats: [(&str, fn(&BearingRun) -> f64, &str, &str); 13] = [
         (
             "pass_time",
             |r| r.pass_time,
             "1/omega",
             "first time the rotor speed reaches 1 (NaN if never)",
+        ),
+        (
+            "first_contact",
+            |r| r.first_contact,
+            "1/omega",
+            "first contact onset (NaN if none)",
         ),
         (
             "max_force",

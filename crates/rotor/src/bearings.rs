@@ -3,13 +3,14 @@
 //!
 //! The run is integrated from the parameters' initial state (rest) to `t_end` in chunks
 //! of `chunk`; the last `window` of it, `[t_end - window, t_end]`, is the **final window**.
-//! With `s = phi'` at the end of every accepted step (and at every located event):
+//! Over the accepted steps (and their dense output):
 //!
 //! ```text
-//!     pass_time     the first time s reaches 1 (the critical speed, MODEL.md §2: the
-//!                   time unit is 1/omega), linear between the two step ends around it;
+//!     pass_time     the first time phi' reaches 1 (the critical speed, MODEL.md §2: the
+//!                   time unit is 1/omega), by bisection on the step's dense output;
 //!                   NaN if it never does
-//!     passed        s > 1 at every step end of the final window (passed and stays)
+//!     first_contact the first contact onset (NaN if none)
+//!     passed        phi' > 1 at every step end of the final window (passed and stays)
 //!     max_force     the largest normal force of any bearing contact over the whole run,
 //!                   at the step ends and at the force peaks (the ball bearing's race
 //!                   drag, contact -2, is not a contact force)
@@ -74,6 +75,8 @@ pub struct BearingRun {
     pub passed: bool,
     /// First time `phi' = 1` (NaN if never).
     pub pass_time: f64,
+    /// First contact onset (NaN if none).
+    pub first_contact: f64,
     /// Largest contact normal force.
     pub max_force: f64,
     /// Largest `|B|`.
@@ -118,6 +121,7 @@ impl BearingRun {
             status: -1,
             passed: false,
             pass_time: f64::NAN,
+            first_contact: f64::NAN,
             max_force: f64::NAN,
             max_radius: f64::NAN,
             dissipated: f64::NAN,
@@ -144,6 +148,7 @@ struct RunObserver {
     /// The contact modes of the step being integrated (those before its event).
     modes: Vec<ContactMode>,
     pass_time: f64,
+    first_contact: f64,
     max_force: f64,
     max_radius: f64,
     dissipated: f64,
@@ -166,6 +171,7 @@ impl RunObserver {
             drag,
             modes: sys.modes().to_vec(),
             pass_time: f64::NAN,
+            first_contact: f64::NAN,
             max_force: 0.0,
             max_radius: 0.0,
             dissipated: 0.0,
@@ -206,6 +212,9 @@ impl ContactRecorder for RunObserver {
         match tr.kind {
             EventKind::Onset => {
                 self.touched = true;
+                if self.first_contact.is_nan() {
+                    self.first_contact = t;
+                }
                 self.open_peak[tr.index] = None;
             }
             EventKind::ForcePeak => {
@@ -256,18 +265,14 @@ impl Observer<RotorSystem> for RunObserver {
             self.balance += w * h * p.total();
             self.covered += w * h;
         }
+        if self.pass_time.is_nan() {
+            self.pass_time = crossing(dense, &mut x);
+        }
     }
 
     fn on_accepted(&mut self, t0: f64, x0: &[f64], t1: f64, x1: &[f64], sys: &RotorSystem) {
         let h = t1 - t0;
-        let (s0, s1) = (x0[DPHI], x1[DPHI]);
-        if self.pass_time.is_nan() && s1 >= 1.0 {
-            self.pass_time = if s0 >= 1.0 {
-                t0
-            } else {
-                t0 + (1.0 - s0) / (s1 - s0) * h
-            };
-        }
+        let s1 = x1[DPHI];
         self.max_radius = self.max_radius.max(radius(x1));
         self.end_force(sys, x0);
         self.end_force(sys, x1);
@@ -298,6 +303,32 @@ impl Observer<RotorSystem> for RunObserver {
         }
         self.max_radius = self.max_radius.max(radius(x_after));
     }
+}
+
+/// The first time in the step of `dense` where `phi'` reaches 1, by bisection on the
+/// interpolant (NaN if it stays below 1 in the step).
+fn crossing(dense: &integrator::DenseOutput, x: &mut [f64]) -> f64 {
+    let (mut a, mut b) = (dense.t_start(), dense.t_end());
+    let mut speed = |t: f64| dense.eval(t, x).map_or(f64::NAN, |_| x[DPHI]);
+    if speed(a) >= 1.0 {
+        return a;
+    }
+    let at_end = speed(b);
+    if at_end.is_nan() || at_end < 1.0 {
+        return f64::NAN;
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        if speed(m) >= 1.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    b
 }
 
 /// The run of `p` from its initial state by `spec` (see the module docs).
@@ -356,6 +387,7 @@ pub fn run_from_rest(p: &Params, spec: &RunSpec) -> anyhow::Result<BearingRun> {
         status: if capped { 0 } else { 1 },
         passed: false,
         pass_time: obs.pass_time,
+        first_contact: obs.first_contact,
         max_force: obs.max_force,
         max_radius: obs.max_radius,
         dissipated: obs.dissipated,

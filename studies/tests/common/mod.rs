@@ -101,6 +101,7 @@ pub fn bin(name: &str) -> &'static str {
     }
     binaries!(
         basins,
+        bearings,
         branches,
         calibrate,
         calibrate_claims,
