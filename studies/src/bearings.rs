@@ -114,6 +114,16 @@ pub fn run(
     })
 }
 
+/// A float dataset of each bearing's group: name, value of a run, unit, description.
+type FloatColumn = (
+    &'static str,
+    fn(&BearingRun) -> f64,
+    &'static str,
+    &'static str,
+);
+/// An integer dataset of each bearing's group (unit `1`): name, value, description.
+type IntColumn = (&'static str, fn(&BearingRun) -> i64, &'static str);
+
 /// Write the sweep to `path` (atomically), then remove the sweep's journal.
 pub fn write(
     path: &Path,
@@ -128,7 +138,7 @@ pub fn write(
     w.set_attr("/", "window", c.spec.window)?;
     w.set_attr("/", "max_steps", c.spec.max_steps as i64)?;
     w.set_attr("/", "ball_keys_from", c.ball_source.clone())?;
-    let floats: [(&str, fn(&BearingRun) -> f64, &str, &str); 13] = [
+    let floats: [FloatColumn; 13] = [
         (
             "pass_time",
             |r| r.pass_time,
@@ -208,7 +218,7 @@ pub fn write(
             "integrator steps of the run (accepted and rejected)",
         ),
     ];
-    let ints: [(&str, fn(&BearingRun) -> i64, &str); 6] = [
+    let ints: [IntColumn; 6] = [
         (
             "status",
             |r| r.status,

@@ -34,7 +34,7 @@ fn quick_file_is_deterministic_documented_and_balances_energy() {
         // speed when the free rotor does.
         let (pass, first) = (f(g, "pass_time"), f(g, "first_contact"));
         for k in 0..r.len() {
-            if free_pass[k].is_finite() && !(first[k] <= free_pass[k]) {
+            if free_pass[k].is_finite() && (first[k].is_nan() || first[k] > free_pass[k]) {
                 let d = (pass[k] - free_pass[k]).abs();
                 assert!(
                     d <= 1e-6,
