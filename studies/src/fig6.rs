@@ -10,7 +10,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use model::{BearingKind, Params};
 use plot::{Color, Figure, LegendPosition, Panel, Scatter};
 
 use crate::cli::LoadedParams;
@@ -19,74 +18,9 @@ use crate::sweep::{self, Record};
 use rotor::steady::steady_run;
 use serde::{Deserialize, Serialize};
 
-/// The three bearings compared.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Bearing {
-    /// Pins and ring, as in the parameters.
-    Pinned = 0,
-    /// The ring alone (`n_pins = 0`).
-    RingOnly = 1,
-    /// No bearing (`n_pins = 0`, `ring = false`).
-    Free = 2,
-    /// The ball bearing of the parameters (`bearing = "ball"`), in the pinned bearing's
-    /// place ([`Bearing::compared`]).
-    Ball = 3,
-}
-
-impl Bearing {
-    /// All three, in code order.
-    pub const ALL: [Bearing; 3] = [Bearing::Pinned, Bearing::RingOnly, Bearing::Free];
-
-    /// The three bearings compared on the parameters `p`: [`Bearing::ALL`], or with the
-    /// ball bearing (`bearing = "ball"`) the ball bearing, the ring alone and no bearing.
-    pub fn compared(p: &Params) -> [Bearing; 3] {
-        if p.bearing_kind() == BearingKind::Ball {
-            [Bearing::Ball, Bearing::RingOnly, Bearing::Free]
-        } else {
-            Bearing::ALL
-        }
-    }
-
-    /// Short name (HDF5 group and legend).
-    pub fn name(self) -> &'static str {
-        match self {
-            Bearing::Pinned => "pinned",
-            Bearing::RingOnly => "ring_only",
-            Bearing::Free => "free",
-            Bearing::Ball => "ball",
-        }
-    }
-
-    /// The parameters of this bearing. From the ball bearing's parameters, the ring
-    /// alone and no bearing drop the ball bearing (`bearing = "ring"`, `"none"`, without
-    /// its keys).
-    pub fn apply(self, p: &Params) -> Params {
-        let mut q = p.clone();
-        let from_ball = p.bearing_kind() == BearingKind::Ball;
-        match self {
-            Bearing::Pinned | Bearing::Ball => {}
-            Bearing::RingOnly => {
-                q.n_pins = 0;
-                q.pin_angles = None;
-                if from_ball {
-                    q.ring = true;
-                    q.bearing = Some(BearingKind::Ring);
-                    q.law_values.clear();
-                }
-            }
-            Bearing::Free => {
-                q.n_pins = 0;
-                q.pin_angles = None;
-                q.ring = false;
-                if from_ball {
-                    q.bearing = Some(BearingKind::Free);
-                    q.law_values.clear();
-                }
-            }
-        }
-        q
-    }
-}
+/// The three bearings compared ([`Bearing::ALL`]): the pinned bearing, the ring alone and
+/// no bearing.
+pub use rotor::bearing::Bearing;
 
 /// What the sweep computes.
 pub type Fig6Config = TorqueSweep;
