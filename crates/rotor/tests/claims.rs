@@ -269,6 +269,24 @@ fn the_fit_is_the_same_on_one_and_two_threads_and_resumes_after_the_budget() {
 }
 
 #[test]
+fn a_budget_that_runs_out_in_the_first_simplex_stops_the_run_there() {
+    // One thread: the first batch of the global stage (4 points), then the budget.
+    let dir = tempfile::tempdir().unwrap();
+    let cut = run_in(1, dir.path(), "local.journal", 1e-3, true);
+    assert!(cut.stopped_by_budget);
+    assert_eq!(cut.evaluations.len(), 4);
+    // Two threads: one batch holds the fifth point; the budget then runs out at the
+    // first evaluation of Nelder-Mead's first simplex, which must stop the run as a
+    // stop by the budget (not an error, not a panic) with the five points journaled.
+    let local = run_in(2, dir.path(), "local.journal", 1e-3, false);
+    assert!(local.stopped_by_budget);
+    assert_eq!(local.computed, 1);
+    assert_eq!(local.evaluations.len(), 5);
+    assert!(local.evaluations.iter().all(|e| e.stage == Stage::Global));
+    assert_eq!(local.local_runs.len(), 1);
+}
+
+#[test]
 fn bad_ranges_and_budgets_are_refused_with_the_value() {
     let base = calibrated();
     let msg = |r: anyhow::Result<Range>| format!("{:#}", r.unwrap_err());

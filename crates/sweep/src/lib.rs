@@ -187,6 +187,8 @@ fn with_reporter<T>(spec: &SweepSpec, f: impl FnOnce(&dyn Progress) -> T) -> T {
     if spec.progress {
         return f(&Bar::new());
     }
+    #[cfg(not(feature = "bar"))]
+    let _ = spec;
     f(&Notes)
 }
 

@@ -630,7 +630,9 @@ impl ClaimsFit {
             let next = Mutex::new((plan.global, false));
             let shared = Mutex::new(ledger);
             for (s, &g) in starts.iter().enumerate() {
+                let stop = Mutex::new(None);
                 let problem = Local {
+                    stop: &stop,
                     ledger: &shared,
                     next: &next,
                     start: s,
@@ -647,10 +649,18 @@ impl ClaimsFit {
                 let simplex =
                     crate::calibrate::initial_simplex(&x0, plan.step, plan.seed + s as u64);
                 let solver = NelderMead::new(simplex).with_sd_tolerance(1e-9)?;
-                match Executor::new(problem, solver)
+                let ran = Executor::new(problem, solver)
                     .configure(|st| st.max_iters(plan.local_iters))
-                    .run()
-                {
+                    .run();
+                let stopped_by = stop
+                    .lock()
+                    .map_err(|_| anyhow::anyhow!("stop lock poisoned"))?
+                    .take();
+                let ran = match stopped_by {
+                    Some(e) => Err(argmin::core::Error::from(e)),
+                    None => ran,
+                };
+                match ran {
                     Ok(res) => {
                         let st = res.state();
                         local_runs
@@ -741,12 +751,37 @@ struct Local<'a, 'b> {
     clock: &'a CpuClock,
     budget: f64,
     computed: &'a AtomicUsize,
+    /// Why the run must stop (the budget, a journal error), once it must: later costs
+    /// are `+inf` without an evaluation, and the caller reports it after the run.
+    /// (argmin's Nelder-Mead unwraps the costs of its first simplex, so a cost never
+    /// returns an error.)
+    stop: &'a Mutex<Option<anyhow::Error>>,
 }
 
 impl CostFunction for Local<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        let mut stop = self
+            .stop
+            .lock()
+            .map_err(|_| anyhow::anyhow!("stop lock poisoned"))?;
+        if stop.is_some() {
+            return Ok(f64::INFINITY);
+        }
+        match self.evaluate(x) {
+            Ok(objective) => Ok(objective),
+            Err(e) => {
+                *stop = Some(e);
+                Ok(f64::INFINITY)
+            }
+        }
+    }
+}
+
+impl Local<'_, '_> {
+    /// The objective at `x`: replayed from the journal, or evaluated and journaled.
+    fn evaluate(&self, x: &[f64]) -> anyhow::Result<f64> {
         let mut ledger = self
             .ledger
             .lock()
