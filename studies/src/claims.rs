@@ -120,7 +120,8 @@ pub struct Search {
     pub evaluations: usize,
     /// Evaluations whose set was rejected (out of range or refused by the model).
     pub rejected: usize,
-    /// CPU seconds of the search (all threads).
+    /// CPU seconds of the search (all threads): the sum over its evaluations, those of
+    /// earlier runs it resumed from included.
     pub cpu_seconds: f64,
     /// Whether the search was stopped by its CPU-time budget.
     pub stopped_by_budget: bool,
@@ -193,6 +194,14 @@ impl Search {
         }
         let margins = f.read_f64("/evaluations/margins").with_context(what)?;
         let rejected = f.read_i64("/evaluations/rejected").with_context(what)?.data;
+        // The search's CPU time over every evaluation, including those of earlier runs
+        // it resumed from its journal (the root attribute counts the last run only).
+        let cpu_seconds: f64 = (f
+            .read_f64("/evaluations/cpu_seconds")
+            .with_context(what)?
+            .data)
+            .iter()
+            .sum();
         let claims: Vec<String> = f
             .attr_str("/evaluations/margins", "columns")
             .with_context(what)?
@@ -240,7 +249,7 @@ impl Search {
         Ok(Search {
             evaluations: n,
             rejected: rejected.iter().filter(|&&r| r != 0).count(),
-            cpu_seconds: f.attr_f64("/", "cpu_seconds")?,
+            cpu_seconds,
             stopped_by_budget: f.attr_i64("/", "stopped_by_budget")? != 0,
             ranges: strings("ranges")?,
             seed: f.attr_i64("/", "seed")?,
@@ -276,7 +285,8 @@ pub fn search_section(s: &Search, file: &Path) -> String {
          Two claims conflict when each holds for some parameter set the calibration against\n\
          the claims evaluated and no evaluated set makes both hold (`rotor::claims::fit`).\n\
          The search of `{name}` (commit {}): {} evaluations ({} rejected), {:.0} CPU s{}, seed {};\n\
-         free: {}. Made by\n\n\
+         free: {}. Made by (the last command that wrote the file: a search stopped by its budget\n\
+         and resumed from its journal shows the resuming command)\n\n\
          ```text\ncargo run --release -p studies --bin {}\n```\n\n\
          | claim | required in the search | sets where it holds |\n|---|---|---|\n",
         s.git_commit,
