@@ -657,7 +657,7 @@ impl ClaimsFit {
                     .map_err(|_| anyhow::anyhow!("stop lock poisoned"))?
                     .take();
                 let ran = match stopped_by {
-                    Some(e) => Err(argmin::core::Error::from(e)),
+                    Some(e) => Err(e),
                     None => ran,
                 };
                 match ran {
