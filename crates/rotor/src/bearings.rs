@@ -40,13 +40,13 @@
 //! are NaN unless the window was reached.
 
 use integrator::{Method, Observer, Settings};
-use model::state::{DPHI, PHI, ROTOR_DIM, U, V};
+use model::state::{DPHI, PHI, ROTOR_DIM};
 use model::{BearingKind, ContactMode, EventKind, Params, RotorSystem};
 use serde::{Deserialize, Serialize};
 
 use crate::run::{ContactRecorder, radius, record_contacts, rotor_integrator};
 use crate::signature::{OrbitKind, SignatureSettings, classify};
-use crate::steady::Impact;
+use crate::steady::{Impact, OpenPeaks};
 use crate::whirl_direction::{Direction, WhirlAngle, axis_radius};
 
 /// How each run is integrated and how long.
@@ -162,7 +162,7 @@ struct RunObserver {
     min_speed: f64,
     contact_time: f64,
     impacts: Vec<Impact>,
-    open_peak: Vec<Option<Impact>>,
+    open_peak: OpenPeaks,
 }
 
 impl RunObserver {
@@ -183,7 +183,11 @@ impl RunObserver {
             min_speed: f64::INFINITY,
             contact_time: 0.0,
             impacts: Vec::new(),
-            open_peak: vec![None; sys.modes().len()],
+            open_peak: {
+                let mut o = OpenPeaks::default();
+                o.fit(sys.modes().len());
+                o
+            },
         }
     }
 
@@ -215,29 +219,14 @@ impl ContactRecorder for RunObserver {
                 if self.first_contact.is_nan() {
                     self.first_contact = t;
                 }
-                self.open_peak[tr.index] = None;
             }
-            EventKind::ForcePeak => {
-                self.max_force = self.max_force.max(tr.normal_force);
-                let better = self.open_peak[tr.index].is_none_or(|p| tr.normal_force > p.force);
-                if better {
-                    self.open_peak[tr.index] = Some(Impact {
-                        time: t,
-                        force: tr.normal_force,
-                        u: x_after[U],
-                        v: x_after[V],
-                        contact: tr.contact,
-                    });
-                }
-            }
-            EventKind::Release => {
-                if let Some(imp) = self.open_peak[tr.index].take()
-                    && self.whirl.is_some()
-                {
-                    self.impacts.push(imp);
-                }
-            }
+            EventKind::ForcePeak => self.max_force = self.max_force.max(tr.normal_force),
             _ => {}
+        }
+        if let Some(imp) = self.open_peak.transition(t, x_after, tr)
+            && self.whirl.is_some()
+        {
+            self.impacts.push(imp);
         }
     }
 }
@@ -298,9 +287,7 @@ impl Observer<RotorSystem> for RunObserver {
         record_contacts(self, t, x_after, fired, sys);
         self.modes.clear();
         self.modes.extend_from_slice(sys.modes());
-        if self.open_peak.len() < self.modes.len() {
-            self.open_peak.resize(self.modes.len(), None);
-        }
+        self.open_peak.fit(self.modes.len());
         self.max_radius = self.max_radius.max(radius(x_after));
     }
 }

@@ -154,6 +154,48 @@ fn hermite_max_radius(x0: &[f64], x1: &[f64], h: f64) -> f64 {
         .sqrt()
 }
 
+/// The largest force peak of each contact's open interval, by the contact's mode index,
+/// with the disk centre there: reset at the onset, raised by each force peak, handed out
+/// at the release (the impact of the run's records).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct OpenPeaks(Vec<Option<Impact>>);
+
+impl OpenPeaks {
+    /// Room for `n` contacts (the system's modes), the peaks so far kept.
+    pub(crate) fn fit(&mut self, n: usize) {
+        if self.0.len() < n {
+            self.0.resize(n, None);
+        }
+    }
+
+    /// Follows one transition; the contact's impact at its release.
+    pub(crate) fn transition(
+        &mut self,
+        t: f64,
+        x_after: &[f64],
+        tr: &Transition,
+    ) -> Option<Impact> {
+        let open = &mut self.0[tr.index];
+        match tr.kind {
+            EventKind::Onset => *open = None,
+            EventKind::ForcePeak => {
+                if open.is_none_or(|p| tr.normal_force > p.force) {
+                    *open = Some(Impact {
+                        time: t,
+                        force: tr.normal_force,
+                        u: x_after[U],
+                        v: x_after[V],
+                        contact: tr.contact,
+                    });
+                }
+            }
+            EventKind::Release => return open.take(),
+            _ => {}
+        }
+        None
+    }
+}
+
 /// Collects the window statistics from the integrator's callbacks.
 #[derive(Default)]
 struct WindowObserver {
@@ -162,7 +204,7 @@ struct WindowObserver {
     max_radius: f64,
     touched: bool,
     /// Peak so far of each contact's open interval, with the state there.
-    open_peak: Vec<Option<Impact>>,
+    open_peak: OpenPeaks,
 }
 
 impl WindowObserver {
@@ -185,37 +227,17 @@ impl ContactRecorder for WindowObserver {
     }
 
     fn switching(&mut self, _t: f64, x_after: &[f64], system: &RotorSystem) {
-        if self.open_peak.len() < system.modes().len() {
-            self.open_peak.resize(system.modes().len(), None);
-        }
+        self.open_peak.fit(system.modes().len());
         self.max_radius = self.max_radius.max(radius(x_after));
     }
 
     fn transition(&mut self, t: f64, x_after: &[f64], tr: &Transition) {
-        match tr.kind {
-            EventKind::Onset => {
-                self.touched = true;
-                self.open_peak[tr.index] = None;
-            }
-            EventKind::ForcePeak => {
-                let better = self.open_peak[tr.index].is_none_or(|p| tr.normal_force > p.force);
-                if better {
-                    self.open_peak[tr.index] = Some(Impact {
-                        time: t,
-                        force: tr.normal_force,
-                        u: x_after[U],
-                        v: x_after[V],
-                        contact: tr.contact,
-                    });
-                }
-            }
-            EventKind::Release => {
-                if let Some(imp) = self.open_peak[tr.index].take() {
-                    self.force_sum += imp.force;
-                    self.impacts.push(imp);
-                }
-            }
-            _ => {}
+        if tr.kind == EventKind::Onset {
+            self.touched = true;
+        }
+        if let Some(imp) = self.open_peak.transition(t, x_after, tr) {
+            self.force_sum += imp.force;
+            self.impacts.push(imp);
         }
     }
 }
