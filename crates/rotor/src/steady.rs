@@ -178,16 +178,14 @@ impl OpenPeaks {
         let open = &mut self.0[tr.index];
         match tr.kind {
             EventKind::Onset => *open = None,
-            EventKind::ForcePeak => {
-                if open.is_none_or(|p| tr.normal_force > p.force) {
-                    *open = Some(Impact {
-                        time: t,
-                        force: tr.normal_force,
-                        u: x_after[U],
-                        v: x_after[V],
-                        contact: tr.contact,
-                    });
-                }
+            EventKind::ForcePeak if open.is_none_or(|p| tr.normal_force > p.force) => {
+                *open = Some(Impact {
+                    time: t,
+                    force: tr.normal_force,
+                    u: x_after[U],
+                    v: x_after[V],
+                    contact: tr.contact,
+                });
             }
             EventKind::Release => return open.take(),
             _ => {}
