@@ -183,6 +183,11 @@ fn run(cli: Cli) -> Result<()> {
         "{}",
         basins::summary(&study, loaded.params.torque_ratio, wall)
     );
-    println!("basins -> {} (+ .png, .svg)", written.display());
+    let drawn = if cli.common.no_plot {
+        ""
+    } else {
+        " (+ .png, .svg)"
+    };
+    println!("basins -> {}{drawn}", written.display());
     Ok(())
 }
