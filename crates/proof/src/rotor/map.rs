@@ -341,9 +341,14 @@ impl RotorMap {
 /// `s_lo + Δs` (`Δs ≥ width s`), widened by the distance between the old mode's solution
 /// and the switched one, `‖x − y‖∞ ≤ M Δs / (1 − L Δs)` with `M = ‖f_new − f_old‖∞` and
 /// `L = ‖Df_old‖∞` on an a priori enclosure `E'` of both (`|e|' ≤ M + L|e|`, `e(s_lo) =
-/// 0`); the derivative `(I + [−δ, δ]) V⁺`, `δ = L' Δs / (1 − L' Δs)` with
-/// `L' = ‖Df_new(E')‖∞`, carries `V⁺ = S V⁻` from the switching to `s_lo + Δs` (Grönwall).
-/// The Lohner form is kept, so no re-boxing at the switching.
+/// 0`). The derivative `W(σ)` of the new flow over `σ ∈ [0, Δs]` carries `V⁺ = S V⁻` from
+/// the switching to `s_lo + Δs`: `W(σ) = I + ∫₀^σ J W` with `J ∈ Df_new(E')` and
+/// `W ∈ I + [−δ, δ]` (Grönwall, `δ = L' Δs / (1 − L' Δs)`, `L' = ‖Df_new(E')‖∞`), so
+/// `W(σ) ∈ I + [0, Δs] Df_new(E') (I + [−δ, δ])` entry by entry (the integral's mean value
+/// lies in the convex interval matrix): rows where the field's Jacobian is small widen
+/// little, unlike the `∞`-norm ball `I + [−δ, δ]`. The set's Lohner form is kept, so no
+/// re-boxing at the switching; the derivative `W V⁺` restarts as a doubleton
+/// ([`LohnerSet::boxed_initial`]), its width carried by its linear image.
 fn switch_through(
     old: &RotorField,
     new: &RotorField,
@@ -375,18 +380,18 @@ fn switch_through(
         .zip(&fnew)
         .map(|(&a, &b)| (b - a).mag())
         .fold(0.0_f64, f64::max);
-    let jac = |f: &RotorField| -> f64 {
+    let jac = |f: &RotorField| -> IMat {
         let d: Vec<Dual> = e_new
             .iter()
             .enumerate()
             .map(|(i, &xi)| Dual::variable(xi, i, n))
             .collect();
-        let j: IMat = f.eval(&d).into_iter().map(|r| r.d).collect();
-        matrix::norm_inf(&j)
+        f.eval(&d).into_iter().map(|r| r.d).collect()
     };
+    let j_new = jac(new);
     let dsi = Interval::point(ds);
-    let u = Interval::point(jac(old)) * dsi;
-    let u_new = Interval::point(jac(new)) * dsi;
+    let u = Interval::point(matrix::norm_inf(&jac(old))) * dsi;
+    let u_new = Interval::point(matrix::norm_inf(&j_new)) * dsi;
     if u.hi() >= 0.5 || u_new.hi() >= 0.5 {
         return Err(err);
     }
@@ -401,11 +406,28 @@ fn switch_through(
         c: y.x.c.clone(),
         b: b.clone(),
         r,
+        initial: y.x.initial.clone(),
     };
     let v = vp.map(|vp| {
         let delta = (u_new / (Interval::ONE - u_new)).hi();
-        let grow = matrix::identity_ball(n, delta);
-        LohnerSet::boxed(&matrix::mat_mul(&grow, vp))
+        let ball = matrix::identity_ball(n, delta);
+        let drift = matrix::mat_mul(&j_new, &ball);
+        let s_int = Interval::from_zero(ds);
+        let grow: IMat = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|k| {
+                        let id = if i == k {
+                            Interval::ONE
+                        } else {
+                            Interval::ZERO
+                        };
+                        id + s_int * drift[i][k]
+                    })
+                    .collect()
+            })
+            .collect();
+        LohnerSet::boxed_initial(&matrix::mat_mul(&grow, vp))
     });
     Ok(C1Set { t: y.t, x, v })
 }
@@ -415,7 +437,7 @@ fn switch_through(
 fn restart(cr: &Crossing, vp: Option<IMat>) -> C1Set {
     let mut next = C1Set::from_box(&cr.x, false);
     next.t = cr.t;
-    next.v = vp.as_ref().map(LohnerSet::boxed);
+    next.v = vp.as_ref().map(LohnerSet::boxed_initial);
     next
 }
 

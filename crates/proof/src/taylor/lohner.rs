@@ -1,18 +1,29 @@
-//! Lohner's QR method and the variational equations:
+//! Lohner's QR method with the doubleton of the initial box, and the variational equations:
 //!
 //! ```text
-//! x ∈ c + B r          ⟹  φ(h, x) ∈ T(c) + h^{p+1} x_{p+1}(E) + (DT(X) B) r,
-//!                          T(x) = Σ_{k≤p} x_k(x) h^k  (mean value theorem on X ⊇ c + B r),
-//! c' = mid(Y),  Y = T(c) + h^{p+1} x_{p+1}(E),   B' = Q,   mid(A P) = QR,   A = DT(X) B,
-//! r' = (Q⁻¹ A P)(Pᵀ r) + Q⁻¹ (Y − c'),
+//! x ∈ c + C r₀ + B r       ⟹  φ(h, x) ∈ T(c) + h^{p+1} x_{p+1}(E) + (DT(X) C) r₀ + (DT(X) B) r,
+//!                          T(x) = Σ_{k≤p} x_k(x) h^k  (mean value theorem on X ⊇ c + C r₀ + B r),
+//! c' = mid(Y),  Y = T(c) + h^{p+1} x_{p+1}(E),   C' = mid(DT(X) C),   B' = Q,
+//! mid(A P) = QR,   A = DT(X) B,
+//! r' = (Q⁻¹ A P)(Pᵀ r) + Q⁻¹ ((Y − c') + (DT(X) C − C') r₀),
 //! Dφ(h, x) ∈ M = DT(X) + h^{p+1} Dx_{p+1}(E) E_V,   E_V = I + [−δ, δ],   δ = hL/(1 − hL),
-//! V = C + B R  ⟹  M V ∈ C' + B' R'  (the same update with Y = M C, A = M B).
+//! V = C + B R  ⟹  M V ∈ C' + B' R'  (the same update with Y = M C, A = M B),
 //! ```
 //!
-//! Why: `c' + Q r' ∋ Y − c' + A r + c'` since `[Q⁻¹]` encloses the exact inverse of the
-//! floating point matrix `Q` ([`crate::matrix::inverse_enclosure`]); the orthogonal `Q`,
-//! chosen along the columns of `A` sorted by their share of the set's size `|Aⱼ| rad rⱼ`,
-//! keeps `Q⁻¹ A` well conditioned, which is what stops the wrapping effect. The remainder
+//! and likewise `V = C + C_V R₀ + B R` when the derivative starts from an interval matrix
+//! ([`LohnerSet::boxed_initial`]).
+//!
+//! Why: `c' + C' r₀ + Q r' ∋ c' + (Y − c') + C' r₀ + (DT(X) C − C') r₀ + A r` since `[Q⁻¹]`
+//! encloses the exact inverse of the floating point matrix `Q`
+//! ([`crate::matrix::inverse_enclosure`]) and `DT(X) C − C'` encloses every member's
+//! difference from the point matrix `C'`. The initial box `r₀` is never re-boxed: its
+//! image is the point matrix `C` (the floating point product of the steps' midpoint
+//! matrices) applied to `r₀`, so the linear part of the flow does not wrap however many
+//! steps it takes (the interval hull of `C r₀` is the hull of the true parallelepiped up
+//! to rounding); only the small terms (remainders, rounding, the width of `DT(X)` from the
+//! nonlinearity over the set) go into `r`. There the orthogonal `Q`, chosen along the
+//! columns of `A` sorted by their share of the set's size `|Aⱼ| rad rⱼ`, keeps `Q⁻¹ A`
+//! well conditioned, which is what stops the wrapping effect. The remainder
 //! of the derivative is the `(p+1)`-th coefficient of `s ↦ Dφ(s, x)` at some `ξ ∈ [0, h]`,
 //! `Dx_{p+1}(x(ξ)) V(ξ)`, with `x(ξ) ∈ E`; and `V(ξ) ∈ E_V` by Grönwall: `V' = J V`,
 //! `V(0) = I`, `‖J‖∞ ≤ L = ‖Df(E)‖∞` give `‖V(s) − I‖∞ ≤ e^{Ls} − 1 ≤ Ls/(1 − Ls)`.
@@ -91,8 +102,9 @@ impl fmt::Display for ProofError {
 
 impl std::error::Error for ProofError {}
 
-/// A set of vectors `{c + B r : r ∈ R}` (Lohner's form); a single vector is the case of
-/// one column.
+/// A set of vectors `{c + C r₀ + B r : r₀ ∈ R₀, r ∈ R}` (Lohner's form, with the initial
+/// box's linear image `C r₀` kept apart when `initial` is set: the doubleton of the module
+/// docs); a single vector is the case of one column.
 #[derive(Clone, Debug)]
 pub struct LohnerSet {
     /// The centre, `n × m`.
@@ -101,6 +113,9 @@ pub struct LohnerSet {
     pub b: Mat,
     /// The coordinates in the basis, `n × m`.
     pub r: IMat,
+    /// `(C, R₀)`: the linear image `C` (`n × k`, a point matrix) of the initial box `R₀`
+    /// (`k × m`, kept unchanged from the start), or `None` for the plain form `c + B r`.
+    pub initial: Option<(Mat, IMat)>,
 }
 
 impl LohnerSet {
@@ -112,13 +127,53 @@ impl LohnerSet {
             c,
             b: matrix::identity(a.len()),
             r,
+            initial: None,
         }
     }
 
-    /// The interval hull `c + B R`.
-    pub fn hull(&self) -> IMat {
+    /// A matrix enclosure `A` as a doubleton: `c = mid(A)`, `C = I`, `R₀ = A − c`, `B = I`,
+    /// `R = 0`, so that the box `A − c` is carried through the flow by its linear image
+    /// `C R₀` (no wrapping), and only what the flow adds goes into `B R`.
+    pub fn boxed_initial(a: &IMat) -> LohnerSet {
+        let n = a.len();
+        let m = a.first().map_or(0, Vec::len);
+        let c = matrix::mid(a);
+        let r0 = matrix::sub_point(a, &c);
+        LohnerSet {
+            c,
+            b: matrix::identity(n),
+            r: vec![vec![Interval::ZERO; m]; n],
+            initial: Some((matrix::identity(n), r0)),
+        }
+    }
+
+    /// `C R₀ + B R` (the set about its centre).
+    fn spread(&self) -> IMat {
         let br = matrix::mat_mul(&matrix::point(&self.b), &self.r);
-        matrix::mat_add(&matrix::point(&self.c), &br)
+        match &self.initial {
+            None => br,
+            Some((cm, r0)) => matrix::mat_add(&matrix::mat_mul(&matrix::point(cm), r0), &br),
+        }
+    }
+
+    /// The interval hull `c + C R₀ + B R`.
+    pub fn hull(&self) -> IMat {
+        matrix::mat_add(&matrix::point(&self.c), &self.spread())
+    }
+
+    /// `M (C R₀ + B R)` for a matrix `M` applied to the set about its centre, enclosed
+    /// as `(M C) R₀ + (M B) R` (each product of the point factors first, which is tighter
+    /// than applying `M` to the hull).
+    fn image_spread(&self, m: &IMat) -> IMat {
+        let mb = matrix::mat_mul(m, &matrix::point(&self.b));
+        let br = matrix::mat_mul(&mb, &self.r);
+        match &self.initial {
+            None => br,
+            Some((cm, r0)) => {
+                let mc = matrix::mat_mul(m, &matrix::point(cm));
+                matrix::mat_add(&matrix::mat_mul(&mc, r0), &br)
+            }
+        }
     }
 }
 
@@ -139,7 +194,7 @@ impl C1Set {
     pub fn from_box(x: &[Interval], variational: bool) -> C1Set {
         let n = x.len();
         let c: Vec<f64> = x.iter().map(|xi| xi.mid()).collect();
-        let r = x
+        let r0 = x
             .iter()
             .zip(&c)
             .map(|(&xi, &ci)| vec![xi - Interval::point(ci)])
@@ -149,12 +204,14 @@ impl C1Set {
             x: LohnerSet {
                 c: c.iter().map(|&ci| vec![ci]).collect(),
                 b: matrix::identity(n),
-                r,
+                r: vec![vec![Interval::ZERO]; n],
+                initial: Some((matrix::identity(n), r0)),
             },
             v: variational.then(|| LohnerSet {
                 c: matrix::identity(n),
                 b: matrix::identity(n),
                 r: vec![vec![Interval::ZERO; n]; n],
+                initial: None,
             }),
         }
     }
@@ -259,8 +316,7 @@ impl Step {
             return None;
         }
         let y = self.centre_at(s);
-        let a = matrix::mat_mul(&self.dt_at(s), &matrix::point(&self.start.x.b));
-        let ar = matrix::mat_mul(&a, &self.start.x.r);
+        let ar = self.start.x.image_spread(&self.dt_at(s));
         Some(y.iter().zip(&ar).map(|(&yi, ri)| yi + ri[0]).collect())
     }
 
@@ -270,8 +326,7 @@ impl Step {
         let m = self.flow_derivative_at(s)?;
         let v = self.start.v.as_ref()?;
         let mc = matrix::mat_mul(&m, &matrix::point(&v.c));
-        let mb = matrix::mat_mul(&m, &matrix::point(&v.b));
-        Some(matrix::mat_add(&mc, &matrix::mat_mul(&mb, &v.r)))
+        Some(matrix::mat_add(&mc, &v.image_spread(&m)))
     }
 
     /// The set at `s ∈ [0, h]` in Lohner's form (the QR update of the module docs).
@@ -283,13 +338,11 @@ impl Step {
             return Err(err);
         }
         let y: IMat = self.centre_at(si).into_iter().map(|v| vec![v]).collect();
-        let a = matrix::mat_mul(&self.dt_at(si), &matrix::point(&self.start.x.b));
-        let x = lohner_update(&y, &a, &self.start.x.r).ok_or(err.clone())?;
+        let x = lohner_update(&y, &self.dt_at(si), &self.start.x).ok_or(err.clone())?;
         let v = match (&self.start.v, self.flow_derivative_at(si)) {
             (Some(v), Some(m)) => {
                 let y = matrix::mat_mul(&m, &matrix::point(&v.c));
-                let a = matrix::mat_mul(&m, &matrix::point(&v.b));
-                Some(lohner_update(&y, &a, &v.r).ok_or(err)?)
+                Some(lohner_update(&y, &m, v).ok_or(err)?)
             }
             _ => None,
         };
@@ -297,10 +350,14 @@ impl Step {
     }
 }
 
-/// `Y + A R ⊆ c' + Q R'` with `c' = mid Y`, `Q` from the QR factorisation of `mid(A P)`.
-fn lohner_update(y: &IMat, a: &IMat, r: &IMat) -> Option<LohnerSet> {
-    let n = a.len();
-    let am = matrix::mid(a);
+/// `Y + M (C R₀ + B R) ⊆ c' + C' R₀ + Q R'` (the update of the module docs): `c' = mid Y`,
+/// `C' = mid(M C)`, `Q` from the QR factorisation of `mid(A P)`, `A = M B`, and
+/// `R' = (Q⁻¹ A P)(Pᵀ R) + Q⁻¹ ((Y − c') + (M C − C') R₀)` (without `C`, the plain update).
+fn lohner_update(y: &IMat, m: &IMat, set: &LohnerSet) -> Option<LohnerSet> {
+    let n = m.len();
+    let a = matrix::mat_mul(m, &matrix::point(&set.b));
+    let r = &set.r;
+    let am = matrix::mid(&a);
     // Column importance: |mid Aⱼ|₂ · max_k rad R_{jk}.
     let mut perm: Vec<usize> = (0..n).collect();
     let weight = |j: usize| -> f64 {
@@ -317,10 +374,22 @@ fn lohner_update(y: &IMat, a: &IMat, r: &IMat) -> Option<LohnerSet> {
     let qt: Mat = (0..n).map(|i| (0..n).map(|j| q[j][i]).collect()).collect();
     let qinv = matrix::inverse_enclosure(&q, &qt)?;
     let c = matrix::mid(y);
-    let z = matrix::sub_point(y, &c);
+    let mut z = matrix::sub_point(y, &c);
+    let initial = set.initial.as_ref().map(|(cm, r0)| {
+        let mc = matrix::mat_mul(m, &matrix::point(cm));
+        let cm_new = matrix::mid(&mc);
+        let dc = matrix::sub_point(&mc, &cm_new);
+        z = matrix::mat_add(&z, &matrix::mat_mul(&dc, r0));
+        (cm_new, r0.clone())
+    });
     let qa = matrix::mat_mul(&qinv, &ap);
     let r_new = matrix::mat_add(&matrix::mat_mul(&qa, &rp), &matrix::mat_mul(&qinv, &z));
-    Some(LohnerSet { c, b: q, r: r_new })
+    Some(LohnerSet {
+        c,
+        b: q,
+        r: r_new,
+        initial,
+    })
 }
 
 /// The validated Taylor integrator: order `p` and the largest step `h` (halved, down to
