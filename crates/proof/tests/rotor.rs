@@ -8,14 +8,12 @@
 //! `data/params/calibrated.toml`, whose period and section point the validated return of
 //! its section point must reproduce to the shooting tolerance. The full proof (a box of
 //! radius `1e-6`, the derivative carried through the contacts) takes minutes and is
-//! `#[ignore]`d (existence and stability at radius `1e-9`, and the 100-radii-shifted box
-//! refused):
+//! `#[ignore]`d (existence and stability at radius `1e-6` and at `1e-9`, and the
+//! 100-radii-shifted box refused):
 //!
 //! ```text
 //! cargo test --offline --release -p proof --test rotor -- --ignored
 //! ```
-//!
-//! The acceptance's radius `1e-6` is not met yet (paper/proof.md).
 
 use std::path::Path;
 
@@ -236,7 +234,19 @@ fn a_box_shifted_by_a_hundred_radii_is_not_proved() {
 #[test]
 #[ignore = "minutes: the derivative through both contacts on a box"]
 fn the_lemon_exists_in_a_box_of_radius_1e_9_about_the_shooting_orbit_and_is_stable() {
-    let (orbit, out) = prove_about_the_lemon(0.0, 1e-9);
+    assert_the_lemon_is_proved(1e-9);
+}
+
+#[test]
+#[ignore = "minutes: the derivative through both contacts on a box"]
+fn the_lemon_exists_in_a_box_of_radius_1e_6_about_the_shooting_orbit_and_is_stable() {
+    assert_the_lemon_is_proved(1e-6);
+}
+
+/// Existence (the Krawczyk operator inside the box of radius `r`), the period, and every
+/// multiplier inside the unit circle.
+fn assert_the_lemon_is_proved(r: f64) {
+    let (orbit, out) = prove_about_the_lemon(0.0, r);
     assert!(out.exists, "Krawczyk not proved: {}", out.verdict_text());
     let k = out.k.as_ref().expect("the Krawczyk operator");
     for (ki, xi) in k.iter().zip(&out.x) {
