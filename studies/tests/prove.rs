@@ -1,8 +1,11 @@
 //! The `prove` binary from the workspace root, as a user runs it. The full proof at
 //! `T/Ta = 14.45` takes minutes (its oracles are in `crates/proof/tests/rotor.rs`); this
-//! smoke test runs a cheaper case: a wrong candidate, the box of radius `1e-2` shifted by
+//! smoke test runs a cheap case: a wrong candidate, the box of radius `1e-1` shifted by
 //! 100 radii from the orbit `branches` converges to, which must not be proved, with the
-//! file's datasets and its verdict.
+//! file's datasets and its verdict (refused in about a second, at its centre's return; a
+//! box of radius `1e-2` takes over a minute to be refused at its first crossing, and the
+//! shifted boxes of radius `1e-6` and `1e-9` are `crates/proof/tests/rotor.rs`'s ignored
+//! tests).
 
 mod common;
 
@@ -16,7 +19,7 @@ fn a_shifted_box_is_not_proved_and_the_file_says_why() {
                 "--set",
                 "torque_ratio=14.45",
                 "--radius",
-                "1e-2",
+                "1e-1",
                 "--shift",
                 "100",
             ])
@@ -61,13 +64,13 @@ fn a_shifted_box_is_not_proved_and_the_file_says_why() {
     assert_eq!(lo.shape, vec![5]);
     for k in 0..5 {
         assert!(lo.data[k] < centre.data[k] && centre.data[k] < hi.data[k]);
-        assert_eq!(radius.data[k], 1e-2);
+        assert_eq!(radius.data[k], 1e-1);
     }
     // The candidate is 100 radii away from the numerical orbit in every coordinate.
     let coords = [0, 1, 2, 3, 5];
     for (k, &i) in coords.iter().enumerate() {
         let d = centre.data[k] - x.data[i];
-        assert!((d - 1.0).abs() < 1e-12, "coordinate {i}: shift {d}");
+        assert!((d - 10.0).abs() < 1e-12, "coordinate {i}: shift {d}");
     }
     let modes = f.read_i64("/modes").unwrap();
     assert_eq!(modes.shape, vec![5, 2], "free, pin, free, pin, free");
