@@ -151,6 +151,26 @@ pub fn identity_minus(a: &IMat) -> IMat {
         .collect()
 }
 
+/// `I + A` for a square `A`, every entry computed as `I_ij + A_ij` in interval arithmetic
+/// (the off-diagonal ones as `0 + A_ij`, outward rounded like the rest).
+pub fn identity_plus(a: &IMat) -> IMat {
+    let n = a.len();
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let id = if i == j {
+                        Interval::ONE
+                    } else {
+                        Interval::ZERO
+                    };
+                    id + a[i][j]
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// `I + [−r, r]ⁿˣⁿ`: the `n × n` identity with every entry widened by `±r`.
 pub fn identity_ball(n: usize, r: f64) -> IMat {
     (0..n)

@@ -145,20 +145,10 @@ pub fn switching_saltation(
     let fm = before.eval(x);
     let fp = after.eval(x);
     let nf = dot(&grad, &fm);
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    let id = if i == j {
-                        Interval::ONE
-                    } else {
-                        Interval::ZERO
-                    };
-                    id + (fp[i] - fm[i]) * grad[j] / nf
-                })
-                .collect()
-        })
-        .collect()
+    let jump: IMat = (0..n)
+        .map(|i| (0..n).map(|j| (fp[i] - fm[i]) * grad[j] / nf).collect())
+        .collect();
+    matrix::identity_plus(&jump)
 }
 
 /// Whether the modes `a` and `b` differ at pin `j` only, one open and one slipping. The
@@ -413,20 +403,11 @@ fn switch_through(
         let ball = matrix::identity_ball(n, delta);
         let drift = matrix::mat_mul(&j_new, &ball);
         let s_int = Interval::from_zero(ds);
-        let grow: IMat = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|k| {
-                        let id = if i == k {
-                            Interval::ONE
-                        } else {
-                            Interval::ZERO
-                        };
-                        id + s_int * drift[i][k]
-                    })
-                    .collect()
-            })
+        let scaled: IMat = drift
+            .iter()
+            .map(|row| row.iter().map(|&d| s_int * d).collect())
             .collect();
+        let grow = matrix::identity_plus(&scaled);
         LohnerSet::boxed_initial(&matrix::mat_mul(&grow, vp))
     });
     Ok(C1Set { t: y.t, x, v })
